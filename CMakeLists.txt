@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(esv VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ESV_WERROR "Treat warnings as errors" OFF)
+option(ESV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ESV_BUILD_TESTS "Build the Catch2 tests" ON)
+option(ESV_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Random123 REQUIRED)
+
+add_library(esv_warnings INTERFACE)
+target_compile_options(esv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(ESV_WERROR)
+  target_compile_options(esv_warnings INTERFACE -Werror)
+endif()
+if(ESV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The engine: everything under engine/ except the command-line front end.
+file(GLOB_RECURSE ESV_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
+list(FILTER ESV_ENGINE_SOURCES EXCLUDE REGEX "/engine/cli/")
+add_library(esv_engine STATIC ${ESV_ENGINE_SOURCES})
+target_include_directories(esv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
+target_link_libraries(esv_engine
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Random123::Random123 OpenMP::OpenMP_CXX
+  PRIVATE tomlplusplus::tomlplusplus esv_warnings)
+target_compile_definitions(esv_engine PUBLIC ESV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)
+add_executable(esv ${ESV_CLI_SOURCES})
+target_link_libraries(esv PRIVATE esv_engine CLI11::CLI11 esv_warnings)
+
+if(ESV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ESV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,5 @@
+file(GLOB ESV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bm_*.cpp)
+if(ESV_BENCH_SOURCES)
+  add_executable(esv_bench ${ESV_BENCH_SOURCES})
+  target_link_libraries(esv_bench PRIVATE esv_engine benchmark::benchmark benchmark::benchmark_main esv_warnings)
+endif()

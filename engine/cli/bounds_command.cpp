@@ -1,0 +1,16 @@
+// PLACEHOLDER until its issue lands: registers `esv bounds` and refuses to run.
+#include <fmt/core.h>
+
+#include "cli/commands.h"
+
+namespace esv::cli {
+
+void add_bounds_command(CLI::App& app, int& exit_status) {
+  auto* cmd = app.add_subcommand("bounds", "(not yet available)");
+  cmd->callback([&exit_status] {
+    fmt::print(stderr, "esv bounds: not yet available\n");
+    exit_status = 2;
+  });
+}
+
+}  // namespace esv::cli

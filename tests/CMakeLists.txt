@@ -1,0 +1,15 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+file(GLOB ESV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(esv_tests main.cpp ${ESV_TEST_SOURCES})
+target_link_libraries(esv_tests PRIVATE esv_engine Catch2::Catch2 esv_warnings)
+target_compile_definitions(esv_tests PRIVATE ESV_BINARY="$<TARGET_FILE:esv>")
+add_dependencies(esv_tests esv)
+catch_discover_tests(esv_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Script-level tests (CLI end to end) live in tests/cli/*.sh; each is one ctest test.
+file(GLOB ESV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${ESV_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:esv> ${PROJECT_SOURCE_DIR}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
