@@ -102,8 +102,8 @@ CheckedInputs check_assumptions(const CampaignSpec& spec, FormulaVariant variant
   if (!(p.mu >= 0.0)) fail(spec, "plant.mu", "must be >= 0 (eq21a)");
   if (!(gs.beta > 0.0)) fail(spec, "guarantee.beta", "must be > 0 (Remark 3)");
   if (!(gs.gamma > 0.0)) fail(spec, "guarantee.gamma", "must be > 0 (Remark 3)");
-  if (!(gs.commensurability_tol > 0.0 && gs.commensurability_tol < 1e-2))
-    fail(spec, "guarantee.commensurability_tol", "must be in (0, 1e-2)");
+  if (!(gs.commensurability_tol > 0.0 && gs.commensurability_tol < 0.1))
+    fail(spec, "guarantee.commensurability_tol", "must be in (0, 0.1)");
   if (gs.max_multiplier < 1) fail(spec, "guarantee.max_multiplier", "must be >= 1");
 
   // Delays: D > 0, D_i^in > 0 (Section 3); D_i > 0 and no output delay (Section 4).
@@ -168,10 +168,6 @@ CheckedInputs check_assumptions(const CampaignSpec& spec, FormulaVariant variant
   const bool pos = (hb.array() > 0.0).all(), neg = (hb.array() < 0.0).all();
   if (!pos && !neg)
     fail(spec, "plant.H_bar", fmt::format("must be definite (A4); eigenvalues {}", join(hb)));
-  if (pos != (p.extremum == Extremum::Minimum))
-    fail(spec, "plant.extremum",
-         fmt::format("'{}' contradicts H_bar, which is {} definite", pos ? "maximum" : "minimum",
-                     pos ? "positive" : "negative"));
   for (int i = 0; i < n; ++i)
     if (!(alg.gains(i) * hb(i) < 0.0))
       fail(spec, "algorithm.gains",

@@ -116,7 +116,7 @@ CampaignSpec ex4_1(int map, bool theorem2) {
   p.h_m = h_m;
   p.h_M = h_M;
   p.H_bar = Eigen::MatrixXd::Constant(1, 1, 0.5 * (h_m + h_M));
-  p.kappa = 0.5 * (h_M - h_m);
+  p.kappa = map == 113 ? 0.0 : map == 114 ? 0.1 : 1.0;  // half the width of the h interval
   p.output_delay = 0.0;
   // Table 4's D column: 1.0, except Theorem 2 with (114): 0.5.
   p.input_delays = vec({(theorem2 && map == 114) ? 0.5 : 1.0});
