@@ -10,7 +10,8 @@ using namespace esv;
 TEST_CASE("paper campaign files match the C++ examples", "[bounds][campaign_files]") {
   for (const auto& name : paper_example_names()) {
     INFO(name);
-    const CampaignSpec file = load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + name + ".toml");
+    const CampaignSpec file =
+        load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + name + ".toml");
     CHECK(file.name == name);
     const Guarantee a = compute_guarantee(file);
     const Guarantee b = compute_guarantee(paper_example(name));

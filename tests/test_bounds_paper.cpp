@@ -35,8 +35,8 @@ TEST_CASE("Table 1, Corollary 2 row (Example 3.1)", "[bounds][paper][table1]") {
   CHECK(std::trunc(*g.eps_star * 100) / 100 == Approx(0.74));
   CHECK(printed(omega(0.74), 2) == Approx(8.49));  // ω* printed from the printed ε*
   // UB = .115 holds at the unrounded ε*; at ε = .74 (the file's ε) the bound is 0.1140.
-  CHECK(printed((*compute_guarantee(paper_example("ex3_1_corollary2"), *g.eps_star).refined_B)(0), 3) ==
-        Approx(0.115));
+  CHECK(printed((*compute_guarantee(paper_example("ex3_1_corollary2"), *g.eps_star).refined_B)(0),
+                3) == Approx(0.115));
   CHECK((*g.refined_B)(0) == Approx(0.1140393196).epsilon(1e-8));
 }
 
@@ -105,7 +105,7 @@ TEST_CASE("Table 4 (Example 4.1)", "[bounds][paper][table4]") {
     CHECK(printed(g->delta(0), 3) == Approx(0.026));
     CHECK(std::trunc(*g->eps_star * 1000) / 1000 == Approx(0.071));  // 0.07168, truncated
     CHECK(*g->eps_star == Approx(0.07167679497).epsilon(1e-9));
-    CHECK(printed(omega(0.071), 2) == Approx(88.50));  // printed 88.49: truncated too
+    CHECK(printed(omega(0.071), 2) == Approx(88.50));                // printed 88.49: truncated too
     CHECK((*g->refined_B)(0) == Approx(1.961975e-4).epsilon(1e-5));  // printed 2.7e-4
   }
   const auto c114 = compute_guarantee(paper_example("ex4_1_114_corollary3"));

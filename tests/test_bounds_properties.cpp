@@ -23,7 +23,8 @@ TEST_CASE("Phi2 increases with epsilon", "[bounds][properties]") {
     const FormulaInputs in = inputs_of(name);
     Eigen::VectorXd prev;
     for (double eps = 1e-4; eps < 2.0; eps *= 1.3) {
-      const Eigen::VectorXd phi2 = evaluate_conditions(in, eps, s.guarantee.sigma0, s.guarantee.sigma).Phi2;
+      const Eigen::VectorXd phi2 =
+          evaluate_conditions(in, eps, s.guarantee.sigma0, s.guarantee.sigma).Phi2;
       if (prev.size()) CHECK((phi2.array() > prev.array()).all());
       prev = phi2;
     }
@@ -37,9 +38,12 @@ TEST_CASE("the conditions flip at epsilon*", "[bounds][properties]") {
     const EpsilonStar es = epsilon_star(in, s.guarantee.sigma0, s.guarantee.sigma);
     if (!es.value) continue;
     INFO(name << " eps* = " << *es.value);
-    CHECK(evaluate_conditions(in, *es.value * (1 - 1e-9), s.guarantee.sigma0, s.guarantee.sigma).holds());
+    CHECK(evaluate_conditions(in, *es.value * (1 - 1e-9), s.guarantee.sigma0, s.guarantee.sigma)
+              .holds());
     CHECK(evaluate_conditions(in, *es.value, s.guarantee.sigma0, s.guarantee.sigma).holds());
-    CHECK_FALSE(evaluate_conditions(in, *es.value * (1 + 1e-9), s.guarantee.sigma0, s.guarantee.sigma).holds());
+    CHECK_FALSE(
+        evaluate_conditions(in, *es.value * (1 + 1e-9), s.guarantee.sigma0, s.guarantee.sigma)
+            .holds());
   }
 }
 
@@ -73,7 +77,8 @@ TEST_CASE("a deliberately small sigma is caught", "[bounds][properties]") {
   CHECK(std::isinf(g.envelope(0, 100.0, 0.5)));
 }
 
-TEST_CASE("1-D Theorem 1 with kappa = 0 equals Corollary 2 with h_m = h_M", "[bounds][properties]") {
+TEST_CASE("1-D Theorem 1 with kappa = 0 equals Corollary 2 with h_m = h_M",
+          "[bounds][properties]") {
   CampaignSpec t = paper_example("ex3_1_theorem1");
   t.plant.kappa = 0.0;
   CampaignSpec c = paper_example("ex3_1_corollary2");
@@ -102,7 +107,8 @@ TEST_CASE("1-D Theorem 1 with kappa = 0 equals Corollary 2 with h_m = h_M", "[bo
   }
 }
 
-TEST_CASE("printed and proof variants agree when kappa = 0 and differ otherwise", "[bounds][properties]") {
+TEST_CASE("printed and proof variants agree when kappa = 0 and differ otherwise",
+          "[bounds][properties]") {
   for (const auto& name : paper_example_names()) {
     const CampaignSpec s = paper_example(name);
     const Guarantee p = compute_guarantee(s, std::nullopt, FormulaVariant::Printed);
@@ -157,8 +163,9 @@ TEST_CASE("corollary envelope: decay at |k| h_m, factor e^(|k| h_M D_M)", "[boun
   const double W = e * (0.3 + (2 + 8 * 0.01) * 1.3) * Delta / 0.6 +
                    0.01 * 4 * M_PI * (0.3 + 0.01 * M_PI * 0.3 + 1.0);
   // eq81, third window
-  const double expect = std::exp(-0.003 * (t - 2 * D - e)) * std::exp(0.009 * D) * (x + 1.5 * e * Delta) +
-                        std::exp(0.009 * D) * W + e * Delta / 2;
+  const double expect =
+      std::exp(-0.003 * (t - 2 * D - e)) * std::exp(0.009 * D) * (x + 1.5 * e * Delta) +
+      std::exp(0.009 * D) * W + e * Delta / 2;
   CHECK(g.envelope(0, t, x) == Approx(expect).epsilon(1e-12));
   // eq81, second window
   const double t2 = D + e + 1.0;

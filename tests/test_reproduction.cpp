@@ -33,7 +33,8 @@ TEST_CASE("reproduction statuses", "[reproduction]") {
   CHECK(count["other work"] == 4);
   auto find = [&](const std::string& ex, const std::string& label, const std::string& table = "") {
     for (const auto& r : rows)
-      if (r.ref.example == ex && r.ref.label == label && (table.empty() || r.ref.table == table)) return r;
+      if (r.ref.example == ex && r.ref.label == label && (table.empty() || r.ref.table == table))
+        return r;
     FAIL("no row " << ex << " " << label);
     return rows.front();
   };
@@ -43,8 +44,10 @@ TEST_CASE("reproduction statuses", "[reproduction]") {
   CHECK(find("ex4_3_known", "delta1").cause.find("decimal slip") != std::string::npos);
   CHECK(find("ex4_3_known", "epsilon*").cause.find("not established") != std::string::npos);
   CHECK(find("ex3_3_known", "B1", "Table 3").cause.find("round 3") != std::string::npos);
-  CHECK(find("ex3_3_known", "B1", "eq16").cause.find("printed arithmetic is right") != std::string::npos);
-  CHECK(find("ex4_1_115_theorem2", "delta/D/epsilon*/omega*/UB").status == ReproductionStatus::Matches);
+  CHECK(find("ex3_3_known", "B1", "eq16").cause.find("printed arithmetic is right") !=
+        std::string::npos);
+  CHECK(find("ex4_1_115_theorem2", "delta/D/epsilon*/omega*/UB").status ==
+        ReproductionStatus::Matches);
   const std::string md = reproduction_markdown(rows, "test");
   CHECK(md.find("## Table 6") != std::string::npos);
 }

@@ -45,7 +45,8 @@ nlohmann::json to_json(const Guarantee& g, bool with_trace) {
   j["growth_rate"] = vec(g.growth_rate);
   const bool have = g.epsilon > 0.0 && g.D_iM.size() == g.n;
   j["D_M"] = have ? nlohmann::json(g.D_M) : nlohmann::json(nullptr);
-  for (const char* key : {"D_iM", "g", "W", "Omega", "Omega_theta", "Phi1", "Phi2"}) j[key] = nullptr;
+  for (const char* key : {"D_iM", "g", "W", "Omega", "Omega_theta", "Phi1", "Phi2"})
+    j[key] = nullptr;
   if (have) {
     j["D_iM"] = vec(g.D_iM);
     j["g"] = vec(g.g);

@@ -14,10 +14,14 @@ namespace esv {
 
 const char* to_string(ReproductionStatus s) {
   switch (s) {
-    case ReproductionStatus::Matches: return "matches";
-    case ReproductionStatus::Differs: return "differs";
-    case ReproductionStatus::Input: return "input";
-    case ReproductionStatus::OtherWork: return "other work";
+    case ReproductionStatus::Matches:
+      return "matches";
+    case ReproductionStatus::Differs:
+      return "differs";
+    case ReproductionStatus::Input:
+      return "input";
+    case ReproductionStatus::OtherWork:
+      return "other work";
   }
   return "?";
 }
@@ -63,7 +67,8 @@ Computed compute_value(const PrintedValue& ref, const Guarantee& g) {
   auto some = [](double x) { return Computed{x, num(x)}; };
   const int i = ref.index;
   switch (ref.quantity) {
-    case Quantity::Delta: return some(g.delta(i));
+    case Quantity::Delta:
+      return some(g.delta(i));
     case Quantity::EpsilonStar:
       return g.eps_star ? some(*g.eps_star) : Computed{std::nullopt, "none (infeasible)"};
     case Quantity::OmegaStar:
@@ -78,7 +83,8 @@ Computed compute_value(const PrintedValue& ref, const Guarantee& g) {
       const Eigen::VectorXd s0 = g.U.cwiseAbs().fullPivLu().solve(g.sigma0);  // |U| σ0 = σ̄0
       return some(s0(i));
     }
-    default: return {};
+    default:
+      return {};
   }
 }
 
@@ -88,7 +94,8 @@ double input_value(const PrintedValue& ref, const CampaignSpec& s) {
   if (ref.label == "mu") return s.plant.mu;
   if (ref.label == "D") return s.plant.input_delays(0);
   if (ref.label == "kappa")
-    return is_one_dimensional(s.guarantee.theorem) ? 0.5 * (s.plant.h_M - s.plant.h_m) : s.plant.kappa;
+    return is_one_dimensional(s.guarantee.theorem) ? 0.5 * (s.plant.h_M - s.plant.h_m)
+                                                   : s.plant.kappa;
   return std::nan("");
 }
 
@@ -112,15 +119,17 @@ std::string bound_cause(const PrintedValue& ref, const Guarantee& g, const Campa
   const double beta = spec.guarantee.beta, gamma = spec.guarantee.gamma;
   for (std::size_t j = 0; j + 1 < g.trace.size(); ++j)
     if (explains(g.trace[j].bound))
-      found.push_back(fmt::format("round {} of the {} rounds of Remark 3 at epsilon = {} gives {} "
-                                  "(the paper stopped the refinement earlier)",
-                                  j + 1, g.trace.size(), num(g.epsilon), pick(g.trace[j].bound)));
+      found.push_back(
+          fmt::format("round {} of the {} rounds of Remark 3 at epsilon = {} gives {} "
+                      "(the paper stopped the refinement earlier)",
+                      j + 1, g.trace.size(), num(g.epsilon), pick(g.trace[j].bound)));
   if (g.eps_star && *g.eps_star != g.epsilon) {
     const RefinedBound r = refine_bound(g.inputs, *g.eps_star, g.sigma0, beta, gamma);
     if (r.B && explains(*r.B))
-      found.push_back(fmt::format("the UB at the unrounded epsilon* = {} gives {} (the row's "
-                                  "epsilon is {})",
-                                  num(*g.eps_star), pick(*r.B), num(g.epsilon)));
+      found.push_back(
+          fmt::format("the UB at the unrounded epsilon* = {} gives {} (the row's "
+                      "epsilon is {})",
+                      num(*g.eps_star), pick(*r.B), num(g.epsilon)));
     for (std::size_t j = 0; j + 1 < r.trace.size(); ++j)
       if (explains(r.trace[j].bound))
         found.push_back(fmt::format("round {} of Remark 3 at the unrounded epsilon* = {} gives {}",
@@ -131,7 +140,8 @@ std::string bound_cause(const PrintedValue& ref, const Guarantee& g, const Campa
     proof.variant = FormulaVariant::Proof;
     const RefinedBound r = refine_bound(proof, g.epsilon, g.sigma0, beta, gamma);
     if (r.B && explains(*r.B))
-      found.push_back(fmt::format("the proof variant (X = ||a|| in Delta-tilde-2) gives {}", pick(*r.B)));
+      found.push_back(
+          fmt::format("the proof variant (X = ||a|| in Delta-tilde-2) gives {}", pick(*r.B)));
   }
   if (found.empty()) return "";
   std::string s = "consistent with: ";
@@ -152,7 +162,8 @@ std::string not_established(double x, double p, bool is_bound) {
   return s;
 }
 
-ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec, const Guarantee& g) {
+ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec,
+                              const Guarantee& g) {
   ReproductionRow row{ref, "", ReproductionStatus::Differs, ""};
   if (ref.quantity == Quantity::Input) {
     const double v = input_value(ref, spec);
@@ -180,9 +191,10 @@ ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec,
     return row;
   }
   if (truncates_to(x, ref.printed)) {
-    row.cause = fmt::format("truncated, not rounded: {} rounds to {} but truncates to the printed {}",
-                            num(x), num(std::round(x / printed_quantum(ref.printed)) * printed_quantum(ref.printed)),
-                            ref.printed);
+    row.cause = fmt::format(
+        "truncated, not rounded: {} rounds to {} but truncates to the printed {}", num(x),
+        num(std::round(x / printed_quantum(ref.printed)) * printed_quantum(ref.printed)),
+        ref.printed);
     return row;
   }
   if (rounds_to(x * 10.0, ref.printed) || rounds_to(x / 10.0, ref.printed)) {
@@ -197,17 +209,18 @@ ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec,
       const double w_rounded = kTwoPi / (std::round(*g.eps_star / q) * q);
       if (rounds_to(*g.eps_star, pe->printed) && rounds_to(w_rounded, ref.printed)) {
         row.status = ReproductionStatus::Matches;
-        row.cause = fmt::format("as the paper does, omega* = 2 pi / epsilon* with epsilon* rounded to "
-                                "its printed digits ({}) = {}",
-                                pe->printed, num(w_rounded));
+        row.cause = fmt::format(
+            "as the paper does, omega* = 2 pi / epsilon* with epsilon* rounded to "
+            "its printed digits ({}) = {}",
+            pe->printed, num(w_rounded));
         return row;
       }
       const double w = kTwoPi / std::stod(pe->printed);
       if (rounds_to(w, ref.printed) || truncates_to(w, ref.printed))
-        return row.cause = fmt::format("printed omega* = 2 pi / (printed epsilon* {}) = {}{}: "
-                                       "follows the printed epsilon*, whose difference it inherits",
-                                       pe->printed, num(w),
-                                       rounds_to(w, ref.printed) ? "" : " (truncated)"),
+        return row.cause = fmt::format(
+                   "printed omega* = 2 pi / (printed epsilon* {}) = {}{}: "
+                   "follows the printed epsilon*, whose difference it inherits",
+                   pe->printed, num(w), rounds_to(w, ref.printed) ? "" : " (truncated)"),
                row;
     }
   }
@@ -222,15 +235,19 @@ ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec,
     bool all = true;
     for (int j = 0; j < g.n; ++j) {
       const PrintedValue* b = find_ref(ref.example, Quantity::RefinedBound, j);
-      if (!b) { all = false; break; }
+      if (!b) {
+        all = false;
+        break;
+      }
       Bp(j) = std::stod(b->printed);
     }
     if (all) {
       const double from_printed = (g.U.cwiseAbs().transpose() * Bp)(ref.index);
       if (rounds_to(from_printed, ref.printed))
-        return row.cause = fmt::format("the printed arithmetic is right (sum_j |b_ji| * printed "
-                                       "B_j = {}); the difference is that of the printed B",
-                                       num(from_printed)),
+        return row.cause = fmt::format(
+                   "the printed arithmetic is right (sum_j |b_ji| * printed "
+                   "B_j = {}); the difference is that of the printed B",
+                   num(from_printed)),
                row;
     }
   }
@@ -260,41 +277,56 @@ std::vector<ReproductionRow> reproduce_paper(const CampaignLoader& load) {
   return rows;
 }
 
-std::string reproduction_markdown(const std::vector<ReproductionRow>& rows, const std::string& source) {
+std::string reproduction_markdown(const std::vector<ReproductionRow>& rows,
+                                  const std::string& source) {
   int matches = 0, differs = 0, inputs = 0, other = 0;
   for (const auto& r : rows) {
     switch (r.status) {
-      case ReproductionStatus::Matches: ++matches; break;
-      case ReproductionStatus::Differs: ++differs; break;
-      case ReproductionStatus::Input: ++inputs; break;
-      case ReproductionStatus::OtherWork: ++other; break;
+      case ReproductionStatus::Matches:
+        ++matches;
+        break;
+      case ReproductionStatus::Differs:
+        ++differs;
+        break;
+      case ReproductionStatus::Input:
+        ++inputs;
+        break;
+      case ReproductionStatus::OtherWork:
+        ++other;
+        break;
     }
   }
   std::string md;
   md += "# Reproduction of the paper's Tables 1-6 and (eq16)\n\n";
   md += "Generated by `esv reproduce` (engine/bounds/reproduction.cpp) from " + source +
         "; do not edit by hand. Printed values: engine/bounds/paper_reference.cpp.\n\n";
-  md += "Every computed value comes from the formulas of ../shared/spec/THEORY.md as implemented in "
-        "engine/bounds (the tables use the `printed` variant of the Delta-bar-2 term), at the epsilon "
-        "the row states. *matches*: the computed value rounds to the printed one at the printed "
-        "precision. *differs*: it does not; the cause column states what computation established "
-        "(each cause is a hypothesis the engine evaluated), or says that no tested hypothesis "
-        "explains it. *input*: a parameter of the row, checked against the campaign file. *other "
-        "work*: rows quoted from the cited papers.\n\n";
-  md += fmt::format("Summary: {} computed numbers match, {} differ; {} inputs; {} entries quote other "
-                    "work.\n",
-                    matches, differs, inputs, other);
+  md +=
+      "Every computed value comes from the formulas of ../shared/spec/THEORY.md as implemented in "
+      "engine/bounds (the tables use the `printed` variant of the Delta-bar-2 term), at the "
+      "epsilon "
+      "the row states. *matches*: the computed value rounds to the printed one at the printed "
+      "precision. *differs*: it does not; the cause column states what computation established "
+      "(each cause is a hypothesis the engine evaluated), or says that no tested hypothesis "
+      "explains it. *input*: a parameter of the row, checked against the campaign file. *other "
+      "work*: rows quoted from the cited papers.\n\n";
+  md += fmt::format(
+      "Summary: {} computed numbers match, {} differ; {} inputs; {} entries quote other "
+      "work.\n",
+      matches, differs, inputs, other);
   std::string table;
   for (const auto& r : rows) {
     if (r.ref.table != table) {
       table = r.ref.table;
-      md += "\n## " + table + "\n\n| row | quantity | printed | computed | status | cause / note |\n"
+      md += "\n## " + table +
+            "\n\n| row | quantity | printed | computed | status | cause / note |\n"
             "|---|---|---|---|---|---|\n";
     }
     std::string cause = r.cause;
-    if (!r.ref.note.empty()) cause += (cause.empty() ? "" : ". ") + std::string("Paper: ") + r.ref.note;
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", r.ref.example.empty() ? "-" : r.ref.example,
-                      r.ref.label, r.ref.printed, r.computed, to_string(r.status), cause);
+    if (!r.ref.note.empty())
+      cause += (cause.empty() ? "" : ". ") + std::string("Paper: ") + r.ref.note;
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n",
+                      r.ref.example.empty() ? "-" : r.ref.example, r.ref.label, r.ref.printed,
+                      r.computed, to_string(r.status), cause);
   }
   return md;
 }

@@ -20,7 +20,7 @@ struct ReproductionRow {
   PrintedValue ref;
   std::string computed;  // the computed value, with more digits than printed
   ReproductionStatus status = ReproductionStatus::Differs;
-  std::string cause;     // for Differs: the established cause, or "not established (...)"
+  std::string cause;  // for Differs: the established cause, or "not established (...)"
 };
 
 using CampaignLoader = std::function<CampaignSpec(const std::string& example_name)>;
@@ -28,7 +28,8 @@ using CampaignLoader = std::function<CampaignSpec(const std::string& example_nam
 std::vector<ReproductionRow> reproduce_paper(const CampaignLoader& load);
 
 // REPRODUCTION.md text; `source` says where the campaigns came from.
-std::string reproduction_markdown(const std::vector<ReproductionRow>& rows, const std::string& source);
+std::string reproduction_markdown(const std::vector<ReproductionRow>& rows,
+                                  const std::string& source);
 
 // Helpers (exposed for tests): the printed quantum ("0.74" -> 0.01, "2.7e-4" -> 1e-5), and
 // whether x rounds / truncates to the printed value.

@@ -30,32 +30,36 @@ struct BoundsOptions {
 
 std::string list(const Eigen::VectorXd& v, const char* spec = "{:.4g}") {
   std::string s;
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? "/" : "") + fmt::format(fmt::runtime(spec), v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    s += (i ? "/" : "") + fmt::format(fmt::runtime(spec), v(i));
   return s;
 }
 
 void print_table(const std::vector<std::pair<std::string, Guarantee>>& rows, bool trace) {
-  fmt::print("{:<28} {:<10} {:<7} {:<15} {:<6} {:<10} {:<9} {:<8} {:<21} {:<21}\n", "file", "theorem",
-             "variant", "delta", "kappa", "epsilon*", "omega*", "epsilon", "B_bar (vartheta)", "B (theta)");
+  fmt::print("{:<28} {:<10} {:<7} {:<15} {:<6} {:<10} {:<9} {:<8} {:<21} {:<21}\n", "file",
+             "theorem", "variant", "delta", "kappa", "epsilon*", "omega*", "epsilon",
+             "B_bar (vartheta)", "B (theta)");
   for (const auto& [file, g] : rows) {
     const std::string eps_star = g.eps_star ? fmt::format("{:.4g}", *g.eps_star) : "-";
-    const std::string omega = g.eps_star ? fmt::format("{:.2f}", 2 * std::numbers::pi / *g.eps_star) : "-";
+    const std::string omega =
+        g.eps_star ? fmt::format("{:.2f}", 2 * std::numbers::pi / *g.eps_star) : "-";
     const std::string eps = g.epsilon > 0 ? fmt::format("{:.4g}", g.epsilon) : "-";
     const std::string B = g.refined_B ? list(*g.refined_B) : "-";
     const std::string Bt = g.refined_B_theta ? list(*g.refined_B_theta) : "-";
-    const double kappa = is_one_dimensional(g.theorem) ? 0.5 * (g.inputs.h_M - g.inputs.h_m) : g.inputs.kappa;
+    const double kappa =
+        is_one_dimensional(g.theorem) ? 0.5 * (g.inputs.h_M - g.inputs.h_m) : g.inputs.kappa;
     fmt::print("{:<28} {:<10} {:<7} {:<15} {:<6.3g} {:<10} {:<9} {:<8} {:<21} {:<21}\n",
                std::filesystem::path(file).stem().string(), to_string(g.theorem),
-               to_string(g.variant), list(g.delta), kappa, eps_star, omega, eps,
-               B, Bt);
+               to_string(g.variant), list(g.delta), kappa, eps_star, omega, eps, B, Bt);
     if (!g.feasible) fmt::print("  {}\n", g.reason);
     for (const auto& w : g.warnings) fmt::print("  warning: {}\n", w);
     if (trace && !g.trace.empty()) {
       fmt::print("  Remark 3 at epsilon = {:.6g} ({}):\n", g.epsilon, g.refinement_stop);
       for (std::size_t r = 0; r < g.trace.size(); ++r)
-        fmt::print("    round {:>3}: sigma0 = {:<24} sigma = {:<24} B = {} ({} fixed-point steps)\n",
-                   r + 1, list(g.trace[r].sigma0, "{:.6g}"), list(g.trace[r].sigma, "{:.6g}"),
-                   list(g.trace[r].bound, "{:.6g}"), g.trace[r].fixed_point_iterations);
+        fmt::print(
+            "    round {:>3}: sigma0 = {:<24} sigma = {:<24} B = {} ({} fixed-point steps)\n",
+            r + 1, list(g.trace[r].sigma0, "{:.6g}"), list(g.trace[r].sigma, "{:.6g}"),
+            list(g.trace[r].bound, "{:.6g}"), g.trace[r].fixed_point_iterations);
     }
   }
 }
@@ -64,9 +68,13 @@ void print_table(const std::vector<std::pair<std::string, Guarantee>>& rows, boo
 
 void add_bounds_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<BoundsOptions>();
-  auto* cmd = app.add_subcommand("bounds", "Guarantees of Theorems 1/2, Corollaries 2/3 for campaign files");
-  cmd->add_option("files", opt->files, "campaign files (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--epsilon", opt->epsilon, "dither period epsilon to evaluate at (overrides the file)");
+  auto* cmd = app.add_subcommand("bounds",
+                                 "Guarantees of Theorems 1/2, Corollaries 2/3 for campaign files");
+  cmd->add_option("files", opt->files, "campaign files (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--epsilon", opt->epsilon,
+                  "dither period epsilon to evaluate at (overrides the file)");
   cmd->add_option("--variant", opt->variant, "formula variant (overrides the file)")
       ->check(CLI::IsMember({"proof", "printed"}));
   cmd->add_flag("--trace", opt->trace, "print the Remark 3 iteration trace");
@@ -76,7 +84,8 @@ void add_bounds_command(CLI::App& app, int& exit_status) {
     if (!opt->variant.empty())
       variant = opt->variant == "proof" ? FormulaVariant::Proof : FormulaVariant::Printed;
     std::vector<std::pair<std::string, Guarantee>> rows;
-    for (const auto& f : opt->files) rows.emplace_back(f, compute_guarantee(load_campaign(f), opt->epsilon, variant));
+    for (const auto& f : opt->files)
+      rows.emplace_back(f, compute_guarantee(load_campaign(f), opt->epsilon, variant));
     if (opt->json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& [file, g] : rows) {

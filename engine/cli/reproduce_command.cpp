@@ -24,14 +24,18 @@ struct ReproduceOptions {
 
 void add_reproduce_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<ReproduceOptions>();
-  auto* cmd = app.add_subcommand("reproduce", "Reproduce the paper's Tables 1-6 and (eq16) into REPRODUCTION.md");
+  auto* cmd = app.add_subcommand(
+      "reproduce", "Reproduce the paper's Tables 1-6 and (eq16) into REPRODUCTION.md");
   cmd->add_option("--out", opt->out, "output folder (default results/paper)");
-  cmd->add_option("--campaigns", opt->campaigns,
-                  "folder of the paper's campaign files (default campaigns/paper, else the source tree's)");
+  cmd->add_option(
+      "--campaigns", opt->campaigns,
+      "folder of the paper's campaign files (default campaigns/paper, else the source tree's)");
   cmd->callback([opt, &exit_status] {
     namespace fs = std::filesystem;
     std::string dir = opt->campaigns;
-    if (dir.empty()) dir = fs::is_directory("campaigns/paper") ? "campaigns/paper" : std::string(ESV_SOURCE_DIR) + "/campaigns/paper";
+    if (dir.empty())
+      dir = fs::is_directory("campaigns/paper") ? "campaigns/paper"
+                                                : std::string(ESV_SOURCE_DIR) + "/campaigns/paper";
     if (!fs::is_directory(dir)) throw InputError("", "--campaigns", "no such folder: " + dir);
     const auto rows = reproduce_paper([&](const std::string& name) {
       return load_campaign((fs::path(dir) / (name + ".toml")).string());
@@ -46,8 +50,8 @@ void add_reproduce_command(CLI::App& app, int& exit_status) {
       matches += r.status == ReproductionStatus::Matches;
       differs += r.status == ReproductionStatus::Differs;
     }
-    fmt::print("wrote {}: {} printed numbers match, {} differ (causes in the file)\n", path.string(), matches,
-               differs);
+    fmt::print("wrote {}: {} printed numbers match, {} differ (causes in the file)\n",
+               path.string(), matches, differs);
     exit_status = 0;
   });
 }
