@@ -1,0 +1,109 @@
+#include "core/delay_profile.h"
+
+#include <Random123/philox.h>
+
+#include <cmath>
+
+#include "core/dither.h"
+#include "core/input_error.h"
+
+namespace esv {
+
+namespace {
+constexpr double kTwoPi = 6.283185307179586476925;
+// Named stream of the switching profile, so other users of the same seed (issue 4's sampler)
+// draw from disjoint counters.
+constexpr std::uint32_t kSwitchingStream = 0x44656c61u;  // "Dela"
+}  // namespace
+
+DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step,
+                           const std::string& file) {
+  auto fail = [&](const std::string& key, const std::string& why) {
+    throw InputError(file, "simulation.delay." + key, why);
+  };
+  const int k = static_cast<int>(spec.kind);
+  if (k < static_cast<int>(DelayProfileKind::None) ||
+      k > static_cast<int>(DelayProfileKind::Switching))
+    fail("kind", "unknown delay profile kind");
+  if (!std::isfinite(rho) || rho < 0) fail("kind", "rho = mu*epsilon must be finite and >= 0");
+  if (!std::isfinite(spec.amplitude) || std::abs(spec.amplitude) > 1.0)
+    fail("amplitude", "must be a finite fraction of rho in [-1, 1]");
+  kind_ = spec.kind;
+  level_ = rho * spec.amplitude;
+  bound_ = kind_ == DelayProfileKind::None ? 0.0 : std::abs(level_);
+  switch (kind_) {
+    case DelayProfileKind::None:
+    case DelayProfileKind::Constant:
+      break;
+    case DelayProfileKind::Sine:
+    case DelayProfileKind::Square:
+      if (!std::isfinite(spec.nu) || spec.nu < 0) fail("nu", "must be finite and >= 0");
+      if (!std::isfinite(spec.phi)) fail("phi", "must be finite");
+      nu_turns_ = spec.nu / kTwoPi;
+      phi_turns_ = spec.phi / kTwoPi;
+      break;
+    case DelayProfileKind::Switching: {
+      double lo = spec.min_dwell;
+      if (!std::isfinite(lo) || lo < 0) fail("min_dwell", "must be finite and >= 0");
+      if (lo == 0) lo = step;
+      if (!std::isfinite(lo) || lo <= 0) fail("min_dwell", "0 needs a positive step");
+      if (!std::isfinite(spec.max_dwell) || spec.max_dwell < lo)
+        fail("max_dwell", "must be finite and >= min_dwell (or the step when min_dwell = 0)");
+      cell_length_ = 0.5 * (lo + spec.max_dwell);
+      inv_cell_length_ = 1.0 / cell_length_;
+      offset_range_ = 0.5 * (spec.max_dwell - lo);
+      extremes_ = spec.levels == SwitchingLevels::Extremes;
+      seed_ = spec.seed;
+      level_ = std::abs(level_);
+      break;
+    }
+  }
+}
+
+double DelayProfile::sine(double t) const {
+  return level_ * sin_turns(nu_turns_ * t + phi_turns_);  // ρ A sin(ν t + φ)
+}
+
+double DelayProfile::square(double t) const {
+  return level_ * square_wave(nu_turns_ * t + phi_turns_);  // ρ A sq((ν t + φ) / 2π)
+}
+
+// Switching profile, counter-based so it can be evaluated at any t in O(1): time is cut into
+// cells of length L = (min_dwell + max_dwell)/2; cell c holds one switch at c·L + u_c with
+// u_c ∈ [0, (max_dwell - min_dwell)/2] and the level that follows it. Consecutive switches are
+// then L - u_c + u_(c+1) ∈ [min_dwell, max_dwell] apart. (u_c, level_c) come from Philox4x32-10
+// keyed by the seed, counter (c, stream), so the same seed gives the same profile.
+DelayProfile::Cell DelayProfile::cell(std::int64_t c) const {
+  using Rng = r123::Philox4x32;
+  const auto uc = static_cast<std::uint64_t>(c);
+  Rng::ctr_type ctr = {{static_cast<std::uint32_t>(uc), static_cast<std::uint32_t>(uc >> 32),
+                        kSwitchingStream, 0u}};
+  Rng::key_type key = {{static_cast<std::uint32_t>(seed_),
+                        static_cast<std::uint32_t>(seed_ >> 32)}};
+  const Rng::ctr_type r = Rng()(ctr, key);
+  // 53-bit uniforms in [0, 1).
+  const double u0 =
+      static_cast<double>((static_cast<std::uint64_t>(r[0]) << 21) ^ (r[1] >> 11)) * 0x1p-53;
+  const double u1 =
+      static_cast<double>((static_cast<std::uint64_t>(r[2]) << 21) ^ (r[3] >> 11)) * 0x1p-53;
+  Cell out;
+  out.index = c;
+  out.switch_time = static_cast<double>(c) * cell_length_ + u0 * offset_range_;
+  out.after = extremes_ ? (u1 < 0.5 ? -level_ : level_) : level_ * (2.0 * u1 - 1.0);
+  return out;
+}
+
+double DelayProfile::switching(double t) {
+  const auto c = static_cast<std::int64_t>(std::floor(t * inv_cell_length_));
+  if (cache_now_.index != c) {  // moved to another cell: reuse what the cache still holds
+    const Cell prev = cache_now_.index == c - 1    ? cache_now_
+                      : cache_prev_.index == c - 1 ? cache_prev_
+                                                   : cell(c - 1);
+    const Cell now = cache_prev_.index == c ? cache_prev_ : cell(c);
+    cache_prev_ = prev;
+    cache_now_ = now;
+  }
+  return t >= cache_now_.switch_time ? cache_now_.after : cache_prev_.after;
+}
+
+}  // namespace esv

@@ -1,0 +1,63 @@
+// ΔD(t): the time-varying part of the output delay, |ΔD(t)| <= ρ = μ ε (eq1, eq21a).
+// A DelayProfile is a small value: evaluating it at any t costs O(1) and needs no storage that
+// grows with t, so a 10^6 s horizon costs what a 10^3 s one does.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/campaign_spec.h"
+
+namespace esv {
+
+class DelayProfile {
+ public:
+  DelayProfile() = default;  // kind None: ΔD = 0
+  // rho = μ ε. step: the simulation step, the shortest dwell of a switching profile whose
+  // min_dwell is 0. Throws InputError(file, "simulation.delay.<key>", ...) on a bad spec.
+  DelayProfile(const DelayProfileSpec& spec, double rho, double step,
+               const std::string& file = "");
+
+  // ΔD(t). Non-const only for the switching cache (one cell remembered); copy the profile to
+  // give each reader its own cache. Deterministic: the value never depends on the call order.
+  double operator()(double t) {
+    switch (kind_) {
+      case DelayProfileKind::None: return 0.0;
+      case DelayProfileKind::Constant: return level_;
+      case DelayProfileKind::Sine: return sine(t);
+      case DelayProfileKind::Square: return square(t);
+      case DelayProfileKind::Switching: return switching(t);
+    }
+    return 0.0;
+  }
+
+  DelayProfileKind kind() const { return kind_; }
+  double bound() const { return bound_; }  // sup |ΔD| this profile can reach (<= ρ)
+
+ private:
+  double sine(double t) const;
+  double square(double t) const;
+  double switching(double t);
+  // Cell c of the switching profile: one switch at c·L + offset, then level `after`.
+  struct Cell {
+    std::int64_t index;
+    double switch_time;
+    double after;
+  };
+  Cell cell(std::int64_t c) const;
+
+  DelayProfileKind kind_ = DelayProfileKind::None;
+  double level_ = 0.0;       // ρ·A (constant, sine and square amplitude; switching: max level)
+  double bound_ = 0.0;
+  double nu_turns_ = 0.0;    // ν / 2π: sine/square in turns
+  double phi_turns_ = 0.0;   // φ / 2π
+  bool extremes_ = false;
+  double cell_length_ = 1.0;  // L = (min_dwell + max_dwell) / 2
+  double inv_cell_length_ = 1.0;
+  double offset_range_ = 0.0;  // switch offset within a cell: [0, (max_dwell - min_dwell)/2]
+  std::uint64_t seed_ = 0;
+  Cell cache_now_{INT64_MIN, 0.0, 0.0};   // cell c
+  Cell cache_prev_{INT64_MIN, 0.0, 0.0};  // cell c-1
+};
+
+}  // namespace esv

@@ -1,0 +1,77 @@
+// Dither and demodulation waveforms (THEORY.md §1a eq55, §1b eq93), evaluated in "turns"
+// (u = t/period) so that range reduction is exact and cheap: the simulator calls these several
+// times per step, and libm's sin/cos would dominate its cost.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace esv {
+
+// sin(2π u) and cos(2π u). Exact reduction to |r| <= 1/8 turn (r = u - round(u) and
+// r - q/4 are exact in floating point), then the fdlibm kernels on [-π/4, π/4], which are
+// accurate to about one ulp; the absolute error is below 2e-16 for |u| < 2^51.
+// Rounding uses u + 1.5·2^52 - 1.5·2^52 (exact IEEE arithmetic, |u| < 2^51; never build this
+// with -ffast-math, which would fold it away).
+inline void sincos_turns(double u, double& s, double& c) {
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+  const double whole = (u + kMagic) - kMagic;  // round(u)
+  const double r = u - whole;                  // [-1/2, 1/2], exact
+  const double qd = (4.0 * r + kMagic) - kMagic;
+  const double x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
+  const double z = x * x;
+  // fdlibm __kernel_sin / __kernel_cos coefficients.
+  const double ps =
+      -1.66666666666666324348e-01 +
+      z * (8.33333333332248946124e-03 +
+           z * (-1.98412698298579493134e-04 +
+                z * (2.75573137070700676789e-06 +
+                     z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
+  const double pc =
+      4.16666666666666019037e-02 +
+      z * (-1.38888888888741095749e-03 +
+           z * (2.48015872894767294178e-05 +
+                z * (-2.75573143513906633035e-07 +
+                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
+  const double sx = x + x * z * ps;
+  const double cx = 1.0 - 0.5 * z + z * z * pc;
+  const int q = static_cast<int>(qd) & 3;  // quadrant, qd in {-2..2}
+  switch (q) {
+    case 0: s = sx; c = cx; break;
+    case 1: s = cx; c = -sx; break;
+    case 2: s = -sx; c = -cx; break;
+    default: s = -cx; c = sx; break;
+  }
+}
+
+inline double sin_turns(double u) {
+  double s, c;
+  sincos_turns(u, s, c);
+  return s;
+}
+
+// sin(i·x) for i = 1..n from s = sin x, c = cos x (angle addition; ω_i = i ω_1 for every
+// dither of Section 3, eq34a). out[0] = sin x.
+template <int N>
+inline void harmonics_sin(double s, double c, double* out) {
+  double sk = s, ck = c;
+  out[0] = s;
+  for (int i = 1; i < N; ++i) {
+    const double sn = sk * c + ck * s;
+    const double cn = ck * c - sk * s;
+    sk = sn;
+    ck = cn;
+    out[i] = sk;
+  }
+}
+
+// Square wave of period 1 (THEORY.md §1b): +1 on [p, p+1/2), -1 on [p+1/2, p+1).
+inline double square_wave(double u) { return (u - std::floor(u)) < 0.5 ? 1.0 : -1.0; }
+
+// sq(l_i s_p / ε) at the sample instants s_p = p ε / 2^n, l_i = 2^(i-1) (eq93): exact in
+// integers, sq(p / 2^(n-i+1)) = +1 iff bit (n-i) of p is 0. i is 1-based.
+inline double square_at_sample(std::int64_t p, int i, int n) {
+  return ((p >> (n - i)) & 1) ? -1.0 : 1.0;
+}
+
+}  // namespace esv

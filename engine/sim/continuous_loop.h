@@ -1,0 +1,183 @@
+// The continuous-time ES loop with sine dither (THEORY.md §1a; Theorem 1, Corollary 2), as the
+// physical signal chain in original coordinates:
+//   θ(t) = θ̂(t) + U^T S(t),  S_i(t) = a_i sin(ω_i t)                          (eq55)
+//   y(t) = Q* + ½ (θ(t - D - ΔD(t)) - θ*)^T H (θ(t - D - ΔD(t)) - θ*)          (eq1)
+//   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  M_j = (2/a_j) sin(ω_j t),  t >= D_M;  0 before
+// Every delay is at least min D_j^in + D - ρ > dt, so dθ̂/dt over a step is a known function of
+// stored history: Simpson's rule on it plus cubic-Hermite history (θ̂ and dθ̂/dt at the nodes) is
+// an explicit 4th-order scheme. The grid is t_k = D_M + k·dt (never accumulated), so the switch-on
+// D_M (eq67), where dθ̂/dt jumps, is a node and costs no order.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "core/delay_profile.h"
+#include "core/dither.h"
+#include "sim/history_buffer.h"
+#include "sim/loop_spec.h"
+#include "sim/step_view.h"
+
+namespace esv {
+
+template <int N>
+class ContinuousLoop {
+ public:
+  ContinuousLoop(const LoopSpec& loop, const Case& c)
+      : dt_(loop.dt),
+        inv_dt_(1.0 / loop.dt),
+        inv_eps_(1.0 / loop.epsilon),
+        origin_(estimator_start(loop)),
+        horizon_(loop.horizon),
+        blowup2_(loop.blowup * loop.blowup),
+        Q_star_(c.Q_star),
+        history_(history_nodes(loop), loop.dt, c.theta_hat0.data()) {
+    const DelayProfile profile(c.delay, loop.rho, loop.dt, loop.file);
+    // Corollary 2's phase shift S(t) = a sin(ω(t + D^in + D)), in turns of ω_1.
+    shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
+    out_profile_ = profile;
+    for (int j = 0; j < N; ++j) {
+      profile_[j] = profile;
+      d_in_[j] = loop.input_delays(j);
+      d_bar_[j] = loop.input_delays(j) + loop.output_delay;
+      a_[j] = loop.amplitudes(j);
+      k_M_[j] = 2.0 * loop.gains(j) / loop.amplitudes(j);  // k_j · (2/a_j)
+      theta_star_[j] = c.theta_star(j);
+      theta_hat0_[j] = c.theta_hat0(j);
+      for (int i = 0; i < N; ++i) {
+        U_[j][i] = loop.U(j, i);
+        H_[j][i] = c.H(j, i);
+      }
+    }
+    output_delay_ = loop.output_delay;
+  }
+
+  template <class... Obs>
+  SimResult run(Obs&... obs) {
+    constexpr bool observe = sizeof...(Obs) > 0;
+    constexpr bool want_y = (needs_output<Obs>() || ...);
+    SimResult result;
+    result.state_bytes = sizeof(*this) + history_.bytes();
+
+    // Before D_M: θ̂ = θ̂0, nothing to integrate; observers still see the plant's output.
+    auto k0 = static_cast<std::int64_t>(std::floor(origin_ * inv_dt_));
+    while (k0 > 0 && origin_ - static_cast<double>(k0) * dt_ < 0) --k0;
+    const auto k_end = static_cast<std::int64_t>(std::floor((horizon_ - origin_) * inv_dt_ + 1e-9));
+    if constexpr (observe) {
+      for (std::int64_t k = -k0; k < 0; ++k) {
+        const double t = origin_ + static_cast<double>(k) * dt_;
+        if (t > horizon_) break;
+        emit(t, static_cast<double>(k), theta_hat0_, want_y, obs...);
+      }
+    }
+    if (k_end < 0) {
+      result.time = horizon_;
+      return result;
+    }
+
+    double theta[N], f0[N], fm[N], f1[N];
+    for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
+    rhs(origin_, 0.0, f0);  // right limit at D_M: the estimator is on
+    history_.push(theta, f0);
+    if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
+
+    const double w = dt_ / 6.0;
+    for (std::int64_t k = 0; k < k_end; ++k) {
+      const double xk = static_cast<double>(k);
+      rhs(origin_ + (xk + 0.5) * dt_, xk + 0.5, fm);
+      const double t1 = origin_ + (xk + 1.0) * dt_;
+      rhs(t1, xk + 1.0, f1);
+      double norm2 = 0.0;
+      for (int i = 0; i < N; ++i) {
+        theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+        norm2 += theta[i] * theta[i];
+        f0[i] = f1[i];
+      }
+      result.steps = k + 1;
+      result.time = t1;
+      if (!(norm2 <= blowup2_)) {  // also catches NaN
+        result.status = SimStatus::Diverged;
+        return result;
+      }
+      history_.push(theta, f1);
+      if constexpr (observe) emit(t1, xk + 1.0, theta, want_y, obs...);
+    }
+    return result;
+  }
+
+  static std::int64_t history_nodes(const LoopSpec& loop) {
+    const double deepest = loop.input_delays.maxCoeff() + loop.output_delay + loop.rho;
+    return static_cast<std::int64_t>(std::ceil(deepest / loop.dt)) + 4;
+  }
+
+ private:
+  // y at a time τ whose history coordinate is x_tau = (τ - D_M)/dt.
+  double output_at(double tau, double x_tau) const {
+    double th[N], s[N];
+    history_.at(x_tau, th);
+    double s1, c1;
+    sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
+    harmonics_sin<N>(s1, c1, s);  // sin(ω_i τ) = sin(2π i τ/ε)
+    for (int i = 0; i < N; ++i) s[i] *= a_[i];
+    double e[N];
+    for (int i = 0; i < N; ++i) {
+      double v = th[i] - theta_star_[i];
+      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
+      e[i] = v;
+    }
+    double q = 0.0;
+    for (int i = 0; i < N; ++i) {
+      double hi = 0.0;
+      for (int j = 0; j < N; ++j) hi += H_[i][j] * e[j];
+      q += e[i] * hi;
+    }
+    return Q_star_ + 0.5 * q;
+  }
+
+  // dθ̂/dt at t (x = (t - D_M)/dt): channel j demodulates the output measured D_j^in ago,
+  // whose output delay D + ΔD is taken at that measurement time (THEORY.md §1a).
+  void rhs(double t, double x, double* f) {
+    double sw, cw, m[N], v[N];
+    sincos_turns(t * inv_eps_, sw, cw);
+    harmonics_sin<N>(sw, cw, m);
+    for (int j = 0; j < N; ++j) {
+      const double delay = d_bar_[j] + profile_[j](t - d_in_[j]);
+      v[j] = k_M_[j] * m[j] * output_at(t - delay, x - delay * inv_dt_);
+    }
+    for (int i = 0; i < N; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < N; ++j) s += U_[j][i] * v[j];  // U^T v
+      f[i] = s;
+    }
+  }
+
+  template <class... Obs>
+  void emit(double t, double x, const double* theta, bool want_y, Obs&... obs) {
+    double err[N], verr[N];
+    for (int i = 0; i < N; ++i) err[i] = theta[i] - theta_star_[i];
+    for (int i = 0; i < N; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < N; ++j) s += U_[i][j] * err[j];
+      verr[i] = s;
+    }
+    double y = std::numeric_limits<double>::quiet_NaN();
+    if (want_y) {
+      const double delay = output_delay_ + out_profile_(t);
+      y = output_at(t - delay, x - delay * inv_dt_);
+    }
+    const StepView view{t, std::span<const double>(theta, N), std::span<const double>(err, N),
+                        std::span<const double>(verr, N), y};
+    (obs(view), ...);
+  }
+
+  double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, Q_star_;
+  double shift_turns_ = 0.0, output_delay_ = 0.0;
+  double d_in_[N], d_bar_[N], a_[N], k_M_[N], theta_star_[N], theta_hat0_[N];
+  double U_[N][N], H_[N][N];
+  DelayProfile profile_[N];  // one per channel: each has its own switching cache
+  DelayProfile out_profile_;
+  HistoryBuffer<N> history_;
+};
+
+}  // namespace esv

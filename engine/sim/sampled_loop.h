@@ -1,0 +1,132 @@
+// The sampled-data ES loop with square dither (THEORY.md §1b; Theorem 2, Corollary 3):
+//   samples s_p = p ε/2^n;  θ(s_p) = θ̂(s_p) + U^T S(s_p),  S_i = a_i sq(l_i t/ε), l_i = 2^(i-1)
+//   y(s_p) = Q(θ(s_p))  (no output delay)
+//   dϑ̂_i/dt = k_i M_i(s_p) y(s_p) on [t_p^i, t_(p+1)^i),  t_p^i = s_p + D_i,  p >= q_i   (eq55c)
+//   (M_i = sq/a_i; 0 on [0, D_M), D_M = max D_i; q_i: first p with t_p^i >= D_M)
+// The derivative is piecewise constant, so ϑ̂ is piecewise linear and is integrated exactly,
+// event by event: per channel, an anchor value at its latest update time and a slope; the
+// slopes computed at a sample wait in a small ring until their update time.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/dither.h"
+#include "sim/loop_spec.h"
+#include "sim/step_view.h"
+
+namespace esv {
+
+template <int N>
+class SampledLoop {
+ public:
+  SampledLoop(const LoopSpec& loop, const Case& c)
+      : h_(sample_period(loop)), horizon_(loop.horizon), blowup2_(loop.blowup * loop.blowup),
+        Q_star_(c.Q_star) {
+    const double d_max = estimator_start(loop);
+    std::int64_t deepest = 0;
+    for (int i = 0; i < N; ++i) {
+      const double r = loop.input_delays(i) / h_;
+      // Tolerance: D_i that is a whole number of sample periods up to rounding counts as one.
+      lag_[i] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(r - 1e-9)));
+      offset_[i] = std::max(0.0, static_cast<double>(lag_[i]) * h_ - loop.input_delays(i));
+      first_[i] = std::max<std::int64_t>(
+          0, static_cast<std::int64_t>(std::ceil((d_max - loop.input_delays(i)) / h_ - 1e-9)));
+      deepest = std::max(deepest, lag_[i]);
+      gain_[i] = loop.gains(i) / loop.amplitudes(i);  // k_i M_i = (k_i/a_i) sq
+      a_[i] = loop.amplitudes(i);
+      theta_star_[i] = c.theta_star(i);
+      for (int j = 0; j < N; ++j) {
+        U_[i][j] = loop.U(i, j);
+        H_[i][j] = c.H(i, j);
+      }
+    }
+    std::int64_t cap = 2;
+    while (cap < deepest + 2) cap *= 2;
+    pending_.resize(static_cast<std::size_t>(cap));
+    mask_ = cap - 1;
+    for (int i = 0; i < N; ++i) {  // ϑ̂0 = U θ̂0
+      double s = 0.0;
+      for (int j = 0; j < N; ++j) s += U_[i][j] * c.theta_hat0(j);
+      anchor_[i] = s;
+      slope_[i] = 0.0;
+    }
+  }
+
+  template <class... Obs>
+  SimResult run(Obs&... obs) {
+    SimResult result;
+    result.state_bytes = sizeof(*this) + pending_.size() * sizeof(Slopes);
+    const auto p_end = static_cast<std::int64_t>(std::floor(horizon_ / h_ + 1e-9));
+    for (std::int64_t p = 0; p <= p_end; ++p) {
+      const double t = static_cast<double>(p) * h_;
+      double vth[N], theta_hat[N], theta[N];
+      for (int i = 0; i < N; ++i) {
+        // Channel i's latest update at or before s_p is m = p - lag_i, at t_m^i = s_p - offset.
+        const std::int64_t m = p - lag_[i];
+        anchor_[i] += slope_[i] * h_;  // slope held on [t_(m-1)^i, t_m^i); 0 before any update
+        if (lag_[i] > 0) slope_[i] = m >= first_[i] ? pending_[m & mask_].v[i] : 0.0;
+        vth[i] = anchor_[i] + slope_[i] * offset_[i];
+      }
+      double sq[N];
+      for (int i = 0; i < N; ++i) sq[i] = square_at_sample(p, i + 1, N);
+      double norm2 = 0.0;
+      for (int i = 0; i < N; ++i) {
+        double th = 0.0, s = 0.0;
+        for (int j = 0; j < N; ++j) {
+          th += U_[j][i] * vth[j];         // θ̂ = U^T ϑ̂
+          s += U_[j][i] * a_[j] * sq[j];   // U^T S(s_p)
+        }
+        theta_hat[i] = th;
+        theta[i] = th + s - theta_star_[i];
+        norm2 += th * th;
+      }
+      double q = 0.0;
+      for (int i = 0; i < N; ++i) {
+        double hi = 0.0;
+        for (int j = 0; j < N; ++j) hi += H_[i][j] * theta[j];
+        q += theta[i] * hi;
+      }
+      const double y = Q_star_ + 0.5 * q;
+      Slopes& out = pending_[p & mask_];
+      for (int i = 0; i < N; ++i) out.v[i] = gain_[i] * sq[i] * y;  // k_i M_i(s_p) y(s_p)
+      for (int i = 0; i < N; ++i)
+        if (lag_[i] == 0) slope_[i] = p >= first_[i] ? out.v[i] : 0.0;  // D_i = 0: update now
+      result.steps = p + 1;
+      result.time = t;
+      if (!(norm2 <= blowup2_)) {
+        result.status = SimStatus::Diverged;
+        return result;
+      }
+      if constexpr (sizeof...(Obs) > 0) {
+        double err[N], verr[N];
+        for (int i = 0; i < N; ++i) err[i] = theta_hat[i] - theta_star_[i];
+        for (int i = 0; i < N; ++i) {
+          double s = 0.0;
+          for (int j = 0; j < N; ++j) s += U_[i][j] * err[j];
+          verr[i] = s;
+        }
+        const StepView view{t, std::span<const double>(theta_hat, N),
+                            std::span<const double>(err, N), std::span<const double>(verr, N),
+                            y};
+        (obs(view), ...);
+      }
+    }
+    return result;
+  }
+
+ private:
+  struct Slopes {
+    double v[N];
+  };
+  double h_, horizon_, blowup2_, Q_star_;
+  std::int64_t lag_[N], first_[N];
+  double offset_[N], gain_[N], a_[N], theta_star_[N];
+  double U_[N][N], H_[N][N];
+  double anchor_[N], slope_[N];
+  std::vector<Slopes> pending_;
+  std::int64_t mask_ = 0;
+};
+
+}  // namespace esv
