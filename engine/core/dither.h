@@ -35,13 +35,14 @@ inline void sincos_turns(double u, double& s, double& c) {
                      z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
   const double sx = x + x * z * ps;
   const double cx = 1.0 - 0.5 * z + z * z * pc;
-  const int q = static_cast<int>(qd) & 3;  // quadrant, qd in {-2..2}
-  switch (q) {
-    case 0: s = sx; c = cx; break;
-    case 1: s = cx; c = -sx; break;
-    case 2: s = -sx; c = -cx; break;
-    default: s = -cx; c = sx; break;
-  }
+  // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx). Selected without a branch:
+  // the quadrant is effectively random from call to call, and a mispredicted branch costs more
+  // than the whole polynomial.
+  static constexpr double kSign[4] = {1.0, 1.0, -1.0, -1.0};
+  const int q = static_cast<int>(qd) & 3;
+  const double v[2] = {sx, cx};
+  s = kSign[q] * v[q & 1];
+  c = kSign[(q + 1) & 3] * v[(q + 1) & 1];
 }
 
 inline double sin_turns(double u) {
