@@ -59,7 +59,7 @@ TEST_CASE("counter rng: uniforms lie in [0,1) with 53 bits and the right moments
   const double mean = sum / N, var = sum2 / N - mean * mean;
   // 5 standard errors: sd(mean) = sqrt(1/12/N) ≈ 6.5e-4.
   CHECK(std::abs(mean - 0.5) < 5 * std::sqrt(1.0 / 12 / N));
-  CHECK(std::abs(var - 1.0 / 12) < 5 * std::sqrt(1.0 / 180 / N));  // Var(U^2)=1/180
+  CHECK(std::abs(var - 1.0 / 12) < 5 * std::sqrt(1.0 / 180 / N));  // Var((U-1/2)^2) = 1/180
 }
 
 TEST_CASE("counter rng: Box-Muller normals have mean 0, variance 1, light tails", "[mc][rng]") {
