@@ -1,0 +1,39 @@
+#include "mc/checks.h"
+
+#include <stdexcept>
+
+#include "mc/stats.h"
+
+namespace esv {
+
+DecayFit::DecayFit(int n, double t_start, double window)
+    : n_(n), t_start_(t_start), window_(window), max_(n) {
+  if (!(window > 0)) throw std::invalid_argument("DecayFit: window must be > 0");
+}
+
+void DecayFit::operator()(double t, const double*, const double*, const double* vartheta_err,
+                          double) {
+  if (t < t_start_) return;
+  const auto k = static_cast<std::size_t>(std::floor((t - t_start_) / window_));
+  while (mid_.size() <= k) {
+    mid_.push_back(t_start_ + (static_cast<double>(mid_.size()) + 0.5) * window_);
+    for (auto& m : max_) m.push_back(0.0);
+  }
+  for (int i = 0; i < n_; ++i) {
+    const double a = std::abs(vartheta_err[i]);
+    if (a > max_[i][k]) max_[i][k] = a;
+  }
+}
+
+double DecayFit::rate(int i, double floor, double plateau_factor) const {
+  const auto& m = max_[i];
+  if (m.size() < 3) return std::numeric_limits<double>::quiet_NaN();
+  // The last window may be partial; the one before it is the settled level.
+  const double plateau = m[m.size() - 2];
+  const double threshold = std::max(floor, plateau_factor * plateau);
+  std::size_t end = 0;
+  while (end < m.size() && m[end] >= threshold) ++end;
+  return fit_decay_rate(std::span(mid_.data(), end), std::span(m.data(), end));
+}
+
+}  // namespace esv

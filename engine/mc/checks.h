@@ -1,0 +1,187 @@
+// Per-case checks as simulation observers (issue 4, "Checks per case"). Each is called once per
+// step with (t, θ̂, θ̃ = θ̂ - θ*, ϑ̃ = U θ̃, y), arrays of length n fixed at construction, and only
+// reads them. They are roles, not base classes (odeint's Observer): any callable with this
+// signature works, and observe_all() fans one call out to several.
+//
+//   EnvelopeCheck  worst |ϑ̃_i(t)| / B_i(t) from t_start (= D_M) on, for the theorem's three-window
+//                  envelope B_i(t) (eq65a, eq81 and the Theorem 2 forms), and the θ-coordinate box
+//                  of part (ii): |θ̃_i(t)| / Σ_j |b_ji| B_j(t); the smallest absolute margin
+//                  B_i(t) - |ϑ̃_i(t)| (what the numerical audit is compared with).
+//   TailMax        max |ϑ̃_i| over [T_i, T_end] (Remark 2), and max |θ̃_i| over [max T_i, T_end].
+//   DecayFit       window maxima of |ϑ̃_i| (a running envelope over the dither's oscillation), then
+//                  an exponential rate fitted over the transient.
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace esv {
+
+// What EnvelopeCheck found; plain data so that judging a case needs no template.
+struct EnvelopeRecord {
+  double worst_ratio = 0.0;  // max over t >= t_start and i of |ϑ̃_i| / B_i(t)
+  int worst_coordinate = -1;
+  double worst_time = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> worst_ratio_by_coordinate, worst_time_by_coordinate;
+  double worst_theta_ratio = 0.0;  // max of |θ̃_i| / Σ_j |b_ji| B_j(t)
+  double worst_theta_time = std::numeric_limits<double>::quiet_NaN();
+  double min_margin = std::numeric_limits<double>::infinity();  // min B_i(t) - |ϑ̃_i(t)|
+  bool saw_nonfinite = false;  // a NaN/inf error or bound: counted as a violation
+  std::int64_t samples = 0;
+};
+
+namespace detail {
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline double bound_ratio(double value, double bound) {
+  const double a = std::abs(value);
+  if (std::isinf(bound) && bound > 0) return 0.0;
+  if (!(bound > 0)) return a == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return a / bound;
+}
+}  // namespace detail
+
+// Envelope: callable double(int i, double t) returning B_i(t) in ϑ-coordinates (unscaled); U the
+// diagonalisation of H̄ (rows b_i·). bound_scale multiplies every bound (checks.bound_scale).
+template <class Envelope>
+class EnvelopeCheck {
+ public:
+  EnvelopeCheck(int n, Envelope envelope, Eigen::MatrixXd U, double t_start,
+                double bound_scale = 1.0)
+      : n_(n), envelope_(std::move(envelope)), absU_(U.cwiseAbs()), t_start_(t_start),
+        scale_(bound_scale), bound_(n) {
+    rec_.worst_ratio_by_coordinate.assign(n, 0.0);
+    rec_.worst_time_by_coordinate.assign(n, std::numeric_limits<double>::quiet_NaN());
+  }
+
+  void operator()(double t, const double* /*theta_hat*/, const double* theta_err,
+                  const double* vartheta_err, double /*y*/) {
+    if (t < t_start_) return;
+    ++rec_.samples;
+    for (int i = 0; i < n_; ++i) {
+      const double b = scale_ * envelope_(i, t);
+      bound_[i] = b;
+      const double e = vartheta_err[i];
+      if (!std::isfinite(e) || std::isnan(b)) {
+        rec_.saw_nonfinite = true;
+        record(i, t, std::numeric_limits<double>::infinity());
+        rec_.min_margin = -std::numeric_limits<double>::infinity();
+        continue;
+      }
+      record(i, t, detail::bound_ratio(e, b));
+      const double margin = b - std::abs(e);
+      if (margin < rec_.min_margin) rec_.min_margin = margin;
+    }
+    // Part (ii): |θ̃_i| <= Σ_j |b_ji| B_j(t).
+    for (int i = 0; i < n_; ++i) {
+      double b = 0.0;
+      for (int j = 0; j < n_; ++j) b += absU_(j, i) * bound_[j];
+      const double r = std::isfinite(theta_err[i]) ? detail::bound_ratio(theta_err[i], b)
+                                                   : std::numeric_limits<double>::infinity();
+      if (r > rec_.worst_theta_ratio || std::isnan(r)) {
+        rec_.worst_theta_ratio = r;
+        rec_.worst_theta_time = t;
+      }
+    }
+  }
+
+  const EnvelopeRecord& record() const { return rec_; }
+
+ private:
+  void record(int i, double t, double r) {
+    if (r > rec_.worst_ratio_by_coordinate[i]) {
+      rec_.worst_ratio_by_coordinate[i] = r;
+      rec_.worst_time_by_coordinate[i] = t;
+    }
+    if (r > rec_.worst_ratio || rec_.worst_coordinate < 0) {
+      rec_.worst_ratio = r;
+      rec_.worst_coordinate = i;
+      rec_.worst_time = t;
+    }
+  }
+  int n_;
+  Envelope envelope_;
+  Eigen::MatrixXd absU_;
+  double t_start_, scale_;
+  std::vector<double> bound_;
+  EnvelopeRecord rec_;
+};
+
+// Max |ϑ̃_i| over t >= T_i (per coordinate) and max |θ̃_i| over t >= max_i T_i.
+class TailMax {
+  static constexpr double kInf = detail::kInf;
+
+ public:
+  explicit TailMax(std::vector<double> tail_start)
+      : start_(std::move(tail_start)),
+        theta_start_(start_.empty() ? 0.0 : *std::max_element(start_.begin(), start_.end())),
+        max_(start_.size(), 0.0), theta_max_(start_.size(), 0.0), samples_(start_.size(), 0) {}
+
+  void operator()(double t, const double* /*theta_hat*/, const double* theta_err,
+                  const double* vartheta_err, double /*y*/) {
+    for (std::size_t i = 0; i < start_.size(); ++i) {
+      if (t < start_[i]) continue;
+      ++samples_[i];
+      const double a = std::abs(vartheta_err[i]);
+      if (a > max_[i] || std::isnan(a)) max_[i] = std::isnan(a) ? kInf : a;
+    }
+    if (t >= theta_start_)
+      for (std::size_t i = 0; i < start_.size(); ++i) {
+        const double a = std::abs(theta_err[i]);
+        if (a > theta_max_[i] || std::isnan(a)) theta_max_[i] = std::isnan(a) ? kInf : a;
+      }
+  }
+
+  // NaN when the tail held no step (T_i beyond the horizon).
+  double max(int i) const {
+    return samples_[i] ? max_[i] : std::numeric_limits<double>::quiet_NaN();
+  }
+  double theta_max(int i) const {
+    return samples_[i] ? theta_max_[i] : std::numeric_limits<double>::quiet_NaN();
+  }
+  std::int64_t samples(int i) const { return samples_[i]; }
+  int size() const { return static_cast<int>(start_.size()); }
+
+ private:
+  std::vector<double> start_;
+  double theta_start_;
+  std::vector<double> max_, theta_max_;
+  std::vector<std::int64_t> samples_;
+};
+
+// Window maxima of |ϑ̃_i| on windows [t_start + k w, t_start + (k+1) w); rate() fits ln(max)
+// against the window's midpoint over the transient: from the first window up to (not including)
+// the first whose maximum falls below max(floor_i, plateau_factor · last window's maximum). The
+// last window stands for the level the error settles at; ending the fit above it keeps the
+// plateau (dither ripple, ultimate bound) from flattening the slope.
+class DecayFit {
+ public:
+  DecayFit(int n, double t_start, double window);
+  void operator()(double t, const double* theta_hat, const double* theta_err,
+                  const double* vartheta_err, double y);
+  // Fitted rate of coordinate i (1/s); NaN with fewer than 2 transient windows.
+  double rate(int i, double floor = 0.0, double plateau_factor = 3.0) const;
+  const std::vector<double>& window_times() const { return mid_; }
+  const std::vector<double>& window_maxima(int i) const { return max_[i]; }
+
+ private:
+  int n_;
+  double t_start_, window_;
+  std::vector<double> mid_;
+  std::vector<std::vector<double>> max_;
+};
+
+// One observer that calls each of `observers` in turn (held by reference).
+template <class... Observers>
+auto observe_all(Observers&... observers) {
+  return [&observers...](double t, const double* theta_hat, const double* theta_err,
+                         const double* vartheta_err, double y) {
+    (observers(t, theta_hat, theta_err, vartheta_err, y), ...);
+  };
+}
+
+}  // namespace esv

@@ -1,0 +1,129 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "mc/checks.h"
+
+using namespace esv;
+
+namespace {
+// Feeds an observer ϑ̃(t) (and θ̃ = U^T ϑ̃) on a grid.
+template <class Obs, class F>
+void drive(Obs& obs, const Eigen::MatrixXd& U, double t0, double t1, double dt, F vartheta) {
+  const int n = static_cast<int>(U.rows());
+  Eigen::VectorXd th(n), zero = Eigen::VectorXd::Zero(n);
+  for (std::int64_t k = 0; t0 + k * dt <= t1; ++k) {
+    const double t = t0 + k * dt;
+    const Eigen::VectorXd v = vartheta(t);
+    th = U.transpose() * v;
+    obs(t, zero.data(), th.data(), v.data(), 0.0);
+  }
+}
+Eigen::MatrixXd rotation(double a) {
+  Eigen::MatrixXd U(2, 2);
+  U << std::cos(a), std::sin(a), -std::sin(a), std::cos(a);
+  return U;
+}
+}  // namespace
+
+TEST_CASE("envelope check: worst ratio and time, from t_start on, θ box", "[mc][checks]") {
+  const auto B = [](int i, double t) { return (i + 1.0) * (1.0 + std::exp(-0.1 * t)); };
+  const Eigen::MatrixXd U = rotation(0.3);
+  EnvelopeCheck check(2, B, U, 2.0);
+  drive(check, U, 0.0, 50.0, 0.01, [&](double t) {
+    Eigen::VectorXd v(2);
+    v << 0.5 * B(0, t), -0.25 * B(1, t);
+    if (std::abs(t - 30.0) < 1e-9) v(1) = -0.9 * B(1, t);  // one spike
+    if (t < 2.0) v(0) = 100.0;                            // before D_M: not checked
+    return v;
+  });
+  const auto& r = check.record();
+  CHECK(r.worst_ratio == Approx(0.9).epsilon(1e-12));
+  CHECK(r.worst_coordinate == 1);
+  CHECK(r.worst_time == Approx(30.0));
+  CHECK(r.worst_ratio_by_coordinate[0] == Approx(0.5).epsilon(1e-12));
+  CHECK(!r.saw_nonfinite);
+  CHECK(r.worst_theta_ratio < 1.0);
+  CHECK(r.worst_theta_ratio > 0.0);
+  CHECK(r.min_margin > 0);
+  CHECK(r.samples == 4801);
+}
+
+TEST_CASE("envelope check: a bound scaled too small is caught", "[mc][checks]") {
+  const auto B = [](int, double t) { return 0.1 + std::exp(-0.01 * t); };
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(2, 2);
+  const auto error = [&](double t) {
+    Eigen::VectorXd v(2);
+    v << 0.7 * B(0, t) * std::cos(t), 0.2 * B(1, t);
+    return v;
+  };
+  EnvelopeCheck honest(2, B, U, 0.0, 1.0), scaled(2, B, U, 0.0, 0.5);
+  drive(honest, U, 0.0, 100.0, 0.01, error);
+  drive(scaled, U, 0.0, 100.0, 0.01, error);
+  CHECK(honest.record().worst_ratio < 1.0);
+  CHECK(scaled.record().worst_ratio > 1.0);  // 0.7 / 0.5 = 1.4
+  CHECK(scaled.record().worst_ratio == Approx(1.4).epsilon(1e-6));
+  CHECK(scaled.record().min_margin < 0);
+  CHECK(scaled.record().worst_theta_ratio > 1.0);
+}
+
+TEST_CASE("envelope check: NaN errors count as violations", "[mc][checks]") {
+  const auto B = [](int, double) { return 1.0; };
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(1, 1);
+  EnvelopeCheck check(1, B, U, 0.0);
+  drive(check, U, 0.0, 1.0, 0.1, [](double t) {
+    return Eigen::VectorXd::Constant(1, t > 0.5 ? std::numeric_limits<double>::quiet_NaN() : 0.1);
+  });
+  CHECK(check.record().saw_nonfinite);
+  CHECK(std::isinf(check.record().worst_ratio));
+  CHECK(check.record().worst_time == Approx(0.6));
+}
+
+TEST_CASE("tail max: per coordinate start, NaN for an empty tail", "[mc][checks]") {
+  TailMax tail({10.0, 20.0, 1e9});
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(3, 3);
+  drive(tail, U, 0.0, 30.0, 0.5, [](double t) {
+    Eigen::VectorXd v(3);
+    v << std::exp(-0.1 * t), -std::exp(-0.1 * t), 1.0;
+    return v;
+  });
+  CHECK(tail.max(0) == Approx(std::exp(-1.0)));
+  CHECK(tail.max(1) == Approx(std::exp(-2.0)));
+  CHECK(std::isnan(tail.max(2)));
+  CHECK(tail.samples(2) == 0);
+  CHECK(tail.samples(0) == 41);
+}
+
+TEST_CASE("decay fit: recovers the rate of a rippling exponential, ignores the plateau", "[mc][checks]") {
+  const double lambda = 0.006, w = 8 * std::numbers::pi;
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(1, 1);
+  DecayFit fit(1, 2.0, 10.0);
+  drive(fit, U, 0.0, 1500.0, 0.01, [&](double t) {
+    // transient · dither ripple + a steady ripple of 1e-3 (the ultimate level)
+    return Eigen::VectorXd::Constant(
+        1, 0.5 * std::exp(-lambda * t) * std::cos(0.05 * t) + 1e-3 * std::sin(w * t));
+  });
+  CHECK(fit.window_times().size() == 150);
+  // The rate of the envelope is λ (the cos(0.05 t) carrier has peaks every 63 s; windows of
+  // 10 s catch its envelope only approximately, hence 10%).
+  CHECK(fit.rate(0) == Approx(lambda).epsilon(0.1));
+  DecayFit flat(1, 0.0, 10.0);
+  drive(flat, U, 0.0, 100.0, 0.1, [](double) { return Eigen::VectorXd::Constant(1, 0.3); });
+  CHECK(std::isnan(flat.rate(0)));  // nothing above the plateau: no transient to fit
+  DecayFit shortrun(1, 0.0, 10.0);
+  drive(shortrun, U, 0.0, 15.0, 0.1, [](double t) { return Eigen::VectorXd::Constant(1, std::exp(-t)); });
+  CHECK(std::isnan(shortrun.rate(0)));
+  CHECK_THROWS_AS(DecayFit(1, 0.0, 0.0), std::invalid_argument);
+}
+
+TEST_CASE("observe_all fans a step out to every observer", "[mc][checks]") {
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(1, 1);
+  TailMax a({0.0}), b({5.0});
+  auto both = observe_all(a, b);
+  drive(both, U, 0.0, 10.0, 1.0, [](double t) { return Eigen::VectorXd::Constant(1, 10 - t); });
+  CHECK(a.max(0) == 10.0);
+  CHECK(b.max(0) == 5.0);
+}
