@@ -2,16 +2,26 @@
 """Error of peer trajectories against a high-accuracy reference trajectory.
 
     compare.py --ref REF [--from T0] [--json OUT.json] PEER.csv [PEER.csv ...]
+    compare.py --ref REF --timings TIMINGS.csv [--match GROUP] [--json OUT.json]
 
 REF and each PEER are CSV files with a header holding `t` and `theta_hat_1`, `theta_hat_2`, ...
 (other columns are ignored), as written by ex3_2.R and by `esv simulate FILE --out DIR`.
 REF may also be a directory: the one CSV in it (searched recursively) with those columns is used,
 so pointing at esv's output is one argument: `--ref results/sim/ex3_2`.
 
-Errors are taken only at the peer's own output times that the reference also holds (|dt| <=
-1e-9 max(1, |t|)); nothing is interpolated, so a reference that misses a peer time is an error,
-not a silently worse comparison. For each peer: max |theta_hat_i - ref_i| over i and those times,
+Errors are taken only at the output times both files hold (|dt| <= 1e-9 max(1, |t|)), and one
+grid must contain the other over the common time range; nothing is interpolated, so grids that
+do not line up are an error, not a silently worse comparison. For each peer: max |theta_hat_i - ref_i| over i and those times,
 the same from --from T0 on, and at the last common time.
+
+--timings: a CSV with columns group, rtol, atol, horizon, wall_s_median, steps, out (one row per
+run, as ex3_2.R summary= appends; run_peer.sh appends esv's row with group=esv and its own CSV as
+out). Every row's `out` is compared with REF and the table gains its times.
+--match GROUP (e.g. esv): the time ratio of every other group to GROUP's run at the same horizon,
+at matched accuracy (max_err over the whole horizon):
+  bracket   the peer run with the smallest error that is still >= GROUP's error (the peer is no
+            more accurate than GROUP, so the ratio understates GROUP's advantage), and
+  loglog    wall time interpolated in log-log between the two peer runs that bracket GROUP's error.
 """
 import argparse
 import csv
@@ -96,12 +106,17 @@ def compare(ref, peer, t_from):
     if len(ref_v[0]) != len(peer_v[0]):
         fail(f"dimension mismatch: reference n={len(ref_v[0])}, peer n={len(peer_v[0])}")
     idx = match_times(ref_t, peer_t)
-    missing = [peer_t[k] for k, j in enumerate(idx) if j is None and peer_t[k] <= ref_t[-1]]
-    if missing:
-        fail(f"reference lacks {len(missing)} peer time(s), first t={missing[0]}")
     pairs = [(k, j) for k, j in enumerate(idx) if j is not None]
     if not pairs:
         fail("no common output times")
+    # One grid must contain the other over the common range (a per-step esv CSV holds the 1 s
+    # grid; a 1 s peer CSV is held by a per-step reference); anything else is a mismatch.
+    lo, hi = max(ref_t[0], peer_t[0]), min(ref_t[-1], peer_t[-1])
+    n_ref = sum(1 for t in ref_t if lo <= t <= hi)
+    n_peer = sum(1 for t in peer_t if lo <= t <= hi)
+    if len(pairs) < min(n_ref, n_peer):
+        fail(f"output grids differ: {len(pairs)} common times, reference has {n_ref} and peer "
+             f"{n_peer} in [{lo:g}, {hi:g}]")
     errs = [(peer_t[k], max(abs(a - b) for a, b in zip(peer_v[k], ref_v[j]))) for k, j in pairs]
     late = [e for t, e in errs if t >= t_from]
     worst_t, worst = max(errs, key=lambda te: te[1])
@@ -115,27 +130,105 @@ def compare(ref, peer, t_from):
     }
 
 
+def read_timings(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    need = {"group", "rtol", "atol", "horizon", "wall_s_median", "out"}
+    if not rows or not need <= set(rows[0]):
+        fail(f"{path}: need columns {sorted(need)}")
+    for r in rows:
+        r["horizon"] = float(r["horizon"])
+        r["wall_s_median"] = float(r["wall_s_median"])
+    return rows
+
+
+def matched_ratios(rows, group):
+    """Time ratio of every other group to `group` at matched accuracy, per horizon."""
+    out = []
+    for base in (r for r in rows if r["group"] == group):
+        e0, t0 = base["max_err"], base["wall_s_median"]
+        others = sorted({r["group"] for r in rows if r["group"] != group})
+        for g in others:
+            runs = sorted((r for r in rows if r["group"] == g and r["horizon"] == base["horizon"]),
+                          key=lambda r: r["max_err"])
+            if not runs:
+                continue
+            res = {"base": group, "peer": g, "horizon": base["horizon"], "base_err": e0,
+                   "base_wall_s": t0, "bracket": None, "loglog": None}
+            looser = [r for r in runs if r["max_err"] >= e0]
+            if looser:
+                r = looser[0]
+                res["bracket"] = {"rtol": r["rtol"], "atol": r["atol"], "err": r["max_err"],
+                                  "wall_s": r["wall_s_median"], "ratio": r["wall_s_median"] / t0}
+            tighter = [r for r in runs if r["max_err"] < e0]
+            if looser and tighter:
+                lo, hi = tighter[-1], looser[0]  # lo: just more accurate, hi: just less
+                x = (math.log(e0) - math.log(hi["max_err"])) / (
+                    math.log(lo["max_err"]) - math.log(hi["max_err"]))
+                t = math.exp(math.log(hi["wall_s_median"]) +
+                             x * (math.log(lo["wall_s_median"]) - math.log(hi["wall_s_median"])))
+                res["loglog"] = {"wall_s": t, "ratio": t / t0}
+            out.append(res)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--ref", required=True, help="reference CSV, or a directory holding one")
     ap.add_argument("--from", dest="t_from", type=float, default=0.0,
                     help="also report the max error over t >= this")
     ap.add_argument("--json", help="write the results here as JSON")
-    ap.add_argument("peers", nargs="+", help="peer trajectory CSVs")
+    ap.add_argument("--timings", help="runs to compare, with their times (see above)")
+    ap.add_argument("--match", help="group whose run the others are matched against (e.g. esv)")
+    ap.add_argument("peers", nargs="*", help="peer trajectory CSVs")
     a = ap.parse_args()
+    if not a.peers and not a.timings:
+        fail("give peer CSVs or --timings")
+    if a.match and not a.timings:
+        fail("--match needs --timings")
     ref_path = find_reference_csv(a.ref)
     ref = read_trajectory(ref_path)
-    results = {}
     print(f"reference: {ref_path} ({len(ref[0])} rows, t in [{ref[0][0]:g}, {ref[0][-1]:g}])")
-    print(f"{'peer':<48} {'times':>6} {'max_err':>10} {'at_t':>8} {'max_err_t>=' + format(a.t_from, 'g'):>14} {'err_last':>10}")
-    for p in a.peers:
-        r = compare(ref, read_trajectory(p), a.t_from)
-        results[p] = r
-        print(f"{os.path.basename(p):<48} {r['common_times']:>6} {r['max_err']:>10.3e} "
-              f"{r['t_of_max_err']:>8g} {r['max_err_from']:>14.3e} {r['err_last']:>10.3e}")
+    report = {"reference": ref_path}
+    if a.peers:
+        results = {}
+        print(f"{'peer':<48} {'times':>6} {'max_err':>10} {'at_t':>8} "
+              f"{'max_err_t>=' + format(a.t_from, 'g'):>14} {'err_last':>10}")
+        for p in a.peers:
+            r = compare(ref, read_trajectory(p), a.t_from)
+            results[p] = r
+            print(f"{os.path.basename(p):<48} {r['common_times']:>6} {r['max_err']:>10.3e} "
+                  f"{r['t_of_max_err']:>8g} {r['max_err_from']:>14.3e} {r['err_last']:>10.3e}")
+        report["results"] = results
+    if a.timings:
+        rows = read_timings(a.timings)
+        print(f"{'group':<20} {'rtol':>7} {'atol':>7} {'horizon':>7} {'wall_s':>10} "
+              f"{'steps':>8} {'max_err':>10} {'err_last':>10}")
+        for r in rows:
+            r.update(compare(ref, read_trajectory(r["out"]), a.t_from))
+            print(f"{r['group']:<20} {r['rtol']:>7} {r['atol']:>7} {r['horizon']:>7g} "
+                  f"{r['wall_s_median']:>10.4g} {r.get('steps', ''):>8} {r['max_err']:>10.3e} "
+                  f"{r['err_last']:>10.3e}")
+        report["runs"] = rows
+        if a.match:
+            if not any(r["group"] == a.match for r in rows):
+                fail(f"--match {a.match}: no such group in {a.timings}")
+            report["matched"] = matched_ratios(rows, a.match)
+            for m in report["matched"]:
+                line = (f"matched: {m['peer']} / {m['base']} at horizon {m['horizon']:g}, "
+                        f"{m['base']} err {m['base_err']:.3e} in {m['base_wall_s']:.4g} s: ")
+                b = m["bracket"]
+                if b is None:
+                    line += "every peer run is more accurate; no ratio at equal accuracy"
+                else:
+                    line += (f"bracket ratio {b['ratio']:.4g} (peer rtol={b['rtol']} "
+                             f"err {b['err']:.3e}, {b['wall_s']:.4g} s)")
+                if m["loglog"] is not None:
+                    line += f", loglog ratio {m['loglog']['ratio']:.4g}"
+                print(line)
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"reference": ref_path, "results": results}, f, indent=1)
+            json.dump(report, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -6,15 +6,17 @@
 ##
 ## Usage (key=value arguments, all optional):
 ##   Rscript ex3_2.R rhs=c horizon=200 rtol=1e-10 atol=1e-12 method=lsoda repeats=5 \
-##           out=theta_hat.csv grid=1 start=dm lib=../../build/peers/ex3_2_model.so
+##           out=theta_hat.csv grid=1 start=dm lib=../../build/peers/ex3_2_model.so \
+##           summary=timings.csv group=deSolve-C-lsoda
 ## Prints one line of key=value results (wall time of the dede() call only: R start-up,
 ## dyn.load and CSV writing excluded).  Writes t,theta_hat_1,theta_hat_2 on the grid
-## 0, grid, 2 grid, ..., horizon.
+## 0, grid, 2 grid, ..., horizon.  summary= appends one CSV row (group, settings, times, out) that
+## compare.py --timings reads; group defaults to deSolve-<R|C>-<method>.
 suppressPackageStartupMessages(library(deSolve))
 
 args <- list(rhs = "c", horizon = "200", rtol = "1e-10", atol = "1e-12", method = "lsoda",
              repeats = "1", out = "", grid = "1", start = "dm", lib = "", mxhist = "100000",
-             interpol = "1", hmax = "0")
+             interpol = "1", hmax = "0", summary = "", group = "")
 for (a in commandArgs(trailingOnly = TRUE)) {
   kv <- strsplit(a, "=", fixed = TRUE)[[1]]
   if (length(kv) != 2 || !(kv[1] %in% names(args)))
@@ -110,6 +112,16 @@ if (nzchar(args$out)) {
                sprintf("%.17g,%.17g,%.17g", res[, 1], res[, 2], res[, 3])), args$out)
 }
 steps <- ist[2]; fevals <- ist[3]
+if (nzchar(args$summary)) {
+  group <- if (nzchar(args$group)) args$group else
+    sprintf("deSolve-%s-%s", toupper(args$rhs), args$method)
+  row <- sprintf("%s,%s,%s,%.3g,%.3g,%g,%d,%.6g,%.6g,%d,%d,%s", group, args$rhs, args$method,
+                 rtol, atol, horizon, repeats, median(walls), min(walls), steps, fevals, args$out)
+  if (!file.exists(args$summary))
+    writeLines(paste0("group,rhs,method,rtol,atol,horizon,repeats,wall_s_median,wall_s_min,",
+                      "steps,fevals,out"), args$summary)
+  cat(row, "\n", file = args$summary, append = TRUE, sep = "")
+}
 cat(sprintf(paste0("peer=deSolve_dede rhs=%s method=%s rtol=%g atol=%g horizon=%g repeats=%d ",
                    "wall_s_median=%.6g wall_s_min=%.6g steps=%d fevals=%d ns_per_step=%.4g ",
                    "theta_hat_end=%.15g,%.15g\n"),
