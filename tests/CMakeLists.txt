@@ -1,11 +1,16 @@
 find_package(Catch2 2 REQUIRED)
-include(Catch)
 file(GLOB ESV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(esv_tests main.cpp ${ESV_TEST_SOURCES})
 target_link_libraries(esv_tests PRIVATE esv_engine Catch2::Catch2 esv_warnings)
 target_compile_definitions(esv_tests PRIVATE ESV_BINARY="$<TARGET_FILE:esv>")
 add_dependencies(esv_tests esv)
-catch_discover_tests(esv_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# One ctest test per test file, selected by Catch's file-name tag. (catch_discover_tests breaks on
+# test names with '[' or ';', silently running nothing; "-w NoTests" makes an empty match fail.)
+foreach(source ${ESV_TEST_SOURCES})
+  get_filename_component(stem ${source} NAME_WE)
+  add_test(NAME unit.${stem} COMMAND esv_tests "-#" "[#${stem}]" -w NoTests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
 # Script-level tests (CLI end to end) live in tests/cli/*.sh; each is one ctest test.
 file(GLOB ESV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${ESV_CLI_TESTS})
