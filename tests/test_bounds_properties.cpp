@@ -207,3 +207,23 @@ TEST_CASE("epsilon from q, admissibility and the default epsilon", "[bounds][eps
   CHECK_FALSE(big.feasible);
   CHECK(big.eps_star.has_value());
 }
+
+TEST_CASE("Remark 3 step 1 reports divergence instead of a number", "[bounds][properties]") {
+  const CampaignSpec s = paper_example("ex4_1_115_theorem2");
+  const FormulaInputs in = check_assumptions(s, FormulaVariant::Printed).formula;
+  CHECK_FALSE(least_sigma(in, 0.01, s.guarantee.sigma0).has_value());
+  const RefinedBound r = refine_bound(in, 0.01, s.guarantee.sigma0, 1e-3, 1e-3);
+  CHECK_FALSE(r.B.has_value());
+  CHECK(r.stop_reason.find("no solution") != std::string::npos);
+}
+
+TEST_CASE("finite time of Remark 2 with the file's margin", "[bounds][envelope]") {
+  CampaignSpec s = paper_example("ex3_3_known");
+  const Guarantee g = compute_guarantee(s);
+  REQUIRE(g.finite_time_T.size() == 2);
+  for (int i = 0; i < 2; ++i)
+    CHECK(g.finite_time_T(i) == Approx(g.finite_time(i, 0.1 * g.Omega(i))));
+  s.guarantee.finite_time_margin = 0.5;
+  const Guarantee h = compute_guarantee(s);
+  CHECK(h.finite_time_T(0) < g.finite_time_T(0));
+}

@@ -141,6 +141,10 @@ Guarantee compute_guarantee(const CampaignSpec& spec, std::optional<double> epsi
     G.growth_rate = v.growth_rate;
   }
   if (G.feasible) {
+    const double margin =
+        spec.guarantee.finite_time_margin > 0.0 ? spec.guarantee.finite_time_margin : 0.1;
+    G.finite_time_T.resize(G.n);
+    for (int i = 0; i < G.n; ++i) G.finite_time_T(i) = G.finite_time(i, margin * G.Omega(i));
     const RefinedBound r =
         refine_bound(in, G.epsilon, G.sigma0, spec.guarantee.beta, spec.guarantee.gamma);
     G.trace = r.trace;

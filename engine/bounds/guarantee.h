@@ -47,6 +47,9 @@ struct Guarantee {
   std::vector<RefinementStep> trace;
   std::string refinement_stop;
 
+  // Remark 2 with ΔΩ_i = guarantee.finite_time_margin × Ω_i (0 in the file means 0.1).
+  Eigen::VectorXd finite_time_T;
+
   std::vector<std::string> warnings;
 
   // Envelope B_i(t) of eq65a (Theorem 1), eq81 (Corollary 2), Theorem 2/Corollary 3 forms: bound

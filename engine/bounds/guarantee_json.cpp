@@ -56,6 +56,7 @@ nlohmann::json to_json(const Guarantee& g, bool with_trace) {
     j["Phi1"] = vec(g.Phi1);
     j["Phi2"] = vec(g.Phi2);
   }
+  j["finite_time_T"] = g.finite_time_T.size() ? vec(g.finite_time_T) : nlohmann::json(nullptr);
   j["refined_B"] = optvec(g.refined_B);
   j["refined_B_theta"] = optvec(g.refined_B_theta);
   j["refinement_rounds"] = g.trace.size();
