@@ -208,11 +208,13 @@ ReproductionRow reproduce_one(const PrintedValue& ref, const CampaignSpec& spec,
       const double q = printed_quantum(pe->printed);
       const double w_rounded = kTwoPi / (std::round(*g.eps_star / q) * q);
       if (rounds_to(*g.eps_star, pe->printed) && rounds_to(w_rounded, ref.printed)) {
+        // Show the value that was compared; the unrounded 2π/ε* goes into the note.
         row.status = ReproductionStatus::Matches;
         row.cause = fmt::format(
             "as the paper does, omega* = 2 pi / epsilon* with epsilon* rounded to "
-            "its printed digits ({}) = {}",
-            pe->printed, num(w_rounded));
+            "its printed digits ({}); 2 pi / unrounded epsilon* = {}",
+            pe->printed, row.computed);
+        row.computed = num(w_rounded);
         return row;
       }
       const double w = kTwoPi / std::stod(pe->printed);
