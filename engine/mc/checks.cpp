@@ -1,6 +1,7 @@
 #include "mc/checks.h"
 
 #include <stdexcept>
+#include <vector>
 
 #include "mc/stats.h"
 
@@ -33,7 +34,9 @@ double DecayFit::rate(int i, double floor, double plateau_factor) const {
   const double threshold = std::max(floor, plateau_factor * plateau);
   std::size_t end = 0;
   while (end < m.size() && m[end] >= threshold) ++end;
-  return fit_decay_rate(std::span(mid_.data(), end), std::span(m.data(), end));
+  std::vector<double> excess(end);
+  for (std::size_t k = 0; k < end; ++k) excess[k] = m[k] - plateau;
+  return fit_decay_rate(std::span(mid_.data(), end), excess);
 }
 
 }  // namespace esv

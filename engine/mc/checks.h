@@ -153,11 +153,11 @@ class TailMax {
   std::vector<std::int64_t> samples_;
 };
 
-// Window maxima of |ϑ̃_i| on windows [t_start + k w, t_start + (k+1) w); rate() fits ln(max)
-// against the window's midpoint over the transient: from the first window up to (not including)
-// the first whose maximum falls below max(floor_i, plateau_factor · last window's maximum). The
-// last window stands for the level the error settles at; ending the fit above it keeps the
-// plateau (dither ripple, ultimate bound) from flattening the slope.
+// Window maxima m_k of |ϑ̃_i| on windows [t_start + k w, t_start + (k+1) w). The theorem's shape
+// is attraction to a box, m(t) ≈ c e^(-λ t) + L, so rate() takes L = the last complete window's
+// maximum (the settled level: dither ripple, ultimate bound) and fits ln(m_k - L) against the
+// window midpoints over the transient: from the first window up to (not including) the first
+// whose maximum falls below max(floor, plateau_factor · L).
 class DecayFit {
  public:
   DecayFit(int n, double t_start, double window);

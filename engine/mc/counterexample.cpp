@@ -1,0 +1,131 @@
+#include "mc/counterexample.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/input_error.h"
+
+namespace esv {
+
+namespace {
+using nlohmann::json;
+
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double read_number(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(x);
+  return a;
+}
+Eigen::VectorXd read_vec(const json& j) {
+  Eigen::VectorXd v(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) v(i) = j[i].get<double>();
+  return v;
+}
+}  // namespace
+
+std::string write_counterexample(const std::string& dir, const CampaignSpec& spec, double epsilon,
+                                 const CaseResult& r) {
+  const Case& c = r.drawn;
+  json H = json::array();
+  for (int i = 0; i < c.H.rows(); ++i) H.push_back(vec(c.H.row(i).transpose()));
+  const auto& d = c.delay;
+  json j = {
+      {"format", "esv-counterexample-1"},
+      {"campaign", spec.name},
+      {"source_file", spec.source_file},
+      {"theorem", to_string(spec.guarantee.theorem)},
+      {"seed", spec.sampling.seed},
+      {"id", r.id},
+      {"epsilon", epsilon},
+      {"case",
+       {{"tag", c.tag},
+        {"theta_star", vec(c.theta_star)},
+        {"Q_star", c.Q_star},
+        {"H", H},
+        {"theta_hat0", vec(c.theta_hat0)},
+        {"delay",
+         {{"kind", to_string(d.kind)},
+          {"amplitude", d.amplitude},
+          {"nu", d.nu},
+          {"phi", d.phi},
+          {"min_dwell", d.min_dwell},
+          {"max_dwell", d.max_dwell},
+          {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
+          {"seed", d.seed}}}}},
+      {"result",
+       {{"status", to_string(r.status)},
+        {"worst_ratio", number(r.worst_ratio)},
+        {"worst_coordinate", r.worst_coordinate + 1},
+        {"worst_time", number(r.worst_time)},
+        {"note", r.note}}}};
+  const std::string path = dir + "/case_" + std::to_string(r.id) + ".json";
+  std::ofstream out(path, std::ios::trunc);
+  out << j.dump(2) << '\n';
+  out.flush();
+  if (!out) throw InputError(path, "output.dir", "cannot write counterexample");
+  return path;
+}
+
+Counterexample read_counterexample(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot read counterexample file");
+  Counterexample cx;
+  try {
+    const json j = json::parse(in);
+    if (j.at("format") != "esv-counterexample-1")
+      throw InputError(path, "format", "not an esv counterexample");
+    cx.campaign = j.at("campaign").get<std::string>();
+    cx.source_file = j.at("source_file").get<std::string>();
+    cx.seed = j.at("seed").get<std::uint64_t>();
+    cx.id = j.at("id").get<std::int64_t>();
+    cx.epsilon = j.at("epsilon").get<double>();
+    const json& c = j.at("case");
+    cx.drawn.id = cx.id;
+    cx.drawn.tag = c.at("tag").get<std::string>();
+    cx.drawn.theta_star = read_vec(c.at("theta_star"));
+    cx.drawn.Q_star = c.at("Q_star").get<double>();
+    const json& H = c.at("H");
+    const auto n = static_cast<Eigen::Index>(H.size());
+    cx.drawn.H.resize(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (static_cast<Eigen::Index>(H[i].size()) != n)
+        throw InputError(path, "case.H", "not a square matrix");
+      for (Eigen::Index k = 0; k < n; ++k) cx.drawn.H(i, k) = H[i][k].get<double>();
+    }
+    cx.drawn.theta_hat0 = read_vec(c.at("theta_hat0"));
+    const json& d = c.at("delay");
+    const std::string kind = d.at("kind").get<std::string>();
+    bool known = false;
+    for (auto k : {DelayProfileKind::None, DelayProfileKind::Constant, DelayProfileKind::Sine,
+                   DelayProfileKind::Square, DelayProfileKind::Switching})
+      if (kind == to_string(k)) {
+        cx.drawn.delay.kind = k;
+        known = true;
+      }
+    if (!known) throw InputError(path, "case.delay.kind", "unknown profile '" + kind + "'");
+    cx.drawn.delay.amplitude = d.at("amplitude").get<double>();
+    cx.drawn.delay.nu = d.at("nu").get<double>();
+    cx.drawn.delay.phi = d.at("phi").get<double>();
+    cx.drawn.delay.min_dwell = d.at("min_dwell").get<double>();
+    cx.drawn.delay.max_dwell = d.at("max_dwell").get<double>();
+    cx.drawn.delay.levels = d.at("levels") == "extremes" ? SwitchingLevels::Extremes
+                                                         : SwitchingLevels::Interval;
+    cx.drawn.delay.seed = d.at("seed").get<std::uint64_t>();
+    const json& r = j.at("result");
+    const auto st = parse_case_status(r.at("status").get<std::string>());
+    if (!st) throw InputError(path, "result.status", "unknown status");
+    cx.status = *st;
+    cx.worst_ratio = read_number(r.at("worst_ratio"));
+    cx.worst_coordinate = r.at("worst_coordinate").get<int>() - 1;
+    cx.worst_time = read_number(r.at("worst_time"));
+    cx.note = r.at("note").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, "", std::string("malformed counterexample: ") + e.what());
+  }
+  return cx;
+}
+
+}  // namespace esv

@@ -1,0 +1,34 @@
+// Counterexample files: a violating or diverging case saved as JSON with everything needed to
+// rerun it (`esv simulate --replay FILE`): the campaign's seed, the case id, ε and the drawn
+// truth itself, so a replay does not even need the sampler to agree.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/campaign_spec.h"
+#include "core/case.h"
+#include "mc/case_result.h"
+
+namespace esv {
+
+struct Counterexample {
+  std::string campaign;
+  std::string source_file;  // campaign file it came from
+  std::uint64_t seed = 0;
+  std::int64_t id = -1;
+  double epsilon = 0.0;
+  Case drawn;
+  CaseStatus status = CaseStatus::Violation;
+  double worst_ratio = 0.0, worst_time = 0.0;
+  int worst_coordinate = -1;  // 0-based
+  std::string note;
+};
+
+// Writes <dir>/case_<id>.json (dir must exist); returns the path.
+std::string write_counterexample(const std::string& dir, const CampaignSpec& spec, double epsilon,
+                                 const CaseResult& r);
+// Throws InputError(path, key, reason) for a missing or malformed file.
+Counterexample read_counterexample(const std::string& path);
+
+}  // namespace esv

@@ -1,0 +1,218 @@
+#include "mc/runner.h"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "core/input_error.h"
+#include "mc/cases_csv.h"
+#include "mc/counterexample.h"
+#include "mc/sampler.h"
+
+namespace esv {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "flag must be safe in a signal handler");
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+// Installs the SIGINT handler for the lifetime of a run and restores the previous one.
+class SigintGuard {
+ public:
+  SigintGuard() {
+    g_interrupted.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &previous_);
+  }
+  ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
+void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.dump(2) << '\n';
+    out.flush();
+    if (!out) throw InputError(tmp.string(), "output.dir", "cannot write");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+int campaign_dimension(const CampaignSpec& spec) {
+  return static_cast<int>(spec.algorithm.gains.size());
+}
+
+std::string format_progress(std::int64_t done, std::int64_t total, double rate,
+                            std::int64_t violations) {
+  std::string eta = "?";
+  if (rate > 0) {
+    const auto s = static_cast<std::int64_t>((total - done) / rate + 0.5);
+    char buf[64];
+    if (s >= 3600)
+      std::snprintf(buf, sizeof buf, "%lldh%02lldm", static_cast<long long>(s / 3600),
+                    static_cast<long long>(s / 60 % 60));
+    else
+      std::snprintf(buf, sizeof buf, "%lldm%02llds", static_cast<long long>(s / 60),
+                    static_cast<long long>(s % 60));
+    eta = buf;
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "%lld/%lld cases, %.1f/s, ETA %s, %lld violations",
+                static_cast<long long>(done), static_cast<long long>(total), rate, eta.c_str(),
+                static_cast<long long>(violations));
+  return line;
+}
+
+RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEvaluator& evaluate,
+                       const RunOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = campaign_dimension(spec);
+  const std::string where = spec.source_file;
+  if (range.begin < 0 || range.end > spec.sampling.cases || range.begin >= range.end)
+    throw InputError(where, "--cases",
+                     "range [" + std::to_string(range.begin) + ", " + std::to_string(range.end) +
+                         ") is empty or outside [0, " + std::to_string(spec.sampling.cases) + ")");
+  if (!(options.epsilon > 0)) throw InputError(where, "algorithm.epsilon", "must be > 0");
+  if (options.out_dir.empty()) throw InputError(where, "output.dir", "no results folder given");
+  if (options.resume && options.force)
+    throw InputError(where, "--resume", "cannot be combined with --force");
+
+  const fs::path dir(options.out_dir), csv = dir / "cases.csv", cx_dir = dir / "counterexamples";
+  std::error_code ec;
+  fs::create_directories(cx_dir, ec);
+  if (ec) throw InputError(dir.string(), "output.dir", "cannot create: " + ec.message());
+
+  // Which ids are already done (resume), and the writer.
+  std::set<std::int64_t> done;
+  std::optional<CasesCsvWriter> writer;
+  const bool exists = fs::exists(csv);
+  if (exists && !options.resume && !options.force)
+    throw InputError(csv.string(), "output.dir",
+                     "results already exist; use --resume to continue or --force to replace");
+  if (exists && options.resume) {
+    const CasesFile f = read_cases_csv(csv.string(), n);
+    for (const auto& r : f.rows) done.insert(r.id);
+    writer.emplace(CasesCsvWriter::open_resume(csv.string(), n, f.valid_bytes));
+  } else {
+    if (exists)  // --force: old counterexamples would belong to the old run
+      for (const auto& e : fs::directory_iterator(cx_dir)) fs::remove(e.path());
+    writer.emplace(CasesCsvWriter::open_new(csv.string(), n));
+  }
+
+  std::vector<std::int64_t> todo;
+  for (std::int64_t id = range.begin; id < range.end; ++id)
+    if (!done.count(id)) todo.push_back(id);
+
+  RunReport report;
+  report.resumed = (range.end - range.begin) - static_cast<std::int64_t>(todo.size());
+  const bool show = options.progress == ProgressMode::Always ||
+                    (options.progress == ProgressMode::Auto && isatty(STDERR_FILENO));
+  std::mutex io;
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
+  std::int64_t finished = 0, violations = 0;
+  auto last_print = std::chrono::steady_clock::now();
+  {
+    SigintGuard guard;
+    const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+    const auto count = static_cast<std::int64_t>(todo.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::int64_t k = 0; k < count; ++k) {
+      if (stop.load() || g_interrupted.load()) continue;
+      try {
+        const Case c = draw_case(spec, todo[k], options.epsilon);
+        CaseResult r;
+        if (const auto why = assumption_violation(spec, c)) {
+          r = blank_case_result(c, n);
+          r.status = CaseStatus::OutsideAssumptions;
+          r.note = *why;
+        } else {
+          r = evaluate(c);
+          r.id = c.id;
+          r.drawn = c;
+        }
+        const std::lock_guard lock(io);
+        writer->write(r);
+        if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
+          ++violations;
+          write_counterexample(cx_dir.string(), spec, options.epsilon, r);
+        }
+        ++finished;
+        const auto now = std::chrono::steady_clock::now();
+        if (show && (now - last_print > std::chrono::milliseconds(500) || finished == count)) {
+          last_print = now;
+          const double secs = std::chrono::duration<double>(now - t0).count();
+          std::fprintf(stderr, "\r%s",
+                       format_progress(report.resumed + finished, range.end - range.begin,
+                                       secs > 0 ? finished / secs : 0.0, violations)
+                           .c_str());
+          std::fflush(stderr);
+        }
+      } catch (...) {
+        const std::lock_guard lock(io);
+        if (!failure) failure = std::current_exception();
+        stop.store(true);
+      }
+    }
+    report.interrupted = g_interrupted.load() && finished < count;
+  }
+  if (show) std::fprintf(stderr, "\n");
+  writer.reset();  // close before reading back
+  if (failure) std::rethrow_exception(failure);
+
+  report.evaluated = finished;
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const CasesFile back = read_cases_csv(csv.string(), n);
+  nlohmann::json summary;
+  summary["statistics"] = summarise_cases(spec, back.rows, n, options.summary);
+  std::int64_t in_range = 0;
+  for (const auto& r : back.rows) in_range += r.id >= range.begin && r.id < range.end;
+  summary["complete"] = in_range == range.end - range.begin;
+  summary["range"] = {range.begin, range.end};
+  // Not reproducible by nature (clock, machine): kept apart from "statistics".
+  summary["run"] = {{"evaluated_now", report.evaluated},
+                    {"resumed", report.resumed},
+                    {"interrupted", report.interrupted},
+                    {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()},
+                    {"wall_seconds", report.wall_seconds},
+                    {"cases_per_second",
+                     report.wall_seconds > 0 ? report.evaluated / report.wall_seconds : 0.0}};
+  write_json_atomically(dir / "summary.json", summary);
+  report.summary = summary;
+  return report;
+}
+
+nlohmann::json merge_results(const CampaignSpec& spec, const std::vector<std::string>& dirs,
+                             const SummaryOptions& options) {
+  const int n = campaign_dimension(spec);
+  std::vector<CaseResult> rows;
+  for (const auto& d : dirs) {
+    auto f = read_cases_csv((fs::path(d) / "cases.csv").string(), n);
+    for (auto& r : f.rows) rows.push_back(std::move(r));
+  }
+  return summarise_cases(spec, std::move(rows), n, options);
+}
+
+}  // namespace esv

@@ -1,0 +1,72 @@
+// Campaign runner: draws cases [A, B), hands each to an evaluate function (simulate + check +
+// judge, supplied by the caller), and streams the rows to <dir>/cases.csv as they complete.
+// Parallel over cases (OpenMP, dynamic schedule); every case's numbers come from the counter RNG,
+// so results do not depend on the thread count or order. SIGINT lets in-flight cases finish and
+// flushes; a SIGKILL loses at most the row being written, and --resume continues from the file.
+// The final summary.json is computed from cases.csv read back and sorted by id, so an interrupted
+// and resumed run ends with the same statistics as an uninterrupted one.
+//
+// Output folder: cases.csv, summary.json, counterexamples/case_<id>.json.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/campaign_spec.h"
+#include "core/case.h"
+#include "mc/case_result.h"
+#include "mc/summary.h"
+
+namespace esv {
+
+struct CaseRange {
+  std::int64_t begin = 0, end = 0;  // [begin, end)
+};
+
+// Must be thread-safe (called concurrently on different cases) and deterministic in the case.
+// It never sees outside-assumption cases (the runner records those itself). Its id and drawn
+// fields are overwritten by the runner with the sampled case.
+using CaseEvaluator = std::function<CaseResult(const Case&)>;
+
+enum class ProgressMode { Auto, Never, Always };  // Auto: only when stderr is a terminal
+
+struct RunOptions {
+  std::string out_dir;      // results folder (required)
+  double epsilon = 0.0;     // dither period ε of the campaign (> 0; the sampler needs it)
+  int threads = 0;          // 0 = OpenMP default
+  bool resume = false;      // continue an existing cases.csv
+  bool force = false;       // replace an existing results folder's files
+  ProgressMode progress = ProgressMode::Auto;
+  SummaryOptions summary;
+};
+
+struct RunReport {
+  nlohmann::json summary;           // what summary.json holds
+  std::int64_t evaluated = 0;       // cases run now
+  std::int64_t resumed = 0;         // cases of the range already in cases.csv
+  bool interrupted = false;         // stopped by SIGINT before the range was done
+  double wall_seconds = 0.0;
+};
+
+// Throws InputError for a range outside [0, sampling.cases), ε <= 0, an existing results folder
+// without resume/force, or an unwritable folder — all before any case runs. Rethrows the first
+// exception of `evaluate` after the in-flight cases finished and were written.
+RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEvaluator& evaluate,
+                       const RunOptions& options);
+
+// The rows of several results folders of one campaign (split ranges), merged and summarised as
+// if one run had done them all.
+nlohmann::json merge_results(const CampaignSpec& spec, const std::vector<std::string>& dirs,
+                             const SummaryOptions& options = {});
+
+// "1234/10000 cases, 35.2/s, ETA 4m15s, 0 violations" (no line break).
+std::string format_progress(std::int64_t done, std::int64_t total, double rate,
+                            std::int64_t violations);
+
+// Dimension of the campaign (length of algorithm.gains).
+int campaign_dimension(const CampaignSpec& spec);
+
+}  // namespace esv

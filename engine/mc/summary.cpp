@@ -1,0 +1,173 @@
+#include "mc/summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "mc/cases_csv.h"
+#include "mc/stats.h"
+
+namespace esv {
+
+namespace {
+
+using nlohmann::json;
+
+// NaN and inf are not JSON numbers: null and the strings "inf"/"-inf".
+json number(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+bool covered(const CaseResult& r) { return r.status != CaseStatus::OutsideAssumptions; }
+bool judged(const CaseResult& r) {  // a trajectory whose figures mean something
+  return r.status == CaseStatus::Pass || r.status == CaseStatus::Violation ||
+         r.status == CaseStatus::Inconclusive;
+}
+
+json quantiles_with_ci(std::vector<double> values, const SummaryOptions& o, std::uint64_t seed,
+                       std::uint32_t stream) {
+  std::sort(values.begin(), values.end());
+  json out;
+  out["count"] = values.size();
+  const int replicates =
+      values.empty() ? 1
+                     : std::clamp(static_cast<int>(o.bootstrap_work / values.size()),
+                                  o.min_replicates, o.max_replicates);
+  out["bootstrap_replicates"] = replicates;
+  const auto cis = bootstrap_quantile_cis(values, o.quantiles, replicates, o.ci_level, seed, stream);
+  json qs = json::array();
+  for (std::size_t q = 0; q < o.quantiles.size(); ++q)
+    qs.push_back({{"p", o.quantiles[q]},
+                  {"value", number(quantile_sorted(values, o.quantiles[q]))},
+                  {"ci", {number(cis[q].lo), number(cis[q].hi)}}});
+  out["quantiles"] = qs;
+  return out;
+}
+
+json bound_on_failures(std::int64_t k, std::int64_t n, double confidence) {
+  return {{"failures", k}, {"trials", n}, {"confidence", confidence},
+          {"upper_bound", number(clopper_pearson_upper(k, n, confidence))}};
+}
+
+}  // namespace
+
+std::vector<CaseResult> canonical_rows(std::vector<CaseResult> rows, int n) {
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });
+  std::vector<CaseResult> out;
+  out.reserve(rows.size());
+  for (auto& r : rows) {
+    if (!out.empty() && out.back().id == r.id) {
+      if (format_case_row(out.back(), n) != format_case_row(r, n))
+        throw std::runtime_error("case " + std::to_string(r.id) +
+                                 " appears twice with different results");
+      continue;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult> rows, int n,
+                               const SummaryOptions& o) {
+  rows = canonical_rows(std::move(rows), n);
+  json s;
+  s["campaign"] = spec.name;
+  s["theorem"] = to_string(spec.guarantee.theorem);
+  s["seed"] = spec.sampling.seed;
+  s["design"] = to_string(spec.sampling.design);
+  s["cases"] = rows.size();
+  s["campaign_cases"] = spec.sampling.cases;
+  if (!rows.empty()) s["id_range"] = {rows.front().id, rows.back().id + 1};
+
+  std::map<CaseStatus, std::int64_t> count;
+  std::int64_t extremes = 0, audited = 0;
+  double max_audit = 0;
+  for (const auto& r : rows) {
+    ++count[r.status];
+    extremes += r.drawn.tag.rfind("extreme", 0) == 0;
+    if (!std::isnan(r.audit_error)) {
+      ++audited;
+      max_audit = std::max(max_audit, r.audit_error);
+    }
+  }
+  json counts;
+  for (auto st : {CaseStatus::Pass, CaseStatus::Violation, CaseStatus::Diverged,
+                  CaseStatus::Inconclusive, CaseStatus::OutsideAssumptions})
+    counts[to_string(st)] = count[st];
+  s["counts"] = counts;
+  s["extreme_cases"] = extremes;
+
+  // Violation probability among the cases the theorem covers. Primary: inconclusive cases left
+  // out (their verdict is unknown, not a failure); conservative: they count as failures.
+  const std::int64_t failures = count[CaseStatus::Violation] + count[CaseStatus::Diverged];
+  const std::int64_t covered_n = static_cast<std::int64_t>(rows.size()) -
+                                 count[CaseStatus::OutsideAssumptions];
+  s["violation_probability"] =
+      bound_on_failures(failures, covered_n - count[CaseStatus::Inconclusive], o.confidence);
+  s["violation_probability_inconclusive_as_failure"] =
+      bound_on_failures(failures + count[CaseStatus::Inconclusive], covered_n, o.confidence);
+
+  // Worst envelope ratios (ties: smaller id first).
+  std::vector<const CaseResult*> order;
+  for (const auto& r : rows)
+    if (covered(r) && !std::isnan(r.worst_ratio)) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [](const CaseResult* a, const CaseResult* b) {
+    return a->worst_ratio > b->worst_ratio;
+  });
+  json worst = json::array();
+  for (std::size_t k = 0; k < order.size() && static_cast<int>(k) < o.worst_cases; ++k) {
+    const auto& r = *order[k];
+    worst.push_back({{"id", r.id},
+                     {"status", to_string(r.status)},
+                     {"tag", r.drawn.tag},
+                     {"worst_ratio", number(r.worst_ratio)},
+                     {"worst_coordinate", r.worst_coordinate + 1},
+                     {"worst_time", number(r.worst_time)},
+                     {"worst_theta_ratio", number(r.worst_theta_ratio)}});
+  }
+  s["worst_cases"] = worst;
+
+  std::vector<double> ratios;
+  for (const auto& r : rows)
+    if (judged(r) && std::isfinite(r.worst_ratio)) ratios.push_back(r.worst_ratio);
+  s["worst_ratio"] = quantiles_with_ci(ratios, o, spec.sampling.seed, 0);
+
+  json coords = json::array();
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> cons, cons_refined, rate_over_delta, tail;
+    std::int64_t below = 0, rated = 0;
+    for (const auto& r : rows) {
+      if (!judged(r)) continue;
+      if (std::isfinite(r.conservatism[i])) cons.push_back(r.conservatism[i]);
+      if (std::isfinite(r.conservatism_refined[i]))
+        cons_refined.push_back(r.conservatism_refined[i]);
+      if (std::isfinite(r.tail_max[i])) tail.push_back(r.tail_max[i]);
+      if (std::isfinite(r.decay_rate[i]) && r.delta[i] > 0) {
+        ++rated;
+        below += r.decay_rate[i] < r.delta[i];
+        rate_over_delta.push_back(r.decay_rate[i] / r.delta[i]);
+      }
+    }
+    const auto stream = static_cast<std::uint32_t>(1 + 3 * i);
+    json c;
+    c["coordinate"] = i + 1;
+    c["conservatism"] = quantiles_with_ci(cons, o, spec.sampling.seed, stream);
+    c["conservatism_refined"] = quantiles_with_ci(cons_refined, o, spec.sampling.seed, stream + 1);
+    c["decay_rate_over_delta"] = quantiles_with_ci(rate_over_delta, o, spec.sampling.seed, stream + 2);
+    c["rate_below_delta"] = below;
+    c["rate_fitted"] = rated;
+    c["tail_max_largest"] = number(tail.empty() ? NAN : *std::max_element(tail.begin(), tail.end()));
+    coords.push_back(c);
+  }
+  s["coordinates"] = coords;
+  s["audit"] = {{"audited", audited},
+                {"max_error", number(audited ? max_audit : NAN)},
+                {"inconclusive", count[CaseStatus::Inconclusive]}};
+  return s;
+}
+
+}  // namespace esv
