@@ -1,12 +1,16 @@
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <chrono>
+#include <cstdlib>
 #include <set>
+#include <thread>
 
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
@@ -225,4 +229,54 @@ TEST_CASE("progress line format", "[mc][runner]") {
   CHECK(format_progress(1234, 10000, 35.25, 2) == "1234/10000 cases, 35.2/s, ETA 4m09s, 2 violations");
   CHECK(format_progress(0, 10, 0.0, 0) == "0/10 cases, 0.0/s, ETA ?, 0 violations");
   CHECK(format_progress(0, 100000, 10.0, 0) == "0/100000 cases, 10.0/s, ETA 2h46m, 0 violations");
+}
+
+// The child half of the SIGKILL test: runs a slow campaign into $ESV_MC_KILL_DIR until killed.
+TEST_CASE("runner: SIGKILL child (run by the test below)", "[.mc-kill-child]") {
+  const char* dir = std::getenv("ESV_MC_KILL_DIR");
+  REQUIRE(dir);
+  const auto spec = runner_spec();
+  const auto eval = [&](const Case& c) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return test::fake_evaluate(spec, c, false);
+  };
+  run_campaign(spec, {0, 120}, eval, options(dir, 2));
+}
+
+TEST_CASE("runner: a run killed with SIGKILL resumes to the uninterrupted summary", "[mc][runner]") {
+  const auto spec = runner_spec();
+  const auto eval = [&](const Case& c) { return test::fake_evaluate(spec, c, false); };
+  const fs::path ref = fresh_dir("killref"), dir = fresh_dir("kill");
+  const auto full = run_campaign(spec, {0, 120}, eval, options(ref, 2));
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    setenv("ESV_MC_KILL_DIR", dir.c_str(), 1);
+    execl(self.c_str(), self.c_str(), "[.mc-kill-child]", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it once some rows are on disk (each case takes >= 5 ms, 120 cases >= 300 ms on 2 threads).
+  std::uintmax_t rows_bytes = 0;
+  for (int k = 0; k < 400 && rows_bytes < 8000; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::error_code ec;
+    rows_bytes = fs::file_size(dir / "cases.csv", ec);
+    if (ec) rows_bytes = 0;
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+  const auto partial = read_cases_csv((dir / "cases.csv").string(), 2);
+  CHECK(partial.rows.size() > 0);
+  CHECK(partial.rows.size() < 120);
+  auto o = options(dir, 2);
+  o.resume = true;
+  const auto resumed = run_campaign(spec, {0, 120}, eval, o);
+  CHECK(resumed.summary["complete"] == true);
+  CHECK(resumed.summary["statistics"].dump() == full.summary["statistics"].dump());
+  CHECK(rows_of(dir) == rows_of(ref));
+  fs::remove_all(ref);
+  fs::remove_all(dir);
 }
