@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -37,7 +36,7 @@ TEST_CASE("envelope check: worst ratio and time, from t_start on, θ box", "[mc]
     Eigen::VectorXd v(2);
     v << 0.5 * B(0, t), -0.25 * B(1, t);
     if (std::abs(t - 30.0) < 1e-9) v(1) = -0.9 * B(1, t);  // one spike
-    if (t < 2.0) v(0) = 100.0;                            // before D_M: not checked
+    if (t < 2.0) v(0) = 100.0;                             // before D_M: not checked
     return v;
   });
   const auto& r = check.record();
@@ -97,7 +96,8 @@ TEST_CASE("tail max: per coordinate start, NaN for an empty tail", "[mc][checks]
   CHECK(tail.samples(0) == 41);
 }
 
-TEST_CASE("decay fit: recovers the rate of a rippling exponential, ignores the plateau", "[mc][checks]") {
+TEST_CASE("decay fit: recovers the rate of a rippling exponential, ignores the plateau",
+          "[mc][checks]") {
   const double lambda = 0.006, w = 8 * std::numbers::pi;
   const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(1, 1);
   DecayFit fit(1, 2.0, 10.0);
@@ -114,7 +114,8 @@ TEST_CASE("decay fit: recovers the rate of a rippling exponential, ignores the p
   drive(flat, U, 0.0, 100.0, 0.1, [](double) { return Eigen::VectorXd::Constant(1, 0.3); });
   CHECK(std::isnan(flat.rate(0)));  // nothing above the plateau: no transient to fit
   DecayFit shortrun(1, 0.0, 10.0);
-  drive(shortrun, U, 0.0, 15.0, 0.1, [](double t) { return Eigen::VectorXd::Constant(1, std::exp(-t)); });
+  drive(shortrun, U, 0.0, 15.0, 0.1,
+        [](double t) { return Eigen::VectorXd::Constant(1, std::exp(-t)); });
   CHECK(std::isnan(shortrun.rate(0)));
   CHECK_THROWS_AS(DecayFit(1, 0.0, 0.0), std::invalid_argument);
 }
@@ -126,4 +127,42 @@ TEST_CASE("observe_all fans a step out to every observer", "[mc][checks]") {
   drive(both, U, 0.0, 10.0, 1.0, [](double t) { return Eigen::VectorXd::Constant(1, 10 - t); });
   CHECK(a.max(0) == 10.0);
   CHECK(b.max(0) == 5.0);
+}
+
+TEST_CASE("envelope check: the floor shortcut leaves the record bitwise unchanged",
+          "[mc][checks]") {
+  int calls_plain = 0, calls_floor = 0;
+  const auto shape = [](int i, double t) {
+    return t < 10 ? 1.0 + 0.1 * i : 0.3 * std::exp(-0.05 * (t - 10)) + 0.05 + 0.01 * i;
+  };
+  const auto plain_env = [&](int i, double t) {
+    ++calls_plain;
+    return shape(i, t);
+  };
+  const auto floor_env = [&](int i, double t) {
+    ++calls_floor;
+    return shape(i, t);
+  };
+  const Eigen::MatrixXd U = rotation(0.7);
+  EnvelopeCheck plain(2, plain_env, U, 1.0, 0.9);
+  EnvelopeCheck fast(2, floor_env, U, 1.0, 0.9, {0.05, 0.06});
+  const auto traj = [](double t) {
+    Eigen::VectorXd v(2);
+    v << 0.4 * std::exp(-0.06 * t) * std::cos(3 * t) + 0.01 * std::sin(40 * t),
+        -0.3 * std::exp(-0.07 * t) + 0.02 * std::cos(25 * t + (t > 150 ? 0.3 : 0.0));
+    return v;
+  };
+  drive(plain, U, 0.0, 300.0, 0.01, traj);
+  drive(fast, U, 0.0, 300.0, 0.01, traj);
+  const auto &a = plain.record(), &b = fast.record();
+  CHECK(a.worst_ratio == b.worst_ratio);
+  CHECK(a.worst_time == b.worst_time);
+  CHECK(a.worst_coordinate == b.worst_coordinate);
+  CHECK(a.worst_ratio_by_coordinate == b.worst_ratio_by_coordinate);
+  CHECK(a.worst_time_by_coordinate == b.worst_time_by_coordinate);
+  CHECK(a.worst_theta_ratio == b.worst_theta_ratio);
+  CHECK(a.worst_theta_time == b.worst_theta_time);
+  CHECK(a.min_margin == b.min_margin);
+  CHECK(a.samples == b.samples);
+  CHECK(calls_floor < calls_plain / 2);  // the shortcut did skip most steps
 }

@@ -1,9 +1,9 @@
-#include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("esv_mc_test_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("esv_mc_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -186,7 +186,8 @@ TEST_CASE("summary: counts, Clopper-Pearson, worst cases, duplicate ids", "[mc][
   CHECK(empty["violation_probability"]["upper_bound"].get<double>() == 1.0);
 }
 
-TEST_CASE("counterexample files are replayable: the drawn case comes back exactly", "[mc][results]") {
+TEST_CASE("counterexample files are replayable: the drawn case comes back exactly",
+          "[mc][results]") {
   auto spec = test::example_3_3_uncertain(100);
   spec.checks.bound_scale = 0.1;  // every case violates
   const Case c = draw_case(spec, 77, 0.25);

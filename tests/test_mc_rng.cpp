@@ -1,7 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <Random123/philox.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -36,7 +35,8 @@ TEST_CASE("counter rng: a draw depends only on (seed, case, stream, index)", "[m
   CHECK(CounterRng(7, 12, Stream::ScalarDraw, 4).uniform(0) != a.uniform(0));
   CHECK(a.uniform(1) != a.uniform(0));
   // Negative ids (nominal case, bootstrap) are valid and distinct.
-  CHECK(CounterRng(7, -1, Stream::Bootstrap).uniform(0) != CounterRng(7, 1, Stream::Bootstrap).uniform(0));
+  CHECK(CounterRng(7, -1, Stream::Bootstrap).uniform(0) !=
+        CounterRng(7, 1, Stream::Bootstrap).uniform(0));
 }
 
 TEST_CASE("counter rng: uniforms lie in [0,1) with 53 bits and the right moments", "[mc][rng]") {

@@ -1,14 +1,13 @@
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <chrono>
-#include <cstdlib>
 #include <set>
 #include <thread>
 
@@ -149,7 +148,8 @@ TEST_CASE("runner: resume after a torn cases.csv gives the uninterrupted summary
   fs::remove_all(cut);
 }
 
-TEST_CASE("runner: SIGINT finishes in-flight cases, flushes, and resume completes", "[mc][runner]") {
+TEST_CASE("runner: SIGINT finishes in-flight cases, flushes, and resume completes",
+          "[mc][runner]") {
   const auto spec = runner_spec();
   std::atomic<int> calls{0};
   const auto eval = [&](const Case& c) {
@@ -157,9 +157,9 @@ TEST_CASE("runner: SIGINT finishes in-flight cases, flushes, and resume complete
     return test::fake_evaluate(spec, c, false);
   };
   const fs::path ref = fresh_dir("sigref"), dir = fresh_dir("sig");
-  const auto full =
-      run_campaign(spec, {0, 120}, [&](const Case& c) { return test::fake_evaluate(spec, c, false); },
-                   options(ref, 1));
+  const auto full = run_campaign(
+      spec, {0, 120}, [&](const Case& c) { return test::fake_evaluate(spec, c, false); },
+      options(ref, 1));
   const auto stopped = run_campaign(spec, {0, 120}, eval, options(dir, 1));
   CHECK(stopped.interrupted);
   CHECK(stopped.summary["complete"] == false);
@@ -226,7 +226,8 @@ TEST_CASE("runner: an exception in evaluate is rethrown after the finished rows 
 }
 
 TEST_CASE("progress line format", "[mc][runner]") {
-  CHECK(format_progress(1234, 10000, 35.25, 2) == "1234/10000 cases, 35.2/s, ETA 4m09s, 2 violations");
+  CHECK(format_progress(1234, 10000, 35.25, 2) ==
+        "1234/10000 cases, 35.2/s, ETA 4m09s, 2 violations");
   CHECK(format_progress(0, 10, 0.0, 0) == "0/10 cases, 0.0/s, ETA ?, 0 violations");
   CHECK(format_progress(0, 100000, 10.0, 0) == "0/100000 cases, 10.0/s, ETA 2h46m, 0 violations");
 }
@@ -243,7 +244,8 @@ TEST_CASE("runner: SIGKILL child (run by the test below)", "[.mc-kill-child]") {
   run_campaign(spec, {0, 120}, eval, options(dir, 2));
 }
 
-TEST_CASE("runner: a run killed with SIGKILL resumes to the uninterrupted summary", "[mc][runner]") {
+TEST_CASE("runner: a run killed with SIGKILL resumes to the uninterrupted summary",
+          "[mc][runner]") {
   const auto spec = runner_spec();
   const auto eval = [&](const Case& c) { return test::fake_evaluate(spec, c, false); };
   const fs::path ref = fresh_dir("killref"), dir = fresh_dir("kill");

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -148,7 +147,8 @@ TEST_CASE("sampler: non-definite H is flagged outside the assumptions", "[mc][sa
   CHECK(assumption_violation(mx, c));
 }
 
-TEST_CASE("sampler: 1-D corollary draws h in [h_m, h_M] with the extremum's sign", "[mc][sampler]") {
+TEST_CASE("sampler: 1-D corollary draws h in [h_m, h_M] with the extremum's sign",
+          "[mc][sampler]") {
   auto spec = test::example_3_1_corollary2(300);
   CHECK(extreme_case_count(spec) == 8);  // 2 corners x 2 Q ends x {h_m, h_M}
   std::set<double> hs;
@@ -189,7 +189,8 @@ TEST_CASE("sampler: Latin hypercube hits each stratum of each scalar once", "[mc
   spec.sampling.design = SamplingDesign::MonteCarlo;
   std::set<int> mc;
   for (int id = 32; id < 32 + R; ++id)
-    mc.insert(static_cast<int>(std::floor((draw_case(spec, id, 0.25).theta_star(0) + 0.3) / 0.6 * R)));
+    mc.insert(
+        static_cast<int>(std::floor((draw_case(spec, id, 0.25).theta_star(0) + 0.3) / 0.6 * R)));
   CHECK(mc.size() < R);
 }
 

@@ -46,9 +46,8 @@ inline CampaignSpec example_3_3_uncertain(std::int64_t cases = 100) {
   s.algorithm.gains = Eigen::Vector2d(0.2e-3, 1.35e-3);
   s.simulation.theta_star = Eigen::Vector2d(0.0, 1.0);
   s.simulation.theta_hat0 = Eigen::Vector2d(0.3, 0.7);
-  s.sampling.profiles = {DelayProfileKind::None, DelayProfileKind::Constant,
-                         DelayProfileKind::Sine, DelayProfileKind::Square,
-                         DelayProfileKind::Switching};
+  s.sampling.profiles = {DelayProfileKind::None, DelayProfileKind::Constant, DelayProfileKind::Sine,
+                         DelayProfileKind::Square, DelayProfileKind::Switching};
   return s;
 }
 

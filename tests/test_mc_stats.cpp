@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -26,7 +25,8 @@ TEST_CASE("incomplete beta matches scipy.special.betainc", "[mc][stats]") {
   CHECK(regularized_incomplete_beta(0.5, 0.5, 0.3) == Approx(0.3690101195655454).epsilon(1e-13));
   CHECK(regularized_incomplete_beta(2, 3, 0.4) == Approx(0.5248).epsilon(1e-13));
   CHECK(regularized_incomplete_beta(10, 20, 0.5) == Approx(0.9692858271300793).epsilon(1e-13));
-  CHECK(regularized_incomplete_beta(1000, 2000, 0.33) == Approx(0.35063267613295773).epsilon(1e-10));
+  CHECK(regularized_incomplete_beta(1000, 2000, 0.33) ==
+        Approx(0.35063267613295773).epsilon(1e-10));
   CHECK(regularized_incomplete_beta(1e-3, 1, 0.5) == Approx(0.9993070929904525).epsilon(1e-13));
   CHECK(regularized_incomplete_beta(2, 3, 0.0) == 0.0);
   CHECK(regularized_incomplete_beta(2, 3, 1.0) == 1.0);
@@ -109,5 +109,6 @@ TEST_CASE("decay-rate fit recovers an exponential, skips zeros, edge cases", "[m
   CHECK(fit_decay_rate(tg, grow) == Approx(-1.0));
   CHECK(std::isnan(fit_decay_rate(std::vector<double>{1.0}, std::vector<double>{1.0})));
   CHECK(std::isnan(fit_decay_rate(std::vector<double>{1.0, 1.0}, std::vector<double>{1.0, 0.5})));
-  CHECK_THROWS_AS(fit_decay_rate(std::vector<double>{1.0}, std::vector<double>{}), std::invalid_argument);
+  CHECK_THROWS_AS(fit_decay_rate(std::vector<double>{1.0}, std::vector<double>{}),
+                  std::invalid_argument);
 }

@@ -8,11 +8,16 @@ namespace esv {
 
 const char* to_string(CaseStatus s) {
   switch (s) {
-    case CaseStatus::Pass: return "pass";
-    case CaseStatus::Violation: return "violation";
-    case CaseStatus::Diverged: return "diverged";
-    case CaseStatus::Inconclusive: return "inconclusive";
-    case CaseStatus::OutsideAssumptions: return "outside-assumptions";
+    case CaseStatus::Pass:
+      return "pass";
+    case CaseStatus::Violation:
+      return "violation";
+    case CaseStatus::Diverged:
+      return "diverged";
+    case CaseStatus::Inconclusive:
+      return "inconclusive";
+    case CaseStatus::OutsideAssumptions:
+      return "outside-assumptions";
   }
   return "?";
 }

@@ -14,7 +14,8 @@
 namespace esv {
 
 enum class CaseStatus { Pass, Violation, Diverged, Inconclusive, OutsideAssumptions };
-const char* to_string(CaseStatus s);  // pass, violation, diverged, inconclusive, outside-assumptions
+const char* to_string(
+    CaseStatus s);  // pass, violation, diverged, inconclusive, outside-assumptions
 std::optional<CaseStatus> parse_case_status(const std::string& s);
 
 struct CaseResult {
@@ -22,20 +23,20 @@ struct CaseResult {
   Case drawn;  // the sampled truth (θ*, Q*, H, θ̂0, ΔD(t), tag); filled by the runner
   CaseStatus status = CaseStatus::Inconclusive;
   // Envelope (ϑ-coordinates, from D_M on) and part (ii)'s θ box.
-  double worst_ratio = NAN;       // max |ϑ̃_i| / B_i(t); >= 1 is a violation
-  int worst_coordinate = -1;      // 0-based
+  double worst_ratio = NAN;   // max |ϑ̃_i| / B_i(t); >= 1 is a violation
+  int worst_coordinate = -1;  // 0-based
   double worst_time = NAN;
   double worst_theta_ratio = NAN;
-  double min_margin = NAN;        // min over t, i of B_i(t) - |ϑ̃_i(t)| (and of the tail margins)
+  double min_margin = NAN;  // min over t, i of B_i(t) - |ϑ̃_i(t)| (and of the tail margins)
   // Per coordinate i (length n).
-  std::vector<double> tail_max;            // max |ϑ̃_i| over [T_i, T_end]
-  std::vector<double> omega;               // Ω_i (Θ_i), scaled by checks.bound_scale
-  std::vector<double> tail_bound;          // Ω_i + ΔΩ_i: Remark 2's bound for t >= T_i, scaled
-  std::vector<double> refined_ub;          // Remark 3's B_i (NaN if not computed), scaled
-  std::vector<double> conservatism;        // Ω_i / tail_max_i
+  std::vector<double> tail_max;              // max |ϑ̃_i| over [T_i, T_end]
+  std::vector<double> omega;                 // Ω_i (Θ_i), scaled by checks.bound_scale
+  std::vector<double> tail_bound;            // Ω_i + ΔΩ_i: Remark 2's bound for t >= T_i, scaled
+  std::vector<double> refined_ub;            // Remark 3's B_i (NaN if not computed), scaled
+  std::vector<double> conservatism;          // Ω_i / tail_max_i
   std::vector<double> conservatism_refined;  // refined_ub_i / tail_max_i
-  std::vector<double> decay_rate;          // fitted empirical rate (1/s)
-  std::vector<double> delta;               // δ_i, the theorem's rate
+  std::vector<double> decay_rate;            // fitted empirical rate (1/s)
+  std::vector<double> delta;                 // δ_i, the theorem's rate
   double audit_error = NAN;  // max |ϑ̃(dt) - ϑ̃(dt/2)| of the audit rerun; NaN = not audited
   std::string note;          // why (outside assumptions, inconclusive, diverged), free text
 };
@@ -55,8 +56,8 @@ struct GuaranteeFigures {
 
 // What the simulator reports beside the observers.
 struct SimulationOutcome {
-  bool diverged = false;       // |θ̂| passed simulation.blowup, or the state became non-finite
-  double audit_error = NAN;    // NaN when the case was not audited
+  bool diverged = false;     // |θ̂| passed simulation.blowup, or the state became non-finite
+  double audit_error = NAN;  // NaN when the case was not audited
   std::string note;
 };
 

@@ -36,13 +36,13 @@ const char* levels_name(SwitchingLevels l) {
 }
 
 // The per-coordinate blocks, in column order.
-constexpr const char* kVectorColumns[] = {"tail_max",     "omega",  "tail_bound",
-                                          "refined_ub",   "conservatism",
-                                          "conservatism_refined", "decay_rate", "delta"};
+constexpr const char* kVectorColumns[] = {"tail_max",   "omega",        "tail_bound",
+                                          "refined_ub", "conservatism", "conservatism_refined",
+                                          "decay_rate", "delta"};
 std::vector<double> CaseResult::*const kVectorMembers[] = {
-    &CaseResult::tail_max,     &CaseResult::omega,  &CaseResult::tail_bound,
-    &CaseResult::refined_ub,   &CaseResult::conservatism,
-    &CaseResult::conservatism_refined, &CaseResult::decay_rate, &CaseResult::delta};
+    &CaseResult::tail_max,   &CaseResult::omega,        &CaseResult::tail_bound,
+    &CaseResult::refined_ub, &CaseResult::conservatism, &CaseResult::conservatism_refined,
+    &CaseResult::decay_rate, &CaseResult::delta};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -128,8 +128,8 @@ bool parse_row(const std::string& line, int n, CaseResult& r) {
     return false;
   if (!parse(f[k++], c.delay.seed)) return false;
   std::int64_t coord = 0;
-  if (!d(r.worst_ratio) || !parse(f[k++], coord) || !d(r.worst_time) ||
-      !d(r.worst_theta_ratio) || !d(r.min_margin))
+  if (!d(r.worst_ratio) || !parse(f[k++], coord) || !d(r.worst_time) || !d(r.worst_theta_ratio) ||
+      !d(r.min_margin))
     return false;
   r.worst_coordinate = static_cast<int>(coord);
   for (auto member : kVectorMembers) {
@@ -212,8 +212,8 @@ CasesFile read_cases_csv(const std::string& path, int n) {
     return out;
   }
   if (content.substr(0, first_nl) != header)
-    throw InputError(path, "header", "columns do not match this campaign (dimension " +
-                                         std::to_string(n) + ")");
+    throw InputError(path, "header",
+                     "columns do not match this campaign (dimension " + std::to_string(n) + ")");
   out.valid_bytes = first_nl + 1;
   std::size_t pos = first_nl + 1;
   while (pos < content.size()) {
@@ -239,7 +239,8 @@ CasesFile read_cases_csv(const std::string& path, int n) {
 
 CasesCsvWriter CasesCsvWriter::open_new(const std::string& path, int n) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw InputError(path, "output.dir", std::string("cannot write: ") + std::strerror(errno));
+  if (!f)
+    throw InputError(path, "output.dir", std::string("cannot write: ") + std::strerror(errno));
   const std::string h = cases_csv_header(n) + '\n';
   if (std::fputs(h.c_str(), f) < 0 || std::fflush(f) != 0) {
     std::fclose(f);
@@ -253,7 +254,8 @@ CasesCsvWriter CasesCsvWriter::open_resume(const std::string& path, int n,
   if (valid_bytes == 0) return open_new(path, n);
   std::filesystem::resize_file(path, valid_bytes);
   std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f) throw InputError(path, "output.dir", std::string("cannot append: ") + std::strerror(errno));
+  if (!f)
+    throw InputError(path, "output.dir", std::string("cannot append: ") + std::strerror(errno));
   return CasesCsvWriter(f, n, path);
 }
 

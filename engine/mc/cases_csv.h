@@ -25,9 +25,9 @@ std::string cases_csv_header(int n);
 std::string format_case_row(const CaseResult& r, int n);  // one line, with its '\n'
 
 struct CasesFile {
-  std::vector<CaseResult> rows;   // in file order
-  std::uintmax_t valid_bytes = 0; // length of the header and the complete rows
-  bool torn_tail = false;         // a last line without '\n' or unparsable (cut by a kill)
+  std::vector<CaseResult> rows;    // in file order
+  std::uintmax_t valid_bytes = 0;  // length of the header and the complete rows
+  bool torn_tail = false;          // a last line without '\n' or unparsable (cut by a kill)
 };
 
 // Reads a cases.csv of dimension n. A torn last line is dropped and reported; a bad line before

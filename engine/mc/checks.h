@@ -47,21 +47,39 @@ inline double bound_ratio(double value, double bound) {
 
 // Envelope: callable double(int i, double t) returning B_i(t) in ϑ-coordinates (unscaled); U the
 // diagonalisation of H̄ (rows b_i·). bound_scale multiplies every bound (checks.bound_scale).
+// floor (optional, length n): a lower bound of B_i(t) over t >= t_start (e.g. the ultimate part
+// e^(δ_i D_iM) W_i/δ_i + g_i of the third window, if the first two windows lie above it). With it,
+// a step whose |ϑ̃_i| and |θ̃_i| are so small that neither the worst ratio nor the smallest margin
+// could change is recorded without evaluating the envelope: the record is bitwise the same as
+// without the floor, and most steps of a long tail cost a few comparisons instead of n exp().
 template <class Envelope>
 class EnvelopeCheck {
  public:
   EnvelopeCheck(int n, Envelope envelope, Eigen::MatrixXd U, double t_start,
-                double bound_scale = 1.0)
-      : n_(n), envelope_(std::move(envelope)), absU_(U.cwiseAbs()), t_start_(t_start),
-        scale_(bound_scale), bound_(n) {
+                double bound_scale = 1.0, std::vector<double> floor = {})
+      : n_(n),
+        envelope_(std::move(envelope)),
+        absU_(U.cwiseAbs()),
+        t_start_(t_start),
+        scale_(bound_scale),
+        bound_(n),
+        floor_(std::move(floor)) {
     rec_.worst_ratio_by_coordinate.assign(n, 0.0);
     rec_.worst_time_by_coordinate.assign(n, std::numeric_limits<double>::quiet_NaN());
+    if (!floor_.empty()) {
+      if (static_cast<int>(floor_.size()) != n) floor_.clear();  // unusable: check every step
+      theta_floor_.assign(n, 0.0);
+      for (double& f : floor_) f *= scale_;
+      for (int i = 0; i < static_cast<int>(floor_.size()); ++i)
+        for (int j = 0; j < n; ++j) theta_floor_[i] += absU_(j, i) * floor_[j];
+    }
   }
 
   void operator()(double t, const double* /*theta_hat*/, const double* theta_err,
                   const double* vartheta_err, double /*y*/) {
     if (t < t_start_) return;
     ++rec_.samples;
+    if (!floor_.empty() && cannot_change(theta_err, vartheta_err)) return;
     for (int i = 0; i < n_; ++i) {
       const double b = scale_ * envelope_(i, t);
       bound_[i] = b;
@@ -92,6 +110,17 @@ class EnvelopeCheck {
   const EnvelopeRecord& record() const { return rec_; }
 
  private:
+  // |e|/B <= |e|/floor <= worst and B - |e| >= floor - |e| >= min margin: nothing to update.
+  bool cannot_change(const double* theta_err, const double* vartheta_err) const {
+    for (int i = 0; i < n_; ++i) {
+      const double a = std::abs(vartheta_err[i]);
+      if (!(a <= rec_.worst_ratio_by_coordinate[i] * floor_[i]) ||
+          !(floor_[i] - a >= rec_.min_margin) ||
+          !(std::abs(theta_err[i]) <= rec_.worst_theta_ratio * theta_floor_[i]))
+        return false;
+    }
+    return true;
+  }
   void record(int i, double t, double r) {
     if (r > rec_.worst_ratio_by_coordinate[i]) {
       rec_.worst_ratio_by_coordinate[i] = r;
@@ -107,7 +136,7 @@ class EnvelopeCheck {
   Envelope envelope_;
   Eigen::MatrixXd absU_;
   double t_start_, scale_;
-  std::vector<double> bound_;
+  std::vector<double> bound_, floor_, theta_floor_;
   EnvelopeRecord rec_;
 };
 
@@ -119,7 +148,9 @@ class TailMax {
   explicit TailMax(std::vector<double> tail_start)
       : start_(std::move(tail_start)),
         theta_start_(start_.empty() ? 0.0 : *std::max_element(start_.begin(), start_.end())),
-        max_(start_.size(), 0.0), theta_max_(start_.size(), 0.0), samples_(start_.size(), 0) {}
+        max_(start_.size(), 0.0),
+        theta_max_(start_.size(), 0.0),
+        samples_(start_.size(), 0) {}
 
   void operator()(double t, const double* /*theta_hat*/, const double* theta_err,
                   const double* vartheta_err, double /*y*/) {
@@ -179,9 +210,8 @@ class DecayFit {
 template <class... Observers>
 auto observe_all(Observers&... observers) {
   return [&observers...](double t, const double* theta_hat, const double* theta_err,
-                         const double* vartheta_err, double y) {
-    (observers(t, theta_hat, theta_err, vartheta_err, y), ...);
-  };
+                         const double* vartheta_err,
+                         double y) { (observers(t, theta_hat, theta_err, vartheta_err, y), ...); };
 }
 
 }  // namespace esv

@@ -32,35 +32,34 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
   json H = json::array();
   for (int i = 0; i < c.H.rows(); ++i) H.push_back(vec(c.H.row(i).transpose()));
   const auto& d = c.delay;
-  json j = {
-      {"format", "esv-counterexample-1"},
-      {"campaign", spec.name},
-      {"source_file", spec.source_file},
-      {"theorem", to_string(spec.guarantee.theorem)},
-      {"seed", spec.sampling.seed},
-      {"id", r.id},
-      {"epsilon", epsilon},
-      {"case",
-       {{"tag", c.tag},
-        {"theta_star", vec(c.theta_star)},
-        {"Q_star", c.Q_star},
-        {"H", H},
-        {"theta_hat0", vec(c.theta_hat0)},
-        {"delay",
-         {{"kind", to_string(d.kind)},
-          {"amplitude", d.amplitude},
-          {"nu", d.nu},
-          {"phi", d.phi},
-          {"min_dwell", d.min_dwell},
-          {"max_dwell", d.max_dwell},
-          {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
-          {"seed", d.seed}}}}},
-      {"result",
-       {{"status", to_string(r.status)},
-        {"worst_ratio", number(r.worst_ratio)},
-        {"worst_coordinate", r.worst_coordinate + 1},
-        {"worst_time", number(r.worst_time)},
-        {"note", r.note}}}};
+  json j = {{"format", "esv-counterexample-1"},
+            {"campaign", spec.name},
+            {"source_file", spec.source_file},
+            {"theorem", to_string(spec.guarantee.theorem)},
+            {"seed", spec.sampling.seed},
+            {"id", r.id},
+            {"epsilon", epsilon},
+            {"case",
+             {{"tag", c.tag},
+              {"theta_star", vec(c.theta_star)},
+              {"Q_star", c.Q_star},
+              {"H", H},
+              {"theta_hat0", vec(c.theta_hat0)},
+              {"delay",
+               {{"kind", to_string(d.kind)},
+                {"amplitude", d.amplitude},
+                {"nu", d.nu},
+                {"phi", d.phi},
+                {"min_dwell", d.min_dwell},
+                {"max_dwell", d.max_dwell},
+                {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
+                {"seed", d.seed}}}}},
+            {"result",
+             {{"status", to_string(r.status)},
+              {"worst_ratio", number(r.worst_ratio)},
+              {"worst_coordinate", r.worst_coordinate + 1},
+              {"worst_time", number(r.worst_time)},
+              {"note", r.note}}}};
   const std::string path = dir + "/case_" + std::to_string(r.id) + ".json";
   std::ofstream out(path, std::ios::trunc);
   out << j.dump(2) << '\n';
@@ -111,8 +110,8 @@ Counterexample read_counterexample(const std::string& path) {
     cx.drawn.delay.phi = d.at("phi").get<double>();
     cx.drawn.delay.min_dwell = d.at("min_dwell").get<double>();
     cx.drawn.delay.max_dwell = d.at("max_dwell").get<double>();
-    cx.drawn.delay.levels = d.at("levels") == "extremes" ? SwitchingLevels::Extremes
-                                                         : SwitchingLevels::Interval;
+    cx.drawn.delay.levels =
+        d.at("levels") == "extremes" ? SwitchingLevels::Extremes : SwitchingLevels::Interval;
     cx.drawn.delay.seed = d.at("seed").get<std::uint64_t>();
     const json& r = j.at("result");
     const auto st = parse_case_status(r.at("status").get<std::string>());

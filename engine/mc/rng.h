@@ -16,11 +16,11 @@ namespace esv {
 // Named streams. A new quantity gets a new id; existing ids never change meaning, since that
 // would change every campaign's cases. Ids >= 1000 are offsets (a stream per scalar dimension).
 enum class Stream : std::uint32_t {
-  HaarEigenvectors = 1,  // Gaussian matrix for the random orthogonal eigenvectors of ΔH
-  ProfileSeed = 2,       // seed of a switching ΔD(t) profile
-  Audit = 3,             // whether a case is rerun at half the step
-  Bootstrap = 4,         // resampling in summary statistics
-  ScalarDraw = 1000,     // + dimension: one uniform per scalar draw of a case
+  HaarEigenvectors = 1,     // Gaussian matrix for the random orthogonal eigenvectors of ΔH
+  ProfileSeed = 2,          // seed of a switching ΔD(t) profile
+  Audit = 3,                // whether a case is rerun at half the step
+  Bootstrap = 4,            // resampling in summary statistics
+  ScalarDraw = 1000,        // + dimension: one uniform per scalar draw of a case
   LatinPermutation = 2000,  // + dimension: the Latin-hypercube permutation of that dimension
 };
 
@@ -51,8 +51,6 @@ class CounterRng {
 };
 
 // 53-bit mapping used by CounterRng::uniform: [0, 1), never 1.
-inline double to_unit_interval(std::uint64_t x) {
-  return static_cast<double>(x >> 11) * 0x1.0p-53;
-}
+inline double to_unit_interval(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
 
 }  // namespace esv

@@ -183,7 +183,8 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
   if (failure) std::rethrow_exception(failure);
 
   report.evaluated = finished;
-  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const CasesFile back = read_cases_csv(csv.string(), n);
   nlohmann::json summary;
   summary["statistics"] = summarise_cases(spec, back.rows, n, options.summary);
@@ -192,13 +193,13 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
   summary["complete"] = in_range == range.end - range.begin;
   summary["range"] = {range.begin, range.end};
   // Not reproducible by nature (clock, machine): kept apart from "statistics".
-  summary["run"] = {{"evaluated_now", report.evaluated},
-                    {"resumed", report.resumed},
-                    {"interrupted", report.interrupted},
-                    {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()},
-                    {"wall_seconds", report.wall_seconds},
-                    {"cases_per_second",
-                     report.wall_seconds > 0 ? report.evaluated / report.wall_seconds : 0.0}};
+  summary["run"] = {
+      {"evaluated_now", report.evaluated},
+      {"resumed", report.resumed},
+      {"interrupted", report.interrupted},
+      {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()},
+      {"wall_seconds", report.wall_seconds},
+      {"cases_per_second", report.wall_seconds > 0 ? report.evaluated / report.wall_seconds : 0.0}};
   write_json_atomically(dir / "summary.json", summary);
   report.summary = summary;
   return report;

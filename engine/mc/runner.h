@@ -34,20 +34,20 @@ using CaseEvaluator = std::function<CaseResult(const Case&)>;
 enum class ProgressMode { Auto, Never, Always };  // Auto: only when stderr is a terminal
 
 struct RunOptions {
-  std::string out_dir;      // results folder (required)
-  double epsilon = 0.0;     // dither period ε of the campaign (> 0; the sampler needs it)
-  int threads = 0;          // 0 = OpenMP default
-  bool resume = false;      // continue an existing cases.csv
-  bool force = false;       // replace an existing results folder's files
+  std::string out_dir;   // results folder (required)
+  double epsilon = 0.0;  // dither period ε of the campaign (> 0; the sampler needs it)
+  int threads = 0;       // 0 = OpenMP default
+  bool resume = false;   // continue an existing cases.csv
+  bool force = false;    // replace an existing results folder's files
   ProgressMode progress = ProgressMode::Auto;
   SummaryOptions summary;
 };
 
 struct RunReport {
-  nlohmann::json summary;           // what summary.json holds
-  std::int64_t evaluated = 0;       // cases run now
-  std::int64_t resumed = 0;         // cases of the range already in cases.csv
-  bool interrupted = false;         // stopped by SIGINT before the range was done
+  nlohmann::json summary;      // what summary.json holds
+  std::int64_t evaluated = 0;  // cases run now
+  std::int64_t resumed = 0;    // cases of the range already in cases.csv
+  bool interrupted = false;    // stopped by SIGINT before the range was done
   double wall_seconds = 0.0;
 };
 

@@ -15,7 +15,7 @@ namespace {
 
 int dimension(const CampaignSpec& spec) {
   return static_cast<int>(spec.algorithm.gains.size() > 0 ? spec.algorithm.gains.size()
-                                                            : spec.plant.theta_lo.size());
+                                                          : spec.plant.theta_lo.size());
 }
 
 // Scalar dimensions of one case (the Latin hypercube stratifies each of them).
@@ -27,8 +27,20 @@ struct Dims {
   std::uint32_t eig(int j) const { return n + 2 + j; }
   std::uint32_t profile(int k) const { return 2 * n + 2 + k; }  // k < kProfileDims
 };
-enum ProfileDim { kFamily, kAmpFull, kAmpMag, kAmpSign, kNuMix, kNuPick, kNuValue, kPhase,
-                  kDwell, kDwellRatio, kLevels, kProfileDims };
+enum ProfileDim {
+  kFamily,
+  kAmpFull,
+  kAmpMag,
+  kAmpSign,
+  kNuMix,
+  kNuPick,
+  kNuValue,
+  kPhase,
+  kDwell,
+  kDwellRatio,
+  kLevels,
+  kProfileDims
+};
 
 // Uniform in [0, 1) for scalar dimension `dim` of case `id`.
 class ScalarDraws {
@@ -117,7 +129,8 @@ DelayProfileSpec draw_delay_profile(const CampaignSpec& spec, const ScalarDraws&
       p.phi = 0.0;
       p.min_dwell = epsilon * std::pow(10.0, 2.0 * u(d.profile(kDwell)) - 1.0);
       p.max_dwell = p.min_dwell * (1.0 + 9.0 * u(d.profile(kDwellRatio)));
-      p.levels = u(d.profile(kLevels)) < 0.5 ? SwitchingLevels::Interval : SwitchingLevels::Extremes;
+      p.levels =
+          u(d.profile(kLevels)) < 0.5 ? SwitchingLevels::Interval : SwitchingLevels::Extremes;
       p.seed = CounterRng(spec.sampling.seed, id, Stream::ProfileSeed).bits(0);
       break;
   }
@@ -196,8 +209,8 @@ Case draw_case(const CampaignSpec& spec, std::int64_t id, double epsilon) {
   if (is_one_dimensional(spec.guarantee.theorem)) {
     const double magnitude = extreme ? (k_level ? plant.h_M : plant.h_m)
                                      : plant.h_m + u(d.h()) * (plant.h_M - plant.h_m);
-    c.H = Eigen::MatrixXd::Constant(1, 1, plant.extremum == Extremum::Maximum ? -magnitude
-                                                                                : magnitude);
+    c.H = Eigen::MatrixXd::Constant(1, 1,
+                                    plant.extremum == Extremum::Maximum ? -magnitude : magnitude);
   } else {
     c.H = plant.H_bar;
     if (plant.kappa > 0) {
@@ -225,8 +238,8 @@ std::optional<std::string> assumption_violation(const CampaignSpec& spec, const 
   const bool maximum = is_one_dimensional(spec.guarantee.theorem)
                            ? spec.plant.extremum == Extremum::Maximum
                            : diagonalise(spec.plant.H_bar).h_bar.maxCoeff() < 0;
-  const Eigen::VectorXd h = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
-                                c.H, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::VectorXd h =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.H, Eigen::EigenvaluesOnly).eigenvalues();
   if (!maximum && !(h.minCoeff() > 0))
     return "H not positive definite (smallest eigenvalue " + std::to_string(h.minCoeff()) + ")";
   if (maximum && !(h.maxCoeff() < 0))

@@ -50,8 +50,8 @@ double regularized_incomplete_beta(double a, double b, double x) {
   if (x == 0) return 0.0;
   if (x == 1) return 1.0;
   // ln of x^a (1-x)^b / B(a, b)
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                           a * std::log(x) + b * std::log1p(-x);
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   if (x < (a + 1.0) / (a + b + 2.0))
     return std::exp(log_front) * beta_continued_fraction(a, b, x) / a;
   return 1.0 - std::exp(log_front) * beta_continued_fraction(b, a, 1.0 - x) / b;
@@ -97,8 +97,8 @@ double quantile(std::vector<double> values, double p) {
 }
 
 std::vector<Interval> bootstrap_quantile_cis(std::vector<double> values, std::span<const double> ps,
-                                             int replicates, double confidence,
-                                             std::uint64_t seed, std::uint32_t stream_offset) {
+                                             int replicates, double confidence, std::uint64_t seed,
+                                             std::uint32_t stream_offset) {
   if (replicates < 1) throw std::invalid_argument("bootstrap_quantile_cis: replicates < 1");
   if (!(confidence > 0 && confidence < 1))
     throw std::invalid_argument("bootstrap_quantile_cis: confidence must be in (0, 1)");

@@ -35,8 +35,8 @@ struct Interval {
 // and the values are sorted first, so the result does not depend on their order. Empty sample:
 // NaN intervals; replicates < 1 -> std::invalid_argument.
 std::vector<Interval> bootstrap_quantile_cis(std::vector<double> values, std::span<const double> ps,
-                                             int replicates, double confidence,
-                                             std::uint64_t seed, std::uint32_t stream_offset = 0);
+                                             int replicates, double confidence, std::uint64_t seed,
+                                             std::uint32_t stream_offset = 0);
 
 // Exponential decay rate λ of v(t) ≈ c e^(-λ t): minus the least-squares slope of ln v against
 // t. Points with v <= 0 or non-finite are skipped. NaN with fewer than 2 usable points or no

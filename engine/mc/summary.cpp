@@ -32,12 +32,13 @@ json quantiles_with_ci(std::vector<double> values, const SummaryOptions& o, std:
   std::sort(values.begin(), values.end());
   json out;
   out["count"] = values.size();
-  const int replicates =
-      values.empty() ? 1
-                     : std::clamp(static_cast<int>(o.bootstrap_work / values.size()),
-                                  o.min_replicates, o.max_replicates);
+  const int replicates = values.empty()
+                             ? 1
+                             : std::clamp(static_cast<int>(o.bootstrap_work / values.size()),
+                                          o.min_replicates, o.max_replicates);
   out["bootstrap_replicates"] = replicates;
-  const auto cis = bootstrap_quantile_cis(values, o.quantiles, replicates, o.ci_level, seed, stream);
+  const auto cis =
+      bootstrap_quantile_cis(values, o.quantiles, replicates, o.ci_level, seed, stream);
   json qs = json::array();
   for (std::size_t q = 0; q < o.quantiles.size(); ++q)
     qs.push_back({{"p", o.quantiles[q]},
@@ -48,7 +49,9 @@ json quantiles_with_ci(std::vector<double> values, const SummaryOptions& o, std:
 }
 
 json bound_on_failures(std::int64_t k, std::int64_t n, double confidence) {
-  return {{"failures", k}, {"trials", n}, {"confidence", confidence},
+  return {{"failures", k},
+          {"trials", n},
+          {"confidence", confidence},
           {"upper_bound", number(clopper_pearson_upper(k, n, confidence))}};
 }
 
@@ -104,8 +107,8 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
   // Violation probability among the cases the theorem covers. Primary: inconclusive cases left
   // out (their verdict is unknown, not a failure); conservative: they count as failures.
   const std::int64_t failures = count[CaseStatus::Violation] + count[CaseStatus::Diverged];
-  const std::int64_t covered_n = static_cast<std::int64_t>(rows.size()) -
-                                 count[CaseStatus::OutsideAssumptions];
+  const std::int64_t covered_n =
+      static_cast<std::int64_t>(rows.size()) - count[CaseStatus::OutsideAssumptions];
   s["violation_probability"] =
       bound_on_failures(failures, covered_n - count[CaseStatus::Inconclusive], o.confidence);
   s["violation_probability_inconclusive_as_failure"] =
@@ -157,10 +160,12 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
     c["coordinate"] = i + 1;
     c["conservatism"] = quantiles_with_ci(cons, o, spec.sampling.seed, stream);
     c["conservatism_refined"] = quantiles_with_ci(cons_refined, o, spec.sampling.seed, stream + 1);
-    c["decay_rate_over_delta"] = quantiles_with_ci(rate_over_delta, o, spec.sampling.seed, stream + 2);
+    c["decay_rate_over_delta"] =
+        quantiles_with_ci(rate_over_delta, o, spec.sampling.seed, stream + 2);
     c["rate_below_delta"] = below;
     c["rate_fitted"] = rated;
-    c["tail_max_largest"] = number(tail.empty() ? NAN : *std::max_element(tail.begin(), tail.end()));
+    c["tail_max_largest"] =
+        number(tail.empty() ? NAN : *std::max_element(tail.begin(), tail.end()));
     coords.push_back(c);
   }
   s["coordinates"] = coords;

@@ -13,13 +13,13 @@ namespace esv {
 
 struct SummaryOptions {
   std::vector<double> quantiles{0.0, 0.05, 0.5, 0.95, 1.0};
-  double ci_level = 0.95;     // bootstrap percentile intervals
-  double confidence = 0.95;   // Clopper–Pearson one-sided bound
+  double ci_level = 0.95;    // bootstrap percentile intervals
+  double confidence = 0.95;  // Clopper–Pearson one-sided bound
   // Bootstrap replicates: min(max_replicates, max(min_replicates, work / values)), so large
   // campaigns stay fast; depends only on the number of values, never on the run.
   int max_replicates = 1000, min_replicates = 200;
   double bootstrap_work = 2e7;
-  int worst_cases = 10;       // how many of the worst envelope ratios to list
+  int worst_cases = 10;  // how many of the worst envelope ratios to list
 };
 
 // Rows sorted by id. A duplicated id whose rows are identical is kept once (a resume that
