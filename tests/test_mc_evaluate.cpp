@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 
@@ -12,7 +11,8 @@ using namespace esv;
 
 namespace {
 CampaignSpec ex3_2_small(std::int64_t cases) {
-  CampaignSpec spec = load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+  CampaignSpec spec =
+      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
   // θ* near θ̂0 so that |ϑ̃(D_M)| <= σ̄0 = 0.5 holds for every draw (U = I here).
   spec.plant.theta_lo = Eigen::Vector2d(0.1, -0.5);
   spec.plant.theta_hi = Eigen::Vector2d(0.5, -0.1);
@@ -32,7 +32,8 @@ TEST_CASE("evaluate_case: Example 3.2 cases pass the real envelope; a scaled bou
     const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
     const auto t0 = std::chrono::steady_clock::now();
     const CaseResult r = evaluate_case(ctx, c);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     INFO("case " << id << " status " << to_string(r.status) << " ratio " << r.worst_ratio
                  << " audit " << r.audit_error << " margin " << r.min_margin << " took " << secs);
     CHECK(r.status == CaseStatus::Pass);

@@ -57,9 +57,8 @@ CampaignContext prepare_campaign(const CampaignSpec& spec) {
   ctx.guarantee = compute_guarantee(spec);
   const Guarantee& g = ctx.guarantee;
   if (!g.feasible)
-    throw InputError(spec.source_file, "guarantee", "no guarantee at epsilon = " +
-                                                        std::to_string(g.epsilon) + ": " +
-                                                        g.reason);
+    throw InputError(spec.source_file, "guarantee",
+                     "no guarantee at epsilon = " + std::to_string(g.epsilon) + ": " + g.reason);
   ctx.loop = make_loop_spec(spec, g.epsilon);
   ctx.audit_loop = ctx.loop;
   ctx.audit_loop.dt = ctx.loop.dt / 2;

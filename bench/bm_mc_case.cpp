@@ -1,0 +1,47 @@
+// One Example 3.2 case (horizon 1,500 s): bare simulation vs simulation + mc checks (issue 4:
+// checks may cost at most 10% over bare simulation).
+#include <benchmark/benchmark.h>
+
+#include "io/campaign_file.h"
+#include "mc/checks.h"
+#include "mc/evaluate_case.h"
+#include "mc/sampler.h"
+#include "sim/simulate.h"
+
+namespace {
+
+esv::CampaignSpec ex3_2() {
+  auto spec =
+      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+  spec.plant.theta_lo = Eigen::Vector2d(0.1, -0.5);
+  spec.plant.theta_hi = Eigen::Vector2d(0.5, -0.1);
+  spec.sampling.cases = 1000;
+  spec.checks.audit_fraction = 0.0;
+  return spec;
+}
+
+void BM_Ex32CaseBareSimulation(benchmark::State& state) {
+  const auto spec = ex3_2();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state) {
+    const esv::Case c = esv::draw_case(spec, id++ % 1000, ctx.guarantee.epsilon);
+    double sink = 0;
+    benchmark::DoNotOptimize(
+        esv::simulate(ctx.loop, c, [&](const esv::StepView& s) { sink += s.vartheta_err[0]; }));
+    benchmark::DoNotOptimize(sink);
+  }
+}
+BENCHMARK(BM_Ex32CaseBareSimulation)->Unit(benchmark::kMillisecond);
+
+void BM_Ex32CaseWithChecks(benchmark::State& state) {
+  const auto spec = ex3_2();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        esv::evaluate_case(ctx, esv::draw_case(spec, id++ % 1000, ctx.guarantee.epsilon)));
+}
+BENCHMARK(BM_Ex32CaseWithChecks)->Unit(benchmark::kMillisecond);
+
+}  // namespace
