@@ -235,7 +235,7 @@ TEST_CASE("progress line format", "[mc][runner]") {
 // The child half of the SIGKILL test: runs a slow campaign into $ESV_MC_KILL_DIR until killed.
 TEST_CASE("runner: SIGKILL child (run by the test below)", "[.mc-kill-child]") {
   const char* dir = std::getenv("ESV_MC_KILL_DIR");
-  REQUIRE(dir);
+  if (!dir) return;  // selected by the file tag in ctest: only the parent test below runs it
   const auto spec = runner_spec();
   const auto eval = [&](const Case& c) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
