@@ -1,5 +1,7 @@
 #include "mc/evaluate_case.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -59,6 +61,20 @@ CampaignContext prepare_campaign(const CampaignSpec& spec) {
   if (!g.feasible)
     throw InputError(spec.source_file, "guarantee",
                      "no guarantee at epsilon = " + std::to_string(g.epsilon) + ": " + g.reason);
+  // eq65a needs |ϑ̃_i(D_M)| = |U_i (θ̂0 - θ*)| <= σ̄0_i for every θ* the sampler can draw: its
+  // largest value over the A2 box is |U_i (θ̂0 - c)| + Σ_j |U_ij| w_j / 2 (c centre, w widths).
+  {
+    const Eigen::VectorXd centre = 0.5 * (spec.plant.theta_lo + spec.plant.theta_hi);
+    const Eigen::VectorXd half = 0.5 * (spec.plant.theta_hi - spec.plant.theta_lo);
+    const Eigen::VectorXd need = (g.U * (spec.simulation.theta_hat0 - centre)).cwiseAbs() +
+                                 g.U.cwiseAbs() * half;
+    for (Eigen::Index i = 0; i < need.size(); ++i)
+      if (need(i) > g.sigma0(i) * (1 + 1e-12))
+        throw InputError(spec.source_file, "guarantee.sigma0",
+                         fmt::format("entry {} = {} is smaller than the sampled box needs: "
+                                     "max |U (theta_hat0 - theta*)|_{} over the theta* box is {:.6g}",
+                                     i + 1, g.sigma0(i), i + 1, need(i)));
+  }
   ctx.loop = make_loop_spec(spec, g.epsilon);
   ctx.audit_loop = ctx.loop;
   ctx.audit_loop.dt = ctx.loop.dt / 2;
