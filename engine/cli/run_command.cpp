@@ -5,6 +5,9 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <string>
 
@@ -49,6 +52,31 @@ CaseRange parse_range(const std::string& text, std::int64_t cases) {
   return r;
 }
 
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// DIR/campaign.toml: the exact file the results came from, so that report, replay and --resume
+// work from the folder alone. A resume against a different campaign file is refused.
+void snapshot_campaign(const std::string& file, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.out_dir), copy = dir / "campaign.toml";
+  const std::string text = read_text(file);
+  if (fs::exists(dir / "cases.csv") && !o.resume && !o.force) return;  // run_campaign refuses
+  if (o.resume && fs::exists(copy) && read_text(copy) != text)
+    throw InputError(copy.string(), "--resume",
+                     fmt::format("the results in {} come from a different campaign file than {}",
+                                 o.out_dir, file));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::ofstream out(copy, std::ios::binary | std::ios::trunc);
+  if (ec || !(out << text) || !out.flush())
+    throw InputError(o.out_dir, "output.dir", "cannot write campaign.toml (is it writable?)");
+}
+
 std::int64_t count(const nlohmann::json& summary, const char* key) {
   const auto& c = summary.at("statistics").at("counts");
   return c.contains(key) ? c.at(key).get<std::int64_t>() : 0;
@@ -87,6 +115,7 @@ void add_run_command(CLI::App& app, int& exit_status) {
                  : opt->progress == "never" ? ProgressMode::Never
                                             : ProgressMode::Auto;
     const CaseRange range = parse_range(opt->cases, spec.sampling.cases);
+    snapshot_campaign(opt->file, o);
     const RunReport rep = run_campaign(
         spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, o);
     const auto& s = rep.summary;
