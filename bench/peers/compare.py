@@ -139,35 +139,35 @@ def read_timings(path):
     for r in rows:
         r["horizon"] = float(r["horizon"])
         r["wall_s_median"] = float(r["wall_s_median"])
+        r["cpu_s_median"] = float(r["cpu_s_median"]) if r.get("cpu_s_median") else float("nan")
     return rows
 
 
-def matched_ratios(rows, group):
-    """Time ratio of every other group to `group` at matched accuracy, per horizon."""
+def matched_ratios(rows, group, key="wall_s_median"):
+    """Time ratio (by rows[key]) of every other group to `group` at matched accuracy."""
     out = []
     for base in (r for r in rows if r["group"] == group):
-        e0, t0 = base["max_err"], base["wall_s_median"]
+        e0, t0 = base["max_err"], base[key]
         others = sorted({r["group"] for r in rows if r["group"] != group})
         for g in others:
             runs = sorted((r for r in rows if r["group"] == g and r["horizon"] == base["horizon"]),
                           key=lambda r: r["max_err"])
             if not runs:
                 continue
-            res = {"base": group, "peer": g, "horizon": base["horizon"], "base_err": e0,
-                   "base_wall_s": t0, "bracket": None, "loglog": None}
+            res = {"time": key, "base": group, "peer": g, "horizon": base["horizon"], "base_err": e0,
+                   "base_time_s": t0, "bracket": None, "loglog": None}
             looser = [r for r in runs if r["max_err"] >= e0]
             if looser:
                 r = looser[0]
                 res["bracket"] = {"rtol": r["rtol"], "atol": r["atol"], "err": r["max_err"],
-                                  "wall_s": r["wall_s_median"], "ratio": r["wall_s_median"] / t0}
+                                  "time_s": r[key], "ratio": r[key] / t0}
             tighter = [r for r in runs if r["max_err"] < e0]
             if looser and tighter:
                 lo, hi = tighter[-1], looser[0]  # lo: just more accurate, hi: just less
                 x = (math.log(e0) - math.log(hi["max_err"])) / (
                     math.log(lo["max_err"]) - math.log(hi["max_err"]))
-                t = math.exp(math.log(hi["wall_s_median"]) +
-                             x * (math.log(lo["wall_s_median"]) - math.log(hi["wall_s_median"])))
-                res["loglog"] = {"wall_s": t, "ratio": t / t0}
+                t = math.exp(math.log(hi[key]) + x * (math.log(lo[key]) - math.log(hi[key])))
+                res["loglog"] = {"time_s": t, "ratio": t / t0}
             out.append(res)
     return out
 
@@ -180,6 +180,8 @@ def main():
     ap.add_argument("--json", help="write the results here as JSON")
     ap.add_argument("--timings", help="runs to compare, with their times (see above)")
     ap.add_argument("--match", help="group whose run the others are matched against (e.g. esv)")
+    ap.add_argument("--time", choices=["wall", "cpu"], default="wall",
+                    help="time used for the ratio: median wall clock or median CPU time")
     ap.add_argument("peers", nargs="*", help="peer trajectory CSVs")
     a = ap.parse_args()
     if not a.peers and not a.timings:
@@ -203,26 +205,27 @@ def main():
     if a.timings:
         rows = read_timings(a.timings)
         print(f"{'group':<20} {'rtol':>7} {'atol':>7} {'horizon':>7} {'wall_s':>10} "
-              f"{'steps':>8} {'max_err':>10} {'err_last':>10}")
+              f"{'cpu_s':>10} {'steps':>8} {'max_err':>10} {'err_last':>10}")
         for r in rows:
             r.update(compare(ref, read_trajectory(r["out"]), a.t_from))
             print(f"{r['group']:<20} {r['rtol']:>7} {r['atol']:>7} {r['horizon']:>7g} "
-                  f"{r['wall_s_median']:>10.4g} {r.get('steps', ''):>8} {r['max_err']:>10.3e} "
+                  f"{r['wall_s_median']:>10.4g} {r['cpu_s_median']:>10.4g} "
+                  f"{r.get('steps', ''):>8} {r['max_err']:>10.3e} "
                   f"{r['err_last']:>10.3e}")
         report["runs"] = rows
         if a.match:
             if not any(r["group"] == a.match for r in rows):
                 fail(f"--match {a.match}: no such group in {a.timings}")
-            report["matched"] = matched_ratios(rows, a.match)
+            report["matched"] = matched_ratios(rows, a.match, f"{a.time}_s_median")
             for m in report["matched"]:
-                line = (f"matched: {m['peer']} / {m['base']} at horizon {m['horizon']:g}, "
-                        f"{m['base']} err {m['base_err']:.3e} in {m['base_wall_s']:.4g} s: ")
+                line = (f"matched ({a.time}): {m['peer']} / {m['base']} at horizon {m['horizon']:g}, "
+                        f"{m['base']} err {m['base_err']:.3e} in {m['base_time_s']:.4g} s: ")
                 b = m["bracket"]
                 if b is None:
                     line += "every peer run is more accurate; no ratio at equal accuracy"
                 else:
                     line += (f"bracket ratio {b['ratio']:.4g} (peer rtol={b['rtol']} "
-                             f"err {b['err']:.3e}, {b['wall_s']:.4g} s)")
+                             f"err {b['err']:.3e}, {b['time_s']:.4g} s)")
                 if m["loglog"] is not None:
                     line += f", loglog ratio {m['loglog']['ratio']:.4g}"
                 print(line)

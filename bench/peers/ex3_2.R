@@ -8,7 +8,7 @@
 ##   Rscript ex3_2.R rhs=c horizon=200 rtol=1e-10 atol=1e-12 method=lsoda repeats=5 \
 ##           out=theta_hat.csv grid=1 start=dm lib=../../build/peers/ex3_2_model.so \
 ##           summary=timings.csv group=deSolve-C-lsoda
-## Prints one line of key=value results (wall time of the dede() call only: R start-up,
+## Prints one line of key=value results (wall and CPU time of the dede() call only: R start-up,
 ## dyn.load and CSV writing excluded).  Writes t,theta_hat_1,theta_hat_2 on the grid
 ## 0, grid, 2 grid, ..., horizon.  summary= appends one CSV row (group, settings, times, out) that
 ## compare.py --timings reads; group defaults to deSolve-<R|C>-<method>.
@@ -91,11 +91,13 @@ if (args$rhs == "c") {
   }
 } else stop("rhs must be r or c")
 
-walls <- numeric(repeats)
+walls <- numeric(repeats); cpus <- numeric(repeats)
 for (r in seq_len(repeats)) {
-  t0 <- proc.time()[["elapsed"]]
+  t0 <- proc.time()
   out <- solve_once()
-  walls[r] <- proc.time()[["elapsed"]] - t0
+  dt <- proc.time() - t0
+  walls[r] <- dt[["elapsed"]]
+  cpus[r] <- dt[["user.self"]] + dt[["sys.self"]]  # robust to other load on a shared machine
 }
 ist <- attr(out, "istate")
 if (is.null(ist) || ist[1] < 0 || nrow(out) != length(times))
@@ -115,15 +117,17 @@ steps <- ist[2]; fevals <- ist[3]
 if (nzchar(args$summary)) {
   group <- if (nzchar(args$group)) args$group else
     sprintf("deSolve-%s-%s", toupper(args$rhs), args$method)
-  row <- sprintf("%s,%s,%s,%.3g,%.3g,%g,%d,%.6g,%.6g,%d,%d,%s", group, args$rhs, args$method,
-                 rtol, atol, horizon, repeats, median(walls), min(walls), steps, fevals, args$out)
+  row <- sprintf("%s,%s,%s,%.3g,%.3g,%g,%d,%.6g,%.6g,%.6g,%d,%d,%s", group, args$rhs, args$method,
+                 rtol, atol, horizon, repeats, median(walls), min(walls), median(cpus), steps,
+                 fevals, args$out)
   if (!file.exists(args$summary))
-    writeLines(paste0("group,rhs,method,rtol,atol,horizon,repeats,wall_s_median,wall_s_min,",
+    writeLines(paste0("group,rhs,method,rtol,atol,horizon,repeats,wall_s_median,wall_s_min,cpu_s_median,",
                       "steps,fevals,out"), args$summary)
   cat(row, "\n", file = args$summary, append = TRUE, sep = "")
 }
 cat(sprintf(paste0("peer=deSolve_dede rhs=%s method=%s rtol=%g atol=%g horizon=%g repeats=%d ",
-                   "wall_s_median=%.6g wall_s_min=%.6g steps=%d fevals=%d ns_per_step=%.4g ",
+                   "wall_s_median=%.6g wall_s_min=%.6g cpu_s_median=%.6g steps=%d fevals=%d ns_per_step=%.4g ",
                    "theta_hat_end=%.15g,%.15g\n"),
             args$rhs, args$method, rtol, atol, horizon, repeats, median(walls), min(walls),
+            median(cpus),
             steps, fevals, 1e9 * median(walls) / steps, res[nrow(res), 2], res[nrow(res), 3]))

@@ -19,6 +19,8 @@
 #                       with the horizon replaced (ESV_REPEATS=5 repeats, median), adds it as
 #                       group "esv" and prints the peer/esv time ratio at matched accuracy
 #   OUT=results/bench/peers   where CSVs, timings and the summary go
+#   TIME=wall           which time the ratio uses: wall (median wall clock) or cpu (median CPU
+#                       time of the process: steadier when other jobs share the cores)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -78,23 +80,29 @@ if [[ -n "${ESV_BIN:-}" ]]; then
     dir="$OUT/esv_T${h}"
     toml="$OUT/ex3_2_T${h}.toml"
     sed -E "s/^horizon *=.*/horizon = ${h}/" "$root/campaigns/paper/ex3_2_theorem1.toml" >"$toml"
-    walls=()
-    for ((r = 0; r < ESV_REPEATS; r++)); do
-      rm -rf "$dir"
-      t0=$(date +%s.%N)
-      "$ESV_BIN" simulate "$toml" --out "$dir" >/dev/null
-      t1=$(date +%s.%N)
-      walls+=("$("$PY" -c "print($t1 - $t0)")")
-    done
-    med=$(printf '%s\n' "${walls[@]}" | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}')
+    read -r med cpu < <("$PY" - "$ESV_REPEATS" "$dir" "$ESV_BIN" simulate "$toml" --out "$dir" <<'PYEOF'
+import resource, shutil, statistics, subprocess, sys, time
+n, out_dir, cmd = int(sys.argv[1]), sys.argv[2], sys.argv[3:]
+walls, cpus = [], []
+for _ in range(n):
+    shutil.rmtree(out_dir, ignore_errors=True)
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    walls.append(time.perf_counter() - t0)
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+print(statistics.median(walls), statistics.median(cpus))
+PYEOF
+)
     csv=$("$PY" -c "import sys; sys.path.insert(0, '$here'); import compare; print(compare.find_reference_csv('$dir'))")
-    echo "esv simulate horizon=$h repeats=$ESV_REPEATS wall_s_median=$med (whole CLI process, CSV writing included)"
-    echo "esv,esv,simulate,,,${h},${ESV_REPEATS},${med},,,,${csv}" >>"$timings"
+    echo "esv simulate horizon=$h repeats=$ESV_REPEATS wall_s_median=$med cpu_s_median=$cpu (whole CLI process, CSV writing included)"
+    echo "esv,esv,simulate,,,${h},${ESV_REPEATS},${med},,${cpu},,,${csv}" >>"$timings"
   done
   match=(--match esv)
 fi
 
 echo "== errors against $REF"
-"$PY" "$here/compare.py" --ref "$REF" --timings "$timings" "${match[@]}" \
+"$PY" "$here/compare.py" --ref "$REF" --timings "$timings" "${match[@]}" --time "${TIME:-wall}" \
   --json "${timings%.csv}.json" | tee "${timings%.csv}.txt"
 echo "timings: $timings"
