@@ -107,7 +107,8 @@ if (is.null(ist) || ist[1] < 0 || nrow(out) != length(times))
 before <- grid_t[grid_t < t_start]
 on_grid <- unname(as.matrix(out[, 1:3]))
 if (!(t_start %in% grid_t)) on_grid <- on_grid[-1, , drop = FALSE]
-res <- rbind(cbind(before, matrix(p$theta_hat0, length(before), 2, byrow = TRUE)), on_grid)
+res <- if (length(before) == 0) on_grid else
+  rbind(cbind(before, matrix(p$theta_hat0, length(before), 2, byrow = TRUE)), on_grid)
 colnames(res) <- c("t", "theta_hat_1", "theta_hat_2")
 if (nzchar(args$out)) {
   writeLines(c("t,theta_hat_1,theta_hat_2",
