@@ -6,17 +6,18 @@
 ##
 ## Usage (key=value arguments, all optional):
 ##   Rscript ex3_2.R rhs=c horizon=200 rtol=1e-10 atol=1e-12 method=lsoda repeats=5 \
-##           out=theta_hat.csv grid=1 start=dm lib=../../build/peers/ex3_2_model.so \
+##           out=theta_hat.csv grid=1 grid_origin=zero start=dm lib=build/peers/ex3_2_model.so \
 ##           summary=timings.csv group=deSolve-C-lsoda
 ## Prints one line of key=value results (wall and CPU time of the dede() call only: R start-up,
 ## dyn.load and CSV writing excluded).  Writes t,theta_hat_1,theta_hat_2 on the grid
-## 0, grid, 2 grid, ..., horizon.  summary= appends one CSV row (group, settings, times, out) that
+## 0, grid, 2 grid, ..., horizon (grid_origin=dm: D_M + m grid; times_file=CSV: that CSV's t).  summary= appends one CSV row (group, settings, times, out) that
 ## compare.py --timings reads; group defaults to deSolve-<R|C>-<method>.
 suppressPackageStartupMessages(library(deSolve))
 
 args <- list(rhs = "c", horizon = "200", rtol = "1e-10", atol = "1e-12", method = "lsoda",
              repeats = "1", out = "", grid = "1", start = "dm", lib = "", mxhist = "100000",
-             interpol = "1", hmax = "0", summary = "", group = "")
+             interpol = "1", hmax = "0", summary = "", group = "", grid_origin = "zero",
+             times_file = "")
 for (a in commandArgs(trailingOnly = TRUE)) {
   kv <- strsplit(a, "=", fixed = TRUE)[[1]]
   if (length(kv) != 2 || !(kv[1] %in% names(args)))
@@ -66,8 +67,22 @@ make_rhs_r <- function(p, t_hist) {
   }
 }
 
-grid_t <- seq(0, horizon, by = grid)
-if (abs(tail(grid_t, 1) - horizon) > 1e-9 * horizon) grid_t <- c(grid_t, horizon)
+## grid_origin=zero: 0, grid, ..., horizon.  grid_origin=dm: D_M + m grid within [0, horizon],
+## the times esv's trajectory.csv holds (its steps are t_k = D_M + k dt; --stride s gives
+## grid = s dt), so the two compare without interpolation.
+if (args$grid_origin == "zero") {
+  grid_t <- seq(0, horizon, by = grid)
+  if (abs(tail(grid_t, 1) - horizon) > 1e-9 * horizon) grid_t <- c(grid_t, horizon)
+} else if (args$grid_origin == "dm") {
+  grid_t <- p$DM + grid * seq(ceiling(-p$DM / grid - 1e-9), floor((horizon - p$DM) / grid + 1e-9))
+} else stop("grid_origin must be zero or dm")
+## times_file=CSV: output exactly at that CSV's `t` column (e.g. esv's trajectory.csv), t <= horizon.
+if (nzchar(args$times_file)) {
+  tt <- read.csv(args$times_file)$t
+  if (is.null(tt) || length(tt) == 0 || any(!is.finite(tt)) || is.unsorted(tt, strictly = TRUE))
+    stop("times_file ", args$times_file, ": needs an increasing finite column t")
+  grid_t <- tt[tt >= 0 & tt <= horizon * (1 + 1e-12)]
+}
 times <- c(t_start, grid_t[grid_t > t_start])
 
 if (args$rhs == "c") {

@@ -18,6 +18,7 @@ step boundary (each output interval is cut into equal steps of at most ε/steps_
 """
 import argparse
 import bisect
+import csv
 import math
 import sys
 
@@ -82,11 +83,20 @@ def rhs(t, hist):
     return tuple(out)
 
 
-def solve(horizon, grid, h_max):
-    """θ̂ on the output grid, Simpson (= RK4 here) with steps of at most h_max."""
+def output_times(horizon, grid, origin):
+    """0, grid, ..., horizon; or (origin "dm") D_M + m grid in [0, horizon]: esv's output times."""
+    if origin == "dm":
+        m0 = math.ceil(-D_M / grid - 1e-9)
+        m1 = math.floor((horizon - D_M) / grid + 1e-9)
+        return [D_M + m * grid for m in range(m0, m1 + 1)]
     grid_t = [g * grid for g in range(int(math.floor(horizon / grid + 1e-9)) + 1)]
     if horizon - grid_t[-1] > 1e-9 * horizon:
         grid_t.append(horizon)
+    return grid_t
+
+
+def solve(grid_t, h_max):
+    """θ̂ at the times grid_t, Simpson (= RK4 here) with steps of at most h_max."""
     hist = History()
     y = THETA_HAT0
     t = D_M
@@ -113,13 +123,24 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--horizon", type=float, default=200.0)
     ap.add_argument("--grid", type=float, default=1.0, help="output spacing (s)")
+    ap.add_argument("--grid-origin", choices=["zero", "dm"], default="zero",
+                    help="zero: 0, grid, ...; dm: D_M + m grid (esv's output times)")
+    ap.add_argument("--times-from", help="output at this CSV's t column (e.g. esv's trajectory)")
     ap.add_argument("--steps-per-period", type=int, default=256, help="h = ε / this (coarse run)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     if a.horizon <= 0 or a.grid <= 0 or a.steps_per_period < 1:
         sys.exit("reference_ex3_2.py: horizon, grid, steps-per-period must be positive")
     h = EPS / a.steps_per_period
-    runs = [solve(a.horizon, a.grid, h / 2 ** r) for r in range(3)]
+    grid_t = output_times(a.horizon, a.grid, a.grid_origin)
+    if a.times_from:
+        with open(a.times_from, newline="") as f:
+            rows = csv.DictReader(f)
+            grid_t = [float(r["t"]) for r in rows]
+        grid_t = [t for t in grid_t if 0.0 <= t <= a.horizon * (1 + 1e-12)]
+        if not grid_t or any(b <= c for b, c in zip(grid_t[1:], grid_t)):
+            sys.exit(f"reference_ex3_2.py: {a.times_from}: need increasing times in [0, horizon]")
+    runs = [solve(grid_t, h / 2 ** r) for r in range(3)]
 
     def richardson(coarse, fine):
         return [(t, tuple((16.0 * yf[i] - yc[i]) / 15.0 for i in range(2)))

@@ -15,9 +15,14 @@
 #   REF=path            high-accuracy trajectory (CSV with t, theta_hat_1.., or a directory with
 #                       one, e.g. `esv simulate` output) covering the longest horizon; default:
 #                       reference_ex3_2.py (Simpson + Richardson, ~1e-13), cached
-#   ESV_BIN=path        esv binary: also runs `esv simulate` on campaigns/paper/ex3_2_theorem1.toml
-#                       with the horizon replaced (ESV_REPEATS=5 repeats, median), adds it as
-#                       group "esv" and prints the peer/esv time ratio at matched accuracy
+#   ESV_BIN=path        esv binary: also runs `esv simulate CAMPAIGN --horizon H --stride S --out
+#                       DIR` (ESV_REPEATS=5 repeats, median; S = GRID / esv's dt, read from a
+#                       short first run's trajectory.json), adds it as group "esv" and prints
+#                       the peer/esv time ratio at matched accuracy
+#   CAMPAIGN=campaigns/paper/ex3_2_theorem1.toml   the campaign esv runs (same problem)
+#   GRID=1              output spacing (s) of every trajectory
+#   GRID_ORIGIN=zero    zero: 0, GRID, ...; dm: D_M + m GRID (esv's step grid). With ESV_BIN
+#                       set, every trajectory is written at the times of esv's own CSV instead
 #   OUT=results/bench/peers   where CSVs, timings and the summary go
 #   TIME=wall           which time the ratio uses: wall (median wall clock) or cpu (median CPU
 #                       time of the process: steadier when other jobs share the cores)
@@ -33,6 +38,9 @@ R_REPEATS="${R_REPEATS:-3}"
 LONG="${LONG:-1500}"
 ESV_REPEATS="${ESV_REPEATS:-5}"
 OUT="${OUT:-$root/results/bench/peers}"
+CAMPAIGN="${CAMPAIGN:-$root/campaigns/paper/ex3_2_theorem1.toml}"
+GRID="${GRID:-1}"
+GRID_ORIGIN="${GRID_ORIGIN:-zero}"
 PY=/usr/bin/python3
 
 if ! [[ "$horizon" =~ ^[0-9]+([.][0-9]+)?$ ]] || [[ "$horizon" =~ ^0+([.]0+)?$ ]]; then
@@ -49,11 +57,34 @@ horizons=("$horizon")
 if [[ "$LONG" != 0 && "$LONG" != "$horizon" ]]; then horizons+=("$LONG"); fi
 hmax="$(printf '%s\n' "${horizons[@]}" | sort -g | tail -1)"
 
+# With esv, every trajectory is written at the times esv's own CSV holds (its steps are
+# t_k = D_M + k dt, decimated by --stride from its first step), so nothing is interpolated.
+times_args=()
+times_file=""
+ref_tag="${GRID_ORIGIN}_${GRID}"
+if [[ -n "${ESV_BIN:-}" ]]; then
+  probe="$OUT/esv_probe"
+  rm -rf "$probe"
+  "$ESV_BIN" simulate "$CAMPAIGN" --horizon 1 --stride 1 --out "$probe" >/dev/null
+  stride=$("$PY" -c "
+import json, sys
+dt = json.load(open('$probe/trajectory.json'))['dt']
+s = round($GRID / dt)
+if s < 1 or abs(s * dt - $GRID) > 1e-9 * $GRID:
+    sys.exit(f'run_peer.sh: GRID=$GRID is not a whole number of esv steps (dt = {dt})')
+print(s)")
+  "$ESV_BIN" simulate "$CAMPAIGN" --horizon "$hmax" --stride "$stride" --out "$OUT/esv_times" >/dev/null
+  times_file="$OUT/esv_times/trajectory.csv"
+  times_args=(times_file="$times_file")
+  ref_tag="esv_$(cut -d, -f1 "$times_file" | md5sum | cut -c1-8)"
+fi
+
 if [[ -z "${REF:-}" ]]; then
-  REF="$OUT/ref_py_${hmax}.csv"
+  REF="$OUT/ref_py_${hmax}_${ref_tag}.csv"
   if [[ ! -s "$REF" ]]; then
     echo "== reference: reference_ex3_2.py --horizon $hmax (about 5 s per 100 s of horizon)"
-    "$PY" "$here/reference_ex3_2.py" --horizon "$hmax" --out "$REF.tmp" && mv "$REF.tmp" "$REF"
+    "$PY" "$here/reference_ex3_2.py" --horizon "$hmax" --grid "$GRID" --grid-origin "$GRID_ORIGIN" \
+      ${times_file:+--times-from "$times_file"} --out "$REF.tmp" && mv "$REF.tmp" "$REF"
   fi
 fi
 
@@ -64,7 +95,8 @@ rm -f "$timings"
 run_peer() {  # rhs method tol horizon repeats
   local out="$OUT/peer_${1}_${2}_tol${3}_T${4}.csv"
   Rscript "$here/ex3_2.R" rhs="$1" method="$2" rtol="$3" atol="$3" horizon="$4" repeats="$5" \
-    lib="$lib" out="$out" summary="$timings"
+    grid="$GRID" grid_origin="$GRID_ORIGIN" "${times_args[@]}" lib="$lib" out="$out" \
+    summary="$timings"
 }
 
 for tol in $TOLS; do
@@ -78,9 +110,8 @@ match=()
 if [[ -n "${ESV_BIN:-}" ]]; then
   for h in "${horizons[@]}"; do
     dir="$OUT/esv_T${h}"
-    toml="$OUT/ex3_2_T${h}.toml"
-    sed -E "s/^horizon *=.*/horizon = ${h}/" "$root/campaigns/paper/ex3_2_theorem1.toml" >"$toml"
-    read -r med cpu < <("$PY" - "$ESV_REPEATS" "$dir" "$ESV_BIN" simulate "$toml" --out "$dir" <<'PYEOF'
+    read -r med cpu < <("$PY" - "$ESV_REPEATS" "$dir" "$ESV_BIN" simulate "$CAMPAIGN" \
+      --horizon "$h" --stride "$stride" --out "$dir" <<'PYEOF'
 import resource, shutil, statistics, subprocess, sys, time
 n, out_dir, cmd = int(sys.argv[1]), sys.argv[2], sys.argv[3:]
 walls, cpus = [], []
@@ -96,7 +127,7 @@ print(statistics.median(walls), statistics.median(cpus))
 PYEOF
 )
     csv=$("$PY" -c "import sys; sys.path.insert(0, '$here'); import compare; print(compare.find_reference_csv('$dir'))")
-    echo "esv simulate horizon=$h repeats=$ESV_REPEATS wall_s_median=$med cpu_s_median=$cpu (whole CLI process, CSV writing included)"
+    echo "esv simulate horizon=$h stride=$stride repeats=$ESV_REPEATS wall_s_median=$med cpu_s_median=$cpu (whole CLI process, CSV writing included)"
     echo "esv,esv,simulate,,,${h},${ESV_REPEATS},${med},,${cpu},,,${csv}" >>"$timings"
   done
   match=(--match esv)

@@ -49,5 +49,14 @@ Rscript "$here/ex3_2.R" rhs=c rtol=1e-13 atol=1e-13 horizon=30 grid=0.5 lib="$li
 e_f=$(max_err "$tmp/ref.csv" "$tmp/f.csv")
 check "a finer peer grid is compared on the common times: $e_f" below "$e_f" 1e-10
 
+# esv's output times (D_M + m dt-grid, any phase): reference and peer both written at a CSV's t.
+awk -F, 'NR == 1 {print "t"} NR > 1 {printf "%.17g\n", 0.000273437500000 + (NR - 2)}' "$tmp/ref.csv" >"$tmp/times.csv"
+"$PY" "$here/reference_ex3_2.py" --horizon 30 --times-from "$tmp/times.csv" --out "$tmp/ref_t.csv" >/dev/null || exit 1
+Rscript "$here/ex3_2.R" rhs=c rtol=1e-13 atol=1e-13 horizon=30 times_file="$tmp/times.csv" lib="$lib" out="$tmp/c_t.csv" >/dev/null || exit 1
+e_t=$(max_err "$tmp/ref_t.csv" "$tmp/c_t.csv")
+check "peer and reference at another CSV's times agree: $e_t" below "$e_t" 1e-10
+n_t=$("$PY" -c "import json; print(next(iter(json.load(open('$tmp/e.json'))['results'].values()))['common_times'])")
+check "... at all 30 of those times: $n_t" test "$n_t" -eq 30
+
 echo "$fails failure(s)"
 exit $((fails > 0))
