@@ -6,17 +6,18 @@
 ##
 ## Usage (key=value arguments, all optional):
 ##   Rscript ex3_2.R rhs=c horizon=200 rtol=1e-10 atol=1e-12 method=lsoda repeats=5 \
-##           out=theta_hat.csv grid=1 start=dm lib=../../build/peers/ex3_2_model.so \
+##           out=theta_hat.csv grid=1 grid_origin=zero start=dm lib=build/peers/ex3_2_model.so \
 ##           summary=timings.csv group=deSolve-C-lsoda
-## Prints one line of key=value results (wall time of the dede() call only: R start-up,
+## Prints one line of key=value results (wall and CPU time of the dede() call only: R start-up,
 ## dyn.load and CSV writing excluded).  Writes t,theta_hat_1,theta_hat_2 on the grid
-## 0, grid, 2 grid, ..., horizon.  summary= appends one CSV row (group, settings, times, out) that
+## 0, grid, 2 grid, ..., horizon (grid_origin=dm: D_M + m grid; times_file=CSV: that CSV's t).  summary= appends one CSV row (group, settings, times, out) that
 ## compare.py --timings reads; group defaults to deSolve-<R|C>-<method>.
 suppressPackageStartupMessages(library(deSolve))
 
 args <- list(rhs = "c", horizon = "200", rtol = "1e-10", atol = "1e-12", method = "lsoda",
              repeats = "1", out = "", grid = "1", start = "dm", lib = "", mxhist = "100000",
-             interpol = "1", hmax = "0", summary = "", group = "")
+             interpol = "1", hmax = "0", summary = "", group = "", grid_origin = "zero",
+             times_file = "")
 for (a in commandArgs(trailingOnly = TRUE)) {
   kv <- strsplit(a, "=", fixed = TRUE)[[1]]
   if (length(kv) != 2 || !(kv[1] %in% names(args)))
@@ -66,8 +67,22 @@ make_rhs_r <- function(p, t_hist) {
   }
 }
 
-grid_t <- seq(0, horizon, by = grid)
-if (abs(tail(grid_t, 1) - horizon) > 1e-9 * horizon) grid_t <- c(grid_t, horizon)
+## grid_origin=zero: 0, grid, ..., horizon.  grid_origin=dm: D_M + m grid within [0, horizon],
+## the times esv's trajectory.csv holds (its steps are t_k = D_M + k dt; --stride s gives
+## grid = s dt), so the two compare without interpolation.
+if (args$grid_origin == "zero") {
+  grid_t <- seq(0, horizon, by = grid)
+  if (abs(tail(grid_t, 1) - horizon) > 1e-9 * horizon) grid_t <- c(grid_t, horizon)
+} else if (args$grid_origin == "dm") {
+  grid_t <- p$DM + grid * seq(ceiling(-p$DM / grid - 1e-9), floor((horizon - p$DM) / grid + 1e-9))
+} else stop("grid_origin must be zero or dm")
+## times_file=CSV: output exactly at that CSV's `t` column (e.g. esv's trajectory.csv), t <= horizon.
+if (nzchar(args$times_file)) {
+  tt <- read.csv(args$times_file)$t
+  if (is.null(tt) || length(tt) == 0 || any(!is.finite(tt)) || is.unsorted(tt, strictly = TRUE))
+    stop("times_file ", args$times_file, ": needs an increasing finite column t")
+  grid_t <- tt[tt >= 0 & tt <= horizon * (1 + 1e-12)]
+}
 times <- c(t_start, grid_t[grid_t > t_start])
 
 if (args$rhs == "c") {
@@ -91,11 +106,13 @@ if (args$rhs == "c") {
   }
 } else stop("rhs must be r or c")
 
-walls <- numeric(repeats)
+walls <- numeric(repeats); cpus <- numeric(repeats)
 for (r in seq_len(repeats)) {
-  t0 <- proc.time()[["elapsed"]]
+  t0 <- proc.time()
   out <- solve_once()
-  walls[r] <- proc.time()[["elapsed"]] - t0
+  dt <- proc.time() - t0
+  walls[r] <- dt[["elapsed"]]
+  cpus[r] <- dt[["user.self"]] + dt[["sys.self"]]  # robust to other load on a shared machine
 }
 ist <- attr(out, "istate")
 if (is.null(ist) || ist[1] < 0 || nrow(out) != length(times))
@@ -105,7 +122,8 @@ if (is.null(ist) || ist[1] < 0 || nrow(out) != length(times))
 before <- grid_t[grid_t < t_start]
 on_grid <- unname(as.matrix(out[, 1:3]))
 if (!(t_start %in% grid_t)) on_grid <- on_grid[-1, , drop = FALSE]
-res <- rbind(cbind(before, matrix(p$theta_hat0, length(before), 2, byrow = TRUE)), on_grid)
+res <- if (length(before) == 0) on_grid else
+  rbind(cbind(before, matrix(p$theta_hat0, length(before), 2, byrow = TRUE)), on_grid)
 colnames(res) <- c("t", "theta_hat_1", "theta_hat_2")
 if (nzchar(args$out)) {
   writeLines(c("t,theta_hat_1,theta_hat_2",
@@ -115,15 +133,17 @@ steps <- ist[2]; fevals <- ist[3]
 if (nzchar(args$summary)) {
   group <- if (nzchar(args$group)) args$group else
     sprintf("deSolve-%s-%s", toupper(args$rhs), args$method)
-  row <- sprintf("%s,%s,%s,%.3g,%.3g,%g,%d,%.6g,%.6g,%d,%d,%s", group, args$rhs, args$method,
-                 rtol, atol, horizon, repeats, median(walls), min(walls), steps, fevals, args$out)
+  row <- sprintf("%s,%s,%s,%.3g,%.3g,%g,%d,%.6g,%.6g,%.6g,%d,%d,%s", group, args$rhs, args$method,
+                 rtol, atol, horizon, repeats, median(walls), min(walls), median(cpus), steps,
+                 fevals, args$out)
   if (!file.exists(args$summary))
-    writeLines(paste0("group,rhs,method,rtol,atol,horizon,repeats,wall_s_median,wall_s_min,",
+    writeLines(paste0("group,rhs,method,rtol,atol,horizon,repeats,wall_s_median,wall_s_min,cpu_s_median,",
                       "steps,fevals,out"), args$summary)
   cat(row, "\n", file = args$summary, append = TRUE, sep = "")
 }
 cat(sprintf(paste0("peer=deSolve_dede rhs=%s method=%s rtol=%g atol=%g horizon=%g repeats=%d ",
-                   "wall_s_median=%.6g wall_s_min=%.6g steps=%d fevals=%d ns_per_step=%.4g ",
+                   "wall_s_median=%.6g wall_s_min=%.6g cpu_s_median=%.6g steps=%d fevals=%d ns_per_step=%.4g ",
                    "theta_hat_end=%.15g,%.15g\n"),
             args$rhs, args$method, rtol, atol, horizon, repeats, median(walls), min(walls),
+            median(cpus),
             steps, fevals, 1e9 * median(walls) / steps, res[nrow(res), 2], res[nrow(res), 3]))
