@@ -71,6 +71,9 @@ Case nominal_case(const CampaignSpec& spec) {
   c.theta_star = spec.simulation.theta_star;
   c.Q_star = spec.simulation.Q_star;
   c.H = spec.simulation.H ? *spec.simulation.H : spec.plant.H_bar;
+  if (c.H.size() == 0)
+    throw InputError(spec.source_file, "simulation.H",
+                     "needed when plant.H_bar is not given (corollaries): the true [[h]]");
   c.theta_hat0 = spec.simulation.theta_hat0;
   c.delay = spec.simulation.delay;
   return c;
