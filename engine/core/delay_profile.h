@@ -33,6 +33,11 @@ class DelayProfile {
 
   DelayProfileKind kind() const { return kind_; }
   double bound() const { return bound_; }  // sup |ΔD| this profile can reach (<= ρ)
+  // Sine profile ρA sin(2π(ν_turns t + φ_turns)): lets a caller on a uniform grid step it by
+  // rotation instead of evaluating a sine per call.
+  double level() const { return level_; }
+  double nu_turns() const { return nu_turns_; }
+  double phi_turns() const { return phi_turns_; }
 
  private:
   double sine(double t) const;

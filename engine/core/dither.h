@@ -35,14 +35,25 @@ inline void sincos_turns(double u, double& s, double& c) {
                      z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
   const double sx = x + x * z * ps;
   const double cx = 1.0 - 0.5 * z + z * z * pc;
-  // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx). Selected without a branch:
-  // the quadrant is effectively random from call to call, and a mispredicted branch costs more
-  // than the whole polynomial.
+  // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx). Selected without a branch
+  // (the quadrant is effectively random from call to call; a mispredicted branch costs more than
+  // the polynomial).
   static constexpr double kSign[4] = {1.0, 1.0, -1.0, -1.0};
   const int q = static_cast<int>(qd) & 3;
   const double v[2] = {sx, cx};
   s = kSign[q] * v[q & 1];
   c = kSign[(q + 1) & 3] * v[(q + 1) & 1];
+}
+
+// sin x and cos x for |x| <= 0.1 (Taylor to x^11 / x^12: truncation below 1e-20).
+inline void sincos_small(double x, double& s, double& c) {
+  const double z = x * x;
+  s = x * (1.0 - z * (1.0 / 6) *
+                     (1.0 - z * (1.0 / 20) *
+                                (1.0 - z * (1.0 / 42) * (1.0 - z * (1.0 / 72) * (1.0 - z * (1.0 / 110))))));
+  c = 1.0 - z * 0.5 *
+                (1.0 - z * (1.0 / 12) *
+                           (1.0 - z * (1.0 / 30) * (1.0 - z * (1.0 / 56) * (1.0 - z * (1.0 / 90)))));
 }
 
 inline double sin_turns(double u) {
@@ -65,6 +76,35 @@ inline void harmonics_sin(double s, double c, double* out) {
     out[i] = sk;
   }
 }
+
+// (sin, cos)(2π u_m), u_m = u0 + m·du, along a uniform grid: consecutive m cost one complex
+// multiply; every 64th index, and any jump, is evaluated directly, so the rounding drift of the
+// recurrence stays below ~64 ulp.
+class Rotor {
+ public:
+  void start(double u0, double du) {
+    u0_ = u0;
+    du_ = du;
+    sincos_turns(du, ds_, dc_);
+    m_ = -2;
+  }
+  void at(std::int64_t m, double& s, double& c) {
+    if (m == m_ + 1 && (m & 63) != 0) {
+      const double sn = s_ * dc_ + c_ * ds_;
+      c_ = c_ * dc_ - s_ * ds_;
+      s_ = sn;
+    } else {
+      sincos_turns(u0_ + static_cast<double>(m) * du_, s_, c_);
+    }
+    m_ = m;
+    s = s_;
+    c = c_;
+  }
+
+ private:
+  double u0_ = 0, du_ = 0, ds_ = 0, dc_ = 1, s_ = 0, c_ = 1;
+  std::int64_t m_ = -2;
+};
 
 // Square wave of period 1 (THEORY.md §1b): +1 on [p, p+1/2), -1 on [p+1/2, p+1).
 inline double square_wave(double u) { return (u - std::floor(u)) < 0.5 ? 1.0 : -1.0; }

@@ -47,10 +47,23 @@ class ContinuousLoop {
       theta_hat0_[j] = c.theta_hat0(j);
       for (int i = 0; i < N; ++i) {
         U_[j][i] = loop.U(j, i);
+        Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
         H_[j][i] = c.H(j, i);
       }
     }
     output_delay_ = loop.output_delay;
+    // Stage times lie on the half-step grid t_m = D_M + m·dt/2: the demodulation sine and a sine
+    // ΔD profile are stepped by rotation there (rhs is called with consecutive m).
+    const double half = 0.5 * loop.dt;
+    demod_.start(origin_ * inv_eps_, half * inv_eps_);
+    sine_profile_ = profile.kind() == DelayProfileKind::Sine;
+    for (int j = 0; j < N; ++j)
+      profile_rotor_[j].start(profile.nu_turns() * (origin_ - d_in_[j]) + profile.phi_turns(),
+                              profile.nu_turns() * half);
+    profile_level_ = profile.level();
+    small_delta_ = kTwoPi * profile.bound() * inv_eps_ <= 0.1;
+    for (int j = 0; j < N; ++j)
+      sincos_turns(shift_turns_ - d_bar_[j] * inv_eps_, lag_sin_[j], lag_cos_[j]);
   }
 
   template <class... Obs>
@@ -78,16 +91,28 @@ class ContinuousLoop {
 
     double theta[N], f0[N], fm[N], f1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
-    rhs(origin_, 0.0, f0);  // right limit at D_M: the estimator is on
+    {
+      const std::int64_t m0[1] = {0};
+      double f00[1][N];
+      rhs<1>(m0, f00);  // right limit at D_M: the estimator is on
+      for (int i = 0; i < N; ++i) f0[i] = f00[0][i];
+    }
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
-      rhs(origin_ + (xk + 0.5) * dt_, xk + 0.5, fm);
+      {
+        const std::int64_t ms[2] = {2 * k + 1, 2 * k + 2};  // midpoint and end of the step
+        double fs[2][N];
+        rhs<2>(ms, fs);
+        for (int i = 0; i < N; ++i) {
+          fm[i] = fs[0][i];
+          f1[i] = fs[1][i];
+        }
+      }
       const double t1 = origin_ + (xk + 1.0) * dt_;
-      rhs(t1, xk + 1.0, f1);
       double norm2 = 0.0;
       for (int i = 0; i < N; ++i) {
         theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
@@ -113,7 +138,7 @@ class ContinuousLoop {
 
  private:
   // y at a time τ whose history coordinate is x_tau = (τ - D_M)/dt.
-  double output_at(double tau, double x_tau) const {
+  [[gnu::always_inline]] inline double output_at(double tau, double x_tau) const {
     double th[N], s[N];
     history_.at(x_tau, th);
     double s1, c1;
@@ -135,20 +160,80 @@ class ContinuousLoop {
     return Q_star_ + 0.5 * q;
   }
 
-  // dθ̂/dt at t (x = (t - D_M)/dt): channel j demodulates the output measured D_j^in ago,
-  // whose output delay D + ΔD is taken at that measurement time (THEORY.md §1a).
-  void rhs(double t, double x, double* f) {
-    double sw, cw, m[N], v[N];
-    sincos_turns(t * inv_eps_, sw, cw);
-    harmonics_sin<N>(sw, cw, m);
-    for (int j = 0; j < N; ++j) {
-      const double delay = d_bar_[j] + profile_[j](t - d_in_[j]);
-      v[j] = k_M_[j] * m[j] * output_at(t - delay, x - delay * inv_dt_);
+  // dθ̂/dt at S half-step grid points t = D_M + m·dt/2. Channel j demodulates the output
+  // measured D_j^in ago, whose output delay D + ΔD is taken at that measurement time (§1a).
+  // Written as L = S·N independent lanes (stage, channel) so the compiler can interleave or
+  // vectorise them: the work is latency-bound otherwise.
+  template <int S>
+  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[N]) {
+    constexpr int L = S * N;
+    double t[S], x[S], dm[S][N];
+    for (int s = 0; s < S; ++s) {
+      x[s] = 0.5 * static_cast<double>(ms[s]);
+      t[s] = origin_ + x[s] * dt_;
+      demod_.at(ms[s], sw_[s], cw_[s]);
+      harmonics_sin<N>(sw_[s], cw_[s], dm[s]);  // sin(ω_j t)
     }
-    for (int i = 0; i < N; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < N; ++j) s += U_[j][i] * v[j];  // U^T v
-      f[i] = s;
+    double dd[L];
+    for (int j = 0; j < N; ++j)
+      for (int s = 0; s < S; ++s) {
+        if (sine_profile_) {
+          double ps, pc;
+          profile_rotor_[j].at(ms[s], ps, pc);
+          dd[s * N + j] = profile_level_ * ps;  // ρA sin(ν(t - D_j^in) + φ)
+        } else {
+          dd[s * N + j] = profile_[j](t[s] - d_in_[j]);
+        }
+      }
+    double tau[L], th[L][N];
+    for (int l = 0; l < L; ++l) {
+      const int s = l / N, j = l % N;
+      const double delay = d_bar_[j] + dd[l];
+      tau[l] = t[s] - delay;
+      history_.at(x[s] - delay * inv_dt_, th[l]);  // θ̂(τ)
+    }
+    // sin(ω_1 τ), τ = t - D̄_j - ΔD: while |ω_1 ΔD| <= 0.1, rotate sin(ω_1 t) (already known)
+    // by the constant -ω_1 D̄_j and the small angle -ω_1 ΔD instead of a full sine.
+    double sn[L], cs[L];
+    if (small_delta_) {
+      for (int l = 0; l < L; ++l) {
+        const int s = l / N, j = l % N;
+        const double sa = sw_[s] * lag_cos_[j] + cw_[s] * lag_sin_[j];
+        const double ca = cw_[s] * lag_cos_[j] - sw_[s] * lag_sin_[j];
+        double sb, cb;
+        sincos_small(-kTwoPi * inv_eps_ * dd[l], sb, cb);
+        sn[l] = sa * cb + ca * sb;
+        cs[l] = ca * cb - sa * sb;
+      }
+    } else {
+      for (int l = 0; l < L; ++l) sincos_turns(tau[l] * inv_eps_ + shift_turns_, sn[l], cs[l]);
+    }
+    double y[L];
+    for (int l = 0; l < L; ++l) {
+      double sd[N];
+      harmonics_sin<N>(sn[l], cs[l], sd);  // sin(ω_i τ)
+      double e[N];
+      for (int i = 0; i < N; ++i) {
+        double v = th[l][i] - theta_star_[i];
+        for (int j = 0; j < N; ++j) v += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
+        e[i] = v;
+      }
+      double q = 0.0;
+      for (int i = 0; i < N; ++i) {
+        double hi = 0.0;
+        for (int j = 0; j < N; ++j) hi += H_[i][j] * e[j];
+        q += e[i] * hi;
+      }
+      y[l] = Q_star_ + 0.5 * q;
+    }
+    for (int s = 0; s < S; ++s) {
+      double v[N];
+      for (int j = 0; j < N; ++j) v[j] = k_M_[j] * dm[s][j] * y[s * N + j];
+      for (int i = 0; i < N; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];  // U^T v
+        f[s][i] = acc;
+      }
     }
   }
 
@@ -175,8 +260,17 @@ class ContinuousLoop {
   double shift_turns_ = 0.0, output_delay_ = 0.0;
   double d_in_[N], d_bar_[N], a_[N], k_M_[N], theta_star_[N], theta_hat0_[N];
   double U_[N][N], H_[N][N];
+  double Ua_[N][N];  // U_[j][i] · a_j: U^T S with the amplitudes folded in
   DelayProfile profile_[N];  // one per channel: each has its own switching cache
   DelayProfile out_profile_;
+  Rotor demod_;
+  Rotor profile_rotor_[N];
+  bool sine_profile_ = false;
+  bool small_delta_ = false;
+  double lag_sin_[N], lag_cos_[N];  // sin, cos of ω_1 (shift - D̄_j)
+  double sw_[2], cw_[2];            // sin, cos of ω_1 t at the stages being evaluated
+  static constexpr double kTwoPi = 6.283185307179586476925;
+  double profile_level_ = 0.0;
   HistoryBuffer<N> history_;
 };
 
