@@ -4,53 +4,60 @@
 #include <vector>
 
 #include "sim/simulate.h"
+#include "sim/trajectory_recorder.h"
 #include "sim_test_cases.h"
 
 namespace {
 
-// Keeps θ̃ at every stride-th step (test only: the engine itself stores nothing).
-struct GridSampler {
-  int stride = 1;
-  long count = 0;
-  std::vector<double> t, err;
-  void operator()(const esv::StepView& s) {
-    if (count++ % stride) return;
-    t.push_back(s.t);
-    err.insert(err.end(), s.theta_err.begin(), s.theta_err.end());
-  }
-};
-
-GridSampler run_at(const esv::CampaignSpec& spec, int steps_per_period, int stride) {
+// θ̃ at the times D_M + m·spacing, from a run at the given steps per period.
+esv::ErrorTrace run_at(const esv::CampaignSpec& spec, int steps_per_period, double spacing) {
   esv::CampaignSpec s = spec;
   s.simulation.steps_per_period = steps_per_period;
   const esv::LoopSpec loop = esv::make_loop_spec(s, *s.algorithm.epsilon);
-  GridSampler g;
-  g.stride = stride;
+  esv::ErrorTrace g;
+  g.origin = esv::estimator_start(loop);
+  g.spacing = spacing;
   const auto r = esv::simulate(loop, esv::nominal_case(s), g);
   REQUIRE(r.status == esv::SimStatus::Completed);
   return g;
 }
 
-double max_diff(const GridSampler& a, const GridSampler& b) {
+double max_diff(const esv::ErrorTrace& a, const esv::ErrorTrace& b) {
   REQUIRE(a.t.size() == b.t.size());
-  double m = 0;
-  for (std::size_t i = 0; i < a.t.size(); ++i) REQUIRE(a.t[i] == b.t[i]);
-  for (std::size_t i = 0; i < a.err.size(); ++i) m = std::max(m, std::abs(a.err[i] - b.err[i]));
-  return m;
+  REQUIRE(a.t.size() > 100);
+  const auto d = esv::compare_traces(a, b, a.spacing);
+  REQUIRE(d.matched == a.t.size());
+  return d.max_abs;
 }
 
 }  // namespace
 
 TEST_CASE("continuous loop: observed order >= 3.5 on Example 3.2 by step halving", "[sim]") {
   const auto spec = esv::test::example_3_2(200.0);
-  const auto g8 = run_at(spec, 8, 1);
-  const auto g16 = run_at(spec, 16, 2);
-  const auto g32 = run_at(spec, 32, 4);
-  const auto g64 = run_at(spec, 64, 8);
+  const double coarse_dt = 0.25 / (2 * 8);  // n = 2, 8 steps per fastest period
+  const auto g8 = run_at(spec, 8, coarse_dt);
+  const auto g16 = run_at(spec, 16, coarse_dt);
+  const auto g32 = run_at(spec, 32, coarse_dt);
+  const auto g64 = run_at(spec, 64, coarse_dt);
   const double e1 = max_diff(g8, g16), e2 = max_diff(g16, g32), e3 = max_diff(g32, g64);
   const double p1 = std::log2(e1 / e2), p2 = std::log2(e2 / e3);
   INFO("errors " << e1 << " " << e2 << " " << e3 << " orders " << p1 << " " << p2);
   CHECK(p1 >= 3.5);
   CHECK(p2 >= 3.5);
   CHECK(e3 < 1e-9);
+}
+
+TEST_CASE("continuous loop: order >= 3.5 with a strong gain (kinks at the first breakpoints)",
+          "[sim]") {
+  // Gain 10x the paper's on Example 3.1 (Corollary 2): the kink where τ(t) passes D_M is large
+  // enough that an unsplit step would cap the observed order near 1-2.
+  auto spec = esv::test::example_3_1(40.0);
+  spec.algorithm.gains(0) = -0.03;
+  const double coarse_dt = 0.74 / 16;
+  const auto g8 = run_at(spec, 16, coarse_dt);
+  const auto g16 = run_at(spec, 32, coarse_dt);
+  const auto g32 = run_at(spec, 64, coarse_dt);
+  const double e1 = max_diff(g8, g16), e2 = max_diff(g16, g32);
+  INFO("errors " << e1 << " " << e2 << " order " << std::log2(e1 / e2));
+  CHECK(std::log2(e1 / e2) >= 3.5);
 }

@@ -19,10 +19,18 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
   const double eps = *s.algorithm.epsilon, rho = s.plant.mu * eps, D = s.plant.output_delay;
   const Eigen::VectorXd& din = s.plant.input_delays;
   const Eigen::MatrixXd U = esv::diagonalise(s.plant.H_bar).U;
-  const Eigen::MatrixXd& H = s.plant.H_bar;
+  const Eigen::MatrixXd H = s.simulation.H ? *s.simulation.H : s.plant.H_bar;
   const double DM = din.maxCoeff() + D + rho;
   const double pi = std::acos(-1.0);
-  auto delta_D = [&](double t) { return rho * std::sin(t); };  // the paper's ΔD = ρ sin t
+  const auto& prof = s.simulation.delay;
+  REQUIRE((prof.kind == esv::DelayProfileKind::Sine || prof.kind == esv::DelayProfileKind::Constant));
+  auto delta_D = [&](double t) {
+    return prof.kind == esv::DelayProfileKind::Constant
+               ? rho * prof.amplitude
+               : rho * prof.amplitude * std::sin(prof.nu * t + prof.phi);
+  };
+  // Corollary 2: S(t) = a sin(ω(t + D^in + D)).
+  const double shift = s.guarantee.theorem == esv::Theorem::Corollary2 ? din(0) + D : 0.0;
   std::vector<Eigen::VectorXd> hist;  // θ̂ at D_M + k dt
   hist.push_back(s.simulation.theta_hat0);
   auto theta_hat = [&](double tau) -> Eigen::VectorXd {
@@ -36,7 +44,7 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
   auto y_at = [&](double tau) {  // y(τ) = Q(θ(τ - D - ΔD(τ)))
     const double r = tau - D - delta_D(tau);
     Eigen::VectorXd S(n);
-    for (int i = 0; i < n; ++i) S(i) = s.algorithm.amplitudes(i) * std::sin(2 * pi * (i + 1) * r / eps);
+    for (int i = 0; i < n; ++i) S(i) = s.algorithm.amplitudes(i) * std::sin(2 * pi * (i + 1) * (r + shift) / eps);
     const Eigen::VectorXd e = theta_hat(r) + U.transpose() * S - s.simulation.theta_star;
     return s.simulation.Q_star + 0.5 * e.dot(H * e);
   };
@@ -64,22 +72,24 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
 
 }  // namespace
 
-TEST_CASE("continuous loop agrees with an independent plain reference (Example 3.2)", "[sim]") {
-  const double t_end = 20.0;
-  auto spec = esv::test::example_3_2(t_end);
-  const double eps = 0.25, out_dt = eps / 4;
-  spec.simulation.dt = eps / 256;  // fast integrator at 4x the default step: error ~1e-12
+namespace {
+// Runs the fast integrator at `dt` and the reference (Richardson from h, 2h) and compares θ̃
+// every out_dt. The fast error at its step is ~1e-12; the plain scheme's own error ~1e-9.
+void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double t_end) {
+  const int n = static_cast<int>(spec.algorithm.gains.size());
+  const double eps = *spec.algorithm.epsilon, out_dt = eps / 4;
+  spec.simulation.horizon = t_end;
+  spec.simulation.dt = dt;
   const esv::LoopSpec loop = esv::make_loop_spec(spec, eps);
   const double DM = esv::estimator_start(loop);
   std::vector<Eigen::VectorXd> fast;
   auto keep = [&](const esv::StepView& v) {
     const double x = (v.t - DM) / out_dt;
     if (v.t >= DM && std::abs(x - std::round(x)) < 1e-9)
-      fast.push_back(Eigen::Map<const Eigen::VectorXd>(v.theta_err.data(), 2));
+      fast.push_back(Eigen::Map<const Eigen::VectorXd>(v.theta_err.data(), n));
   };
   REQUIRE(esv::simulate(loop, esv::nominal_case(spec), keep).status ==
           esv::SimStatus::Completed);
-  const double h = eps / 2048;
   const auto coarse = reference(spec, 2 * h, out_dt, t_end);
   const auto fine = reference(spec, h, out_dt, t_end);
   REQUIRE(fast.size() == fine.size());
@@ -92,7 +102,30 @@ TEST_CASE("continuous loop agrees with an independent plain reference (Example 3
   }
   INFO("reference self-correction " << richardson_gap << ", |fast - reference| " << diff
                                     << ", largest change of θ̃ " << moved);
-  CHECK(moved > 1e-3);                   // the comparison is over a trajectory that moves
-  CHECK(diff < 1e-10);                   // agreement far below any bound
-  CHECK(diff < 0.01 * richardson_gap);   // and far below the plain scheme's own error
+  CHECK(moved > 1e-3);                  // the comparison is over a trajectory that moves
+  CHECK(diff < 1e-10);                  // agreement far below any bound
+  // ... and well below the plain scheme's own error. (Its Richardson residual is limited by the
+  // DDE kinks, which it does not treat: ~1e-11..1e-10 here, while the fast integrator's own
+  // step-halving differences are ~1e-13, see test_sim_continuous.)
+  CHECK(diff < 0.05 * richardson_gap);
+}
+}  // namespace
+
+TEST_CASE("continuous loop agrees with an independent plain reference (Example 3.2)", "[sim]") {
+  // ΔD = ρ sin t, small ω_1 ρ: the rotation fast paths.
+  compare_with_reference(esv::test::example_3_2(), 0.25 / 256, 0.25 / 2048, 20.0);
+}
+
+TEST_CASE("continuous loop agrees with the reference on its generic paths", "[sim]") {
+  // μ = .05 makes ω_1 ρ > 0.1 (full sine for S(τ)); a constant ΔD takes the generic profile path.
+  auto s = esv::test::example_3_2();
+  s.plant.mu = 0.05;
+  s.simulation.delay.kind = esv::DelayProfileKind::Constant;
+  s.simulation.delay.amplitude = -0.7;
+  compare_with_reference(s, 0.25 / 256, 0.25 / 2048, 20.0);
+}
+
+TEST_CASE("continuous loop agrees with the reference: Corollary 2's phase shift (Ex 3.1)",
+          "[sim]") {
+  compare_with_reference(esv::test::example_3_1(), 0.74 / 256, 0.74 / 2048, 20.0);
 }

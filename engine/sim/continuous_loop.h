@@ -10,8 +10,10 @@
 #pragma once
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "core/delay_profile.h"
 #include "core/dither.h"
@@ -37,6 +39,7 @@ class ContinuousLoop {
     // Corollary 2's phase shift S(t) = a sin(ω(t + D^in + D)), in turns of ω_1.
     shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
     out_profile_ = profile;
+    break_profile_ = profile;
     for (int j = 0; j < N; ++j) {
       profile_[j] = profile;
       d_in_[j] = loop.input_delays(j);
@@ -100,6 +103,12 @@ class ContinuousLoop {
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
 
+    // First-generation breakpoints (DDE): where τ_j(t) passes D_M, dθ̂(τ_j)/dt jumps from 0, so
+    // dθ̂/dt has a kink; Simpson across it costs orders. Those steps are split at the kink.
+    Breakpoint breaks[N];
+    const int n_breaks = find_breakpoints(breaks, k_end);
+    int next_break = 0;
+
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
@@ -113,9 +122,13 @@ class ContinuousLoop {
         }
       }
       const double t1 = origin_ + (xk + 1.0) * dt_;
+      if (next_break < n_breaks && breaks[next_break].k == k) [[unlikely]] {
+        split_step(k, breaks, n_breaks, next_break, f0, f1, theta);
+      } else {
+        for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+      }
       double norm2 = 0.0;
       for (int i = 0; i < N; ++i) {
-        theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
       }
@@ -237,6 +250,89 @@ class ContinuousLoop {
     }
   }
 
+  struct Breakpoint {
+    std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
+    double t;
+  };
+
+  // g_j(t) = τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in).
+  double crossing(int j, double t) { return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_; }
+
+  // The first time each channel's read-back τ_j passes D_M (strictly inside a step), by
+  // bisection to rounding. Sorted by time. Later crossings (a ΔD that moves faster than time
+  // itself, e.g. a switching jump) are not split: there the audit is what tells the error.
+  int find_breakpoints(Breakpoint* out, std::int64_t k_end) {
+    int nb = 0;
+    const double reach = out_profile_.bound();
+    for (int j = 0; j < N; ++j) {
+      auto k = std::max<std::int64_t>(
+          0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
+      const auto k_stop = std::min<std::int64_t>(
+          k_end, static_cast<std::int64_t>(std::ceil((d_bar_[j] + reach) * inv_dt_)) + 2);
+      for (; k < k_stop; ++k) {
+        const double ta = origin_ + static_cast<double>(k) * dt_;
+        const double tb = origin_ + static_cast<double>(k + 1) * dt_;
+        if (crossing(j, tb) < 0.0) continue;
+        if (crossing(j, ta) >= 0.0) break;  // crossed exactly at a node: no kink inside
+        double lo = ta, hi = tb;
+        for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (crossing(j, mid) < 0.0 ? lo : hi) = mid;
+        }
+        const double tc = 0.5 * (lo + hi);
+        if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc};
+        break;
+      }
+    }
+    nb = std::min(nb, N);
+    for (int a = 1; a < nb && a < N; ++a)  // insertion sort by time (nb <= N is tiny)
+      for (int b = a; b > 0 && b < N && out[b].t < out[b - 1].t; --b) std::swap(out[b], out[b - 1]);
+    return nb;
+  }
+
+  // Step k split at its breakpoints: composite Simpson on the smooth pieces; f at the interior
+  // points by the direct (non-rotor) right-hand side.
+  void split_step(std::int64_t k, const Breakpoint* breaks, int n_breaks, int& next,
+                  const double* f_start, const double* f_end, double* theta) {
+    double a = origin_ + static_cast<double>(k) * dt_;
+    double fa[N], fb[N], fmid[N];
+    for (int i = 0; i < N; ++i) fa[i] = f_start[i];
+    const double t_end = origin_ + static_cast<double>(k + 1) * dt_;
+    while (true) {
+      const bool last = !(next < n_breaks && breaks[next].k == k);
+      const double b = last ? t_end : breaks[next].t;
+      if (last) {
+        for (int i = 0; i < N; ++i) fb[i] = f_end[i];
+      } else {
+        rhs_direct(b, fb);
+        ++next;
+      }
+      rhs_direct(0.5 * (a + b), fmid);
+      const double w = (b - a) / 6.0;
+      for (int i = 0; i < N; ++i) theta[i] += w * (fa[i] + 4.0 * fmid[i] + fb[i]);
+      if (last) return;
+      a = b;
+      for (int i = 0; i < N; ++i) fa[i] = fb[i];
+    }
+  }
+
+  // dθ̂/dt at any t, plainly (full sines, no rotors): for the split steps.
+  void rhs_direct(double t, double* f) {
+    double sw, cw, dm[N], v[N];
+    sincos_turns(t * inv_eps_, sw, cw);
+    harmonics_sin<N>(sw, cw, dm);
+    const double x = (t - origin_) * inv_dt_;
+    for (int j = 0; j < N; ++j) {
+      const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
+      v[j] = k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
+    }
+    for (int i = 0; i < N; ++i) {
+      double acc = 0.0;
+      for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];
+      f[i] = acc;
+    }
+  }
+
   template <class... Obs>
   void emit(double t, double x, const double* theta, bool want_y, Obs&... obs) {
     double err[N], verr[N];
@@ -263,6 +359,7 @@ class ContinuousLoop {
   double Ua_[N][N];  // U_[j][i] · a_j: U^T S with the amplitudes folded in
   DelayProfile profile_[N];  // one per channel: each has its own switching cache
   DelayProfile out_profile_;
+  DelayProfile break_profile_;  // for breakpoints and split steps
   Rotor demod_;
   Rotor profile_rotor_[N];
   bool sine_profile_ = false;
