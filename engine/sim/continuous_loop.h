@@ -10,8 +10,10 @@
 #pragma once
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "core/delay_profile.h"
 #include "core/dither.h"
@@ -37,6 +39,7 @@ class ContinuousLoop {
     // Corollary 2's phase shift S(t) = a sin(ω(t + D^in + D)), in turns of ω_1.
     shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
     out_profile_ = profile;
+    break_profile_ = profile;
     for (int j = 0; j < N; ++j) {
       profile_[j] = profile;
       d_in_[j] = loop.input_delays(j);
@@ -47,10 +50,23 @@ class ContinuousLoop {
       theta_hat0_[j] = c.theta_hat0(j);
       for (int i = 0; i < N; ++i) {
         U_[j][i] = loop.U(j, i);
+        Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
         H_[j][i] = c.H(j, i);
       }
     }
     output_delay_ = loop.output_delay;
+    // Stage times lie on the half-step grid t_m = D_M + m·dt/2: the demodulation sine and a sine
+    // ΔD profile are stepped by rotation there (rhs is called with consecutive m).
+    const double half = 0.5 * loop.dt;
+    demod_.start(origin_ * inv_eps_, half * inv_eps_);
+    sine_profile_ = profile.kind() == DelayProfileKind::Sine;
+    for (int j = 0; j < N; ++j)
+      profile_rotor_[j].start(profile.nu_turns() * (origin_ - d_in_[j]) + profile.phi_turns(),
+                              profile.nu_turns() * half);
+    profile_level_ = profile.level();
+    small_delta_ = kTwoPi * profile.bound() * inv_eps_ <= 0.1;
+    for (int j = 0; j < N; ++j)
+      sincos_turns(shift_turns_ - d_bar_[j] * inv_eps_, lag_sin_[j], lag_cos_[j]);
   }
 
   template <class... Obs>
@@ -78,19 +94,41 @@ class ContinuousLoop {
 
     double theta[N], f0[N], fm[N], f1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
-    rhs(origin_, 0.0, f0);  // right limit at D_M: the estimator is on
+    {
+      const std::int64_t m0[1] = {0};
+      double f00[1][N];
+      rhs<1>(m0, f00);  // right limit at D_M: the estimator is on
+      for (int i = 0; i < N; ++i) f0[i] = f00[0][i];
+    }
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
+
+    // First-generation breakpoints (DDE): where τ_j(t) passes D_M, dθ̂(τ_j)/dt jumps from 0, so
+    // dθ̂/dt has a kink; Simpson across it costs orders. Those steps are split at the kink.
+    Breakpoint breaks[N];
+    const int n_breaks = find_breakpoints(breaks, k_end);
+    int next_break = 0;
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
-      rhs(origin_ + (xk + 0.5) * dt_, xk + 0.5, fm);
+      {
+        const std::int64_t ms[2] = {2 * k + 1, 2 * k + 2};  // midpoint and end of the step
+        double fs[2][N];
+        rhs<2>(ms, fs);
+        for (int i = 0; i < N; ++i) {
+          fm[i] = fs[0][i];
+          f1[i] = fs[1][i];
+        }
+      }
       const double t1 = origin_ + (xk + 1.0) * dt_;
-      rhs(t1, xk + 1.0, f1);
+      if (next_break < n_breaks && breaks[next_break].k == k) [[unlikely]] {
+        split_step(k, breaks, n_breaks, next_break, f0, f1, theta);
+      } else {
+        for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+      }
       double norm2 = 0.0;
       for (int i = 0; i < N; ++i) {
-        theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
       }
@@ -113,7 +151,7 @@ class ContinuousLoop {
 
  private:
   // y at a time τ whose history coordinate is x_tau = (τ - D_M)/dt.
-  double output_at(double tau, double x_tau) const {
+  [[gnu::always_inline]] inline double output_at(double tau, double x_tau) const {
     double th[N], s[N];
     history_.at(x_tau, th);
     double s1, c1;
@@ -135,20 +173,163 @@ class ContinuousLoop {
     return Q_star_ + 0.5 * q;
   }
 
-  // dθ̂/dt at t (x = (t - D_M)/dt): channel j demodulates the output measured D_j^in ago,
-  // whose output delay D + ΔD is taken at that measurement time (THEORY.md §1a).
-  void rhs(double t, double x, double* f) {
-    double sw, cw, m[N], v[N];
-    sincos_turns(t * inv_eps_, sw, cw);
-    harmonics_sin<N>(sw, cw, m);
+  // dθ̂/dt at S half-step grid points t = D_M + m·dt/2. Channel j demodulates the output
+  // measured D_j^in ago, whose output delay D + ΔD is taken at that measurement time (§1a).
+  // Written as L = S·N independent lanes (stage, channel) so the compiler can interleave or
+  // vectorise them: the work is latency-bound otherwise.
+  template <int S>
+  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[N]) {
+    constexpr int L = S * N;
+    double t[S], x[S], dm[S][N];
+    for (int s = 0; s < S; ++s) {
+      x[s] = 0.5 * static_cast<double>(ms[s]);
+      t[s] = origin_ + x[s] * dt_;
+      demod_.at(ms[s], sw_[s], cw_[s]);
+      harmonics_sin<N>(sw_[s], cw_[s], dm[s]);  // sin(ω_j t)
+    }
+    double dd[L];
+    for (int j = 0; j < N; ++j)
+      for (int s = 0; s < S; ++s) {
+        if (sine_profile_) {
+          double ps, pc;
+          profile_rotor_[j].at(ms[s], ps, pc);
+          dd[s * N + j] = profile_level_ * ps;  // ρA sin(ν(t - D_j^in) + φ)
+        } else {
+          dd[s * N + j] = profile_[j](t[s] - d_in_[j]);
+        }
+      }
+    double tau[L], th[L][N];
+    for (int l = 0; l < L; ++l) {
+      const int s = l / N, j = l % N;
+      const double delay = d_bar_[j] + dd[l];
+      tau[l] = t[s] - delay;
+      history_.at(x[s] - delay * inv_dt_, th[l]);  // θ̂(τ)
+    }
+    // sin(ω_1 τ), τ = t - D̄_j - ΔD: while |ω_1 ΔD| <= 0.1, rotate sin(ω_1 t) (already known)
+    // by the constant -ω_1 D̄_j and the small angle -ω_1 ΔD instead of a full sine.
+    double sn[L], cs[L];
+    if (small_delta_) {
+      for (int l = 0; l < L; ++l) {
+        const int s = l / N, j = l % N;
+        const double sa = sw_[s] * lag_cos_[j] + cw_[s] * lag_sin_[j];
+        const double ca = cw_[s] * lag_cos_[j] - sw_[s] * lag_sin_[j];
+        double sb, cb;
+        sincos_small(-kTwoPi * inv_eps_ * dd[l], sb, cb);
+        sn[l] = sa * cb + ca * sb;
+        cs[l] = ca * cb - sa * sb;
+      }
+    } else {
+      for (int l = 0; l < L; ++l) sincos_turns(tau[l] * inv_eps_ + shift_turns_, sn[l], cs[l]);
+    }
+    double y[L];
+    for (int l = 0; l < L; ++l) {
+      double sd[N];
+      harmonics_sin<N>(sn[l], cs[l], sd);  // sin(ω_i τ)
+      double e[N];
+      for (int i = 0; i < N; ++i) {
+        double v = th[l][i] - theta_star_[i];
+        for (int j = 0; j < N; ++j) v += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
+        e[i] = v;
+      }
+      double q = 0.0;
+      for (int i = 0; i < N; ++i) {
+        double hi = 0.0;
+        for (int j = 0; j < N; ++j) hi += H_[i][j] * e[j];
+        q += e[i] * hi;
+      }
+      y[l] = Q_star_ + 0.5 * q;
+    }
+    for (int s = 0; s < S; ++s) {
+      double v[N];
+      for (int j = 0; j < N; ++j) v[j] = k_M_[j] * dm[s][j] * y[s * N + j];
+      for (int i = 0; i < N; ++i) {
+        double acc = 0.0;
+        for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];  // U^T v
+        f[s][i] = acc;
+      }
+    }
+  }
+
+  struct Breakpoint {
+    std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
+    double t;
+  };
+
+  // g_j(t) = τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in).
+  double crossing(int j, double t) { return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_; }
+
+  // The first time each channel's read-back τ_j passes D_M (strictly inside a step), by
+  // bisection to rounding. Sorted by time. Later crossings (a ΔD that moves faster than time
+  // itself, e.g. a switching jump) are not split: there the audit is what tells the error.
+  int find_breakpoints(Breakpoint* out, std::int64_t k_end) {
+    int nb = 0;
+    const double reach = out_profile_.bound();
     for (int j = 0; j < N; ++j) {
-      const double delay = d_bar_[j] + profile_[j](t - d_in_[j]);
-      v[j] = k_M_[j] * m[j] * output_at(t - delay, x - delay * inv_dt_);
+      auto k = std::max<std::int64_t>(
+          0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
+      const auto k_stop = std::min<std::int64_t>(
+          k_end, static_cast<std::int64_t>(std::ceil((d_bar_[j] + reach) * inv_dt_)) + 2);
+      for (; k < k_stop; ++k) {
+        const double ta = origin_ + static_cast<double>(k) * dt_;
+        const double tb = origin_ + static_cast<double>(k + 1) * dt_;
+        if (crossing(j, tb) < 0.0) continue;
+        if (crossing(j, ta) >= 0.0) break;  // crossed exactly at a node: no kink inside
+        double lo = ta, hi = tb;
+        for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (crossing(j, mid) < 0.0 ? lo : hi) = mid;
+        }
+        const double tc = 0.5 * (lo + hi);
+        if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc};
+        break;
+      }
+    }
+    nb = std::min(nb, N);
+    for (int a = 1; a < nb && a < N; ++a)  // insertion sort by time (nb <= N is tiny)
+      for (int b = a; b > 0 && b < N && out[b].t < out[b - 1].t; --b) std::swap(out[b], out[b - 1]);
+    return nb;
+  }
+
+  // Step k split at its breakpoints: composite Simpson on the smooth pieces; f at the interior
+  // points by the direct (non-rotor) right-hand side.
+  void split_step(std::int64_t k, const Breakpoint* breaks, int n_breaks, int& next,
+                  const double* f_start, const double* f_end, double* theta) {
+    double a = origin_ + static_cast<double>(k) * dt_;
+    double fa[N], fb[N], fmid[N];
+    for (int i = 0; i < N; ++i) fa[i] = f_start[i];
+    const double t_end = origin_ + static_cast<double>(k + 1) * dt_;
+    while (true) {
+      const bool last = !(next < n_breaks && breaks[next].k == k);
+      const double b = last ? t_end : breaks[next].t;
+      if (last) {
+        for (int i = 0; i < N; ++i) fb[i] = f_end[i];
+      } else {
+        rhs_direct(b, fb);
+        ++next;
+      }
+      rhs_direct(0.5 * (a + b), fmid);
+      const double w = (b - a) / 6.0;
+      for (int i = 0; i < N; ++i) theta[i] += w * (fa[i] + 4.0 * fmid[i] + fb[i]);
+      if (last) return;
+      a = b;
+      for (int i = 0; i < N; ++i) fa[i] = fb[i];
+    }
+  }
+
+  // dθ̂/dt at any t, plainly (full sines, no rotors): for the split steps.
+  void rhs_direct(double t, double* f) {
+    double sw, cw, dm[N], v[N];
+    sincos_turns(t * inv_eps_, sw, cw);
+    harmonics_sin<N>(sw, cw, dm);
+    const double x = (t - origin_) * inv_dt_;
+    for (int j = 0; j < N; ++j) {
+      const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
+      v[j] = k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
     }
     for (int i = 0; i < N; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < N; ++j) s += U_[j][i] * v[j];  // U^T v
-      f[i] = s;
+      double acc = 0.0;
+      for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];
+      f[i] = acc;
     }
   }
 
@@ -175,8 +356,18 @@ class ContinuousLoop {
   double shift_turns_ = 0.0, output_delay_ = 0.0;
   double d_in_[N], d_bar_[N], a_[N], k_M_[N], theta_star_[N], theta_hat0_[N];
   double U_[N][N], H_[N][N];
+  double Ua_[N][N];  // U_[j][i] · a_j: U^T S with the amplitudes folded in
   DelayProfile profile_[N];  // one per channel: each has its own switching cache
   DelayProfile out_profile_;
+  DelayProfile break_profile_;  // for breakpoints and split steps
+  Rotor demod_;
+  Rotor profile_rotor_[N];
+  bool sine_profile_ = false;
+  bool small_delta_ = false;
+  double lag_sin_[N], lag_cos_[N];  // sin, cos of ω_1 (shift - D̄_j)
+  double sw_[2], cw_[2];            // sin, cos of ω_1 t at the stages being evaluated
+  static constexpr double kTwoPi = 6.283185307179586476925;
+  double profile_level_ = 0.0;
   HistoryBuffer<N> history_;
 };
 
