@@ -1,15 +1,158 @@
-// PLACEHOLDER until its issue lands: registers `esv regress` and refuses to run.
+// `esv regress [--campaigns DIR] [--baselines DIR] [--update-baselines] [--out DIR] [--threads N]`:
+// the CI conservatism regression (issue 4). Runs every campaign DIR/*.toml into a fresh results
+// folder OUT/<name>, then compares its analytic figures and conservatism statistics with
+// BASELINES/<name>.json (engine/regress/baseline.h; tolerances in campaigns/ci/README.md).
+// Exit status: 0 all within tolerance, 1 a violation, divergence, missing baseline or drift,
+// 2 bad input (a campaign error, an unreadable baseline), 130 SIGINT.
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "cli/commands.h"
+#include "core/input_error.h"
+#include "io/campaign_file.h"
+#include "mc/evaluate_case.h"
+#include "mc/runner.h"
+#include "regress/baseline.h"
 
 namespace esv::cli {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RegressOptions {
+  std::string campaigns = "campaigns/ci";
+  std::string baselines = "results/baselines";
+  std::string out = "results/regress";
+  bool update = false;
+  int threads = 0;
+};
+
+std::vector<std::string> campaign_files(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir, "--campaigns", "is not a folder");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(dir, "--campaigns", "holds no *.toml campaign");
+  return files;
+}
+
+nlohmann::json read_baseline(const std::string& path) {
+  std::ifstream in(path);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, "baseline", std::string("is not valid JSON: ") + e.what());
+  }
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  if (!out) throw InputError(path, "--baselines", "cannot be written");
+}
+
+}  // namespace
+
 void add_regress_command(CLI::App& app, int& exit_status) {
-  auto* cmd = app.add_subcommand("regress", "(not yet available)");
-  cmd->callback([&exit_status] {
-    fmt::print(stderr, "esv regress: not yet available\n");
-    exit_status = 2;
+  auto opt = std::make_shared<RegressOptions>();
+  auto* cmd = app.add_subcommand(
+      "regress", "CI conservatism regression: run campaigns, compare with committed baselines");
+  cmd->add_option("--campaigns", opt->campaigns, "folder of campaign files (default campaigns/ci)");
+  cmd->add_option("--baselines", opt->baselines,
+                  "folder of <name>.json baselines (default results/baselines)");
+  cmd->add_flag("--update-baselines", opt->update,
+                "rewrite the baselines from this run (refused for a campaign that fails its checks)");
+  cmd->add_option("--out", opt->out, "results folders go to OUT/<name> (default results/regress)");
+  cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->callback([opt, &exit_status] {
+    const regress::Tolerances tol;
+    // Every campaign is read and prepared before any simulation, so bad input stops at once.
+    std::vector<CampaignContext> contexts;
+    for (const auto& file : campaign_files(opt->campaigns)) {
+      const CampaignSpec spec = load_campaign(file);
+      if (spec.sampling.cases <= 0)
+        throw InputError(file, "sampling.cases", "must be > 0 to run a campaign");
+      contexts.push_back(prepare_campaign(spec));
+    }
+    if (!opt->update && !fs::is_directory(opt->baselines))
+      throw InputError(opt->baselines, "--baselines", "is not a folder (create it with --update-baselines)");
+    if (opt->update) fs::create_directories(opt->baselines);
+
+    bool failed = false;
+    std::string tables;
+    for (const auto& ctx : contexts) {
+      const CampaignSpec& spec = ctx.spec;
+      RunOptions o;
+      o.out_dir = (fs::path(opt->out) / spec.name).string();
+      fs::remove_all(o.out_dir);  // a fresh results folder every time
+      o.epsilon = ctx.guarantee.epsilon;
+      o.threads = opt->threads;
+      o.force = true;
+      o.progress = ProgressMode::Never;
+      const RunReport rep = run_campaign(
+          spec, {0, spec.sampling.cases}, [&ctx](const Case& c) { return evaluate_case(ctx, c); },
+          o);
+      if (rep.interrupted) {
+        fmt::print("{}: interrupted\n", spec.name);
+        exit_status = 130;
+        return;
+      }
+      const nlohmann::json current =
+          regress::make_baseline(spec.name, ctx.guarantee, rep.summary.at("statistics"));
+      write_json((fs::path(o.out_dir) / "baseline_now.json").string(), current);
+      const std::string path = (fs::path(opt->baselines) / (spec.name + ".json")).string();
+      std::vector<regress::Difference> diffs;
+      std::string action;
+      if (opt->update) {
+        diffs = regress::run_failures(current);
+        if (diffs.empty()) {
+          write_json(path, current);
+          action = "baseline written to " + path;
+        } else {
+          action = "baseline NOT written (the run fails its checks)";
+        }
+      } else if (!fs::exists(path)) {
+        regress::Difference d;
+        d.figure = "baseline";
+        d.baseline = "-";
+        d.current = "-";
+        d.relative = NAN;
+        d.verdict = regress::Verdict::Fail;
+        d.why = "no " + path + ": run esv regress --update-baselines";
+        diffs = regress::run_failures(current);
+        diffs.push_back(d);
+      } else {
+        diffs = regress::compare_baseline(read_baseline(path), current, tol);
+      }
+      const bool bad = regress::any_failure(diffs);
+      failed = failed || bad;
+      const auto changed = std::count_if(diffs.begin(), diffs.end(), [](const auto& d) {
+        return d.verdict != regress::Verdict::Same;
+      });
+      fmt::print("{:<28} {:>6} cases {:>7.1f} s  {}  {}\n", spec.name, rep.summary.at("statistics").at("cases").get<std::int64_t>(),
+                 rep.wall_seconds, bad ? "FAIL" : "ok  ",
+                 !action.empty() ? action
+                                 : changed == 0 ? std::string("identical to the baseline")
+                                                : fmt::format("{} figure(s) differ", changed));
+      tables += regress::format_differences(spec.name, diffs);
+    }
+    if (!tables.empty())
+      fmt::print("\nDifferences (analytic figures: {:g} relative; conservatism statistics: {:g} "
+                 "relative; counts: exact)\n{}",
+                 tol.analytic_rel, tol.statistic_rel, tables);
+    fmt::print("esv regress: {}\n", failed ? "FAIL" : "ok");
+    exit_status = failed ? 1 : 0;
   });
 }
 
