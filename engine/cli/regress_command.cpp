@@ -32,12 +32,15 @@ struct RegressOptions {
   std::string out = "results/regress";
   bool update = false;
   int threads = 0;
+  double statistic_tolerance = 0;  // 0: Tolerances' default
 };
 
+// DIR/*.toml in name order, or DIR itself when it is one campaign file (one ctest test each).
 std::vector<std::string> campaign_files(const std::string& dir) {
   std::error_code ec;
+  if (fs::is_regular_file(dir, ec) && fs::path(dir).extension() == ".toml") return {dir};
   if (!fs::is_directory(dir, ec))
-    throw InputError(dir, "--campaigns", "is not a folder");
+    throw InputError(dir, "--campaigns", "is neither a folder nor a .toml campaign file");
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path().string());
@@ -67,7 +70,8 @@ void add_regress_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<RegressOptions>();
   auto* cmd = app.add_subcommand(
       "regress", "CI conservatism regression: run campaigns, compare with committed baselines");
-  cmd->add_option("--campaigns", opt->campaigns, "folder of campaign files (default campaigns/ci)");
+  cmd->add_option("--campaigns", opt->campaigns,
+                  "folder of campaign files, or one campaign file (default campaigns/ci)");
   cmd->add_option("--baselines", opt->baselines,
                   "folder of <name>.json baselines (default results/baselines)");
   cmd->add_flag("--update-baselines", opt->update,
@@ -75,8 +79,13 @@ void add_regress_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", opt->out, "results folders go to OUT/<name> (default results/regress)");
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
       ->check(CLI::Range(0, 1024));
+  cmd->add_option("--statistic-tolerance", opt->statistic_tolerance,
+                  "relative tolerance on the conservatism statistics (default 1e-6, see "
+                  "campaigns/ci/README.md)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([opt, &exit_status] {
-    const regress::Tolerances tol;
+    regress::Tolerances tol;
+    if (opt->statistic_tolerance > 0) tol.statistic_rel = opt->statistic_tolerance;
     // Every campaign is read and prepared before any simulation, so bad input stops at once.
     std::vector<CampaignContext> contexts;
     for (const auto& file : campaign_files(opt->campaigns)) {

@@ -23,7 +23,7 @@ namespace esv::regress {
 
 struct Tolerances {
   double analytic_rel = 1e-9;
-  double statistic_rel = 1e-4;
+  double statistic_rel = 1e-6;
 };
 
 // The baseline of one campaign from its guarantee and its run's summary.json "statistics".
