@@ -18,3 +18,13 @@ foreach(script ${ESV_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:esv> ${PROJECT_SOURCE_DIR}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Conservatism regression (issue 4): one ctest test per CI campaign, `esv regress` against the
+# committed results/baselines/<name>.json (campaigns/ci/README.md).
+file(GLOB ESV_CI_CAMPAIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/campaigns/ci/*.toml)
+foreach(campaign ${ESV_CI_CAMPAIGNS})
+  get_filename_component(name ${campaign} NAME_WE)
+  add_test(NAME regress.${name}
+           COMMAND esv regress --campaigns ${campaign} --baselines ${PROJECT_SOURCE_DIR}/results/baselines
+                   --out ${CMAKE_BINARY_DIR}/regress --threads 2
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
