@@ -10,8 +10,8 @@
 
 namespace {
 
-using nlohmann::json;
 using esv::regress::Verdict;
+using nlohmann::json;
 
 json quantiles(double lo, double mid, double hi) {
   json q = json::array();
@@ -25,7 +25,10 @@ json quantiles(double lo, double mid, double hi) {
 json statistics(int n) {
   json s;
   s["cases"] = 20;
-  s["counts"] = {{"pass", 20}, {"violation", 0}, {"diverged", 0}, {"inconclusive", 0},
+  s["counts"] = {{"pass", 20},
+                 {"violation", 0},
+                 {"diverged", 0},
+                 {"inconclusive", 0},
                  {"outside-assumptions", 0}};
   s["worst_ratio"] = quantiles(0.5, 0.9, 0.97);
   json coords = json::array();
@@ -70,8 +73,7 @@ TEST_CASE("an identical run has no difference", "[regress]") {
   CHECK(esv::regress::format_differences("c", d).empty());
 }
 
-TEST_CASE("an analytic figure changed by 1e-6 relative fails; by 1e-12 it is within",
-          "[regress]") {
+TEST_CASE("an analytic figure changed by 1e-6 relative fails; by 1e-12 it is within", "[regress]") {
   const auto g = ci_guarantee();
   const json b = esv::regress::make_baseline("c", g, statistics(2));
   for (const char* key : {"epsilon_star", "epsilon", "D_M"}) {

@@ -74,8 +74,9 @@ void add_regress_command(CLI::App& app, int& exit_status) {
                   "folder of campaign files, or one campaign file (default campaigns/ci)");
   cmd->add_option("--baselines", opt->baselines,
                   "folder of <name>.json baselines (default results/baselines)");
-  cmd->add_flag("--update-baselines", opt->update,
-                "rewrite the baselines from this run (refused for a campaign that fails its checks)");
+  cmd->add_flag(
+      "--update-baselines", opt->update,
+      "rewrite the baselines from this run (refused for a campaign that fails its checks)");
   cmd->add_option("--out", opt->out, "results folders go to OUT/<name> (default results/regress)");
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
       ->check(CLI::Range(0, 1024));
@@ -95,7 +96,8 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       contexts.push_back(prepare_campaign(spec));
     }
     if (!opt->update && !fs::is_directory(opt->baselines))
-      throw InputError(opt->baselines, "--baselines", "is not a folder (create it with --update-baselines)");
+      throw InputError(opt->baselines, "--baselines",
+                       "is not a folder (create it with --update-baselines)");
     if (opt->update) fs::create_directories(opt->baselines);
 
     bool failed = false;
@@ -132,15 +134,9 @@ void add_regress_command(CLI::App& app, int& exit_status) {
           action = "baseline NOT written (the run fails its checks)";
         }
       } else if (!fs::exists(path)) {
-        regress::Difference d;
-        d.figure = "baseline";
-        d.baseline = "-";
-        d.current = "-";
-        d.relative = NAN;
-        d.verdict = regress::Verdict::Fail;
-        d.why = "no " + path + ": run esv regress --update-baselines";
         diffs = regress::run_failures(current);
-        diffs.push_back(d);
+        diffs.push_back(regress::failure("baseline", "-",
+                                         "no " + path + ": run esv regress --update-baselines"));
       } else {
         diffs = regress::compare_baseline(read_baseline(path), current, tol);
       }
@@ -149,17 +145,21 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       const auto changed = std::count_if(diffs.begin(), diffs.end(), [](const auto& d) {
         return d.verdict != regress::Verdict::Same;
       });
-      fmt::print("{:<28} {:>6} cases {:>7.1f} s  {}  {}\n", spec.name, rep.summary.at("statistics").at("cases").get<std::int64_t>(),
-                 rep.wall_seconds, bad ? "FAIL" : "ok  ",
+      fmt::print("{:<28} {:>6} cases {:>7.1f} s  {}  {}\n", spec.name,
+                 rep.summary.at("statistics").at("cases").get<std::int64_t>(), rep.wall_seconds,
+                 bad ? "FAIL" : "ok  ",
                  !action.empty() ? action
-                                 : changed == 0 ? std::string("identical to the baseline")
-                                                : fmt::format("{} figure(s) differ", changed));
+                 : changed == 0  ? std::string("identical to the baseline")
+                                 : fmt::format("{} figure(s) differ", changed));
       tables += regress::format_differences(spec.name, diffs);
+      if (!regress::run_failures(current).empty())
+        fmt::print("  counterexamples: {}/counterexamples/\n", o.out_dir);
     }
     if (!tables.empty())
-      fmt::print("\nDifferences (analytic figures: {:g} relative; conservatism statistics: {:g} "
-                 "relative; counts: exact)\n{}",
-                 tol.analytic_rel, tol.statistic_rel, tables);
+      fmt::print(
+          "\nDifferences (analytic figures: {:g} relative; conservatism statistics: {:g} "
+          "relative; counts: exact)\n{}",
+          tol.analytic_rel, tol.statistic_rel, tables);
     fmt::print("esv regress: {}\n", failed ? "FAIL" : "ok");
     exit_status = failed ? 1 : 0;
   });

@@ -34,7 +34,8 @@ json quantile_values(const json& block) {
 
 // Leaves of a JSON value, in document order, with paths "a.b[1]" (array indices 1-based, like the
 // coordinates of the reports).
-void flatten(const json& v, const std::string& path, std::vector<std::pair<std::string, json>>& out) {
+void flatten(const json& v, const std::string& path,
+             std::vector<std::pair<std::string, json>>& out) {
   if (v.is_object()) {
     for (auto it = v.begin(); it != v.end(); ++it)
       flatten(it.value(), path.empty() ? it.key() : path + "." + it.key(), out);
@@ -76,7 +77,7 @@ Difference compare_value(const std::string& path, const json* base, const json* 
     const double scale = std::max(std::abs(b), std::abs(c));
     d.relative = std::abs(c - b) / scale;
     d.verdict = d.relative <= tol ? Verdict::Within : Verdict::Fail;
-    if (d.verdict == Verdict::Fail) d.why = "beyond tolerance";
+    if (d.verdict == Verdict::Fail) d.why = tol > 0 ? "beyond tolerance" : "changed";
     return d;
   }
   if (*base == *cur) return d;
@@ -91,6 +92,11 @@ std::int64_t count_of(const json& current, const char* key) {
 }
 
 }  // namespace
+
+Difference failure(std::string figure, std::string current, std::string why) {
+  return Difference{std::move(figure), std::string(1, '-'), std::move(current), NAN, 0.0,
+                    Verdict::Fail,     std::move(why)};
+}
 
 json make_baseline(const std::string& campaign, const Guarantee& g, const json& statistics) {
   json b;
@@ -127,15 +133,10 @@ std::vector<Difference> run_failures(const json& current) {
   for (const char* key : {"violation", "diverged"}) {
     const auto k = count_of(current, key);
     if (k == 0) continue;
-    Difference d;
-    d.figure = std::string("counts.") + key;
-    d.baseline = "-";
-    d.current = std::to_string(k);
-    d.relative = NAN;
-    d.verdict = Verdict::Fail;
-    d.why = fmt::format("{} case(s) {} the guarantee", k,
-                        std::string(key) == "violation" ? "violate" : "diverged under");
-    out.push_back(d);
+    out.push_back(
+        failure(std::string("counts.") + key, std::to_string(k),
+                fmt::format("{} case(s) {} the guarantee", k,
+                            std::string(key) == "violation" ? "violate" : "diverged under")));
   }
   return out;
 }
@@ -147,7 +148,8 @@ std::vector<Difference> compare_baseline(const json& baseline, const json& curre
   flatten(baseline, "", b);
   flatten(current, "", c);
   auto find = [](const std::vector<std::pair<std::string, json>>& v, const std::string& key) {
-    const auto it = std::find_if(v.begin(), v.end(), [&key](const auto& e) { return e.first == key; });
+    const auto it =
+        std::find_if(v.begin(), v.end(), [&key](const auto& e) { return e.first == key; });
     return it == v.end() ? nullptr : &it->second;
   };
   for (const auto& [path, value] : b) {
@@ -172,13 +174,13 @@ std::string format_differences(const std::string& campaign, const std::vector<Di
     wb = std::max(wb, d.baseline.size());
     wn = std::max(wn, d.current.size());
   }
-  std::string s = fmt::format("{:<{}}  {:<{}}  {:>{}}  {:>{}}  {:>11}  {:>9}  {}\n", "campaign", wc,
-                              "figure", wf, "baseline", wb, "current", wn, "rel. change",
-                              "tolerance", "verdict");
+  std::string s =
+      fmt::format("{:<{}}  {:<{}}  {:>{}}  {:>{}}  {:>11}  {:>9}  {}\n", "campaign", wc, "figure",
+                  wf, "baseline", wb, "current", wn, "rel. change", "tolerance", "verdict");
   for (const auto& d : diffs) {
     const std::string rel = std::isnan(d.relative) ? "-" : fmt::format("{:.3g}", d.relative);
     const std::string tol = d.tolerance > 0 ? fmt::format("{:.3g}", d.tolerance) : "exact";
-    const std::string verdict = d.verdict == Verdict::Fail ? "FAIL (" + d.why + ")"
+    const std::string verdict = d.verdict == Verdict::Fail     ? "FAIL (" + d.why + ")"
                                 : d.verdict == Verdict::Within ? "ok (within tolerance)"
                                                                : "same";
     s += fmt::format("{:<{}}  {:<{}}  {:>{}}  {:>{}}  {:>11}  {:>9}  {}\n", campaign, wc, d.figure,

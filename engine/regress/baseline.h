@@ -43,6 +43,9 @@ struct Difference {
   std::string why;  // for failures: "beyond tolerance", "missing", "violation", ...
 };
 
+// A failure that is not a comparison of two figures (baseline shown as "-").
+Difference failure(std::string figure, std::string current, std::string why);
+
 // Every figure of `current` against `baseline` (both from make_baseline), plus a failure per
 // violating or diverged case in `current`. Same figures are left out of the list.
 std::vector<Difference> compare_baseline(const nlohmann::json& baseline,
