@@ -1,15 +1,135 @@
-// PLACEHOLDER until its issue lands: registers `esv report` and refuses to run.
+// `esv report DIR [--format md|html] [--campaign FILE] [--case ID] [--python PATH]`: the report of
+// a results folder written by `esv run`. The C++ side re-simulates the traced case (default: the
+// largest envelope ratio) with its envelope, reruns the extreme cases at half the step, and writes
+// DIR/report/report_data.json and a trajectory CSV; scripts/report.py (matplotlib, Agg) then draws
+// the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
+// Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
 #include <fmt/core.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "cli/commands.h"
+#include "core/input_error.h"
+#include "mc/evaluate_case.h"
+#include "report/case_trajectory.h"
+#include "report/report_data.h"
+#include "report/report_inputs.h"
 
 namespace esv::cli {
 
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ReportCommandOptions {
+  std::string dir;
+  std::string format = "md";
+  std::string campaign;
+  long long case_id = -1;
+  std::string python;
+  int buckets = 3000;
+};
+
+// scripts/report.py: $ESV_REPORT_SCRIPT, else the first scripts/report.py in a folder above the
+// executable (build/release/esv -> repo root), else next to this source file's repository.
+std::string find_report_script() {
+  if (const char* env = std::getenv("ESV_REPORT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  for (fs::path p = fs::read_symlink("/proc/self/exe", ec).parent_path(); !ec && !p.empty();
+       p = p.parent_path()) {
+    if (fs::exists(p / "scripts" / "report.py")) return (p / "scripts" / "report.py").string();
+    if (p == p.root_path()) break;
+  }
+  const fs::path here = fs::path(__FILE__).parent_path().parent_path().parent_path();
+  if (fs::exists(here / "scripts" / "report.py")) return (here / "scripts" / "report.py").string();
+  throw InputError("scripts/report.py", "", "plotting script not found; set ESV_REPORT_SCRIPT");
+}
+
+// Runs argv[0] with argv (no shell); returns its exit status, 127 when it could not start.
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+void write_json(const fs::path& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) throw InputError(path.string(), "", "cannot write");
+}
+
+}  // namespace
+
 void add_report_command(CLI::App& app, int& exit_status) {
-  auto* cmd = app.add_subcommand("report", "(not yet available)");
-  cmd->callback([&exit_status] {
-    fmt::print(stderr, "esv report: not yet available\n");
-    exit_status = 2;
+  auto opt = std::make_shared<ReportCommandOptions>();
+  auto* cmd = app.add_subcommand("report", "Report (Markdown or HTML, with plots) of a results "
+                                           "folder written by `esv run`");
+  cmd->add_option("dir", opt->dir, "results folder (summary.json, cases.csv)")->required();
+  cmd->add_option("--format", opt->format, "md or html")->check(CLI::IsMember({"md", "html"}));
+  cmd->add_option("--campaign", opt->campaign,
+                  "campaign file of the run (default: DIR/campaign.toml, summary.json's "
+                  "campaign_file, a counterexample's source_file)");
+  cmd->add_option("--case", opt->case_id, "case to trace (default: largest envelope ratio)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--python", opt->python,
+                  "Python with matplotlib (default: $ESV_PYTHON, else /usr/bin/python3)");
+  cmd->add_option("--buckets", opt->buckets, "time buckets of the trajectory plot")
+      ->check(CLI::Range(10, 1000000));
+  cmd->callback([opt, &exit_status] {
+    const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
+    const CampaignContext ctx = prepare_campaign(in.spec);
+    const CaseResult& traced = case_to_trace(in, opt->case_id);
+    const std::string script = find_report_script();
+    std::string python = opt->python;
+    if (python.empty()) {
+      const char* env = std::getenv("ESV_PYTHON");
+      python = env && *env ? env : "/usr/bin/python3";
+    }
+    if (access(python.c_str(), X_OK) != 0)
+      throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
+
+    const fs::path out_dir = fs::path(opt->dir) / "report";
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
+
+    const CaseTrajectory tr = trace_case(ctx, traced.drawn, opt->buckets);
+    const std::string csv_name = "trajectory_case_" + std::to_string(tr.id) + ".csv";
+    write_trajectory_csv((out_dir / csv_name).string(), tr);
+    const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
+    write_json(out_dir / "report_data.json",
+               report_data_json(in, ctx, traced, tr, csv_name, reruns));
+
+    const int rc = run_program({python, script, opt->dir, "--format", opt->format});
+    const fs::path written = fs::path(opt->dir) / ("report." + opt->format);
+    if (rc != 0 || !fs::exists(written)) {
+      fmt::print(stderr, "esv: error: {}: plotting failed ({} {} exited with status {})\n",
+                 written.string(), python, script, rc);
+      exit_status = 2;
+      return;
+    }
+    fmt::print("report: {}\n", written.string());
+    exit_status = 0;
   });
 }
 
