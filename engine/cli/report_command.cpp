@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -113,12 +114,16 @@ void add_report_command(CLI::App& app, int& exit_status) {
     fs::create_directories(out_dir, ec);
     if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
 
-    const CaseTrajectory tr = trace_case(ctx, traced.drawn, opt->buckets);
-    const std::string csv_name = "trajectory_case_" + std::to_string(tr.id) + ".csv";
-    write_trajectory_csv((out_dir / csv_name).string(), tr);
+    // Zoom: 8 dither periods either side of the worst time (at least 1 s).
+    const double zoom_half = std::max(1.0, 8.0 * ctx.guarantee.epsilon);
+    const CaseTrajectory tr =
+        trace_case(ctx, traced.drawn, opt->buckets, traced.worst_time, zoom_half);
+    const std::string stem = "trajectory_case_" + std::to_string(tr.id);
+    write_trajectory_csv((out_dir / (stem + ".csv")).string(), tr);
+    write_zoom_csv((out_dir / (stem + "_zoom.csv")).string(), tr);
     const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
     write_json(out_dir / "report_data.json",
-               report_data_json(in, ctx, traced, tr, csv_name, reruns));
+               report_data_json(in, ctx, traced, tr, stem, reruns));
 
     const int rc = run_program({python, script, opt->dir, "--format", opt->format});
     const fs::path written = fs::path(opt->dir) / ("report." + opt->format);

@@ -51,12 +51,18 @@ struct CoarseObserver {
     v.insert(v.end(), s.vartheta_err.begin(), s.vartheta_err.end());
     TrajectoryBucket& b = tr.buckets[bucket_of(s.t, width, tr.buckets.size())];
     ++b.steps;
+    const bool zoom = s.t >= tr.zoom_begin && s.t <= tr.zoom_end;
+    if (zoom) tr.zoom_t.push_back(s.t);
     for (int i = 0; i < n; ++i) {
       const double e = s.vartheta_err[i], a = std::abs(e);
       raise(b.max_abs[i], std::isnan(a) ? kInf : a);
       lower(b.min_abs[i], std::isnan(a) ? kInf : a);
+      const double bound = s.t < tr.D_M ? kNaN : env(i, s.t);
+      if (zoom) {
+        tr.zoom_abs.push_back(a);
+        tr.zoom_bound.push_back(bound);
+      }
       if (s.t < tr.D_M) continue;
-      const double bound = env(i, s.t);
       lower(b.min_bound[i], bound);
       const double margin = std::isfinite(e) ? bound - a : -kInf;
       lower(b.min_margin[i], margin);
@@ -104,7 +110,8 @@ struct FineObserver {
 
 }  // namespace
 
-CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets) {
+CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets,
+                          double zoom_center, double zoom_half_width) {
   if (buckets < 1) throw std::invalid_argument("trace_case: buckets must be >= 1");
   const Guarantee& g = ctx.guarantee;
   const int n = g.n;
@@ -121,6 +128,13 @@ CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets
   tr.min_margin_half_step = kInf;
   tr.halving_max.assign(n, 0.0);
   tr.halving_tail_max.assign(n, 0.0);
+  if (std::isfinite(zoom_center)) {
+    tr.zoom_begin = std::max(0.0, zoom_center - zoom_half_width);
+    tr.zoom_end = std::min(tr.horizon, zoom_center + zoom_half_width);
+  } else {
+    tr.zoom_begin = kInf;  // empty window
+    tr.zoom_end = -kInf;
+  }
   const double width = tr.horizon / buckets;
   tr.buckets.resize(buckets);
   for (int k = 0; k < buckets; ++k) {
@@ -169,6 +183,23 @@ void write_trajectory_csv(const std::string& path, const CaseTrajectory& tr) {
     for (int i = 0; i < tr.n; ++i)
       fmt::print(f, ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", b.max_abs[i], b.min_abs[i],
                  b.min_bound[i], tr.omega[i], b.min_margin[i], b.halving_diff[i]);
+    fmt::print(f, "\n");
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+void write_zoom_csv(const std::string& path, const CaseTrajectory& tr) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  fmt::print(f, "# case {}: every step in [{:.17g}, {:.17g}] s; bound_i nan before D_M\n", tr.id,
+             tr.zoom_begin, tr.zoom_end);
+  fmt::print(f, "t");
+  for (int i = 1; i <= tr.n; ++i) fmt::print(f, ",abs_{0},bound_{0}", i);
+  fmt::print(f, "\n");
+  for (std::size_t k = 0; k < tr.zoom_t.size(); ++k) {
+    fmt::print(f, "{:.17g}", tr.zoom_t[k]);
+    for (int i = 0; i < tr.n; ++i)
+      fmt::print(f, ",{:.17g},{:.17g}", tr.zoom_abs[k * tr.n + i], tr.zoom_bound[k * tr.n + i]);
     fmt::print(f, "\n");
   }
   if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);

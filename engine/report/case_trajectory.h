@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,13 +46,23 @@ struct CaseTrajectory {
   // Step halving over the whole run and over each tail [T_i, T_end], per coordinate.
   bool half_step_run = false;  // false for the sampled-data loop (exact between samples)
   std::vector<double> halving_max, halving_tail_max;
+  // Every step in [zoom_begin, zoom_end] (around the worst time): t, then |ϑ̃_i| and B_i(t)
+  // (NaN before D_M) for each i, so the plot can show where the envelope is nearest unbucketed.
+  double zoom_begin = 0.0, zoom_end = 0.0;
+  std::vector<double> zoom_t, zoom_abs, zoom_bound;  // n values per step in the last two
 };
 
 // Re-simulates `c` with the campaign's loop and envelope, then (continuous loop) at dt/2.
-CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets = 3000);
+// zoom_center (s): the zoom window is zoom_center ± zoom_half_width, clipped to [0, horizon];
+// NaN: no zoom.
+CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets = 3000,
+                          double zoom_center = std::numeric_limits<double>::quiet_NaN(),
+                          double zoom_half_width = 0.0);
 
 // CSV: a comment line per non-obvious fact, then one row per bucket: t_begin, t_end, steps, and
 // per coordinate i: abs_max_i, abs_min_i, bound_min_i, omega_i, margin_min_i, halving_diff_i.
 void write_trajectory_csv(const std::string& path, const CaseTrajectory& tr);
+// CSV of the zoom window: t, then abs_i, bound_i per coordinate.
+void write_zoom_csv(const std::string& path, const CaseTrajectory& tr);
 
 }  // namespace esv

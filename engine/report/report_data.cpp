@@ -140,7 +140,7 @@ json guarantee_json_for_report(const CampaignContext& ctx) {
 
 json report_data_json(const ReportInputs& in, const CampaignContext& ctx,
                       const CaseResult& traced_row, const CaseTrajectory& tr,
-                      const std::string& trajectory_csv,
+                      const std::string& trajectory_stem,
                       const std::vector<HalfStepRerun>& reruns) {
   json j;
   j["campaign"] = {{"name", in.spec.name},
@@ -160,7 +160,10 @@ json report_data_json(const ReportInputs& in, const CampaignContext& ctx,
   j["traced"] = {{"id", tr.id},
                  {"drawn", drawn_json(traced_row.drawn)},
                  {"row", case_figures(traced_row)},
-                 {"trajectory_csv", trajectory_csv},
+                 {"trajectory_csv", trajectory_stem + ".csv"},
+                 {"zoom_csv", trajectory_stem + "_zoom.csv"},
+                 {"zoom_window", {number(tr.zoom_begin), number(tr.zoom_end)}},
+                 {"zoom_steps", tr.zoom_t.size()},
                  {"buckets", tr.buckets.size()},
                  {"bucket_width", tr.buckets.empty() ? 0.0 : tr.buckets[0].t_end - tr.buckets[0].t_begin},
                  {"diverged", tr.diverged},

@@ -35,7 +35,7 @@ nlohmann::json guarantee_json_for_report(const CampaignContext& ctx);
 
 nlohmann::json report_data_json(const ReportInputs& in, const CampaignContext& ctx,
                                 const CaseResult& traced_row, const CaseTrajectory& tr,
-                                const std::string& trajectory_csv,
+                                const std::string& trajectory_stem,
                                 const std::vector<HalfStepRerun>& reruns);
 
 }  // namespace esv
