@@ -16,6 +16,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 
 FIGURES = {
@@ -297,7 +298,10 @@ class Doc:
         return "\n\n".join(out) + "\n"
 
     def html(self, title):
-        e = html.escape
+        def e(text):  # escape, then the two Markdown marks the text uses: **bold**, `code`
+            out = html.escape(str(text))
+            out = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", out)
+            return re.sub(r"`(.+?)`", r"<code>\1</code>", out)
         out = [f"<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{e(title)}</title>",
                "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}"
                "table{border-collapse:collapse}td,th{border:1px solid #aaa;padding:2px 6px}"
