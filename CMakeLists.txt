@@ -24,6 +24,15 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Random123 REQUIRED)
 
+# Distributed campaigns (`mpirun -np N esv run FILE`): optional, on by default when MPI is found.
+# OFF builds exactly as without it. Only the esv executable links MPI (engine/cli/mpi_*.cpp).
+set(MPI_CXX_SKIP_MPICXX ON)  # C API only: no deprecated C++ bindings header
+find_package(MPI QUIET COMPONENTS CXX)
+option(ESV_WITH_MPI "Distributed campaigns on MPI (esv run under mpirun/srun)" ${MPI_CXX_FOUND})
+if(ESV_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
 add_library(esv_warnings INTERFACE)
 target_compile_options(esv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(ESV_WERROR)
@@ -45,8 +54,15 @@ target_link_libraries(esv_engine
 target_compile_definitions(esv_engine PUBLIC ESV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)
+if(NOT ESV_WITH_MPI)
+  list(FILTER ESV_CLI_SOURCES EXCLUDE REGEX "/engine/cli/mpi_[^/]*\\.cpp$")
+endif()
 add_executable(esv ${ESV_CLI_SOURCES})
 target_link_libraries(esv PRIVATE esv_engine CLI11::CLI11 esv_warnings)
+if(ESV_WITH_MPI)
+  target_link_libraries(esv PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(esv PRIVATE ESV_WITH_MPI)
+endif()
 
 if(ESV_BUILD_TESTS)
   enable_testing()

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev libfmt-dev catch2 libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev librandom123-dev
-          python3-matplotlib)
+          python3-matplotlib libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
