@@ -1,85 +1,41 @@
 // `esv run FILE [--cases A:B] [--threads N] [--out DIR] [--force | --resume] [--progress M]`:
 // the Monte Carlo campaign: sample cases inside the assumed bounds, simulate each, check it
 // against the guarantee, stream the results to DIR (default results/<name>), summarise.
+// Started by an MPI launcher (mpirun, srun) in a build with ESV_WITH_MPI, the ranks share the
+// range instead (mpi_run.cpp); the results are the same.
 // Exit status: 0 every checked case passed, 1 a violation or divergence, 2 bad input, 130 SIGINT.
-#include <fmt/core.h>
-
-#include <charconv>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <memory>
 #include <string>
 
 #include "cli/commands.h"
-#include "core/input_error.h"
-#include "io/campaign_file.h"
+#include "cli/run_setup.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
+#ifdef ESV_WITH_MPI
+#include "cli/mpi_run.h"
+#endif
 
 namespace esv::cli {
 
 namespace {
 
-struct RunCommandOptions {
-  std::string file;
-  std::string cases;  // "A:B"
-  std::string out;
-  int threads = 0;
-  bool force = false;
-  bool resume = false;
-  std::string progress = "auto";
-};
+#ifdef ESV_WITH_MPI
+constexpr const char* kMpiFooter =
+    "MPI: enabled. Under mpirun/srun the ranks split the case range; each streams DIR/rank-<k>/, "
+    "rank 0 merges them into DIR/cases.csv and DIR/summary.json. Default --threads under MPI: the "
+    "rank's cores (its binding, or the node's cores / ranks on the node).\n";
+#else
+constexpr const char* kMpiFooter = "MPI: not built (configure with -DESV_WITH_MPI=ON).\n";
+#endif
 
-std::int64_t parse_index(const std::string& text, const std::string& whole) {
-  std::int64_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || v < 0)
-    throw InputError("", "--cases", fmt::format("expected A:B with integers 0 <= A < B, got \"{}\"", whole));
-  return v;
-}
-
-CaseRange parse_range(const std::string& text, std::int64_t cases) {
-  if (text.empty()) return {0, cases};
-  const auto colon = text.find(':');
-  if (colon == std::string::npos)
-    throw InputError("", "--cases", fmt::format("expected A:B, got \"{}\"", text));
-  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-  CaseRange r{a.empty() ? 0 : parse_index(a, text), b.empty() ? cases : parse_index(b, text)};
-  if (r.begin >= r.end || r.end > cases)
-    throw InputError("", "--cases",
-                     fmt::format("range {} is empty or outside [0, {}) (sampling.cases)", text, cases));
-  return r;
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// DIR/campaign.toml: the exact file the results came from, so that report, replay and --resume
-// work from the folder alone. A resume against a different campaign file is refused.
-void snapshot_campaign(const std::string& file, const RunOptions& o) {
-  namespace fs = std::filesystem;
-  const fs::path dir(o.out_dir), copy = dir / "campaign.toml";
-  const std::string text = read_text(file);
-  if (fs::exists(dir / "cases.csv") && !o.resume && !o.force) return;  // run_campaign refuses
-  if (o.resume && fs::exists(copy) && read_text(copy) != text)
-    throw InputError(copy.string(), "--resume",
-                     fmt::format("the results in {} come from a different campaign file than {}",
-                                 o.out_dir, file));
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  std::ofstream out(copy, std::ios::binary | std::ios::trunc);
-  if (ec || !(out << text) || !out.flush())
-    throw InputError(o.out_dir, "output.dir", "cannot write campaign.toml (is it writable?)");
-}
-
-std::int64_t count(const nlohmann::json& summary, const char* key) {
-  const auto& c = summary.at("statistics").at("counts");
-  return c.contains(key) ? c.at(key).get<std::int64_t>() : 0;
+void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
+  const PreparedRun p = prepare_run(opt);
+  snapshot_campaign(opt.file, p.options);
+  const CampaignContext& ctx = p.ctx;
+  const RunReport rep = run_campaign(
+      p.spec, p.range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, p.options);
+  exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,
+                           rep.wall_seconds, rep.interrupted, p.options.out_dir);
 }
 
 }  // namespace
@@ -90,48 +46,25 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("file", opt->file, "campaign file (TOML)")->required();
   cmd->add_option("--cases", opt->cases, "case range A:B (default: all of sampling.cases)");
   cmd->add_option("--out", opt->out, "results folder (default: output.dir or results/<name>)");
-  cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
+  cmd->add_option("--threads", opt->threads,
+                  "worker threads (default: all cores; per rank under MPI)")
       ->check(CLI::Range(0, 1024));
   auto* force = cmd->add_flag("--force", opt->force, "replace the results already in the folder");
   cmd->add_flag("--resume", opt->resume, "continue the cases.csv already in the folder")
       ->excludes(force);
-  cmd->add_option("--progress", opt->progress, "progress line on stderr: auto (terminal only), "
+  cmd->add_option("--progress", opt->progress,
+                  "progress line on stderr: auto (terminal only), "
                   "always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
+  cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
-    const CampaignSpec spec = load_campaign(opt->file);
-    if (spec.sampling.cases <= 0)
-      throw InputError(opt->file, "sampling.cases", "must be > 0 to run a campaign");
-    const CampaignContext ctx = prepare_campaign(spec);  // all input errors before any case
-    RunOptions o;
-    o.out_dir = !opt->out.empty() ? opt->out
-                : !spec.output.dir.empty() ? spec.output.dir
-                                           : "results/" + spec.name;
-    o.epsilon = ctx.guarantee.epsilon;
-    o.threads = opt->threads;
-    o.resume = opt->resume;
-    o.force = opt->force;
-    o.progress = opt->progress == "always"  ? ProgressMode::Always
-                 : opt->progress == "never" ? ProgressMode::Never
-                                            : ProgressMode::Auto;
-    const CaseRange range = parse_range(opt->cases, spec.sampling.cases);
-    snapshot_campaign(opt->file, o);
-    const RunReport rep = run_campaign(
-        spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, o);
-    const auto& s = rep.summary;
-    const std::int64_t bad = count(s, "violation") + count(s, "diverged");
-    fmt::print("{}: {} cases ({} run now, {} resumed) in {:.1f} s: {} pass, {} violation, "
-               "{} diverged, {} inconclusive, {} outside assumptions\n",
-               spec.name, range.end - range.begin, rep.evaluated, rep.resumed, rep.wall_seconds,
-               count(s, "pass"), count(s, "violation"), count(s, "diverged"),
-               count(s, "inconclusive"), count(s, "outside-assumptions"));
-    fmt::print("results: {}/summary.json, {}/cases.csv\n", o.out_dir, o.out_dir);
-    if (rep.interrupted) {
-      fmt::print("interrupted: run again with --resume to complete the range\n");
-      exit_status = 130;
-    } else {
-      exit_status = bad > 0 ? 1 : 0;
+#ifdef ESV_WITH_MPI
+    if (started_by_mpi_launcher()) {
+      exit_status = run_distributed(*opt);
+      return;
     }
+#endif
+    run_in_one_process(*opt, exit_status);
   });
 }
 

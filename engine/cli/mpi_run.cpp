@@ -1,0 +1,204 @@
+#include "cli/mpi_run.h"
+
+#include <fmt/core.h>
+#include <mpi.h>
+#include <omp.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "core/input_error.h"
+#include "dist/rank_share.h"
+#include "dist/result_parts.h"
+#include "mc/evaluate_case.h"
+#include "mc/runner.h"
+
+namespace esv::cli {
+
+namespace {
+
+// MPI_Init on construction, MPI_Finalize on destruction (also while an exception unwinds, so
+// that mpirun sees a clean exit on every rank).
+class MpiSession {
+ public:
+  MpiSession() {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      int provided = 0;  // only the main thread calls MPI; OpenMP workers never do
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      owner_ = true;
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiSession() {
+    if (owner_) MPI_Finalize();
+  }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+
+ private:
+  bool owner_ = false;
+  int rank_ = 0, size_ = 1;
+};
+
+// Thrown on the ranks that must end quietly with `status` (the message is printed elsewhere).
+struct QuietStop {
+  int status;
+};
+
+// Runs `step` here, then every rank learns whether any rank failed (a collective, so it is also
+// the barrier between phases). On a failure every rank leaves: the failing rank with its own
+// exception (printed by main) unless the root failed too (then only the root prints: the same
+// input gives the same error everywhere); the root, if it did not fail, names the failing rank.
+template <class Step>
+void agreed(const MpiSession& mpi, Step&& step) {
+  int code = 0;  // 0 ok, 2 InputError, 3 any other exception (main's exit statuses)
+  std::exception_ptr failure;
+  try {
+    step();
+  } catch (const InputError&) {
+    code = 2;
+    failure = std::current_exception();
+  } catch (...) {
+    code = 3;
+    failure = std::current_exception();
+  }
+  struct {
+    int code, rank;
+  } mine{code, mpi.rank()}, worst{0, 0};
+  MPI_Allreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD);  // lowest failing rank
+  int root_code = code;
+  MPI_Bcast(&root_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (worst.code == 0) return;
+  if (failure && (mpi.root() || root_code == 0)) std::rethrow_exception(failure);
+  if (mpi.root())
+    fmt::print(stderr, "esv: error: MPI rank {} stopped (its message is above); nothing merged\n",
+               worst.rank);
+  throw QuietStop{failure ? code : worst.code};
+}
+
+// Threads per rank when --threads is not given: OMP_NUM_THREADS if set; else the cores the
+// launcher bound this rank to (when that is fewer than the node's); else the node's cores shared
+// evenly among the ranks on this node. On this 2-core machine, 2 ranks get 1 thread each.
+int default_threads() {
+  if (std::getenv("OMP_NUM_THREADS")) return omp_get_max_threads();
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int local = 1;
+  MPI_Comm_size(node, &local);
+  MPI_Comm_free(&node);
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  const int cores = online > 0 ? static_cast<int>(online) : 1;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int bound = CPU_COUNT(&set);
+    if (bound > 0 && bound < cores) return bound;
+  }
+  return std::max(1, cores / std::max(1, local));
+}
+
+}  // namespace
+
+bool started_by_mpi_launcher() {
+  if (const char* force = std::getenv("ESV_MPI"); force && std::string(force) == "0") return false;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+int run_distributed(const RunCommandOptions& opt) {
+  MpiSession mpi;
+  int status = 0;
+  std::exception_ptr own_error;  // this rank prints it (through main) after the last collective
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    PreparedRun p;
+    agreed(mpi, [&] { p = prepare_run(opt); });
+    const std::string dir = p.options.out_dir;
+    agreed(mpi, [&] {
+      if (!mpi.root()) return;
+      prepare_parts_folder(dir, opt.resume, opt.force);
+      RunOptions snap = p.options;
+      snap.force = true;  // prepare_parts_folder already refused or cleared existing results
+      snapshot_campaign(opt.file, snap);
+    });
+
+    // Every rank reads the same parts after the folder was prepared and before anyone writes.
+    std::vector<CaseRange> mine;
+    std::int64_t resumed = 0;
+    agreed(mpi, [&] {
+      const auto missing = missing_ranges(p.range, done_ids(p.spec, result_parts(dir)));
+      resumed = (p.range.end - p.range.begin) - case_count(missing);
+      mine = rank_slice(missing, mpi.rank(), mpi.size());
+    });
+
+    RunOptions part = p.options;
+    part.out_dir = rank_part_dir(dir, mpi.rank());
+    part.resume = true;  // a part folder may hold rows of an earlier run (kept, never rerun)
+    part.force = false;
+    part.threads = opt.threads > 0 ? opt.threads : default_threads();
+    if (!mpi.root()) part.progress = ProgressMode::Never;  // one progress line: rank 0's share
+    long long evaluated = 0;
+    int interrupted = 0;
+    agreed(mpi, [&] {
+      const CampaignContext& ctx = p.ctx;
+      for (const CaseRange& r : mine) {
+        const RunReport rep = run_campaign(
+            p.spec, r, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, part);
+        evaluated += rep.evaluated;
+        if (rep.interrupted) {
+          interrupted = 1;
+          break;
+        }
+      }
+    });
+    long long evaluated_all = 0;
+    int interrupted_any = 0;
+    MPI_Allreduce(&evaluated, &evaluated_all, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+    MPI_Allreduce(&interrupted, &interrupted_any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+
+    agreed(mpi, [&] {
+      if (!mpi.root()) return;
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      // Not reproducible by nature (clock, machine, rank count): kept apart from "statistics".
+      const nlohmann::json run = {{"evaluated_now", evaluated_all},
+                                  {"resumed", resumed},
+                                  {"interrupted", interrupted_any != 0},
+                                  {"ranks", mpi.size()},
+                                  {"threads", part.threads},
+                                  {"wall_seconds", wall},
+                                  {"cases_per_second", wall > 0 ? evaluated_all / wall : 0.0}};
+      const nlohmann::json summary = merge_parts(p.spec, dir, p.range, run, p.options.summary);
+      status = report_run(p.spec.name, p.range, summary, evaluated_all, resumed, wall,
+                          interrupted_any != 0, dir);
+    });
+  } catch (const QuietStop& stop) {
+    status = stop.status;
+  } catch (const InputError&) {
+    status = 2;
+    own_error = std::current_exception();
+  } catch (...) {
+    status = 3;
+    own_error = std::current_exception();
+  }
+  // Every rank reaches this collective, whatever happened above, so none waits for ever; all
+  // return the root's status (mpirun reports it).
+  MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (own_error) std::rethrow_exception(own_error);
+  return status;
+}
+
+}  // namespace esv::cli

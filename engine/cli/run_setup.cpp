@@ -1,0 +1,109 @@
+#include "cli/run_setup.h"
+
+#include <fmt/core.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/input_error.h"
+#include "io/campaign_file.h"
+
+namespace esv::cli {
+
+namespace {
+
+std::int64_t parse_index(const std::string& text, const std::string& whole) {
+  std::int64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || v < 0)
+    throw InputError("", "--cases",
+                     fmt::format("expected A:B with integers 0 <= A < B, got \"{}\"", whole));
+  return v;
+}
+
+CaseRange parse_range(const std::string& text, std::int64_t cases) {
+  if (text.empty()) return {0, cases};
+  const auto colon = text.find(':');
+  if (colon == std::string::npos)
+    throw InputError("", "--cases", fmt::format("expected A:B, got \"{}\"", text));
+  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+  CaseRange r{a.empty() ? 0 : parse_index(a, text), b.empty() ? cases : parse_index(b, text)};
+  if (r.begin >= r.end || r.end > cases)
+    throw InputError(
+        "", "--cases",
+        fmt::format("range {} is empty or outside [0, {}) (sampling.cases)", text, cases));
+  return r;
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::int64_t count(const nlohmann::json& summary, const char* key) {
+  const auto& c = summary.at("statistics").at("counts");
+  return c.contains(key) ? c.at(key).get<std::int64_t>() : 0;
+}
+
+}  // namespace
+
+PreparedRun prepare_run(const RunCommandOptions& opt) {
+  PreparedRun p;
+  p.spec = load_campaign(opt.file);
+  if (p.spec.sampling.cases <= 0)
+    throw InputError(opt.file, "sampling.cases", "must be > 0 to run a campaign");
+  p.ctx = prepare_campaign(p.spec);  // all input errors before any case
+  RunOptions& o = p.options;
+  o.out_dir = !opt.out.empty()             ? opt.out
+              : !p.spec.output.dir.empty() ? p.spec.output.dir
+                                           : "results/" + p.spec.name;
+  o.epsilon = p.ctx.guarantee.epsilon;
+  o.threads = opt.threads;
+  o.resume = opt.resume;
+  o.force = opt.force;
+  o.progress = opt.progress == "always"  ? ProgressMode::Always
+               : opt.progress == "never" ? ProgressMode::Never
+                                         : ProgressMode::Auto;
+  p.range = parse_range(opt.cases, p.spec.sampling.cases);
+  return p;
+}
+
+void snapshot_campaign(const std::string& file, const RunOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.out_dir), copy = dir / "campaign.toml";
+  const std::string text = read_text(file);
+  if (fs::exists(dir / "cases.csv") && !o.resume && !o.force) return;  // run_campaign refuses
+  if (o.resume && fs::exists(copy) && read_text(copy) != text)
+    throw InputError(copy.string(), "--resume",
+                     fmt::format("the results in {} come from a different campaign file than {}",
+                                 o.out_dir, file));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::ofstream out(copy, std::ios::binary | std::ios::trunc);
+  if (ec || !(out << text) || !out.flush())
+    throw InputError(o.out_dir, "output.dir", "cannot write campaign.toml (is it writable?)");
+}
+
+int report_run(const std::string& name, CaseRange range, const nlohmann::json& summary,
+               std::int64_t evaluated, std::int64_t resumed, double wall_seconds, bool interrupted,
+               const std::string& out_dir) {
+  const std::int64_t bad = count(summary, "violation") + count(summary, "diverged");
+  fmt::print(
+      "{}: {} cases ({} run now, {} resumed) in {:.1f} s: {} pass, {} violation, "
+      "{} diverged, {} inconclusive, {} outside assumptions\n",
+      name, range.end - range.begin, evaluated, resumed, wall_seconds, count(summary, "pass"),
+      count(summary, "violation"), count(summary, "diverged"), count(summary, "inconclusive"),
+      count(summary, "outside-assumptions"));
+  fmt::print("results: {}/summary.json, {}/cases.csv\n", out_dir, out_dir);
+  if (interrupted) {
+    fmt::print("interrupted: run again with --resume to complete the range\n");
+    return 130;
+  }
+  return bad > 0 ? 1 : 0;
+}
+
+}  // namespace esv::cli

@@ -1,0 +1,45 @@
+// What `esv run` does the same way in one process and under MPI (mpi_run.cpp): its options, the
+// campaign loaded and checked before any case, the results-folder snapshot and the closing lines.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/campaign_spec.h"
+#include "mc/evaluate_case.h"
+#include "mc/runner.h"
+
+namespace esv::cli {
+
+struct RunCommandOptions {
+  std::string file;
+  std::string cases;  // "A:B"
+  std::string out;
+  int threads = 0;  // 0: all cores (one process) or this rank's share of its node (MPI)
+  bool force = false;
+  bool resume = false;
+  std::string progress = "auto";
+};
+
+struct PreparedRun {
+  CampaignSpec spec;
+  CampaignContext ctx;
+  RunOptions options;
+  CaseRange range;
+};
+
+// Loads and checks the campaign (all input errors, InputError, before any case runs).
+PreparedRun prepare_run(const RunCommandOptions& opt);
+
+// DIR/campaign.toml: the exact file the results came from, so that report, replay and --resume
+// work from the folder alone. A resume against a different campaign file is refused.
+void snapshot_campaign(const std::string& file, const RunOptions& o);
+
+// Prints the one-line outcome and the results paths; returns the exit status (0 all passed,
+// 1 a violation or divergence, 130 interrupted).
+int report_run(const std::string& name, CaseRange range, const nlohmann::json& summary,
+               std::int64_t evaluated, std::int64_t resumed, double wall_seconds, bool interrupted,
+               const std::string& out_dir);
+
+}  // namespace esv::cli

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# mpirun -np 2 esv run on a tiny campaign: the merged summary's statistics and rows equal a
+# single-process run's; a rank killed halfway (a real SIGKILL) and a part cut short (a lost node,
+# simulated) are completed by --resume, also with another rank count; errors end every rank.
+# Skipped (exit 0) only when esv was built without MPI (ESV_WITH_MPI=OFF).
+set -euo pipefail
+esv="$1"; root="$2"
+help=$("$esv" run --help)
+if grep -q "MPI: not built" <<<"$help"; then
+  echo "SKIP: esv was built without MPI (ESV_WITH_MPI=OFF); nothing to test"; exit 0
+fi
+grep -q "MPI: enabled" <<<"$help" || { echo "FAIL: no MPI marker in esv run --help"; exit 1; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_btl_vader_single_copy_mechanism=none  # containers may forbid cross-process reads
+mpi() { timeout 120 mpirun --oversubscribe "$@"; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+
+# Example 3.2 with a θ* box that σ̄0 covers from θ̂0 = (0.5, -0.5); 8 cases, horizon 1000 s: esv
+# run refuses one below the tail start T_1 = 428 s of Remark 2, and a case must last long enough
+# (~0.1 s) for the kill below to land while rank 1 is still running.
+sed -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi = [1.0, 0.0]/' \
+    -e 's/^horizon = .*/horizon = 1000.0/' \
+    "$root/campaigns/paper/ex3_2_theorem1.toml" > camp.toml
+printf '\n[sampling]\ncases = 8\nprofiles = ["sine", "switching"]\n' >> camp.toml
+
+same_results() {  # same_results DIR_A DIR_B: equal statistics, equal rows, both complete
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = sys.argv[1], sys.argv[2]
+sa, sb = (json.load(open(f"{d}/summary.json")) for d in (a, b))
+assert sa["complete"] and sb["complete"], (sa["complete"], sb["complete"])
+assert sa["statistics"] == sb["statistics"], "statistics differ"
+ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[1:]) for d in (a, b))
+assert len(ra) == 8 and ra == rb, (len(ra), len(rb))
+PY
+}
+evaluated_now() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"]["evaluated_now"])' "$1/summary.json"; }
+data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 1 )) || echo 0; }
+
+"$esv" run camp.toml --out single --threads 1 --progress never > single.log
+
+# 1. Two ranks = one process.
+mpi -np 2 "$esv" run camp.toml --out dist --progress never > dist.log
+cat dist.log
+[ "$(grep -c "^ex3_2_theorem1: 8 cases" dist.log)" = 1 ] || { echo "FAIL: rank 0 must report once"; exit 1; }
+[ "$(data_rows dist/rank-0/cases.csv)" = 4 ] && [ "$(data_rows dist/rank-1/cases.csv)" = 4 ]
+same_results single dist
+
+# 2. A rank killed with SIGKILL halfway through its share: mpirun ends the job, no merge; what the
+#    ranks flushed stays, and --resume runs only the rest.
+mpi -np 2 "$esv" run camp.toml --out killed --progress never > killed.log 2>&1 &
+launcher=$!
+victim=""
+for _ in $(seq 1 600); do
+  if [ "$(data_rows killed/rank-1/cases.csv)" -ge 1 ]; then
+    for p in $(pgrep -x esv || true); do
+      if tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -q '^OMPI_COMM_WORLD_RANK=1$' &&
+         tr '\0' '\n' < /proc/$p/cmdline 2>/dev/null | grep -qx killed; then victim=$p; fi
+    done
+    [ -n "$victim" ] && kill -9 "$victim" 2>/dev/null && break
+  fi
+  sleep 0.05
+done
+wait "$launcher" && { echo "FAIL: mpirun must fail when a rank is killed"; exit 1; } || true
+[ -n "$victim" ] || { echo "FAIL: could not kill rank 1 while it ran"; exit 1; }
+[ ! -f killed/cases.csv ] || { echo "FAIL: nothing may be merged after a lost rank"; exit 1; }
+kept=$(( $(data_rows killed/rank-0/cases.csv) + $(data_rows killed/rank-1/cases.csv) ))
+echo "killed rank 1 (pid $victim); $kept of 8 rows were flushed"
+[ "$kept" -lt 8 ] || { echo "FAIL: the kill came too late to test anything"; exit 1; }
+mpi -np 2 "$esv" run camp.toml --out killed --resume --progress never
+[ "$(evaluated_now killed)" = $(( 8 - kept )) ] || { echo "FAIL: resume must run only the rest"; exit 1; }
+same_results single killed
+
+# 3. A lost node, simulated: rank 0's part cut to 1 row and half a row, no merge; resumed on 3 ranks.
+rm dist/cases.csv dist/summary.json
+{ head -n 2 dist/rank-0/cases.csv; printf '2,torn'; } > cut.csv && mv cut.csv dist/rank-0/cases.csv
+mpi -np 3 "$esv" run camp.toml --out dist --resume --progress never
+[ "$(evaluated_now dist)" = 3 ] || { echo "FAIL: resume on 3 ranks must run the 3 lost cases"; exit 1; }
+same_results single dist
+
+# 4. Errors end every rank with one message and no hang: existing results without --resume, and
+#    a bad campaign (exit status 2).
+set +e
+mpi -np 2 "$esv" run camp.toml --out dist --progress never > again.log 2>&1; rc=$?
+sed 's/^horizon = .*/horizon = 1.0/' camp.toml > short.toml
+mpi -np 2 "$esv" run short.toml --out bad --progress never > bad.log 2>&1; rc_bad=$?
+set -e
+[ "$rc" = 2 ] && grep -q "already exist" again.log || { cat again.log; echo "FAIL: rc $rc"; exit 1; }
+[ "$rc_bad" = 2 ] || { cat bad.log; echo "FAIL: bad campaign rc $rc_bad"; exit 1; }
+[ "$(grep -c "esv: error" bad.log)" = 1 ] || { cat bad.log; echo "FAIL: one message expected"; exit 1; }
+echo ok
