@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -121,7 +122,7 @@ bool started_by_mpi_launcher() {
 int run_distributed(const RunCommandOptions& opt) {
   MpiSession mpi;
   int status = 0;
-  std::exception_ptr own_error;  // this rank prints it (through main) after the last collective
+  std::exception_ptr own_error;  // this rank prints it, before the last collective
   try {
     const auto t0 = std::chrono::steady_clock::now();
     PreparedRun p;
@@ -194,10 +195,24 @@ int run_distributed(const RunCommandOptions& opt) {
     status = 3;
     own_error = std::current_exception();
   }
+  // Printed here, not by main after MPI_Finalize: once one rank exits with a non-zero status,
+  // mpirun kills the others, which would lose their unprinted message and buffered stdout.
+  if (own_error) {
+    try {
+      std::rethrow_exception(own_error);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "esv: error: {}\n", e.what());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "esv: internal error: {}\n", e.what());
+    } catch (...) {
+      fmt::print(stderr, "esv: internal error: unknown exception\n");
+    }
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
   // Every rank reaches this collective, whatever happened above, so none waits for ever; all
   // return the root's status (mpirun reports it).
   MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (own_error) std::rethrow_exception(own_error);
   return status;
 }
 

@@ -16,9 +16,9 @@ namespace esv::cli {
 // MPICH, srun --mpi=pmi2). ESV_MPI=0 forces a plain single-process run.
 bool started_by_mpi_launcher();
 
-// The distributed run; returns the exit status (the same on every rank). Rank 0 prints the
-// outcome; an input error is printed by rank 0 (thrown as InputError) or, if only another rank
-// hit it, by that rank.
+// The distributed run; returns the exit status (the same on every rank: rank 0's) and throws
+// nothing. Rank 0 prints the outcome; an error is printed once, by rank 0 when it hit it too (the
+// same input fails the same way everywhere), else by the rank that hit it.
 int run_distributed(const RunCommandOptions& opt);
 
 }  // namespace esv::cli
