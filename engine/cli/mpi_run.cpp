@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/input_error.h"
@@ -58,6 +59,16 @@ struct QuietStop {
   int status;
 };
 
+// Completes a non-blocking collective, sleeping between tests: a rank that finished its share
+// early waits for the others without spinning on a core (MPI's blocking calls busy-poll), which
+// matters where ranks share cores with each other or with other work.
+void wait_for(int /*started*/, MPI_Request& request) {
+  int done = 0;
+  for (MPI_Test(&request, &done, MPI_STATUS_IGNORE); !done;
+       MPI_Test(&request, &done, MPI_STATUS_IGNORE))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
 // Runs `step` here, then every rank learns whether any rank failed (a collective, so it is also
 // the barrier between phases). On a failure every rank leaves: the failing rank with its own
 // exception (printed by main) unless the root failed too (then only the root prints: the same
@@ -78,7 +89,9 @@ void agreed(const MpiSession& mpi, Step&& step) {
   struct {
     int code, rank;
   } mine{code, mpi.rank()}, worst{0, 0};
-  MPI_Allreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD);  // lowest failing rank
+  MPI_Request request;
+  wait_for(MPI_Iallreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD, &request),
+           request);  // the lowest failing rank
   int root_code = code;
   MPI_Bcast(&root_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (worst.code == 0) return;
