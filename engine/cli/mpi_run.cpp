@@ -97,7 +97,7 @@ void agreed(const MpiSession& mpi, Step&& step) {
   if (worst.code == 0) return;
   if (failure && (mpi.root() || root_code == 0)) std::rethrow_exception(failure);
   if (mpi.root())
-    fmt::print(stderr, "esv: error: MPI rank {} stopped (its message is above); nothing merged\n",
+    fmt::print(stderr, "esv: error: MPI rank {} stopped (see its own message); nothing merged\n",
                worst.rank);
   throw QuietStop{failure ? code : worst.code};
 }
