@@ -83,8 +83,9 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
 
 void add_report_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<ReportCommandOptions>();
-  auto* cmd = app.add_subcommand("report", "Report (Markdown or HTML, with plots) of a results "
-                                           "folder written by `esv run`");
+  auto* cmd = app.add_subcommand("report",
+                                 "Report (Markdown or HTML, with plots) of a results "
+                                 "folder written by `esv run`");
   cmd->add_option("dir", opt->dir, "results folder (summary.json, cases.csv)")->required();
   cmd->add_option("--format", opt->format, "md or html")->check(CLI::IsMember({"md", "html"}));
   cmd->add_option("--campaign", opt->campaign,
@@ -122,8 +123,7 @@ void add_report_command(CLI::App& app, int& exit_status) {
     write_trajectory_csv((out_dir / (stem + ".csv")).string(), tr);
     write_zoom_csv((out_dir / (stem + "_zoom.csv")).string(), tr);
     const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
-    write_json(out_dir / "report_data.json",
-               report_data_json(in, ctx, traced, tr, stem, reruns));
+    write_json(out_dir / "report_data.json", report_data_json(in, ctx, traced, tr, stem, reruns));
 
     const int rc = run_program({python, script, opt->dir, "--format", opt->format});
     const fs::path written = fs::path(opt->dir) / ("report." + opt->format);

@@ -169,14 +169,15 @@ CaseTrajectory trace_case(const CampaignContext& ctx, const Case& c, int buckets
 void write_trajectory_csv(const std::string& path, const CaseTrajectory& tr) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + path);
-  fmt::print(f, "# case {}: per time bucket, extremes over the steps in it (dt = {:.17g} s); "
+  fmt::print(f,
+             "# case {}: per time bucket, extremes over the steps in it (dt = {:.17g} s); "
              "bounds and margins from D_M = {:.17g} s on; halving_diff = max |vartheta(dt) - "
              "vartheta(dt/2)| (nan: no half-step run); bound_scale = {:.17g}\n",
              tr.id, tr.dt, tr.D_M, tr.bound_scale);
   fmt::print(f, "t_begin,t_end,steps");
   for (int i = 1; i <= tr.n; ++i)
-    fmt::print(f, ",abs_max_{0},abs_min_{0},bound_min_{0},omega_{0},margin_min_{0},halving_diff_{0}",
-               i);
+    fmt::print(
+        f, ",abs_max_{0},abs_min_{0},bound_min_{0},omega_{0},margin_min_{0},halving_diff_{0}", i);
   fmt::print(f, "\n");
   for (const auto& b : tr.buckets) {
     fmt::print(f, "{:.17g},{:.17g},{}", b.t_begin, b.t_end, b.steps);

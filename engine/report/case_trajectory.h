@@ -33,8 +33,8 @@ struct CaseTrajectory {
   std::int64_t id = -1;
   int n = 0;
   double dt = 0.0, D_M = 0.0, horizon = 0.0, bound_scale = 1.0;
-  std::vector<double> omega;           // Ω_i (scaled), the ultimate bound
-  std::vector<double> tail_start;      // T_i (Remark 2)
+  std::vector<double> omega;       // Ω_i (scaled), the ultimate bound
+  std::vector<double> tail_start;  // T_i (Remark 2)
   std::vector<TrajectoryBucket> buckets;
   bool diverged = false;
   // Worst |ϑ̃_i|/B_i(t) over t >= D_M, and when, from this re-simulation (it must equal the

@@ -71,8 +71,8 @@ CampaignContext half_step_context(const CampaignContext& ctx) {
 }
 
 std::vector<HalfStepRerun> rerun_extremes_at_half_step(const CampaignContext& ctx,
-                                                      const ReportInputs& in,
-                                                      std::int64_t traced_id) {
+                                                       const ReportInputs& in,
+                                                       std::int64_t traced_id) {
   std::vector<HalfStepRerun> out;
   if (ctx.loop.kind != LoopKind::ContinuousSine) return out;  // sampled-data: no step to halve
   std::vector<std::pair<std::int64_t, std::string>> wanted{{traced_id, "traced case"}};
@@ -150,32 +150,33 @@ json report_data_json(const ReportInputs& in, const CampaignContext& ctx,
                    {"bound_scale", in.spec.checks.bound_scale},
                    {"audit_fraction", in.spec.checks.audit_fraction},
                    {"audit_tolerance", in.spec.checks.audit_tolerance}};
-  j["loop"] = {{"kind", ctx.loop.kind == LoopKind::ContinuousSine ? "continuous-sine"
-                                                                   : "sampled-square"},
-               {"dt", ctx.loop.dt},
-               {"horizon", ctx.loop.horizon},
-               {"decay_window", ctx.decay_window}};
+  j["loop"] = {
+      {"kind", ctx.loop.kind == LoopKind::ContinuousSine ? "continuous-sine" : "sampled-square"},
+      {"dt", ctx.loop.dt},
+      {"horizon", ctx.loop.horizon},
+      {"decay_window", ctx.decay_window}};
   j["guarantee"] = guarantee_json_for_report(ctx);
   j["cases_csv_torn_tail"] = in.torn_tail;
-  j["traced"] = {{"id", tr.id},
-                 {"drawn", drawn_json(traced_row.drawn)},
-                 {"row", case_figures(traced_row)},
-                 {"trajectory_csv", trajectory_stem + ".csv"},
-                 {"zoom_csv", trajectory_stem + "_zoom.csv"},
-                 {"zoom_window", {number(tr.zoom_begin), number(tr.zoom_end)}},
-                 {"zoom_steps", tr.zoom_t.size()},
-                 {"buckets", tr.buckets.size()},
-                 {"bucket_width", tr.buckets.empty() ? 0.0 : tr.buckets[0].t_end - tr.buckets[0].t_begin},
-                 {"diverged", tr.diverged},
-                 {"resimulated_worst_ratio", number(tr.worst_ratio)},
-                 {"resimulated_worst_time", number(tr.worst_time)},
-                 {"resimulated_worst_coordinate", tr.worst_coordinate + 1},
-                 {"resimulated_min_margin", number(tr.min_margin)},
-                 {"half_step_run", tr.half_step_run},
-                 {"worst_ratio_half_step", number(tr.worst_ratio_half_step)},
-                 {"min_margin_half_step", number(tr.min_margin_half_step)},
-                 {"halving_max", numbers(tr.halving_max)},
-                 {"halving_tail_max", numbers(tr.halving_tail_max)}};
+  j["traced"] = {
+      {"id", tr.id},
+      {"drawn", drawn_json(traced_row.drawn)},
+      {"row", case_figures(traced_row)},
+      {"trajectory_csv", trajectory_stem + ".csv"},
+      {"zoom_csv", trajectory_stem + "_zoom.csv"},
+      {"zoom_window", {number(tr.zoom_begin), number(tr.zoom_end)}},
+      {"zoom_steps", tr.zoom_t.size()},
+      {"buckets", tr.buckets.size()},
+      {"bucket_width", tr.buckets.empty() ? 0.0 : tr.buckets[0].t_end - tr.buckets[0].t_begin},
+      {"diverged", tr.diverged},
+      {"resimulated_worst_ratio", number(tr.worst_ratio)},
+      {"resimulated_worst_time", number(tr.worst_time)},
+      {"resimulated_worst_coordinate", tr.worst_coordinate + 1},
+      {"resimulated_min_margin", number(tr.min_margin)},
+      {"half_step_run", tr.half_step_run},
+      {"worst_ratio_half_step", number(tr.worst_ratio_half_step)},
+      {"min_margin_half_step", number(tr.min_margin_half_step)},
+      {"halving_max", numbers(tr.halving_max)},
+      {"halving_tail_max", numbers(tr.halving_tail_max)}};
   json rr = json::array();
   for (const auto& r : reruns)
     rr.push_back({{"id", r.id},

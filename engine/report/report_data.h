@@ -28,8 +28,8 @@ CampaignContext half_step_context(const CampaignContext& ctx);
 // The cases whose figures bound what the report shows: the traced case, and per coordinate the
 // least conservative case (its conservatism is the distribution's minimum), deduplicated.
 std::vector<HalfStepRerun> rerun_extremes_at_half_step(const CampaignContext& ctx,
-                                                      const ReportInputs& in,
-                                                      std::int64_t traced_id);
+                                                       const ReportInputs& in,
+                                                       std::int64_t traced_id);
 
 nlohmann::json guarantee_json_for_report(const CampaignContext& ctx);
 

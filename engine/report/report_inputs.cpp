@@ -26,7 +26,8 @@ nlohmann::json read_json(const fs::path& path, const std::string& what) {
 }
 
 std::string string_field(const nlohmann::json& j, const char* key) {
-  if (j.is_object() && j.contains(key) && j.at(key).is_string()) return j.at(key).get<std::string>();
+  if (j.is_object() && j.contains(key) && j.at(key).is_string())
+    return j.at(key).get<std::string>();
   return {};
 }
 
@@ -86,9 +87,9 @@ ReportInputs load_report_inputs(const std::string& dir, const std::string& campa
   const auto& st = in.summary.at("statistics");
   const std::string name = string_field(st, "campaign");
   if (!name.empty() && name != in.spec.name)
-    throw InputError(in.campaign_file, "name",
-                     "is \"" + in.spec.name + "\" but " + summary.string() + " is of campaign \"" +
-                         name + "\"");
+    throw InputError(
+        in.campaign_file, "name",
+        "is \"" + in.spec.name + "\" but " + summary.string() + " is of campaign \"" + name + "\"");
   CasesFile f = read_cases_csv(csv.string(), in.n);
   in.torn_tail = f.torn_tail;
   in.rows = std::move(f.rows);
@@ -111,8 +112,7 @@ const CaseResult& case_to_trace(const ReportInputs& in, long long requested) {
   }
   const auto it = std::find_if(in.rows.begin(), in.rows.end(),
                                [id](const CaseResult& r) { return r.id == id; });
-  if (it == in.rows.end())
-    throw InputError(csv, "--case", "no row for case " + std::to_string(id));
+  if (it == in.rows.end()) throw InputError(csv, "--case", "no row for case " + std::to_string(id));
   if (it->status == CaseStatus::OutsideAssumptions)
     throw InputError(csv, "--case",
                      "case " + std::to_string(id) + " is outside the assumptions: no envelope");

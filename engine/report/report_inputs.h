@@ -18,11 +18,12 @@ namespace esv {
 
 struct ReportInputs {
   std::string dir;
-  std::string campaign_file;   // where the campaign was found
-  std::string campaign_found;  // how: "--campaign", "campaign.toml", "summary.json", "counterexample"
+  std::string campaign_file;  // where the campaign was found
+  std::string
+      campaign_found;  // how: "--campaign", "campaign.toml", "summary.json", "counterexample"
   CampaignSpec spec;
   int n = 0;
-  nlohmann::json summary;       // the whole summary.json
+  nlohmann::json summary;        // the whole summary.json
   std::vector<CaseResult> rows;  // cases.csv, sorted by id
   bool torn_tail = false;        // cases.csv ended in a torn line (dropped)
 };
