@@ -18,30 +18,33 @@ printf '\n[sampling]\ncases = %d\nseed = 1\nprofiles = ["sine", "switching", "sq
 audit=${AUDIT:-0.0}
 printf '\n[checks]\naudit_fraction = %s\n' "$audit" >> "$tmp/ex32.toml"
 
-rate() {  # rate THREADS -> prints "wall cases_per_s"
-  "$esv" run "$tmp/ex32.toml" --threads "$1" --out "$tmp/t$1" --force --progress never > /dev/null
+rate() {  # rate THREADS -> prints "wall cases_per_s cpu_seconds"
+  /usr/bin/time -f "%U %S" -o "$tmp/cpu$1" \
+    "$esv" run "$tmp/ex32.toml" --threads "$1" --out "$tmp/t$1" --force --progress never > /dev/null
   /usr/bin/python3 -c '
 import json, sys
 s = json.load(open(sys.argv[1]))
 w = s["run"]["wall_seconds"]; n = s["statistics"]["cases"]
-print(f"{w:.3f} {n / w:.2f}")' "$tmp/t$1/summary.json"
+cpu = sum(map(float, open(sys.argv[2]).read().split()))
+print(f"{w:.3f} {n / w:.2f} {cpu:.2f}")' "$tmp/t$1/summary.json" "$tmp/cpu$1"
 }
-read -r w1 r1 < <(rate 1)
-read -r w2 r2 < <(rate 2)
+read -r w1 r1 c1 < <(rate 1)
+read -r w2 r2 c2 < <(rate 2)
 cmp <(sort "$tmp/t1/cases.csv") <(sort "$tmp/t2/cases.csv") > /dev/null || echo "WARNING: rows differ between 1 and 2 threads"
 eff=$(/usr/bin/python3 -c "print(f'{$r2 / (2 * $r1) * 100:.1f}')")
 echo "Example 3.2 Monte Carlo, horizon 1500 s, $N cases, audit_fraction $audit ($(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
-echo "  1 thread : $w1 s, $r1 cases/s"
-echo "  2 threads: $w2 s, $r2 cases/s, parallel efficiency $eff %"
+echo "  1 thread : $w1 s, $r1 cases/s (CPU $c1 s: $(/usr/bin/python3 -c "print(f'{$N / $c1:.1f}')") cases per CPU-second)"
+echo "  2 threads: $w2 s, $r2 cases/s (CPU $c2 s), parallel efficiency $eff %"
+echo "  (on a loaded machine wall-clock figures measure the contention; cases per CPU-second do not)"
 if [ -x "$bench" ]; then
   "$bench" --benchmark_filter='BM_Ex32Case' --benchmark_repetitions=3 \
       --benchmark_report_aggregates_only=true --benchmark_format=json > "$tmp/bm.json" 2> /dev/null
   /usr/bin/python3 - "$tmp/bm.json" <<'PY'
 import json, sys
-b = {r["run_name"]: r["real_time"] for r in json.load(open(sys.argv[1]))["benchmarks"]
+b = {r["run_name"]: r["cpu_time"] for r in json.load(open(sys.argv[1]))["benchmarks"]
      if r.get("aggregate_name") == "median"}
 bare, checks = b["BM_Ex32CaseBareSimulation"], b["BM_Ex32CaseWithChecks"]
-print(f"  one case (esv_bench, median of 3): bare simulation {bare:.1f} ms, with checks {checks:.1f} ms,"
+print(f"  one case (esv_bench, median of 3, CPU time): bare simulation {bare:.1f} ms, with checks {checks:.1f} ms,"
       f" checks overhead {100 * (checks / bare - 1):.1f} %")
 PY
 else

@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -101,7 +102,8 @@ void add_regress_command(CLI::App& app, int& exit_status) {
     if (opt->update) fs::create_directories(opt->baselines);
 
     bool failed = false;
-    std::string tables;
+    std::string tables, updated;
+    const auto t0 = std::chrono::steady_clock::now();
     for (const auto& ctx : contexts) {
       const CampaignSpec& spec = ctx.spec;
       RunOptions o;
@@ -128,6 +130,12 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       if (opt->update) {
         diffs = regress::run_failures(current);
         if (diffs.empty()) {
+          // Show what the rewrite changes (for the commit), without failing on it.
+          if (fs::exists(path)) {
+            diffs = regress::compare_baseline(read_baseline(path), current, tol);
+            updated += regress::format_differences(spec.name, diffs);
+            diffs.clear();
+          }
           write_json(path, current);
           action = "baseline written to " + path;
         } else {
@@ -160,7 +168,14 @@ void add_regress_command(CLI::App& app, int& exit_status) {
           "\nDifferences (analytic figures: {:g} relative; conservatism statistics: {:g} "
           "relative; counts: exact)\n{}",
           tol.analytic_rel, tol.statistic_rel, tables);
-    fmt::print("esv regress: {}\n", failed ? "FAIL" : "ok");
+    if (!updated.empty())
+      fmt::print(
+          "\nFigures the rewritten baselines change (FAIL: what a plain run would have failed on; "
+          "review before committing)\n{}",
+          updated);
+    fmt::print("esv regress: {} ({} campaigns, {:.1f} s)\n", failed ? "FAIL" : "ok",
+               contexts.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     exit_status = failed ? 1 : 0;
   });
 }
