@@ -4,7 +4,9 @@
 #      esv run exits 1 with violations, esv regress fails on it;
 #   2. a baseline whose epsilon* is off by 1e-6 relative (analytic tolerance 1e-9);
 #   3. a baseline whose median conservatism drifted by 1e-4 relative (statistics tolerance 1e-6);
-#   4. a missing baseline; an unreadable baseline is bad input (exit 2).
+#   4. a missing baseline; an unreadable baseline is bad input (exit 2);
+#   5. --update-baselines reproduces the committed baseline byte for byte (1 thread vs CI's 2);
+#   6. a bad campaign is reported (exit 2, one line) before any campaign runs.
 # Controls: the unmodified baseline passes, and a 1e-8 conservatism drift is within tolerance, so
 # each failure above comes from the edit.
 set -euo pipefail
@@ -71,4 +73,18 @@ rc=$(status "$esv" regress --campaigns "$campaign" --baselines "$tmp/b" --out "$
 echo '{"analytic": ' > "$tmp/b/$name.json"
 rc=$(status "$esv" regress --campaigns "$campaign" --baselines "$tmp/b" --out "$tmp/reg")
 [ "$rc" -eq 2 ] || { echo "corrupt baseline: expected 2, got $rc"; cat "$tmp/out"; exit 1; }
+
+# 5. --update-baselines into an empty folder reproduces the committed baseline byte for byte
+rc=$(status "$esv" regress --campaigns "$campaign" --baselines "$tmp/fresh" --out "$tmp/reg" --update-baselines --threads 1)
+[ "$rc" -eq 0 ] || { echo "update: expected 0, got $rc"; cat "$tmp/out"; exit 1; }
+cmp "$tmp/fresh/$name.json" "$root/results/baselines/$name.json"
+
+# 6. a bad campaign among good ones: exit 2, one line, before any campaign ran
+mkdir "$tmp/bad"
+cp "$campaign" "$tmp/bad/a_good.toml"
+sed 's/^horizon = .*/horizon = 50.0/' "$campaign" > "$tmp/bad/b_short.toml"   # T = 140 s
+rc=$(status "$esv" regress --campaigns "$tmp/bad" --baselines "$tmp/b" --out "$tmp/badout")
+[ "$rc" -eq 2 ] && [ "$(wc -l < "$tmp/out")" -eq 1 ] && grep -q "simulation.horizon" "$tmp/out" \
+  || { echo "bad campaign: expected exit 2 with one line, got $rc"; cat "$tmp/out"; exit 1; }
+[ ! -e "$tmp/badout" ] || { echo "a campaign ran before the error"; exit 1; }
 echo ok
