@@ -4,7 +4,7 @@
 set -euo pipefail
 esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-sed -e 's/^cases = .*/cases = 40/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' \
+sed -e 's/^cases = .*/cases = 60/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' \
   -e 's/^audit_fraction = .*/audit_fraction = 0.0/' "$root"/campaigns/ci/ci_thm1_known_ex32.toml > "$tmp/c.toml"
 "$esv" run "$tmp/c.toml" --out "$tmp/ref" --threads 2 --progress never > /dev/null
 
@@ -25,7 +25,7 @@ for sig in INT KILL; do
   else
     [ "$rc" -eq 137 ] || { echo "SIGKILL: expected 137, got $rc"; exit 1; }
   fi
-  [ "$done_rows" -lt 40 ] || { echo "$sig: the run finished before the signal; nothing tested"; exit 1; }
+  [ "$done_rows" -lt 60 ] || { echo "$sig: the run finished before the signal; nothing tested"; exit 1; }
   "$esv" run "$tmp/c.toml" --out "$out" --resume --threads 2 --progress never > "$tmp/$sig.resume"
   grep -q "resumed" "$tmp/$sig.resume"
   /usr/bin/python3 - "$tmp/ref/summary.json" "$out/summary.json" "$sig" <<'PY'
