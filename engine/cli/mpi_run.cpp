@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/input_error.h"
@@ -57,6 +59,16 @@ struct QuietStop {
   int status;
 };
 
+// Completes a non-blocking collective, sleeping between tests: a rank that finished its share
+// early waits for the others without spinning on a core (MPI's blocking calls busy-poll), which
+// matters where ranks share cores with each other or with other work.
+void wait_for(int /*started*/, MPI_Request& request) {
+  int done = 0;
+  for (MPI_Test(&request, &done, MPI_STATUS_IGNORE); !done;
+       MPI_Test(&request, &done, MPI_STATUS_IGNORE))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
 // Runs `step` here, then every rank learns whether any rank failed (a collective, so it is also
 // the barrier between phases). On a failure every rank leaves: the failing rank with its own
 // exception (printed by main) unless the root failed too (then only the root prints: the same
@@ -77,13 +89,15 @@ void agreed(const MpiSession& mpi, Step&& step) {
   struct {
     int code, rank;
   } mine{code, mpi.rank()}, worst{0, 0};
-  MPI_Allreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD);  // lowest failing rank
+  MPI_Request request;
+  wait_for(MPI_Iallreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD, &request),
+           request);  // the lowest failing rank
   int root_code = code;
   MPI_Bcast(&root_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (worst.code == 0) return;
   if (failure && (mpi.root() || root_code == 0)) std::rethrow_exception(failure);
   if (mpi.root())
-    fmt::print(stderr, "esv: error: MPI rank {} stopped (its message is above); nothing merged\n",
+    fmt::print(stderr, "esv: error: MPI rank {} stopped (see its own message); nothing merged\n",
                worst.rank);
   throw QuietStop{failure ? code : worst.code};
 }
@@ -121,7 +135,7 @@ bool started_by_mpi_launcher() {
 int run_distributed(const RunCommandOptions& opt) {
   MpiSession mpi;
   int status = 0;
-  std::exception_ptr own_error;  // this rank prints it (through main) after the last collective
+  std::exception_ptr own_error;  // this rank prints it, before the last collective
   try {
     const auto t0 = std::chrono::steady_clock::now();
     PreparedRun p;
@@ -194,10 +208,24 @@ int run_distributed(const RunCommandOptions& opt) {
     status = 3;
     own_error = std::current_exception();
   }
+  // Printed here, not by main after MPI_Finalize: once one rank exits with a non-zero status,
+  // mpirun kills the others, which would lose their unprinted message and buffered stdout.
+  if (own_error) {
+    try {
+      std::rethrow_exception(own_error);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "esv: error: {}\n", e.what());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "esv: internal error: {}\n", e.what());
+    } catch (...) {
+      fmt::print(stderr, "esv: internal error: unknown exception\n");
+    }
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
   // Every rank reaches this collective, whatever happened above, so none waits for ever; all
   // return the root's status (mpirun reports it).
   MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (own_error) std::rethrow_exception(own_error);
   return status;
 }
 
