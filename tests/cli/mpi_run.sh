@@ -20,7 +20,7 @@ cd "$tmp"
 # run refuses one below the tail start T_1 = 428 s of Remark 2, and a case must last long enough
 # (~0.1 s) for the kill below to land while rank 1 is still running.
 sed -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi = [1.0, 0.0]/' \
-    -e 's/^horizon = .*/horizon = 1000.0/' \
+    -e 's/^horizon = .*/horizon = 1000.0/' -e '/^\[sampling\]/,$d' \
     "$root/campaigns/paper/ex3_2_theorem1.toml" > camp.toml
 printf '\n[sampling]\ncases = 8\nprofiles = ["sine", "switching"]\n' >> camp.toml
 

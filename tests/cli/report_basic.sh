@@ -8,16 +8,20 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 sed -e 's/^horizon = .*/horizon = 450.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' \
     -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi = [1.0, 0.0]/' \
-    "$root/campaigns/paper/ex3_2_theorem1.toml" >"$tmp/c.toml"
+    -e '/^\[sampling\]/,$d' "$root/campaigns/paper/ex3_2_theorem1.toml" >"$tmp/c.toml"
 printf '\n[sampling]\ncases = 6\nseed = 5\nprofiles = ["none", "sine", "switching"]\n' >>"$tmp/c.toml"
 "$esv" run "$tmp/c.toml" --out "$tmp/r" --progress never >"$tmp/run.out" 2>&1 ||
   fail "esv run: $(cat "$tmp/run.out")"
 
-# No campaign file recorded in the folder: one line naming the missing field.
+# The run copied its campaign to DIR/campaign.toml: the report finds it there. Once it is gone
+# (and no --campaign is given), one line naming the missing field, exit 2.
+"$esv" report "$tmp/r" >"$tmp/out" 2>"$tmp/err" || fail "report from the folder alone: $(cat "$tmp/err")"
+mv "$tmp/r/campaign.toml" "$tmp/campaign.saved"
 "$esv" report "$tmp/r" >"$tmp/out" 2>"$tmp/err"; rc=$?
-[ $rc -eq 2 ] || fail "report without --campaign: exit $rc, expected 2"
+[ $rc -eq 2 ] || fail "report without any campaign file: exit $rc, expected 2"
 [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "not one line: $(cat "$tmp/err")"
 grep -q "campaign_file" "$tmp/err" || fail "does not name campaign_file: $(cat "$tmp/err")"
+mv "$tmp/campaign.saved" "$tmp/r/campaign.toml"
 
 "$esv" report "$tmp/r" --campaign "$tmp/c.toml" >"$tmp/out" 2>"$tmp/err" ||
   fail "esv report: $(cat "$tmp/err")"
