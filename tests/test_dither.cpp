@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "core/dither.h"
@@ -13,7 +12,8 @@ TEST_CASE("sincos_turns matches libm to 2e-16 across many periods", "[dither]") 
     esv::sincos_turns(u, s, c);
     // libm on 2π·(u - round u): the same reduced angle, so the comparison is fair at large u.
     const double r = u - std::round(u);
-    worst = std::max({worst, std::abs(s - std::sin(two_pi * r)), std::abs(c - std::cos(two_pi * r))});
+    worst =
+        std::max({worst, std::abs(s - std::sin(two_pi * r)), std::abs(c - std::cos(two_pi * r))});
   }
   CHECK(worst < 4e-16);
   double s, c;

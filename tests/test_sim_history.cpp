@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <stdexcept>
 
 #include "sim/history_buffer.h"
@@ -23,7 +22,7 @@ TEST_CASE("history buffer: Hermite is exact on cubics, never reads outside its w
   }
   h.at(20.0, out);
   CHECK(out[0] == Approx(f(2.0)).epsilon(1e-15));
-  CHECK_THROWS_AS(h.at(12.9, out), std::logic_error);  // before the window (nodes 13..20)
-  CHECK_THROWS_AS(h.at(20.01, out), std::logic_error); // not computed yet
+  CHECK_THROWS_AS(h.at(12.9, out), std::logic_error);   // before the window (nodes 13..20)
+  CHECK_THROWS_AS(h.at(20.01, out), std::logic_error);  // not computed yet
   CHECK_NOTHROW(h.at(13.0, out));
 }

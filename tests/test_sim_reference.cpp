@@ -2,7 +2,6 @@
 // THEORY.md §1a (trapezoid rule, linear interpolation of a fully stored history, std::sin,
 // Eigen dynamic vectors), Richardson-extrapolated from two tiny steps.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -23,7 +22,8 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
   const double DM = din.maxCoeff() + D + rho;
   const double pi = std::acos(-1.0);
   const auto& prof = s.simulation.delay;
-  REQUIRE((prof.kind == esv::DelayProfileKind::Sine || prof.kind == esv::DelayProfileKind::Constant));
+  REQUIRE(
+      (prof.kind == esv::DelayProfileKind::Sine || prof.kind == esv::DelayProfileKind::Constant));
   auto delta_D = [&](double t) {
     return prof.kind == esv::DelayProfileKind::Constant
                ? rho * prof.amplitude
@@ -44,7 +44,8 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
   auto y_at = [&](double tau) {  // y(τ) = Q(θ(τ - D - ΔD(τ)))
     const double r = tau - D - delta_D(tau);
     Eigen::VectorXd S(n);
-    for (int i = 0; i < n; ++i) S(i) = s.algorithm.amplitudes(i) * std::sin(2 * pi * (i + 1) * (r + shift) / eps);
+    for (int i = 0; i < n; ++i)
+      S(i) = s.algorithm.amplitudes(i) * std::sin(2 * pi * (i + 1) * (r + shift) / eps);
     const Eigen::VectorXd e = theta_hat(r) + U.transpose() * S - s.simulation.theta_star;
     return s.simulation.Q_star + 0.5 * e.dot(H * e);
   };
@@ -52,8 +53,8 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
     Eigen::VectorXd v(n);
     for (int j = 0; j < n; ++j) {
       const double a = s.algorithm.amplitudes(j);
-      v(j) = s.algorithm.gains(j) * (2 / a) * std::sin(2 * pi * (j + 1) * t / eps) *
-             y_at(t - din(j));
+      v(j) =
+          s.algorithm.gains(j) * (2 / a) * std::sin(2 * pi * (j + 1) * t / eps) * y_at(t - din(j));
     }
     return Eigen::VectorXd(U.transpose() * v);
   };
@@ -88,8 +89,7 @@ void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double 
     if (v.t >= DM && std::abs(x - std::round(x)) < 1e-9)
       fast.push_back(Eigen::Map<const Eigen::VectorXd>(v.theta_err.data(), n));
   };
-  REQUIRE(esv::simulate(loop, esv::nominal_case(spec), keep).status ==
-          esv::SimStatus::Completed);
+  REQUIRE(esv::simulate(loop, esv::nominal_case(spec), keep).status == esv::SimStatus::Completed);
   const auto coarse = reference(spec, 2 * h, out_dt, t_end);
   const auto fine = reference(spec, h, out_dt, t_end);
   REQUIRE(fast.size() == fine.size());
@@ -102,8 +102,8 @@ void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double 
   }
   INFO("reference self-correction " << richardson_gap << ", |fast - reference| " << diff
                                     << ", largest change of θ̃ " << moved);
-  CHECK(moved > 1e-3);                  // the comparison is over a trajectory that moves
-  CHECK(diff < 1e-10);                  // agreement far below any bound
+  CHECK(moved > 1e-3);  // the comparison is over a trajectory that moves
+  CHECK(diff < 1e-10);  // agreement far below any bound
   // ... and well below the plain scheme's own error. (Its Richardson residual is limited by the
   // DDE kinks, which it does not treat: ~1e-11..1e-10 here, while the fast integrator's own
   // step-halving differences are ~1e-13, see test_sim_continuous.)

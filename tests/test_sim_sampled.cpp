@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <vector>
 
@@ -38,8 +37,8 @@ struct Trace {
 
 Trace run(const esv::CampaignSpec& s) {
   Trace tr;
-  const auto r = esv::simulate(esv::make_loop_spec(s, *s.algorithm.epsilon),
-                               esv::nominal_case(s), tr);
+  const auto r =
+      esv::simulate(esv::make_loop_spec(s, *s.algorithm.epsilon), esv::nominal_case(s), tr);
   REQUIRE(r.status == esv::SimStatus::Completed);
   REQUIRE(r.steps == static_cast<std::int64_t>(tr.t.size()));
   return tr;
@@ -48,15 +47,16 @@ Trace run(const esv::CampaignSpec& s) {
 }  // namespace
 
 TEST_CASE("sampled loop: hand-computed 1-D case, D = one sample period", "[sim]") {
-  // s_p = p/2, S_p = ±.5 (sq(p/2)), y_p = (θ̂_p + S_p)^2, v_p = (k/a) sq_p y_p on [s_(p+1), s_(p+2)).
+  // s_p = p/2, S_p = ±.5 (sq(p/2)), y_p = (θ̂_p + S_p)^2, v_p = (k/a) sq_p y_p on [s_(p+1),
+  // s_(p+2)).
   const Trace tr = run(one_d(0.5));
   REQUIRE(tr.t.size() == 5);
   const double v0 = -0.2 * 2.25;       // θ̂ = 1, S = .5
   const double v1 = -0.2 * -1 * 0.25;  // θ̂ = 1, S = -.5
   const double th2 = 1 + 0.5 * v0;     // .775
   const double v2 = -0.2 * (th2 + 0.5) * (th2 + 0.5);
-  const double th3 = th2 + 0.5 * v1;   // .8
-  const double th4 = th3 + 0.5 * v2;   // .6374375
+  const double th3 = th2 + 0.5 * v1;  // .8
+  const double th4 = th3 + 0.5 * v2;  // .6374375
   const double expect_th[] = {1.0, 1.0, th2, th3, th4};
   const double expect_y[] = {2.25, 0.25, (th2 + 0.5) * (th2 + 0.5), (th3 - 0.5) * (th3 - 0.5),
                              (th4 + 0.5) * (th4 + 0.5)};
@@ -87,7 +87,7 @@ TEST_CASE("sampled loop: D = 0 applies each sample's update at once", "[sim]") {
 TEST_CASE("sampled loop: n = 2, distinct delays, matches a brute-force event sum", "[sim]") {
   auto s = esv::test::example_4_2(30.0);
   s.plant.H_bar = Eigen::Matrix2d{{3.0, 1.0}, {1.0, 2.0}};  // non-trivial U
-  s.plant.input_delays = Eigen::Vector2d(0.53, 1.0);       // D_1 off the sample grid
+  s.plant.input_delays = Eigen::Vector2d(0.53, 1.0);        // D_1 off the sample grid
   s.simulation.theta_star = Eigen::Vector2d(0.2, -0.1);
   s.simulation.Q_star = 0.3;
   const esv::LoopSpec loop = esv::make_loop_spec(s, 0.1);

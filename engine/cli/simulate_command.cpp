@@ -66,7 +66,7 @@ int run_simulate(const SimulateOptions& o) {
   validate(loop, nominal);
 
   namespace fs = std::filesystem;
-  const fs::path dir = !o.out.empty()          ? fs::path(o.out)
+  const fs::path dir = !o.out.empty()             ? fs::path(o.out)
                        : !spec.output.dir.empty() ? fs::path(spec.output.dir)
                                                   : fs::path("results") / spec.name;
   std::error_code ec;
@@ -124,9 +124,10 @@ int run_simulate(const SimulateOptions& o) {
       const TraceDifference d = compare_traces(coarse, fine, loop.dt);
       if (d.matched == 0) throw std::logic_error("audit: the two runs share no time");
       const double diff = d.max_abs;
-      fmt::print("audit: max |theta_err(dt) - theta_err(dt/2)| = {:.3e} over {} times "
-                 "(dt/2 run: {})\n",
-                 diff, d.matched, to_string(r2.status));
+      fmt::print(
+          "audit: max |theta_err(dt) - theta_err(dt/2)| = {:.3e} over {} times "
+          "(dt/2 run: {})\n",
+          diff, d.matched, to_string(r2.status));
       j["audit_max_diff"] = diff;
     }
   }

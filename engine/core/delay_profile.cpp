@@ -76,10 +76,10 @@ double DelayProfile::square(double t) const {
 DelayProfile::Cell DelayProfile::cell(std::int64_t c) const {
   using Rng = r123::Philox4x32;
   const auto uc = static_cast<std::uint64_t>(c);
-  Rng::ctr_type ctr = {{static_cast<std::uint32_t>(uc), static_cast<std::uint32_t>(uc >> 32),
-                        kSwitchingStream, 0u}};
-  Rng::key_type key = {{static_cast<std::uint32_t>(seed_),
-                        static_cast<std::uint32_t>(seed_ >> 32)}};
+  Rng::ctr_type ctr = {
+      {static_cast<std::uint32_t>(uc), static_cast<std::uint32_t>(uc >> 32), kSwitchingStream, 0u}};
+  Rng::key_type key = {
+      {static_cast<std::uint32_t>(seed_), static_cast<std::uint32_t>(seed_ >> 32)}};
   const Rng::ctr_type r = Rng()(ctr, key);
   // 53-bit uniforms in [0, 1).
   const double u0 =

@@ -15,18 +15,22 @@ class DelayProfile {
   DelayProfile() = default;  // kind None: ΔD = 0
   // rho = μ ε. step: the simulation step, the shortest dwell of a switching profile whose
   // min_dwell is 0. Throws InputError(file, "simulation.delay.<key>", ...) on a bad spec.
-  DelayProfile(const DelayProfileSpec& spec, double rho, double step,
-               const std::string& file = "");
+  DelayProfile(const DelayProfileSpec& spec, double rho, double step, const std::string& file = "");
 
   // ΔD(t). Non-const only for the switching cache (one cell remembered); copy the profile to
   // give each reader its own cache. Deterministic: the value never depends on the call order.
   double operator()(double t) {
     switch (kind_) {
-      case DelayProfileKind::None: return 0.0;
-      case DelayProfileKind::Constant: return level_;
-      case DelayProfileKind::Sine: return sine(t);
-      case DelayProfileKind::Square: return square(t);
-      case DelayProfileKind::Switching: return switching(t);
+      case DelayProfileKind::None:
+        return 0.0;
+      case DelayProfileKind::Constant:
+        return level_;
+      case DelayProfileKind::Sine:
+        return sine(t);
+      case DelayProfileKind::Square:
+        return square(t);
+      case DelayProfileKind::Switching:
+        return switching(t);
     }
     return 0.0;
   }
@@ -52,10 +56,10 @@ class DelayProfile {
   Cell cell(std::int64_t c) const;
 
   DelayProfileKind kind_ = DelayProfileKind::None;
-  double level_ = 0.0;       // ρ·A (constant, sine and square amplitude; switching: max level)
+  double level_ = 0.0;  // ρ·A (constant, sine and square amplitude; switching: max level)
   double bound_ = 0.0;
-  double nu_turns_ = 0.0;    // ν / 2π: sine/square in turns
-  double phi_turns_ = 0.0;   // φ / 2π
+  double nu_turns_ = 0.0;   // ν / 2π: sine/square in turns
+  double phi_turns_ = 0.0;  // φ / 2π
   bool extremes_ = false;
   double cell_length_ = 1.0;  // L = (min_dwell + max_dwell) / 2
   double inv_cell_length_ = 1.0;

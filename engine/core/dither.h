@@ -15,8 +15,8 @@ namespace esv {
 // with -ffast-math, which would fold it away).
 inline void sincos_turns(double u, double& s, double& c) {
   constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
-  const double whole = (u + kMagic) - kMagic;  // round(u)
-  const double r = u - whole;                  // [-1/2, 1/2], exact
+  const double whole = (u + kMagic) - kMagic;    // round(u)
+  const double r = u - whole;                    // [-1/2, 1/2], exact
   const double qd = (4.0 * r + kMagic) - kMagic;
   const double x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
   const double z = x * x;
@@ -50,10 +50,12 @@ inline void sincos_small(double x, double& s, double& c) {
   const double z = x * x;
   s = x * (1.0 - z * (1.0 / 6) *
                      (1.0 - z * (1.0 / 20) *
-                                (1.0 - z * (1.0 / 42) * (1.0 - z * (1.0 / 72) * (1.0 - z * (1.0 / 110))))));
-  c = 1.0 - z * 0.5 *
-                (1.0 - z * (1.0 / 12) *
-                           (1.0 - z * (1.0 / 30) * (1.0 - z * (1.0 / 56) * (1.0 - z * (1.0 / 90)))));
+                                (1.0 - z * (1.0 / 42) *
+                                           (1.0 - z * (1.0 / 72) * (1.0 - z * (1.0 / 110))))));
+  c = 1.0 -
+      z * 0.5 *
+          (1.0 - z * (1.0 / 12) *
+                     (1.0 - z * (1.0 / 30) * (1.0 - z * (1.0 / 56) * (1.0 - z * (1.0 / 90)))));
 }
 
 inline double sin_turns(double u) {

@@ -9,8 +9,8 @@
 // D_M (eq67), where dθ̂/dt jumps, is a node and costs no order.
 #pragma once
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -256,7 +256,9 @@ class ContinuousLoop {
   };
 
   // g_j(t) = τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in).
-  double crossing(int j, double t) { return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_; }
+  double crossing(int j, double t) {
+    return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_;
+  }
 
   // The first time each channel's read-back τ_j passes D_M (strictly inside a step), by
   // bisection to rounding. Sorted by time. Later crossings (a ΔD that moves faster than time
@@ -356,7 +358,7 @@ class ContinuousLoop {
   double shift_turns_ = 0.0, output_delay_ = 0.0;
   double d_in_[N], d_bar_[N], a_[N], k_M_[N], theta_star_[N], theta_hat0_[N];
   double U_[N][N], H_[N][N];
-  double Ua_[N][N];  // U_[j][i] · a_j: U^T S with the amplitudes folded in
+  double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
   DelayProfile profile_[N];  // one per channel: each has its own switching cache
   DelayProfile out_profile_;
   DelayProfile break_profile_;  // for breakpoints and split steps

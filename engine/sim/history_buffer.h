@@ -7,12 +7,12 @@
 //                     extrapolates.
 #pragma once
 
+#include <fmt/core.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
-
-#include <fmt/core.h>
 
 namespace esv {
 

@@ -95,8 +95,7 @@ void validate(const LoopSpec& loop, const Case& c) {
   const int n = loop.n;
   if (n < 1) throw InputError(f, "algorithm.gains", "need at least one gain");
   auto need_len = [&](const Eigen::VectorXd& v, const char* key) {
-    if (v.size() != n)
-      throw InputError(f, key, fmt::format("has {} entries, n = {}", v.size(), n));
+    if (v.size() != n) throw InputError(f, key, fmt::format("has {} entries, n = {}", v.size(), n));
     if (!v.allFinite()) throw InputError(f, key, "must be finite");
   };
   need_len(loop.gains, "algorithm.gains");
@@ -132,8 +131,7 @@ void validate(const LoopSpec& loop, const Case& c) {
                        fmt::format("step {} is not below the smallest delay min D_in + D - rho = "
                                    "{}: the explicit scheme needs every delay longer than a step",
                                    loop.dt, dmin));
-    if (loop.horizon / loop.dt > 9e15)
-      throw InputError(f, "simulation.horizon", "too many steps");
+    if (loop.horizon / loop.dt > 9e15) throw InputError(f, "simulation.horizon", "too many steps");
   }
   need_len(c.theta_star, "simulation.theta_star");
   need_len(c.theta_hat0, "simulation.theta_hat0");

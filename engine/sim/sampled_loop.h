@@ -22,7 +22,9 @@ template <int N>
 class SampledLoop {
  public:
   SampledLoop(const LoopSpec& loop, const Case& c)
-      : h_(sample_period(loop)), horizon_(loop.horizon), blowup2_(loop.blowup * loop.blowup),
+      : h_(sample_period(loop)),
+        horizon_(loop.horizon),
+        blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star) {
     const double d_max = estimator_start(loop);
     std::int64_t deepest = 0;
@@ -75,8 +77,8 @@ class SampledLoop {
       for (int i = 0; i < N; ++i) {
         double th = 0.0, s = 0.0;
         for (int j = 0; j < N; ++j) {
-          th += U_[j][i] * vth[j];         // θ̂ = U^T ϑ̂
-          s += U_[j][i] * a_[j] * sq[j];   // U^T S(s_p)
+          th += U_[j][i] * vth[j];        // θ̂ = U^T ϑ̂
+          s += U_[j][i] * a_[j] * sq[j];  // U^T S(s_p)
         }
         theta_hat[i] = th;
         theta[i] = th + s - theta_star_[i];
@@ -108,8 +110,7 @@ class SampledLoop {
           verr[i] = s;
         }
         const StepView view{t, std::span<const double>(theta_hat, N),
-                            std::span<const double>(err, N), std::span<const double>(verr, N),
-                            y};
+                            std::span<const double>(err, N), std::span<const double>(verr, N), y};
         (obs(view), ...);
       }
     }

@@ -28,9 +28,9 @@ SimResult simulate_n(const LoopSpec& loop, const Case& c, Obs&... obs) {
 template <int N, class... Obs>
 SimResult dispatch(const LoopSpec& loop, const Case& c, Obs&... obs) {
   if constexpr (N > kMaxSimDimension) {
-    throw InputError(loop.file, "algorithm.gains",
-                     fmt::format("n = {} exceeds the simulator's limit {}", loop.n,
-                                 kMaxSimDimension));
+    throw InputError(
+        loop.file, "algorithm.gains",
+        fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxSimDimension));
   } else {
     if (loop.n == N) return simulate_n<N>(loop, c, obs...);
     return dispatch<N + 1>(loop, c, obs...);

@@ -8,9 +8,9 @@ namespace esv {
 
 // One step of a simulated loop. Spans point into the simulator's state: valid during the call.
 struct StepView {
-  double t;                            // time
-  std::span<const double> theta_hat;   // θ̂(t)
-  std::span<const double> theta_err;   // θ̃(t) = θ̂(t) - θ*
+  double t;                              // time
+  std::span<const double> theta_hat;     // θ̂(t)
+  std::span<const double> theta_err;     // θ̃(t) = θ̂(t) - θ*
   std::span<const double> vartheta_err;  // ϑ̃(t) = U θ̃(t) (eq32a); |ϑ̃| = |θ̃|
   // Plant output. Continuous: y(t) = Q(θ(t - D - ΔD(t))), computed only when some observer
   // declares `static constexpr bool needs_output = true` (else NaN). Sampled: y(s_p).
@@ -24,8 +24,8 @@ inline const char* to_string(SimStatus s) {
 
 struct SimResult {
   SimStatus status = SimStatus::Completed;
-  double time = 0.0;        // last time reached (diverged: when the state left the bounds)
-  std::int64_t steps = 0;   // integration steps (continuous) or sample events (sampled)
+  double time = 0.0;            // last time reached (diverged: when the state left the bounds)
+  std::int64_t steps = 0;       // integration steps (continuous) or sample events (sampled)
   std::size_t state_bytes = 0;  // memory of the loop's state (history ring, pending updates)
 };
 
