@@ -1,15 +1,70 @@
-// PLACEHOLDER until its issue lands: registers `esv run` and refuses to run.
-#include <fmt/core.h>
+// `esv run FILE [--cases A:B] [--threads N] [--out DIR] [--force | --resume] [--progress M]`:
+// the Monte Carlo campaign: sample cases inside the assumed bounds, simulate each, check it
+// against the guarantee, stream the results to DIR (default results/<name>), summarise.
+// Started by an MPI launcher (mpirun, srun) in a build with ESV_WITH_MPI, the ranks share the
+// range instead (mpi_run.cpp); the results are the same.
+// Exit status: 0 every checked case passed, 1 a violation or divergence, 2 bad input, 130 SIGINT.
+#include <memory>
+#include <string>
 
 #include "cli/commands.h"
+#include "cli/run_setup.h"
+#include "mc/evaluate_case.h"
+#include "mc/runner.h"
+#ifdef ESV_WITH_MPI
+#include "cli/mpi_run.h"
+#endif
 
 namespace esv::cli {
 
+namespace {
+
+#ifdef ESV_WITH_MPI
+constexpr const char* kMpiFooter =
+    "MPI: enabled. Under mpirun/srun the ranks split the case range; each streams DIR/rank-<k>/, "
+    "rank 0 merges them into DIR/cases.csv and DIR/summary.json. Default --threads under MPI: the "
+    "rank's cores (its binding, or the node's cores / ranks on the node).\n";
+#else
+constexpr const char* kMpiFooter = "MPI: not built (configure with -DESV_WITH_MPI=ON).\n";
+#endif
+
+void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
+  const PreparedRun p = prepare_run(opt);
+  snapshot_campaign(opt.file, p.options);
+  const CampaignContext& ctx = p.ctx;
+  const RunReport rep = run_campaign(
+      p.spec, p.range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, p.options);
+  exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,
+                           rep.wall_seconds, rep.interrupted, p.options.out_dir);
+}
+
+}  // namespace
+
 void add_run_command(CLI::App& app, int& exit_status) {
-  auto* cmd = app.add_subcommand("run", "(not yet available)");
-  cmd->callback([&exit_status] {
-    fmt::print(stderr, "esv run: not yet available\n");
-    exit_status = 2;
+  auto opt = std::make_shared<RunCommandOptions>();
+  auto* cmd = app.add_subcommand("run", "Monte Carlo campaign: sample, simulate, check, summarise");
+  cmd->add_option("file", opt->file, "campaign file (TOML)")->required();
+  cmd->add_option("--cases", opt->cases, "case range A:B (default: all of sampling.cases)");
+  cmd->add_option("--out", opt->out, "results folder (default: output.dir or results/<name>)");
+  cmd->add_option("--threads", opt->threads,
+                  "worker threads (default: all cores; per rank under MPI)")
+      ->check(CLI::Range(0, 1024));
+  auto* force = cmd->add_flag("--force", opt->force, "replace the results already in the folder");
+  cmd->add_flag("--resume", opt->resume, "continue the cases.csv already in the folder")
+      ->excludes(force);
+  cmd->add_option("--progress", opt->progress,
+                  "progress line on stderr: auto (terminal only), "
+                  "always, never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  cmd->footer(kMpiFooter);
+  cmd->callback([opt, &exit_status] {
+#ifdef ESV_WITH_MPI
+    if (started_by_mpi_launcher()) {
+      exit_status = run_distributed(*opt);
+      return;
+    }
+#endif
+    run_in_one_process(*opt, exit_status);
   });
 }
 
