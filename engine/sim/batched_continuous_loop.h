@@ -1,0 +1,377 @@
+// The continuous-time ES loop (THEORY.md §1a; same physics and scheme as continuous_loop.h) for
+// up to batch::kLanes cases at once, one case per SIMD lane. The lanes of a batch share the
+// campaign's loop (ε, dt, delays, gains, amplitudes, U) and differ in θ*, Q*, H, θ̂0 and ΔD(t).
+//   θ(t) = θ̂(t) + U^T S(t),  S_i(t) = a_i sin(ω_i t)                          (eq55)
+//   y(t) = Q* + ½ (θ(t - D - ΔD(t)) - θ*)^T H (θ(t - D - ΔD(t)) - θ*)          (eq1)
+//   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  t >= D_M (eq67);  0 before
+// Simpson's rule over the step plus cubic-Hermite history, on the grid t_k = D_M + k dt, as the
+// scalar loop; the differences from it are rounding only:
+// - the history ring stores each interval's Hermite polynomial in power form (c0..c3 per lane),
+//   so a read is three fused multiply-adds per component; lanes whose lagged time falls in
+//   different intervals (ΔD differs per lane) pick theirs by a masked blend over the few
+//   intervals that |ΔD| <= ρ can reach;
+// - the demodulation M_j(t) is the same for every lane: one scalar sincos per stage;
+// - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
+//   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); other profile
+//   kinds (square, switching) are evaluated per lane by DelayProfile, as in the scalar loop;
+// - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
+//   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
+//   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "core/delay_profile.h"
+#include "core/dither.h"
+#include "sim/batched_lanes.h"
+#include "sim/batched_step_view.h"
+#include "sim/continuous_loop.h"
+#include "sim/loop_spec.h"
+#include "sim/step_view.h"
+
+namespace esv {
+
+// t0 + x·dt rounded twice, as the scalar loop computes its step times: the AVX-512 build may
+// fuse a multiply-add, and the times the observers see must equal the scalar path's exactly.
+[[gnu::always_inline]] inline double rounded_product(double a, double b) {
+  double p = a * b;
+  asm("" : "+x"(p));  // the product is rounded before any sum
+  return p;
+}
+[[gnu::always_inline]] inline double grid_time(double t0, double x, double dt) {
+  return t0 + rounded_product(x, dt);
+}
+
+template <int N>
+class BatchedContinuousLoop {
+  using Lanes = batch::Lanes;
+  using LaneInts = batch::LaneInts;
+  static constexpr int W = batch::kLanes;
+  static constexpr std::int64_t kReanchor = 64;  // half steps between exact ΔD evaluations
+  static constexpr double kSmallLag = 0.1;       // largest |ω_1 ΔD| of the Taylor rotation
+
+ public:
+  // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
+  // first_case + l of the caller's span. Lanes past cases.size() repeat the last case, unseen.
+  BatchedContinuousLoop(const LoopSpec& loop, std::span<const Case> cases,
+                        std::int64_t first_case)
+      : dt_(loop.dt),
+        inv_dt_(1.0 / loop.dt),
+        inv_eps_(1.0 / loop.epsilon),
+        origin_(estimator_start(loop)),
+        horizon_(loop.horizon),
+        blowup2_(loop.blowup * loop.blowup),
+        output_delay_(loop.output_delay),
+        count_(static_cast<int>(cases.size())),
+        first_case_(first_case) {
+    shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
+    for (int j = 0; j < N; ++j) {
+      d_in_[j] = loop.input_delays(j);
+      d_bar_[j] = loop.input_delays(j) + loop.output_delay;
+      a_[j] = loop.amplitudes(j);
+      k_M_[j] = 2.0 * loop.gains(j) / loop.amplitudes(j);
+      for (int i = 0; i < N; ++i) U_[j][i] = loop.U(j, i);
+    }
+    constexpr double kTwoPi = 6.283185307179586476925;
+    for (int l = 0; l < W; ++l) {
+      const Case& c = cases[static_cast<std::size_t>(std::min(l, count_ - 1))];
+      Q_star_[l] = c.Q_star;
+      for (int i = 0; i < N; ++i) {
+        theta_star_[i][l] = c.theta_star(i);
+        theta_hat0_[i][l] = c.theta_hat0(i);
+        for (int j = 0; j < N; ++j) H_[i][j][l] = c.H(i, j);
+      }
+      const DelayProfile profile(c.delay, loop.rho, loop.dt, loop.file);
+      rho_max_ = std::max(rho_max_, profile.bound());
+      out_profile_[l] = profile;
+      for (int j = 0; j < N; ++j) profile_[j][l] = profile;
+      // ΔD = level sin(2π(ν' t + φ')) in turns, exactly as DelayProfile computes it; constant
+      // is the same form with ν' = 0, φ' = 1/4 (sin = 1 exactly), none has level 0.
+      switch (c.delay.kind) {
+        case DelayProfileKind::None:
+          level_[l] = 0.0, nu_turns_[l] = 0.0, phi_turns_[l] = 0.25;
+          break;
+        case DelayProfileKind::Constant:
+          level_[l] = loop.rho * c.delay.amplitude, nu_turns_[l] = 0.0, phi_turns_[l] = 0.25;
+          break;
+        case DelayProfileKind::Sine:
+          level_[l] = loop.rho * c.delay.amplitude;
+          nu_turns_[l] = c.delay.nu / kTwoPi;
+          phi_turns_[l] = c.delay.phi / kTwoPi;
+          break;
+        default:
+          sine_like_ = false;
+      }
+    }
+    small_lag_ = kTwoPi * rho_max_ * inv_eps_ <= kSmallLag;
+    // One half step of the ΔD rotation, per lane.
+    batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
+    const std::int64_t nodes = ContinuousLoop<N>::history_nodes(loop);
+    std::int64_t cap = 2;
+    while (cap < nodes) cap *= 2;
+    ring_.assign(static_cast<std::size_t>(cap), Interval{});
+    mask_ = cap - 1;
+  }
+
+  // Runs every lane to the horizon (or its divergence); results[l] for lane l < cases.size().
+  // Observers: callables taking a BatchedStepView (PerCaseObservers adapts scalar ones).
+  template <class... Obs>
+  ESV_LANES_INLINE void run(SimResult* results, Obs&... obs) {
+    constexpr bool observe = sizeof...(Obs) > 0;
+    constexpr bool want_y = (needs_output<Obs>() || ...);
+    live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
+    const std::size_t bytes = (sizeof(*this) + ring_.size() * sizeof(Interval)) / W;
+    for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
+
+    auto k0 = static_cast<std::int64_t>(std::floor(origin_ * inv_dt_));
+    while (k0 > 0 && origin_ - rounded_product(static_cast<double>(k0), dt_) < 0) --k0;
+    const auto k_end = static_cast<std::int64_t>(std::floor(rounded_product(horizon_ - origin_, inv_dt_) + 1e-9));
+    if constexpr (observe) {
+      for (std::int64_t k = -k0; k < 0; ++k) {
+        const double t = grid_time(origin_, static_cast<double>(k), dt_);
+        if (t > horizon_) break;
+        emit<want_y>(t, static_cast<double>(k), theta_hat0_, obs...);
+      }
+    }
+    if (k_end < 0) {
+      for (int l = 0; l < count_; ++l) results[l].time = horizon_;
+      return;
+    }
+
+    Lanes theta[N], f0[N], fm[N], f1[N];
+    for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
+    rhs(origin_, 0.0, 0, f0);  // right limit at D_M: the estimator is on
+    for (int i = 0; i < N; ++i) node_value_[i] = theta[i], node_slope_[i] = f0[i];
+    if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
+
+    const double w = dt_ / 6.0;
+    for (std::int64_t k = 0; k < k_end; ++k) {
+      const double xk = static_cast<double>(k);
+      rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm);
+      const double t1 = grid_time(origin_, xk + 1.0, dt_);
+      rhs(t1, xk + 1.0, 2 * k + 2, f1);
+      Lanes norm2 = Lanes{};
+      for (int i = 0; i < N; ++i) {
+        theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+        norm2 += theta[i] * theta[i];
+        f0[i] = f1[i];
+      }
+      const std::uint32_t bad = batch::bits(!(norm2 <= blowup2_)) & live_;  // also NaN
+      if (bad) [[unlikely]] {
+        for (int l = 0; l < count_; ++l)
+          if ((bad >> l) & 1u) results[l] = SimResult{SimStatus::Diverged, t1, k + 1, bytes};
+        live_ &= ~bad;
+        if (!live_) return;
+      }
+      push(theta, f1, k);
+      if constexpr (observe) emit<want_y>(t1, xk + 1.0, theta, obs...);
+    }
+    if (k_end > 0)
+      for (int l = 0; l < count_; ++l)
+        if ((live_ >> l) & 1u) results[l].time = grid_time(origin_, static_cast<double>(k_end), dt_);
+    for (int l = 0; l < count_; ++l)
+      if ((live_ >> l) & 1u) results[l].steps = k_end;
+  }
+
+ private:
+  // Interval k of the history, between nodes k and k+1, as θ̂(t_k + s dt) = c0 + s(c1 + s(c2 +
+  // s c3)), s ∈ [0, 1]: the cubic Hermite through (θ̂_k, θ̂'_k), (θ̂_k+1, θ̂'_k+1).
+  struct Interval {
+    Lanes c[4][N];
+  };
+
+  ESV_LANES_INLINE void push(const Lanes* value, const Lanes* slope, std::int64_t k) {
+    Interval& iv = ring_[static_cast<std::size_t>(k & mask_)];
+    for (int i = 0; i < N; ++i) {
+      const Lanes a = node_value_[i], b = value[i];
+      const Lanes da = dt_ * node_slope_[i], db = dt_ * slope[i];
+      iv.c[0][i] = a;
+      iv.c[1][i] = da;
+      iv.c[2][i] = 3.0 * (b - a) - (2.0 * da + db);
+      iv.c[3][i] = 2.0 * (a - b) + (da + db);
+      node_value_[i] = b;
+      node_slope_[i] = slope[i];
+    }
+  }
+
+  // θ̂ at history coordinate x (per lane; x < 0: the initial function θ̂0). Every lane's x lies in
+  // [lo, hi] (scalars), so the intervals floor(lo)..floor(hi) cover all lanes.
+  ESV_LANES_INLINE void read(Lanes x, double lo, double hi, Lanes* out) const {
+    const auto m_hi = static_cast<std::int64_t>(std::floor(hi));
+    if (m_hi < 0) {
+      for (int i = 0; i < N; ++i) out[i] = theta_hat0_[i];
+      return;
+    }
+    const std::int64_t m_lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(lo)));
+    const LaneInts m = batch::truncate_to_int(x);
+    const Lanes s = x - batch::to_double(m);
+    Lanes c[4][N];
+    {
+      const Interval& iv = ring_[static_cast<std::size_t>(m_hi & mask_)];
+      for (int q = 0; q < 4; ++q)
+        for (int i = 0; i < N; ++i) c[q][i] = iv.c[q][i];
+    }
+    for (std::int64_t d = m_lo; d < m_hi; ++d) {
+      const Interval& iv = ring_[static_cast<std::size_t>(d & mask_)];
+      const LaneInts here = m == d;
+      for (int q = 0; q < 4; ++q)
+        for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv.c[q][i], c[q][i]);
+    }
+    for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
+    if (lo < 0.0) {  // some lane may still read the initial function
+      const LaneInts before = x < 0.0;
+      for (int i = 0; i < N; ++i) out[i] = batch::select(before, theta_hat0_[i], out[i]);
+    }
+  }
+
+  // Scalar bounds of the history coordinate x - (d + ΔD)/dt over all lanes, |ΔD| <= rho_max_,
+  // widened so that rounding never puts a lane outside.
+  ESV_LANES_INLINE void bounds(double x, double d, double& lo, double& hi) const {
+    lo = x - (d + rho_max_) * inv_dt_ - 1e-6;
+    hi = x - (d - rho_max_) * inv_dt_ + 1e-6;
+  }
+
+  // sin, cos of ω_1 τ + shift at the lagged times τ = τ0 - ΔD (τ0 = t - nominal delay, shared).
+  // |ω_1 ΔD| <= 2π ρ/ε = 2π μ is small (ρ = μ ε, eq21a): rotate the shared sincos of ω_1 τ0 by
+  // the small angle, whose sin and cos are Taylor polynomials (degree 7 and 8; the first omitted
+  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kSmallLag). Larger ΔD: the full
+  // polynomial sincos on lanes.
+  ESV_LANES_INLINE void lagged_dither(double tau0, Lanes dD, Lanes& s1, Lanes& c1) const {
+    if (small_lag_) {
+      double s0, c0;
+      esv::sincos_turns(tau0 * inv_eps_ + shift_turns_, s0, c0);
+      const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
+      const Lanes z = phi * phi;
+      const Lanes sp =
+          phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
+      const Lanes cp =
+          1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+      s1 = s0 * cp + c0 * sp;
+      c1 = c0 * cp - s0 * sp;
+    } else {
+      batch::sincos_turns((tau0 - dD) * inv_eps_ + shift_turns_, s1, c1);
+    }
+  }
+
+  // y at lagged times τ = tau0 - dD (per lane) whose history coordinate is x_tau.
+  ESV_LANES_INLINE Lanes output_at(double tau0, Lanes dD, Lanes x_tau, double lo,
+                                   double hi) const {
+    Lanes th[N], s[N], e[N];
+    read(x_tau, lo, hi, th);
+    Lanes s1, c1;
+    lagged_dither(tau0, dD, s1, c1);
+    batch::harmonics_sin<N>(s1, c1, s);  // sin(ω_i τ)
+    for (int i = 0; i < N; ++i) s[i] *= a_[i];
+    for (int i = 0; i < N; ++i) {
+      Lanes v = th[i] - theta_star_[i];
+      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
+      e[i] = v;
+    }
+    Lanes q = Lanes{};
+    for (int i = 0; i < N; ++i) {
+      Lanes hi_e = Lanes{};
+      for (int j = 0; j < N; ++j) hi_e += H_[i][j] * e[j];
+      q += e[i] * hi_e;
+    }
+    return Q_star_ + 0.5 * q;
+  }
+
+  // ΔD of every lane for channel j at half step h (time t = t_h - D_j^in). Sine-like profiles:
+  // rotation by one half step, re-anchored exactly every kReanchor half steps. Called for
+  // h = 0, 1, 2, ... in order, once per channel.
+  ESV_LANES_INLINE Lanes channel_delay(int j, std::int64_t h, double t) {
+    if (!sine_like_) {
+      Lanes out;
+      for (int l = 0; l < W; ++l) out[l] = profile_[j][l](t);
+      return out;
+    }
+    if (h % kReanchor == 0) {
+      batch::sincos_turns(nu_turns_ * t + phi_turns_, rot_s_[j], rot_c_[j]);
+    } else {
+      const Lanes s = rot_s_[j], c = rot_c_[j];
+      rot_s_[j] = s * rot_dc_ + c * rot_ds_;
+      rot_c_[j] = c * rot_dc_ - s * rot_ds_;
+    }
+    return level_ * rot_s_[j];
+  }
+
+  // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
+  ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f) {
+    double sw, cw, m[N];
+    esv::sincos_turns(t * inv_eps_, sw, cw);
+    esv::harmonics_sin<N>(sw, cw, m);  // M_j(t) a_j/2: shared by all lanes
+    Lanes v[N];
+    for (int j = 0; j < N; ++j) {
+      const Lanes dD = channel_delay(j, h, t - d_in_[j]);
+      const Lanes delay = d_bar_[j] + dD;
+      double lo, hi;
+      bounds(x, d_bar_[j], lo, hi);
+      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], dD, x - delay * inv_dt_, lo, hi);
+    }
+    for (int i = 0; i < N; ++i) {
+      Lanes s = Lanes{};
+      for (int j = 0; j < N; ++j) s += U_[j][i] * v[j];  // U^T v
+      f[i] = s;
+    }
+  }
+
+  template <bool WantY, class... Obs>
+  ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, Obs&... obs) {
+    alignas(64) double th[N * W], err[N * W], verr[N * W], y[W];
+    Lanes e[N];
+    for (int i = 0; i < N; ++i) {
+      e[i] = theta[i] - theta_star_[i];
+      std::memcpy(th + i * W, &theta[i], sizeof(Lanes));
+      std::memcpy(err + i * W, &e[i], sizeof(Lanes));
+    }
+    for (int i = 0; i < N; ++i) {
+      Lanes s = Lanes{};
+      for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
+      std::memcpy(verr + i * W, &s, sizeof(Lanes));
+    }
+    if constexpr (WantY) {
+      Lanes dD;
+      if (sine_like_) {
+        Lanes s, c;
+        batch::sincos_turns(nu_turns_ * t + phi_turns_, s, c);
+        dD = level_ * s;
+      } else {
+        for (int l = 0; l < W; ++l) dD[l] = out_profile_[l](t);
+      }
+      const Lanes delay = output_delay_ + dD;
+      double lo, hi;
+      bounds(x, output_delay_, lo, hi);
+      const Lanes yl = output_at(t - output_delay_, dD, x - delay * inv_dt_, lo, hi);
+      std::memcpy(y, &yl, sizeof(Lanes));
+    } else {
+      for (int l = 0; l < W; ++l) y[l] = std::numeric_limits<double>::quiet_NaN();
+    }
+    const BatchedStepView view{t, N, live_, first_case_, th, err, verr, y};
+    (obs(view), ...);
+  }
+
+  // Shared by the lanes (one campaign).
+  double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, output_delay_;
+  double shift_turns_ = 0.0, rho_max_ = 0.0;
+  double d_in_[N], d_bar_[N], a_[N], k_M_[N], U_[N][N];
+  int count_;
+  std::int64_t first_case_;
+  std::uint32_t live_ = 0;
+  // Per lane.
+  Lanes Q_star_, theta_star_[N], theta_hat0_[N], H_[N][N];
+  bool sine_like_ = true, small_lag_ = true;
+  Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
+  DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
+  DelayProfile out_profile_[W];
+  Lanes node_value_[N], node_slope_[N];  // newest node, awaiting the next to close its interval
+  std::vector<Interval> ring_;
+  std::int64_t mask_ = 0;
+};
+
+}  // namespace esv

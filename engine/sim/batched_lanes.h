@@ -1,0 +1,92 @@
+// Lanes: kLanes doubles processed as one value, one simulated case per lane (structure of
+// arrays). GCC vector extensions, so the same source compiles to AVX-512 (8 doubles per zmm
+// register) inside a function built for that target and to SSE2 pairs in a portable build; the
+// kernels never rely on the auto-vectoriser. Every helper here is always_inline: the kernels
+// are inlined into one entry per instruction set (batched_simulate.h), and a vector value must
+// never cross a call between code built for different targets.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+// A 64-byte vector returned by value makes GCC warn (-Wpsabi) that the ABI differs without
+// AVX-512; no such value crosses a non-inlined call (see above). The warning is reported where
+// templates are instantiated, at the end of the including file, so it cannot be pushed/popped
+// around these headers: it stays off in files that include them.
+#pragma GCC diagnostic ignored "-Wpsabi"
+namespace esv::batch {
+
+inline constexpr int kLanes = 8;
+
+// The alignment is explicit: GCC otherwise aligns a 64-byte vector to 16 bytes in code built
+// without AVX-512 and to 64 with it, so one class would get two layouts.
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double)), aligned(64)));
+using LaneInts =
+    std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t)), aligned(64)));
+static_assert(alignof(Lanes) == 64 && sizeof(Lanes) == 64);
+
+#define ESV_LANES_INLINE [[gnu::always_inline]] inline
+
+ESV_LANES_INLINE Lanes broadcast(double x) { return Lanes{} + x; }
+
+ESV_LANES_INLINE Lanes select(LaneInts mask, Lanes if_true, Lanes if_false) {
+  return mask ? if_true : if_false;
+}
+
+// Truncation toward zero (= floor for x >= 0), as integers and back as doubles.
+ESV_LANES_INLINE LaneInts truncate_to_int(Lanes x) { return __builtin_convertvector(x, LaneInts); }
+ESV_LANES_INLINE Lanes to_double(LaneInts m) { return __builtin_convertvector(m, Lanes); }
+
+// Bit l set iff lane l of mask is true.
+ESV_LANES_INLINE std::uint32_t bits(LaneInts mask) {
+  std::uint32_t b = 0;
+  for (int l = 0; l < kLanes; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
+  return b;
+}
+
+// sin(2π u), cos(2π u) per lane: the same reduction and fdlibm kernels as sincos_turns
+// (core/dither.h), so each lane agrees with the scalar path to about one ulp.
+ESV_LANES_INLINE void sincos_turns(Lanes u, Lanes& s, Lanes& c) {
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: adding and removing it rounds
+  const Lanes whole = (u + kMagic) - kMagic;     // round(u)
+  const Lanes r = u - whole;                     // [-1/2, 1/2], exact
+  const Lanes qd = (4.0 * r + kMagic) - kMagic;
+  const Lanes x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
+  const Lanes z = x * x;
+  const Lanes ps =
+      -1.66666666666666324348e-01 +
+      z * (8.33333333332248946124e-03 +
+           z * (-1.98412698298579493134e-04 +
+                z * (2.75573137070700676789e-06 +
+                     z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
+  const Lanes pc =
+      4.16666666666666019037e-02 +
+      z * (-1.38888888888741095749e-03 +
+           z * (2.48015872894767294178e-05 +
+                z * (-2.75573143513906633035e-07 +
+                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
+  const Lanes sx = x + x * z * ps;
+  const Lanes cx = 1.0 - 0.5 * z + z * z * pc;
+  // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx).
+  const LaneInts q = truncate_to_int(qd) & 3;
+  const LaneInts odd = (q & 1) != 0;
+  const Lanes s0 = select(odd, cx, sx), c0 = select(odd, sx, cx);
+  s = select((q & 2) != 0, -s0, s0);
+  c = select(((q + 1) & 2) != 0, -c0, c0);
+}
+
+// sin(i x) for i = 1..N from s = sin x, c = cos x (angle addition, as harmonics_sin).
+template <int N>
+ESV_LANES_INLINE void harmonics_sin(Lanes s, Lanes c, Lanes* out) {
+  Lanes sk = s, ck = c;
+  out[0] = s;
+  for (int i = 1; i < N; ++i) {
+    const Lanes sn = sk * c + ck * s;
+    const Lanes cn = ck * c - sk * s;
+    sk = sn;
+    ck = cn;
+    out[i] = sk;
+  }
+}
+
+}  // namespace esv::batch

@@ -1,0 +1,158 @@
+// The sampled-data ES loop with square dither (THEORY.md §1b; same physics as sampled_loop.h)
+// for up to batch::kLanes cases at once, one case per SIMD lane; exact event by event:
+//   samples s_p = p ε/2^n;  y(s_p) = Q(θ̂(s_p) + U^T S(s_p))
+//   dϑ̂_i/dt = k_i M_i(s_p) y(s_p) on [t_p^i, t_(p+1)^i),  t_p^i = s_p + D_i,  p >= q_i   (eq55c)
+// The lanes share the loop (ε, D_i, gains, amplitudes, U), so the square waves, U^T S(s_p), the
+// lags and the update offsets are scalars; θ*, Q*, H and θ̂0 are per lane.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <vector>
+
+#include "core/dither.h"
+#include "sim/batched_lanes.h"
+#include "sim/batched_step_view.h"
+#include "sim/loop_spec.h"
+#include "sim/step_view.h"
+
+namespace esv {
+
+template <int N>
+class BatchedSampledLoop {
+  using Lanes = batch::Lanes;
+  static constexpr int W = batch::kLanes;
+
+ public:
+  BatchedSampledLoop(const LoopSpec& loop, std::span<const Case> cases, std::int64_t first_case)
+      : h_(sample_period(loop)),
+        horizon_(loop.horizon),
+        blowup2_(loop.blowup * loop.blowup),
+        count_(static_cast<int>(cases.size())),
+        first_case_(first_case) {
+    const double d_max = estimator_start(loop);
+    std::int64_t deepest = 0;
+    for (int i = 0; i < N; ++i) {
+      const double r = loop.input_delays(i) / h_;
+      lag_[i] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(r - 1e-9)));
+      offset_[i] = std::max(0.0, static_cast<double>(lag_[i]) * h_ - loop.input_delays(i));
+      first_[i] = std::max<std::int64_t>(
+          0, static_cast<std::int64_t>(std::ceil((d_max - loop.input_delays(i)) / h_ - 1e-9)));
+      deepest = std::max(deepest, lag_[i]);
+      gain_[i] = loop.gains(i) / loop.amplitudes(i);
+      a_[i] = loop.amplitudes(i);
+      for (int j = 0; j < N; ++j) U_[i][j] = loop.U(i, j);
+    }
+    for (int l = 0; l < W; ++l) {
+      const Case& c = cases[static_cast<std::size_t>(std::min(l, count_ - 1))];
+      Q_star_[l] = c.Q_star;
+      for (int i = 0; i < N; ++i) {
+        theta_star_[i][l] = c.theta_star(i);
+        for (int j = 0; j < N; ++j) H_[i][j][l] = c.H(i, j);
+      }
+      for (int i = 0; i < N; ++i) {  // ϑ̂0 = U θ̂0
+        double s = 0.0;
+        for (int j = 0; j < N; ++j) s += U_[i][j] * c.theta_hat0(j);
+        anchor_[i][l] = s;
+      }
+    }
+    for (int i = 0; i < N; ++i) slope_[i] = Lanes{};
+    std::int64_t cap = 2;
+    while (cap < deepest + 2) cap *= 2;
+    pending_.assign(static_cast<std::size_t>(cap), Slopes{});
+    mask_ = cap - 1;
+  }
+
+  template <class... Obs>
+  ESV_LANES_INLINE void run(SimResult* results, Obs&... obs) {
+    std::uint32_t live = count_ >= 32 ? ~0u : (1u << count_) - 1u;
+    const std::size_t bytes = (sizeof(*this) + pending_.size() * sizeof(Slopes)) / W;
+    for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
+    const auto p_end = static_cast<std::int64_t>(std::floor(horizon_ / h_ + 1e-9));
+    for (std::int64_t p = 0; p <= p_end; ++p) {
+      const double t = static_cast<double>(p) * h_;
+      Lanes vth[N], theta_hat[N], theta[N];
+      for (int i = 0; i < N; ++i) {
+        const std::int64_t m = p - lag_[i];
+        anchor_[i] += slope_[i] * h_;
+        if (lag_[i] > 0)
+          slope_[i] = m >= first_[i] ? pending_[static_cast<std::size_t>(m & mask_)].v[i] : Lanes{};
+        vth[i] = anchor_[i] + slope_[i] * offset_[i];
+      }
+      double sq[N], us[N];
+      for (int i = 0; i < N; ++i) sq[i] = square_at_sample(p, i + 1, N);
+      for (int i = 0; i < N; ++i) {  // U^T S(s_p): shared by all lanes
+        double s = 0.0;
+        for (int j = 0; j < N; ++j) s += U_[j][i] * a_[j] * sq[j];
+        us[i] = s;
+      }
+      Lanes norm2 = Lanes{};
+      for (int i = 0; i < N; ++i) {
+        Lanes th = Lanes{};
+        for (int j = 0; j < N; ++j) th += U_[j][i] * vth[j];  // θ̂ = U^T ϑ̂
+        theta_hat[i] = th;
+        theta[i] = th + us[i] - theta_star_[i];
+        norm2 += th * th;
+      }
+      Lanes q = Lanes{};
+      for (int i = 0; i < N; ++i) {
+        Lanes hi = Lanes{};
+        for (int j = 0; j < N; ++j) hi += H_[i][j] * theta[j];
+        q += theta[i] * hi;
+      }
+      const Lanes y = Q_star_ + 0.5 * q;
+      Slopes& out = pending_[static_cast<std::size_t>(p & mask_)];
+      for (int i = 0; i < N; ++i) out.v[i] = (gain_[i] * sq[i]) * y;  // k_i M_i(s_p) y(s_p)
+      for (int i = 0; i < N; ++i)
+        if (lag_[i] == 0) slope_[i] = p >= first_[i] ? out.v[i] : Lanes{};  // D_i = 0
+      const std::uint32_t bad = batch::bits(!(norm2 <= blowup2_)) & live;  // also NaN
+      if (bad) [[unlikely]] {
+        for (int l = 0; l < count_; ++l)
+          if ((bad >> l) & 1u) results[l] = SimResult{SimStatus::Diverged, t, p + 1, bytes};
+        live &= ~bad;
+        if (!live) return;
+      }
+      if constexpr (sizeof...(Obs) > 0) {
+        alignas(64) double th[N * W], err[N * W], verr[N * W], yl[W];
+        Lanes e[N];
+        for (int i = 0; i < N; ++i) {
+          e[i] = theta_hat[i] - theta_star_[i];
+          std::memcpy(th + i * W, &theta_hat[i], sizeof(Lanes));
+          std::memcpy(err + i * W, &e[i], sizeof(Lanes));
+        }
+        for (int i = 0; i < N; ++i) {
+          Lanes s = Lanes{};
+          for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
+          std::memcpy(verr + i * W, &s, sizeof(Lanes));
+        }
+        std::memcpy(yl, &y, sizeof(Lanes));
+        const BatchedStepView view{t, N, live, first_case_, th, err, verr, yl};
+        (obs(view), ...);
+      }
+    }
+    for (int l = 0; l < count_; ++l)
+      if ((live >> l) & 1u) {
+        results[l].steps = p_end + 1;
+        results[l].time = static_cast<double>(p_end) * h_;
+      }
+  }
+
+ private:
+  struct Slopes {
+    Lanes v[N];
+  };
+  double h_, horizon_, blowup2_;
+  int count_;
+  std::int64_t first_case_;
+  std::int64_t lag_[N], first_[N];
+  double offset_[N], gain_[N], a_[N], U_[N][N];
+  Lanes Q_star_, theta_star_[N], H_[N][N];
+  Lanes anchor_[N], slope_[N];
+  std::vector<Slopes> pending_;
+  std::int64_t mask_ = 0;
+};
+
+}  // namespace esv

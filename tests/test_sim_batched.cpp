@@ -1,0 +1,223 @@
+// The batched kernel against the scalar reference: every lane of simulate_batched() must show
+// the same steps as simulate() on the same case, values within 1e-12 relative, on Example 3.2,
+// Example 3.3, Example 3.1 (Corollary 2), a sampled-data example (4.2) and mixed ΔD kinds, for
+// both instruction-set paths. One test proves the comparison catches a 1e-9 difference.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "io/campaign_file.h"
+#include "sim/batched_simulate.h"
+#include "sim/simulate.h"
+#include "sim_test_cases.h"
+
+namespace {
+
+constexpr double kRelTol = 1e-12;
+
+// Every step of one case (test only).
+struct Recorder {
+  static constexpr bool needs_output = true;
+  std::vector<double> t, theta_hat, theta_err, vartheta_err, y;
+  void operator()(const esv::StepView& s) {
+    t.push_back(s.t);
+    theta_hat.insert(theta_hat.end(), s.theta_hat.begin(), s.theta_hat.end());
+    theta_err.insert(theta_err.end(), s.theta_err.begin(), s.theta_err.end());
+    vartheta_err.insert(vartheta_err.end(), s.vartheta_err.begin(), s.vartheta_err.end());
+    y.push_back(s.y);
+  }
+};
+
+// Cases that differ in everything a lane owns: θ*, Q*, H (symmetric ΔH), θ̂0, ΔD(t).
+std::vector<esv::Case> lane_cases(const esv::CampaignSpec& spec, int count) {
+  const esv::Case base = esv::nominal_case(spec);
+  const auto n = base.theta_star.size();
+  std::vector<esv::Case> cases;
+  for (int c = 0; c < count; ++c) {
+    esv::Case k = base;
+    k.id = c;
+    const double u = (c + 1.0) / (count + 1.0);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      k.theta_star(i) += 0.2 * (u - 0.5) * (i % 2 ? -1.0 : 1.0);
+      k.theta_hat0(i) += 0.1 * std::sin(3.0 * c + static_cast<double>(i));
+    }
+    k.Q_star += 0.05 * c;
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j) k.H(i, j) += 0.02 * u * (i == j ? 1.0 : 0.5);
+    if (k.delay.kind != esv::DelayProfileKind::None) {
+      k.delay.amplitude = 1.0 - 0.15 * c;
+      k.delay.nu = 1.0 + 0.3 * c;
+      k.delay.phi = 0.7 * c;
+    }
+    cases.push_back(k);
+  }
+  return cases;
+}
+
+struct Mismatch {
+  double worst = 0.0;  // largest relative difference seen
+  std::string where;
+};
+
+// Largest difference of b against the reference a, relative to the size of what the step
+// computes with: θ̂, θ̃, ϑ̃ against max(|θ̂(t)|_inf, a) (the plant sees θ̂ + U^T S, so the dither
+// amplitude a is the floor of the scale rounding acts on; θ̂ itself crosses zero); y against
+// |y(t)|, at least 1e-3 of the run's largest |y|.
+Mismatch compare(const Recorder& a, const Recorder& b, int n, double amplitude) {
+  Mismatch m;
+  REQUIRE(a.t.size() == b.t.size());
+  double y_scale = 0;
+  for (double y : a.y) y_scale = std::max(y_scale, std::abs(y));
+  for (std::size_t k = 0; k < a.t.size(); ++k) {
+    REQUIRE(a.t[k] == b.t[k]);
+    double size = amplitude, diff = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::size_t at = k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
+      size = std::max(size, std::abs(a.theta_hat[at]));
+      diff = std::max({diff, std::abs(a.theta_hat[at] - b.theta_hat[at]),
+                       std::abs(a.theta_err[at] - b.theta_err[at]),
+                       std::abs(a.vartheta_err[at] - b.vartheta_err[at])});
+    }
+    double rel = diff / size;
+    const double y_size = std::max(std::abs(a.y[k]), 1e-3 * y_scale);
+    rel = std::max(rel, std::abs(a.y[k] - b.y[k]) / y_size);
+    if (!(rel <= m.worst)) {
+      m.worst = rel;
+      m.where = "step " + std::to_string(k) + " t = " + std::to_string(a.t[k]) +
+                " y " + std::to_string(a.y[k]);
+    }
+  }
+  return m;
+}
+
+// Runs the cases through simulate() one by one and through simulate_batched(); returns the
+// worst lane's mismatch and checks the results match.
+double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases,
+                  esv::BatchIsa isa) {
+  std::vector<Recorder> scalar(cases.size()), batched(cases.size());
+  std::vector<esv::SimResult> ref;
+  for (std::size_t c = 0; c < cases.size(); ++c) ref.push_back(esv::simulate(loop, cases[c], scalar[c]));
+  const auto got =
+      esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(batched), isa);
+  REQUIRE(got.size() == cases.size());
+  double worst = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    INFO("case " << c);
+    CHECK(got[c].status == ref[c].status);
+    CHECK(got[c].steps == ref[c].steps);
+    CHECK(got[c].time == ref[c].time);
+    const Mismatch m = compare(scalar[c], batched[c], loop.n, loop.amplitudes.cwiseAbs().minCoeff());
+    INFO(m.where << ": relative difference " << m.worst);
+    CHECK(m.worst <= kRelTol);
+    worst = std::max(worst, m.worst);
+  }
+  return worst;
+}
+
+std::vector<esv::BatchIsa> isas() {
+  std::vector<esv::BatchIsa> v{esv::BatchIsa::Portable};
+  if (esv::cpu_has_avx512()) v.push_back(esv::BatchIsa::Avx512);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("batched continuous loop matches simulate() lane by lane: Example 3.2 file",
+          "[sim][batched]") {
+  esv::CampaignSpec spec =
+      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+  spec.simulation.horizon = 40.0;
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  const auto cases = lane_cases(spec, 11);  // one full batch and a partial one
+  for (const auto isa : isas()) worst_lane(loop, cases, isa);
+}
+
+TEST_CASE("batched continuous loop matches simulate(): Example 3.3 and Corollary 2",
+          "[sim][batched]") {
+  for (const auto& spec : {esv::test::example_3_3(30.0), esv::test::example_3_1(30.0)}) {
+    INFO(spec.source_file);
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    const auto cases = lane_cases(spec, 8);
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
+  }
+}
+
+TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles",
+          "[sim][batched]") {
+  esv::CampaignSpec spec = esv::test::example_3_2(30.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  auto cases = lane_cases(spec, 6);
+  cases[1].delay.kind = esv::DelayProfileKind::Square;
+  cases[2].delay.kind = esv::DelayProfileKind::Switching;
+  cases[2].delay.min_dwell = 0.3;
+  cases[2].delay.max_dwell = 0.9;
+  cases[2].delay.seed = 7;
+  cases[3].delay.kind = esv::DelayProfileKind::Constant;
+  cases[4].delay.kind = esv::DelayProfileKind::None;
+  for (const auto isa : isas()) worst_lane(loop, cases, isa);
+  // Sine-like kinds only (constant, none, sine): the rotation path.
+  cases.erase(cases.begin() + 1, cases.begin() + 3);
+  for (const auto isa : isas()) worst_lane(loop, cases, isa);
+}
+
+TEST_CASE("batched sampled loop matches simulate(): Example 4.2", "[sim][batched]") {
+  esv::CampaignSpec spec = esv::test::example_4_2(200.0);
+  spec.plant.input_delays = Eigen::Vector2d(2.0, 2.4);  // distinct lags and update offsets
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  const auto cases = lane_cases(spec, 9);
+  for (const auto isa : isas()) worst_lane(loop, cases, isa);
+}
+
+TEST_CASE("batched loops: a diverging lane stops alone, as in simulate()", "[sim][batched]") {
+  for (auto spec : {esv::test::example_3_2(80.0), esv::test::example_4_2(80.0)}) {
+    INFO(spec.source_file);
+    spec.simulation.blowup = 2.0;
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    auto cases = lane_cases(spec, 5);
+    cases[2].H = -cases[2].H;  // k_i h_i > 0: θ̂ runs away from θ*
+    cases[2].theta_hat0 = Eigen::Vector2d(1.2, 1.2);
+    std::vector<esv::SimResult> ref;
+    for (const auto& c : cases) ref.push_back(esv::simulate(loop, c));
+    REQUIRE(ref[2].status == esv::SimStatus::Diverged);
+    REQUIRE(ref[0].status == esv::SimStatus::Completed);
+    for (const auto isa : isas()) {
+      const auto got = esv::simulate_batched(loop, std::span<const esv::Case>(cases), isa);
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        CHECK(got[c].status == ref[c].status);
+        CHECK(got[c].steps == ref[c].steps);
+        CHECK(got[c].time == ref[c].time);
+      }
+      worst_lane(loop, cases, isa);
+    }
+  }
+}
+
+TEST_CASE("batched comparison catches a 1e-9 difference in one lane", "[sim][batched]") {
+  const esv::CampaignSpec spec = esv::test::example_3_2(20.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  auto cases = lane_cases(spec, 4);
+  std::vector<Recorder> scalar(cases.size()), batched(cases.size());
+  for (std::size_t c = 0; c < cases.size(); ++c) esv::simulate(loop, cases[c], scalar[c]);
+  cases[3].theta_hat0(1) *= 1.0 + 1e-9;
+  esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(batched));
+  CHECK(compare(scalar[0], batched[0], 2, 0.3).worst <= kRelTol);
+  CHECK(compare(scalar[3], batched[3], 2, 0.3).worst > kRelTol);
+}
+
+TEST_CASE("batched: the bare kernel gives the observed kernel's results", "[sim][batched]") {
+  const esv::CampaignSpec spec = esv::test::example_3_3(20.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  const auto cases = lane_cases(spec, 3);
+  const auto bare = esv::simulate_batched(loop, std::span<const esv::Case>(cases));
+  std::vector<Recorder> rec(cases.size());
+  const auto seen =
+      esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec));
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    CHECK(bare[c].steps == seen[c].steps);
+    CHECK(bare[c].time == seen[c].time);
+    CHECK(rec[c].t.size() > 0);
+  }
+}
