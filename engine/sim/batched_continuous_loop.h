@@ -10,7 +10,8 @@
 //   so a read is three fused multiply-adds per component; lanes whose lagged time falls in
 //   different intervals (ΔD differs per lane) pick theirs by a masked blend over the few
 //   intervals that |ΔD| <= ρ can reach;
-// - the demodulation M_j(t) is the same for every lane: one scalar sincos per stage;
+// - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
+//   scalar rotations by ω_1 dt/2 per half step, re-anchored exactly every kReanchor half steps;
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
 //   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); other profile
 //   kinds (square, switching) are evaluated per lane by DelayProfile, as in the scalar loop;
@@ -53,7 +54,7 @@ class BatchedContinuousLoop {
   using Lanes = batch::Lanes;
   using LaneInts = batch::LaneInts;
   static constexpr int W = batch::kLanes;
-  static constexpr std::int64_t kReanchor = 64;  // half steps between exact ΔD evaluations
+  static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kSmallLag = 0.1;       // largest |ω_1 ΔD| of the Taylor rotation
 
  public:
@@ -110,6 +111,7 @@ class BatchedContinuousLoop {
       }
     }
     small_lag_ = kTwoPi * rho_max_ * inv_eps_ <= kSmallLag;
+    esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
     const std::int64_t nodes = ContinuousLoop<N>::history_nodes(loop);
@@ -162,7 +164,8 @@ class BatchedContinuousLoop {
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
       }
-      const std::uint32_t bad = batch::bits(!(norm2 <= blowup2_)) & live_;  // also NaN
+      const LaneInts over = !(norm2 <= blowup2_);  // also NaN
+      const std::uint32_t bad = batch::any(over) ? batch::bits(over) & live_ : 0u;
       if (bad) [[unlikely]] {
         for (int l = 0; l < count_; ++l)
           if ((bad >> l) & 1u) results[l] = SimResult{SimStatus::Diverged, t1, k + 1, bytes};
@@ -242,10 +245,10 @@ class BatchedContinuousLoop {
   // the small angle, whose sin and cos are Taylor polynomials (degree 7 and 8; the first omitted
   // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kSmallLag). Larger ΔD: the full
   // polynomial sincos on lanes.
-  ESV_LANES_INLINE void lagged_dither(double tau0, Lanes dD, Lanes& s1, Lanes& c1) const {
+  // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path.
+  ESV_LANES_INLINE void lagged_dither(double tau0, double s0, double c0, Lanes dD, Lanes& s1,
+                                      Lanes& c1) const {
     if (small_lag_) {
-      double s0, c0;
-      esv::sincos_turns(tau0 * inv_eps_ + shift_turns_, s0, c0);
       const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
       const Lanes z = phi * phi;
       const Lanes sp =
@@ -260,12 +263,12 @@ class BatchedContinuousLoop {
   }
 
   // y at lagged times τ = tau0 - dD (per lane) whose history coordinate is x_tau.
-  ESV_LANES_INLINE Lanes output_at(double tau0, Lanes dD, Lanes x_tau, double lo,
-                                   double hi) const {
+  ESV_LANES_INLINE Lanes output_at(double tau0, double s0, double c0, Lanes dD, Lanes x_tau,
+                                   double lo, double hi) const {
     Lanes th[N], s[N], e[N];
     read(x_tau, lo, hi, th);
     Lanes s1, c1;
-    lagged_dither(tau0, dD, s1, c1);
+    lagged_dither(tau0, s0, c0, dD, s1, c1);
     batch::harmonics_sin<N>(s1, c1, s);  // sin(ω_i τ)
     for (int i = 0; i < N; ++i) s[i] *= a_[i];
     for (int i = 0; i < N; ++i) {
@@ -302,17 +305,35 @@ class BatchedContinuousLoop {
   }
 
   // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
+  // The phases every lane shares advance by the same angle each half step: ω_1 t (the
+  // demodulation) and ω_1 (t - D̄_j) + shift (the nominal lags). A rotation per half step,
+  // re-anchored by an exact sincos every kReanchor half steps. Called for h = 0, 1, 2, ...
+  ESV_LANES_INLINE void shared_phases(double t, std::int64_t h) {
+    if (h % kReanchor == 0) {
+      esv::sincos_turns(t * inv_eps_, phase_s_[N], phase_c_[N]);
+      for (int j = 0; j < N; ++j)
+        esv::sincos_turns((t - d_bar_[j]) * inv_eps_ + shift_turns_, phase_s_[j], phase_c_[j]);
+      return;
+    }
+    for (int j = 0; j <= N; ++j) {
+      const double s = phase_s_[j], c = phase_c_[j];
+      phase_s_[j] = s * half_step_c_ + c * half_step_s_;
+      phase_c_[j] = c * half_step_c_ - s * half_step_s_;
+    }
+  }
+
   ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f) {
-    double sw, cw, m[N];
-    esv::sincos_turns(t * inv_eps_, sw, cw);
-    esv::harmonics_sin<N>(sw, cw, m);  // M_j(t) a_j/2: shared by all lanes
+    double m[N];
+    shared_phases(t, h);
+    esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
     Lanes v[N];
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       const Lanes delay = d_bar_[j] + dD;
       double lo, hi;
       bounds(x, d_bar_[j], lo, hi);
-      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], dD, x - delay * inv_dt_, lo, hi);
+      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
+                                          x - delay * inv_dt_, lo, hi);
     }
     for (int i = 0; i < N; ++i) {
       Lanes s = Lanes{};
@@ -347,7 +368,9 @@ class BatchedContinuousLoop {
       const Lanes delay = output_delay_ + dD;
       double lo, hi;
       bounds(x, output_delay_, lo, hi);
-      const Lanes yl = output_at(t - output_delay_, dD, x - delay * inv_dt_, lo, hi);
+      double s0, c0;
+      esv::sincos_turns((t - output_delay_) * inv_eps_ + shift_turns_, s0, c0);
+      const Lanes yl = output_at(t - output_delay_, s0, c0, dD, x - delay * inv_dt_, lo, hi);
       std::memcpy(y, &yl, sizeof(Lanes));
     } else {
       for (int l = 0; l < W; ++l) y[l] = std::numeric_limits<double>::quiet_NaN();
@@ -359,6 +382,8 @@ class BatchedContinuousLoop {
   // Shared by the lanes (one campaign).
   double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, output_delay_;
   double shift_turns_ = 0.0, rho_max_ = 0.0;
+  double half_step_s_ = 0.0, half_step_c_ = 1.0;  // sin, cos of ω_1 dt/2
+  double phase_s_[N + 1] = {}, phase_c_[N + 1] = {};  // lags j < N; demodulation at [N]
   double d_in_[N], d_bar_[N], a_[N], k_M_[N], U_[N][N];
   int count_;
   std::int64_t first_case_;

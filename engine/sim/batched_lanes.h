@@ -37,6 +37,14 @@ ESV_LANES_INLINE Lanes select(LaneInts mask, Lanes if_true, Lanes if_false) {
 ESV_LANES_INLINE LaneInts truncate_to_int(Lanes x) { return __builtin_convertvector(x, LaneInts); }
 ESV_LANES_INLINE Lanes to_double(LaneInts m) { return __builtin_convertvector(m, Lanes); }
 
+// Whether any lane of mask is true (a shuffle-or reduction: cheaper than bits()).
+ESV_LANES_INLINE bool any(LaneInts m) {
+  LaneInts a = m | __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
+  a |= __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6);
+  return a[0] != 0;
+}
+
 // Bit l set iff lane l of mask is true.
 ESV_LANES_INLINE std::uint32_t bits(LaneInts mask) {
   std::uint32_t b = 0;
