@@ -86,7 +86,8 @@ class BatchedContinuousLoop {
       for (int i = 0; i < N; ++i) {
         theta_star_[i][l] = c.theta_star(i);
         theta_hat0_[i][l] = c.theta_hat0(i);
-        for (int j = 0; j < N; ++j) H_[i][j][l] = c.H(i, j);
+        for (int j = 0; j < N; ++j) H_[i][j][l] = 0.5 * (c.H(i, j) + c.H(j, i));
+        H_half_[i][l] = 0.5 * c.H(i, i);
       }
       const DelayProfile profile(c.delay, loop.rho, loop.dt, loop.file);
       rho_max_ = std::max(rho_max_, profile.bound());
@@ -276,13 +277,14 @@ class BatchedContinuousLoop {
       for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
       e[i] = v;
     }
+    // ½ e^T H e with H symmetric (true H = H̄ + ΔH, A4): ½ Σ_i e_i (H_ii e_i + 2 Σ_{j>i} H_ij e_j).
     Lanes q = Lanes{};
     for (int i = 0; i < N; ++i) {
-      Lanes hi_e = Lanes{};
-      for (int j = 0; j < N; ++j) hi_e += H_[i][j] * e[j];
-      q += e[i] * hi_e;
+      Lanes row = H_half_[i] * e[i];
+      for (int j = i + 1; j < N; ++j) row += H_[i][j] * e[j];
+      q += e[i] * row;
     }
-    return Q_star_ + 0.5 * q;
+    return Q_star_ + q;
   }
 
   // ΔD of every lane for channel j at half step h (time t = t_h - D_j^in). Sine-like profiles:
@@ -329,11 +331,11 @@ class BatchedContinuousLoop {
     Lanes v[N];
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
-      const Lanes delay = d_bar_[j] + dD;
       double lo, hi;
       bounds(x, d_bar_[j], lo, hi);
-      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
-                                          x - delay * inv_dt_, lo, hi);
+      const Lanes x_tau = (x - d_bar_[j] * inv_dt_) - dD * inv_dt_;
+      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau,
+                                          lo, hi);
     }
     for (int i = 0; i < N; ++i) {
       Lanes s = Lanes{};
@@ -389,7 +391,7 @@ class BatchedContinuousLoop {
   std::int64_t first_case_;
   std::uint32_t live_ = 0;
   // Per lane.
-  Lanes Q_star_, theta_star_[N], theta_hat0_[N], H_[N][N];
+  Lanes Q_star_, theta_star_[N], theta_hat0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
   Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
