@@ -20,7 +20,8 @@ struct Problem {
 };
 
 Problem problem(const char* file, double horizon, int count) {
-  esv::CampaignSpec spec = esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + file);
+  esv::CampaignSpec spec =
+      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + file);
   spec.simulation.horizon = horizon;
   Problem p{esv::make_loop_spec(spec, *spec.algorithm.epsilon), {}};
   const esv::Case base = esv::nominal_case(spec);

@@ -2,9 +2,8 @@
 // the same steps as simulate() on the same case, values within 1e-12 relative, on Example 3.2,
 // Example 3.3, Example 3.1 (Corollary 2), a sampled-data example (4.2) and mixed ΔD kinds, for
 // both instruction-set paths. One test proves the comparison catches a 1e-9 difference.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -86,8 +85,8 @@ Mismatch compare(const Recorder& a, const Recorder& b, int n, double amplitude) 
     rel = std::max(rel, std::abs(a.y[k] - b.y[k]) / y_size);
     if (!(rel <= m.worst)) {
       m.worst = rel;
-      m.where = "step " + std::to_string(k) + " t = " + std::to_string(a.t[k]) +
-                " y " + std::to_string(a.y[k]);
+      m.where = "step " + std::to_string(k) + " t = " + std::to_string(a.t[k]) + " y " +
+                std::to_string(a.y[k]);
     }
   }
   return m;
@@ -99,9 +98,10 @@ double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases
                   esv::BatchIsa isa) {
   std::vector<Recorder> scalar(cases.size()), batched(cases.size());
   std::vector<esv::SimResult> ref;
-  for (std::size_t c = 0; c < cases.size(); ++c) ref.push_back(esv::simulate(loop, cases[c], scalar[c]));
-  const auto got =
-      esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(batched), isa);
+  for (std::size_t c = 0; c < cases.size(); ++c)
+    ref.push_back(esv::simulate(loop, cases[c], scalar[c]));
+  const auto got = esv::simulate_batched(loop, std::span<const esv::Case>(cases),
+                                         std::span<Recorder>(batched), isa);
   REQUIRE(got.size() == cases.size());
   double worst = 0;
   for (std::size_t c = 0; c < cases.size(); ++c) {
@@ -109,7 +109,8 @@ double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases
     CHECK(got[c].status == ref[c].status);
     CHECK(got[c].steps == ref[c].steps);
     CHECK(got[c].time == ref[c].time);
-    const Mismatch m = compare(scalar[c], batched[c], loop.n, loop.amplitudes.cwiseAbs().minCoeff());
+    const Mismatch m =
+        compare(scalar[c], batched[c], loop.n, loop.amplitudes.cwiseAbs().minCoeff());
     INFO(m.where << ": relative difference " << m.worst);
     CHECK(m.worst <= kRelTol);
     worst = std::max(worst, m.worst);
@@ -145,8 +146,7 @@ TEST_CASE("batched continuous loop matches simulate(): Example 3.3 and Corollary
   }
 }
 
-TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles",
-          "[sim][batched]") {
+TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles", "[sim][batched]") {
   esv::CampaignSpec spec = esv::test::example_3_2(30.0);
   const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
   auto cases = lane_cases(spec, 6);
@@ -219,5 +219,30 @@ TEST_CASE("batched: the bare kernel gives the observed kernel's results", "[sim]
     CHECK(bare[c].steps == seen[c].steps);
     CHECK(bare[c].time == seen[c].time);
     CHECK(rec[c].t.size() > 0);
+  }
+}
+
+TEST_CASE("batched loops match simulate() at n = 3 (continuous and sampled)", "[sim][batched]") {
+  esv::CampaignSpec c = esv::test::example_3_2(15.0);
+  c.plant.n = 3;
+  c.plant.H_bar = Eigen::Matrix3d{{3.0, 0.5, 0.2}, {0.5, 2.0, 0.1}, {0.2, 0.1, 1.5}};
+  c.plant.input_delays = Eigen::Vector3d(0.5, 0.8, 1.0);
+  c.algorithm.gains = Eigen::Vector3d::Constant(-0.003);
+  c.algorithm.amplitudes = Eigen::Vector3d(0.3, 0.25, 0.2);
+  c.simulation.theta_star = Eigen::Vector3d(0.1, -0.1, 0.2);
+  c.simulation.theta_hat0 = Eigen::Vector3d(0.5, -0.5, 0.3);
+  esv::CampaignSpec s = esv::test::example_4_2(100.0);
+  s.plant.n = 3;
+  s.plant.H_bar = c.plant.H_bar;
+  s.plant.input_delays = Eigen::Vector3d(2.0, 2.2, 2.45);
+  s.algorithm.gains = Eigen::Vector3d::Constant(-0.01);
+  s.algorithm.amplitudes = Eigen::Vector3d::Constant(0.2);
+  s.simulation.theta_star = c.simulation.theta_star;
+  s.simulation.theta_hat0 = c.simulation.theta_hat0;
+  for (const auto& spec : {c, s}) {
+    INFO(spec.source_file);
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    const auto cases = lane_cases(spec, 8);
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
   }
 }

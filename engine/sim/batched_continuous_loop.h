@@ -60,8 +60,7 @@ class BatchedContinuousLoop {
  public:
   // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
   // first_case + l of the caller's span. Lanes past cases.size() repeat the last case, unseen.
-  BatchedContinuousLoop(const LoopSpec& loop, std::span<const Case> cases,
-                        std::int64_t first_case)
+  BatchedContinuousLoop(const LoopSpec& loop, std::span<const Case> cases, std::int64_t first_case)
       : dt_(loop.dt),
         inv_dt_(1.0 / loop.dt),
         inv_eps_(1.0 / loop.epsilon),
@@ -134,7 +133,8 @@ class BatchedContinuousLoop {
 
     auto k0 = static_cast<std::int64_t>(std::floor(origin_ * inv_dt_));
     while (k0 > 0 && origin_ - rounded_product(static_cast<double>(k0), dt_) < 0) --k0;
-    const auto k_end = static_cast<std::int64_t>(std::floor(rounded_product(horizon_ - origin_, inv_dt_) + 1e-9));
+    const auto k_end =
+        static_cast<std::int64_t>(std::floor(rounded_product(horizon_ - origin_, inv_dt_) + 1e-9));
     if constexpr (observe) {
       for (std::int64_t k = -k0; k < 0; ++k) {
         const double t = grid_time(origin_, static_cast<double>(k), dt_);
@@ -178,7 +178,8 @@ class BatchedContinuousLoop {
     }
     if (k_end > 0)
       for (int l = 0; l < count_; ++l)
-        if ((live_ >> l) & 1u) results[l].time = grid_time(origin_, static_cast<double>(k_end), dt_);
+        if ((live_ >> l) & 1u)
+          results[l].time = grid_time(origin_, static_cast<double>(k_end), dt_);
     for (int l = 0; l < count_; ++l)
       if ((live_ >> l) & 1u) results[l].steps = k_end;
   }
@@ -252,10 +253,8 @@ class BatchedContinuousLoop {
     if (small_lag_) {
       const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
       const Lanes z = phi * phi;
-      const Lanes sp =
-          phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-      const Lanes cp =
-          1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+      const Lanes sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
+      const Lanes cp = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
       s1 = s0 * cp + c0 * sp;
       c1 = c0 * cp - s0 * sp;
     } else {
@@ -334,8 +333,8 @@ class BatchedContinuousLoop {
       double lo, hi;
       bounds(x, d_bar_[j], lo, hi);
       const Lanes x_tau = (x - d_bar_[j] * inv_dt_) - dD * inv_dt_;
-      v[j] = (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau,
-                                          lo, hi);
+      v[j] =
+          (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi);
     }
     for (int i = 0; i < N; ++i) {
       Lanes s = Lanes{};
@@ -384,7 +383,7 @@ class BatchedContinuousLoop {
   // Shared by the lanes (one campaign).
   double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, output_delay_;
   double shift_turns_ = 0.0, rho_max_ = 0.0;
-  double half_step_s_ = 0.0, half_step_c_ = 1.0;  // sin, cos of ω_1 dt/2
+  double half_step_s_ = 0.0, half_step_c_ = 1.0;      // sin, cos of ω_1 dt/2
   double phase_s_[N + 1] = {}, phase_c_[N + 1] = {};  // lags j < N; demodulation at [N]
   double d_in_[N], d_bar_[N], a_[N], k_M_[N], U_[N][N];
   int count_;

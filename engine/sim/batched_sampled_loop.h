@@ -109,7 +109,7 @@ class BatchedSampledLoop {
       for (int i = 0; i < N; ++i) out.v[i] = (gain_[i] * sq[i]) * y;  // k_i M_i(s_p) y(s_p)
       for (int i = 0; i < N; ++i)
         if (lag_[i] == 0) slope_[i] = p >= first_[i] ? out.v[i] : Lanes{};  // D_i = 0
-      const LaneInts over = !(norm2 <= blowup2_);  // also NaN
+      const LaneInts over = !(norm2 <= blowup2_);                           // also NaN
       const std::uint32_t bad = batch::any(over) ? batch::bits(over) & live : 0u;
       if (bad) [[unlikely]] {
         for (int l = 0; l < count_; ++l)

@@ -66,8 +66,8 @@ void run_batches_portable(const LoopSpec& loop, std::span<const Case> cases, Sim
 }
 
 template <int N, class... Obs>
-void batched_n(const LoopSpec& loop, std::span<const Case> cases, BatchIsa isa,
-               SimResult* results, Obs&... obs) {
+void batched_n(const LoopSpec& loop, std::span<const Case> cases, BatchIsa isa, SimResult* results,
+               Obs&... obs) {
   if (loop.kind == LoopKind::SampledSquare) {
     if (isa == BatchIsa::Avx512)
       run_batches_avx512<BatchedSampledLoop<N>>(loop, cases, results, obs...);
@@ -90,9 +90,8 @@ std::vector<SimResult> dispatch_batched(const LoopSpec& loop, std::span<const Ca
     throw std::logic_error("dispatch_batched: n above kMaxBatchedDimension");
   } else {
     if (loop.n != N) return dispatch_batched<N + 1>(loop, cases, isa, make_obs);
-    make_obs.template operator()<N>([&](auto&... obs) {
-      batched_n<N>(loop, cases, isa, results.data(), obs...);
-    });
+    make_obs.template operator()<N>(
+        [&](auto&... obs) { batched_n<N>(loop, cases, isa, results.data(), obs...); });
   }
   return results;
 }
@@ -112,8 +111,7 @@ inline std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<c
     for (const Case& c : cases) results.push_back(simulate(loop, c));
     return results;
   }
-  return detail::dispatch_batched<1>(loop, cases, resolve(isa),
-                                     []<int N>(auto&& go) { go(); });
+  return detail::dispatch_batched<1>(loop, cases, resolve(isa), []<int N>(auto&& go) { go(); });
 }
 
 // Per-case observers: observers[c] is called with case c's StepView at every step, as
@@ -121,11 +119,10 @@ inline std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<c
 // several checks of one case into one callable.
 template <class Obs>
 std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<const Case> cases,
-                                        std::span<Obs> observers,
-                                        BatchIsa isa = BatchIsa::Auto) {
+                                        std::span<Obs> observers, BatchIsa isa = BatchIsa::Auto) {
   if (observers.size() != cases.size())
-    throw std::invalid_argument(fmt::format("simulate_batched: {} observers for {} cases",
-                                            observers.size(), cases.size()));
+    throw std::invalid_argument(
+        fmt::format("simulate_batched: {} observers for {} cases", observers.size(), cases.size()));
   detail::validate_all(loop, cases);
   if (loop.n > kMaxBatchedDimension) {
     std::vector<SimResult> results;
@@ -147,8 +144,7 @@ std::vector<SimResult> simulate_batched_view(const LoopSpec& loop, std::span<con
   if (loop.n > kMaxBatchedDimension)
     throw InputError(loop.file, "algorithm.gains",
                      fmt::format("batched view: n = {} exceeds {}", loop.n, kMaxBatchedDimension));
-  return detail::dispatch_batched<1>(loop, cases, resolve(isa),
-                                     [&]<int N>(auto&& go) { go(obs); });
+  return detail::dispatch_batched<1>(loop, cases, resolve(isa), [&]<int N>(auto&& go) { go(obs); });
 }
 
 }  // namespace esv

@@ -24,9 +24,7 @@ struct BatchedStepView {
   const double* y;  // [kLanes]; NaN unless some observer needs_output (continuous loop)
 
   bool is_live(int lane) const { return (live >> lane) & 1u; }
-  double at(const double* field, int i, int lane) const {
-    return field[i * batch::kLanes + lane];
-  }
+  double at(const double* field, int i, int lane) const { return field[i * batch::kLanes + lane]; }
 };
 
 // Scratch for one lane's StepView (the scalar view wants contiguous spans).
@@ -41,8 +39,8 @@ struct LaneStepBuffer {
       vartheta_err[i] = b.at(b.vartheta_err, i, lane);
     }
     return StepView{b.t, std::span<const double>(theta_hat, N),
-                    std::span<const double>(theta_err, N),
-                    std::span<const double>(vartheta_err, N), b.y[lane]};
+                    std::span<const double>(theta_err, N), std::span<const double>(vartheta_err, N),
+                    b.y[lane]};
   }
 };
 
