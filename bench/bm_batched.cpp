@@ -1,7 +1,17 @@
 // Batched kernel cost: ns per case-step (continuous) or per case-event (sampled), one core, on
 // the paper's campaign files, with the scalar simulate() on the same cases in the same run for
 // the ratio. Cases differ per lane as a Monte Carlo batch does: θ*, θ̂0 and the ΔD(t) phase and
-// frequency, so lanes read different history intervals.
+// frequency, so lanes read different history intervals. The rate counters use CPU time
+// (Google Benchmark's default), which on this shared machine is the cost on one core.
+//
+// Floating-point operations (a fused multiply-add counts 2), n = 2, per case:
+//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x (2 channels x ~69: ΔD
+//   rotation 7, history coordinate 2, Hermite read 13, lagged dither rotation 23, harmonics 3,
+//   θ = θ̂ + U^T S 12, ½ e^T H e 8, demodulation 1; + U^T v 8 + shared phases ~4) + Simpson and
+//   divergence test 14 + Hermite coefficients 22  =  ~336 flop;
+//   sampled event (Ex 4.2): anchors and slopes 8, θ̂ = U^T ϑ̂ 6, θ 4, |θ̂|² 3, y 11, slopes 2
+//   = ~34 flop.
+// Peak of one core: 2 AVX-512 FMA units x 8 doubles x 2 = 32 flop/cycle (83 Gflop/s at 2.6 GHz).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
