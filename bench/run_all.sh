@@ -41,6 +41,7 @@ rm -f "$raw/esv_bench.json" "$raw/esv_bench.txt" "$raw/mc_throughput.txt" "$raw/
       "$raw/mpi.txt" "$raw/peer.txt" "$raw/load.txt" "$raw/notes.txt"
 load() { echo "$1 $(cut -d' ' -f1-3 /proc/loadavg)" >> "$raw/load.txt"; }
 note() { echo "$*" >> "$raw/notes.txt"; echo "run_all.sh: $*" >&2; }
+why() { local w; w=$(grep -m1 -i 'error' "$1" | cut -c1-240); echo "${w:+: $w}"; }
 skipped() { [[ "$skip" == *",$1,"* ]]; }
 mode=$([ $quick = 1 ] && echo quick || echo full)
 report_args=(--mode "$mode" --notes "$raw/notes.txt" --load "$raw/load.txt")
@@ -57,7 +58,7 @@ else
        --benchmark_out="$raw/esv_bench.json" --benchmark_out_format=json 2>&1 | tee "$raw/esv_bench.txt"; then
     report_args+=(--gbench "$raw/esv_bench.json")
   else
-    note "bench: esv_bench failed (see results/bench/raw/esv_bench.txt)"
+    note "bench: esv_bench failed (see results/bench/raw/esv_bench.txt)$(why "$raw/esv_bench.txt")"
     [ -s "$raw/esv_bench.json" ] && report_args+=(--gbench "$raw/esv_bench.json")
   fi
   load "after esv_bench:"
@@ -71,7 +72,7 @@ else
   echo "== bench/mc_throughput.sh $cases"
   if bash "$root/bench/mc_throughput.sh" "$cases" "$build" 2>&1 | tee "$raw/mc_throughput.txt"; then
     report_args+=(--throughput "$raw/mc_throughput.txt")
-  else note "throughput: bench/mc_throughput.sh failed (see results/bench/raw/mc_throughput.txt)"; fi
+  else note "throughput: bench/mc_throughput.sh failed (see results/bench/raw/mc_throughput.txt)$(why "$raw/mc_throughput.txt")"; fi
   load "after mc_throughput:"
 fi
 
@@ -85,7 +86,7 @@ else
   if [ $quick = 1 ]; then export CASES=12 REPEATS=1; fi
   if JSON_OUT="$raw/mpi.json" bash "$root/bench/mpi_efficiency.sh" "$esv" 2>&1 | tee "$raw/mpi.txt"; then
     report_args+=(--mpi "$raw/mpi.json")
-  else note "mpi: bench/mpi_efficiency.sh failed (see results/bench/raw/mpi.txt)"; fi
+  else note "mpi: bench/mpi_efficiency.sh failed (see results/bench/raw/mpi.txt)$(why "$raw/mpi.txt")"; fi
   unset CASES REPEATS
   load "after mpi_efficiency:"
 fi
@@ -109,7 +110,7 @@ else
     tj=$(find "$raw/peers" -maxdepth 1 -name 'timings_*.json' -newer "$marker" | sort | tail -1)
     if [ -n "$tj" ]; then report_args+=(--peer "$tj")
     else note "peer: run_peer.sh wrote no timings JSON"; fi
-  else note "peer: bench/peers/run_peer.sh failed (see results/bench/raw/peer.txt)"; fi
+  else note "peer: bench/peers/run_peer.sh failed (see results/bench/raw/peer.txt)$(why "$raw/peer.txt")"; fi
   load "after run_peer:"
 fi
 

@@ -2,7 +2,9 @@
 batched kernel's bench/bm_batched*.cpp) appear in the report without being listed here.
 
 - per-step cost: the first counter among PER_STEP_COUNTERS, else any counter named ns_per_*
-  (Google Benchmark computes kIsRate|kInvert counters from CPU time).
+  (Google Benchmark computes kIsRate|kInvert counters from CPU time). Such an inverted rate is in
+  seconds per step whatever its name (bench/bm_sim.cpp writes 6.7e-08 for 67 ns): a value below
+  1e-3 cannot be nanoseconds per step and is read as seconds.
 - loop: 'continuous' / 'sampled' from the name (case-insensitive), else None.
 - kernel: 'batched' when the name says Batched/SIMD, else 'scalar'.
 - n: a counter 'n', else an argument 'n:K' (ArgNames), else the first argument of BM_Sim*
@@ -17,15 +19,19 @@ PER_STEP_COUNTERS = ("ns_per_case_step", "ns_per_case_event", "ns_per_step", "ns
 STEPS_PER_S_COUNTERS = ("case_steps_per_s", "steps_per_s", "events_per_s")
 
 
+def _ns(v):
+    return v * 1e9 if v is not None and 0 < v < 1e-3 else v
+
+
 def per_step(entry):
     """-> (counter name, ns) or None."""
     c = entry["counters"]
     for k in PER_STEP_COUNTERS:
         if k in c:
-            return k, c[k]
+            return k, _ns(c[k])
     for k in sorted(c):
         if k.startswith("ns_per"):
-            return k, c[k]
+            return k, _ns(c[k])
     return None
 
 

@@ -48,6 +48,14 @@ def pct(x):
     return "–" if x is None else f"{100 * x:+.1f}%"
 
 
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def rel(path):
+    p = os.path.abspath(path)
+    return os.path.relpath(p, ROOT) if p.startswith(ROOT + os.sep) else path
+
+
 def read_lines(path):
     try:
         return [l.rstrip("\n") for l in open(path) if l.strip()]
@@ -56,7 +64,8 @@ def read_lines(path):
 
 
 def meta(args, contexts):
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    root = ROOT
+
     def git(*a):
         try:
             return subprocess.run(["git", "-C", root, *a], capture_output=True, text=True,
@@ -128,7 +137,7 @@ def other_section(out, entries):
     out.append("## Other benchmarks\n")
     out.append("| benchmark | CPU time (median) | real time (median) | items/s | repeats | spread |")
     out.append("|---|---|---|---|---|---|")
-    for e in rows:
+    for e in sorted(rows, key=lambda e: e["name"]):
         if e["error"]:
             out.append(f"| `{e['name']}` | error: {e['error']} | | | | |")
             continue
@@ -304,7 +313,7 @@ def main():
            "- the machine is shared (other sessions compete for its cores, sched_autogroup): "
            "figures are medians of repeats, CPU-time based where the table says so, and ratios "
            "from one run are steadier than absolute times.",
-           "- raw data: " + (", ".join(f"`{p}`" for p in a.gbench + [x for x in (a.throughput, a.mpi, a.peer) if x])
+           "- raw data: " + (", ".join(f"`{rel(p)}`" for p in a.gbench + [x for x in (a.throughput, a.mpi, a.peer) if x])
                              or "none"), ""]
     if notes:
         out.append("Notes from the run:\n")

@@ -31,7 +31,8 @@ b = []
 b += reps("BM_SimContinuous/2", 5.0, {"ns_per_step": 120.0, "steps_per_s": 1e9 / 120, "state_bytes": 4096})
 b += reps("BM_SimContinuous/4", 5.0, {"ns_per_step": 80.0, "steps_per_s": 1e9 / 80, "state_bytes": 8192})
 b += reps("BM_SimSampled/2", 1.0, {"ns_per_step": 10.5, "steps_per_s": 1e9 / 10.5, "state_bytes": 512})
-b += reps("BM_BatchedContinuousEx32/1", 1.0, {"ns_per_case_step": 15.0})
+# as Google Benchmark writes a kIsRate|kInvert counter: seconds per step (15 ns)
+b += reps("BM_BatchedContinuousEx32/1", 1.0, {"ns_per_case_step": 15e-9})
 b += reps("BM_ScalarContinuousEx32", 8.0, {"ns_per_case_step": 120.0})
 b += reps("BM_DrawCase/0", 2.0, {"items_per_second": 5e5}, unit="us")
 json.dump({"context": {"date": "2026-12-14T18:00:00+00:00", "host_name": "synthetic", "num_cpus": 2,
