@@ -23,7 +23,7 @@ export OMPI_MCA_btl_vader_single_copy_mechanism=none
 "$esv" run --help | grep -q "MPI: enabled" || { echo "esv was built without MPI"; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 sed -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi = [1.0, 0.0]/' \
-    -e 's/^horizon = .*/horizon = 1500.0/' "$root/campaigns/paper/ex3_2_theorem1.toml" > "$tmp/camp.toml"
+    -e 's/^horizon = .*/horizon = 1500.0/' -e '/^\[sampling\]/,$d' "$root/campaigns/paper/ex3_2_theorem1.toml" > "$tmp/camp.toml"
 printf '\n[sampling]\ncases = %d\nprofiles = ["sine", "switching"]\n' "$cases" >> "$tmp/camp.toml"
 
 cat > "$tmp/timed.sh" <<'SH'
