@@ -47,6 +47,9 @@ def main(csv_path, meta_path, png_path):
             if env:
                 ax_err.plot([p[0] for p in env], [p[1] for p in env], color=c, ls=":", lw=1.5,
                             label=rf"envelope $B_{i}(t)$")
+            if "refined" in b:
+                ax_err.axhline(b["refined"], color=c, ls=(0, (1, 3)), lw=1,
+                               label=rf"refined UB$_{i}$ (Remark 3)")
             if "ultimate" in b:
                 ax_err.axhline(b["ultimate"], color=c, ls="-.", lw=1,
                                label=rf"ultimate bound $\Omega_{i}$")
