@@ -60,3 +60,26 @@ TEST_CASE("continuous loop: order >= 3.5 with a strong gain (kinks at the first 
   INFO("errors " << e1 << " " << e2 << " order " << std::log2(e1 / e2));
   CHECK(std::log2(e1 / e2) >= 3.5);
 }
+
+TEST_CASE("continuous loop: jumps of square and switching ΔD are cut out, order stays high",
+          "[sim]") {
+  // A jumping ΔD makes dθ̂/dt jump; integrated across, that is a first-order error per jump.
+  for (auto kind : {esv::DelayProfileKind::Square, esv::DelayProfileKind::Switching}) {
+    auto spec = esv::test::example_3_2(60.0);
+    spec.algorithm.gains = Eigen::Vector2d(-0.03, -0.03);  // jumps in f large enough to see
+    spec.plant.mu = 0.02;
+    spec.simulation.delay.kind = kind;
+    spec.simulation.delay.nu = 7.0;
+    spec.simulation.delay.min_dwell = 0.05;
+    spec.simulation.delay.max_dwell = 0.4;
+    spec.simulation.delay.seed = 5;
+    const double coarse_dt = 0.25 / (2 * 8);
+    const auto g8 = run_at(spec, 8, coarse_dt);
+    const auto g16 = run_at(spec, 16, coarse_dt);
+    const auto g32 = run_at(spec, 32, coarse_dt);
+    const double e1 = max_diff(g8, g16), e2 = max_diff(g16, g32);
+    INFO(esv::to_string(kind) << ": errors " << e1 << " " << e2 << " order " << std::log2(e1 / e2));
+    CHECK(std::log2(e1 / e2) >= 3.0);
+    CHECK(e2 < 1e-6);  // unsplit: 5e-5 .. 2e-4
+  }
+}

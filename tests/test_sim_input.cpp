@@ -103,3 +103,24 @@ TEST_CASE("continuous loop: grid t = D_M + k dt, observers from t = 0, y when as
   CHECK_FALSE(probe.moved_before_DM);
   CHECK(r.time == Approx(10.0).margin(loop.dt));
 }
+
+TEST_CASE("continuous loop: halving dt keeps a switching profile (audit compares like with like)",
+          "[sim]") {
+  auto s = esv::test::example_3_2(60.0);
+  s.simulation.delay.kind = esv::DelayProfileKind::Switching;
+  s.simulation.delay.min_dwell = 0.0;  // one step
+  s.simulation.delay.max_dwell = 0.05;
+  s.simulation.delay.seed = 9;
+  const esv::LoopSpec loop = esv::make_loop_spec(s, 0.25);
+  esv::LoopSpec half = loop;
+  half.dt = 0.5 * loop.dt;
+  struct Last {
+    double err = 0;
+    void operator()(const esv::StepView& v) { err = v.theta_err[0]; }
+  } a, b;
+  esv::simulate(loop, esv::nominal_case(s), a);
+  esv::simulate(half, esv::nominal_case(s), b);
+  // Same ΔD(t): the runs differ only by the step error at the switches (first order there).
+  CHECK(std::abs(a.err - b.err) < 1e-6);
+  CHECK(a.err != b.err);
+}

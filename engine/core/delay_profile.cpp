@@ -3,6 +3,7 @@
 #include <Random123/philox.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/dither.h"
 #include "core/input_error.h"
@@ -104,6 +105,28 @@ double DelayProfile::switching(double t) {
     cache_now_ = now;
   }
   return t >= cache_now_.switch_time ? cache_now_.after : cache_prev_.after;
+}
+
+double DelayProfile::next_jump_after(double s) const {
+  switch (kind_) {
+    case DelayProfileKind::Square: {
+      if (nu_turns_ == 0.0 || level_ == 0.0) break;
+      // Jumps where ν_turns t + φ_turns is a multiple of 1/2.
+      double h = std::floor(2.0 * (nu_turns_ * s + phi_turns_)) + 1.0;
+      double t = (0.5 * h - phi_turns_) / nu_turns_;
+      while (!(t > s)) t = (0.5 * (++h) - phi_turns_) / nu_turns_;
+      return t;
+    }
+    case DelayProfileKind::Switching: {
+      if (level_ == 0.0) break;
+      const auto c = static_cast<std::int64_t>(std::floor(s * inv_cell_length_));
+      const double t = cell(c).switch_time;
+      return t > s ? t : cell(c + 1).switch_time;
+    }
+    default:
+      break;
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace esv

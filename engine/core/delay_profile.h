@@ -36,6 +36,9 @@ class DelayProfile {
   }
 
   DelayProfileKind kind() const { return kind_; }
+  // The first time > s at which ΔD jumps (square, switching); +inf for the continuous kinds.
+  // Lets the simulator split its steps there instead of integrating across a jump.
+  double next_jump_after(double s) const;
   double bound() const { return bound_; }  // sup |ΔD| this profile can reach (<= ρ)
   // Sine profile ρA sin(2π(ν_turns t + φ_turns)): lets a caller on a uniform grid step it by
   // rotation instead of evaluating a sine per call.

@@ -35,7 +35,8 @@ class ContinuousLoop {
         blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star),
         history_(history_nodes(loop), loop.dt, c.theta_hat0.data()) {
-    const DelayProfile profile(c.delay, loop.rho, loop.dt, loop.file);
+    const DelayProfile profile(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt,
+                               loop.file);
     // Corollary 2's phase shift S(t) = a sin(ω(t + D^in + D)), in turns of ω_1.
     shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
     out_profile_ = profile;
@@ -108,6 +109,13 @@ class ContinuousLoop {
     Breakpoint breaks[N];
     const int n_breaks = find_breakpoints(breaks, k_end);
     int next_break = 0;
+    // Jumps of a square or switching ΔD: channel j's dθ̂/dt jumps at (profile jump) + D_j^in.
+    double jump_at[N];  // profile time of each channel's next jump
+    double next_jump = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < N; ++j) {
+      jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
+      next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
+    }
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
@@ -122,8 +130,22 @@ class ContinuousLoop {
         }
       }
       const double t1 = origin_ + (xk + 1.0) * dt_;
-      if (next_break < n_breaks && breaks[next_break].k == k) [[unlikely]] {
-        split_step(k, breaks, n_breaks, next_break, f0, f1, theta);
+      if ((next_break < n_breaks && breaks[next_break].k == k) || next_jump < t1) [[unlikely]] {
+        double cuts[kMaxCuts];
+        int n_cuts = 0;
+        while (next_break < n_breaks && breaks[next_break].k == k) {
+          if (n_cuts < kMaxCuts) cuts[n_cuts++] = breaks[next_break].t;
+          ++next_break;
+        }
+        next_jump = std::numeric_limits<double>::infinity();
+        for (int j = 0; j < N; ++j) {
+          while (jump_at[j] + d_in_[j] < t1) {
+            if (n_cuts < kMaxCuts) cuts[n_cuts++] = jump_at[j] + d_in_[j];
+            jump_at[j] = break_profile_.next_jump_after(jump_at[j]);
+          }
+          next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
+        }
+        split_step(origin_ + xk * dt_, t1, cuts, n_cuts, f0, f1, theta);
       } else {
         for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       }
@@ -292,30 +314,34 @@ class ContinuousLoop {
     return nb;
   }
 
-  // Step k split at its breakpoints: composite Simpson on the smooth pieces; f at the interior
-  // points by the direct (non-rotor) right-hand side.
-  void split_step(std::int64_t k, const Breakpoint* breaks, int n_breaks, int& next,
-                  const double* f_start, const double* f_end, double* theta) {
-    double a = origin_ + static_cast<double>(k) * dt_;
-    double fa[N], fb[N], fmid[N];
+  // A step [a0, b1] cut at kinks or jumps of dθ̂/dt: composite Simpson on the smooth pieces, f at
+  // the interior points by the direct right-hand side. At each cut c the pieces end at c ∓ δ
+  // (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own limit of a jump.
+  static constexpr int kMaxCuts = 4 * N;
+  void split_step(double a0, double b1, double* cuts, int n_cuts, const double* f_start,
+                  const double* f_end, double* theta) {
+    const double delta = 1e-9 * dt_;
+    for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
+      for (int q = p; q > 0 && q < kMaxCuts && cuts[q] < cuts[q - 1]; --q)
+        std::swap(cuts[q], cuts[q - 1]);
+    double a = a0, fa[N], fl[N], fr[N], fmid[N];
     for (int i = 0; i < N; ++i) fa[i] = f_start[i];
-    const double t_end = origin_ + static_cast<double>(k + 1) * dt_;
-    while (true) {
-      const bool last = !(next < n_breaks && breaks[next].k == k);
-      const double b = last ? t_end : breaks[next].t;
-      if (last) {
-        for (int i = 0; i < N; ++i) fb[i] = f_end[i];
-      } else {
-        rhs_direct(b, fb);
-        ++next;
-      }
-      rhs_direct(0.5 * (a + b), fmid);
-      const double w = (b - a) / 6.0;
-      for (int i = 0; i < N; ++i) theta[i] += w * (fa[i] + 4.0 * fmid[i] + fb[i]);
-      if (last) return;
-      a = b;
-      for (int i = 0; i < N; ++i) fa[i] = fb[i];
+    auto simpson = [&](double lo, double hi, const double* flo, const double* fhi) {
+      rhs_direct(0.5 * (lo + hi), fmid);
+      const double w = (hi - lo) / 6.0;
+      for (int i = 0; i < N; ++i) theta[i] += w * (flo[i] + 4.0 * fmid[i] + fhi[i]);
+    };
+    for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
+      const double cl = cuts[p] - delta, cr = cuts[p] + delta;
+      if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
+      rhs_direct(cl, fl);
+      simpson(a, cl, fa, fl);
+      rhs_direct(cr, fr);
+      for (int i = 0; i < N; ++i) theta[i] += delta * (fl[i] + fr[i]);  // the gap [cl, cr]
+      a = cr;
+      for (int i = 0; i < N; ++i) fa[i] = fr[i];
     }
+    simpson(a, b1, fa, f_end);
   }
 
   // dθ̂/dt at any t, plainly (full sines, no rotors): for the split steps.

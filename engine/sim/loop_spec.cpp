@@ -61,6 +61,7 @@ LoopSpec make_loop_spec(const CampaignSpec& spec, double epsilon) {
       throw InputError(file, "simulation.steps_per_period", "must be >= 1");
     loop.dt = epsilon / (loop.n * static_cast<double>(spec.simulation.steps_per_period));
   }
+  loop.dwell_step = loop.dt;
   return loop;
 }
 

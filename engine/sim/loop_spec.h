@@ -29,9 +29,12 @@ struct LoopSpec {
   Eigen::VectorXd input_delays;  // D_i^in (continuous) or D_i (sampled)
   double rho = 0.0;              // ρ = μ ε (eq21a)
   double dt = 0.0;               // continuous: integration step; sampled: unused (exact)
-  double horizon = 0.0;          // simulate t ∈ [0, horizon]
-  double blowup = 1e6;           // |θ̂| beyond this: diverged
-  std::string file;              // for error messages
+  // The step a switching ΔD's "min_dwell = 0" (one step) refers to. make_loop_spec sets it to
+  // dt; an audit that halves dt keeps it, so both runs see the same ΔD(t). 0 = use dt.
+  double dwell_step = 0.0;
+  double horizon = 0.0;  // simulate t ∈ [0, horizon]
+  double blowup = 1e6;   // |θ̂| beyond this: diverged
+  std::string file;      // for error messages
 };
 
 // Resolves spec at the given ε (finite, > 0). dt: spec.simulation.dt, else the fastest dither
