@@ -50,6 +50,13 @@ def main(csv_path, meta_path, png_path):
             if "ultimate" in b:
                 ax_err.axhline(b["ultimate"], color=c, ls="-.", lw=1,
                                label=rf"ultimate bound $\Omega_{i}$")
+            if "refined" in b:
+                ax_err.axhline(b["refined"], color=c, ls=(0, (1, 3)), lw=1,
+                               label=rf"refined bound $B_{i}$ (Remark 3)")
+    if bounds:
+        # The envelope starts at sigma-bar-sized values: keep the error curves readable.
+        top = max(max(abs(v) for v in cols[f"vartheta_err_{i}"]) for i in range(1, n + 1))
+        ax_err.set_ylim(0, 1.6 * top)
     ax_est.axvline(meta["D_M"], color="grey", lw=0.8, ls=":")
     ax_err.axvline(meta["D_M"], color="grey", lw=0.8, ls=":")
     ax_est.set_ylabel("estimate")

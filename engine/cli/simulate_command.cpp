@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "bounds/guarantee.h"
 #include "cli/commands.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
@@ -30,14 +31,26 @@ struct SimulateOptions {
   bool plot = false;
 };
 
-double resolve_epsilon(const CampaignSpec& spec, const SimulateOptions& o) {
-  if (o.epsilon) return *o.epsilon;
-  if (spec.algorithm.epsilon) return *spec.algorithm.epsilon;
-  // ε from q needs the A1 multipliers m_j, which the bounds engine computes.
-  throw InputError(spec.source_file, "algorithm.epsilon",
-                   "esv simulate needs algorithm.epsilon (or --epsilon); q alone is not resolved "
-                   "here yet");
-}
+// Largest |ϑ̃_i(t)| / B_i(t) over t >= D_M (B_i: the theorem's envelope), and the final |ϑ̃_i|.
+struct EnvelopeRatio {
+  const Guarantee* g = nullptr;
+  Eigen::VectorXd initial_abs;
+  double D_M = 0.0, worst = 0.0, worst_t = 0.0;
+  Eigen::VectorXd last;
+  void operator()(const StepView& v) {
+    last = Eigen::Map<const Eigen::VectorXd>(v.vartheta_err.data(),
+                                             static_cast<Eigen::Index>(v.vartheta_err.size()))
+               .cwiseAbs();
+    if (v.t < D_M) return;
+    for (int i = 0; i < g->n; ++i) {
+      const double r = std::abs(v.vartheta_err[i]) / g->envelope(i, v.t, initial_abs(i));
+      if (r > worst) {
+        worst = r;
+        worst_t = v.t;
+      }
+    }
+  }
+};
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -60,10 +73,21 @@ int run_simulate(const SimulateOptions& o) {
     if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
     spec.simulation.stride = static_cast<int>(*o.stride);
   }
-  const double epsilon = resolve_epsilon(spec, o);
+  // The bounds engine resolves ε (--epsilon, the file's ε or q, else ε*) and gives the envelope.
+  const Guarantee g = compute_guarantee(spec, o.epsilon);
+  const double epsilon = g.epsilon;
+  if (!(epsilon > 0))
+    throw InputError(spec.source_file, "algorithm.epsilon",
+                     fmt::format("no epsilon to simulate at: none given and no epsilon* ({}); "
+                                 "pass --epsilon",
+                                 g.reason));
   const LoopSpec loop = make_loop_spec(spec, epsilon);
   const Case nominal = nominal_case(spec);
   validate(loop, nominal);
+  EnvelopeRatio env;
+  env.g = &g;
+  env.D_M = estimator_start(loop);
+  env.initial_abs = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
 
   namespace fs = std::filesystem;
   const fs::path dir = !o.out.empty()             ? fs::path(o.out)
@@ -80,7 +104,8 @@ int run_simulate(const SimulateOptions& o) {
   std::int64_t rows = 0;
   {
     TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
-    result = simulate(loop, nominal, recorder);
+    result =
+        g.feasible ? simulate(loop, nominal, recorder, env) : simulate(loop, nominal, recorder);
     rows = recorder.rows();
   }
   fmt::print("{}: {} loop, n = {}, epsilon = {:g}, dt = {:g}, D_M = {:g}\n", spec.name,
@@ -89,6 +114,18 @@ int run_simulate(const SimulateOptions& o) {
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
   fmt::print("trajectory: {} ({} rows, stride {})\n", csv.string(), rows, spec.simulation.stride);
+
+  if (g.feasible) {
+    fmt::print(
+        "envelope: max |vartheta_err_i(t)| / B_i(t) over t >= D_M = {:.4f} (at t = {:g}){}\n",
+        env.worst, env.worst_t, env.worst < 1.0 ? "" : "  ** ABOVE THE ENVELOPE **");
+    for (int i = 0; i < g.n; ++i)
+      fmt::print("channel {}: final |vartheta_err| = {:.4g}, ultimate bound Omega = {:.4g}{}\n",
+                 i + 1, env.last(i), g.Omega(i),
+                 g.refined_B ? fmt::format(", refined B = {:.4g}", (*g.refined_B)(i)) : "");
+  } else {
+    fmt::print("envelope: no guarantee at epsilon = {:g} ({})\n", epsilon, g.reason);
+  }
 
   nlohmann::json j;
   j["campaign"] = spec.name;
@@ -107,6 +144,23 @@ int run_simulate(const SimulateOptions& o) {
   j["time"] = result.time;
   j["steps"] = result.steps;
   j["state_bytes"] = result.state_bytes;
+  if (g.feasible) {
+    nlohmann::json channels = nlohmann::json::array();
+    for (int i = 0; i < g.n; ++i) {
+      nlohmann::json env_pts = nlohmann::json::array();
+      const int samples = 800;
+      for (int s2 = 0; s2 <= samples; ++s2) {
+        const double t = env.D_M + (loop.horizon - env.D_M) * s2 / samples;
+        env_pts.push_back({t, g.envelope(i, t, env.initial_abs(i))});
+      }
+      nlohmann::json ch;
+      ch["envelope"] = env_pts;
+      ch["ultimate"] = g.Omega(i);
+      if (g.refined_B) ch["refined"] = (*g.refined_B)(i);
+      channels.push_back(ch);
+    }
+    j["bounds"] = {{"channels", channels}, {"max_envelope_ratio", env.worst}};
+  }
 
   if (o.audit) {
     if (loop.kind == LoopKind::SampledSquare) {
@@ -148,7 +202,8 @@ int run_simulate(const SimulateOptions& o) {
     }
     fmt::print("plot: {}\n", png.string());
   }
-  return result.status == SimStatus::Completed ? 0 : 1;
+  const bool below = !g.feasible || env.worst < 1.0;
+  return result.status == SimStatus::Completed && below ? 0 : 1;
 }
 
 }  // namespace
