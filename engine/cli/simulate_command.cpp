@@ -3,7 +3,6 @@
 #include <fmt/core.h>
 #include <fmt/ostream.h>
 
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -30,16 +29,31 @@ struct SimulateOptions {
   std::optional<double> horizon;
   std::optional<double> epsilon;
   std::optional<std::int64_t> stride;
-  std::string replay;  // counterexample JSON
+  std::string replay;  // counterexample JSON of `esv run`
   bool audit = false;
   bool plot = false;
 };
 
-// The guarantee at the ε the run uses: --epsilon, else the file's ε or q (A5, via the A1
-// multipliers), else the largest admissible ε <= ε*. Its envelope and bounds go into the plot.
-Guarantee guarantee_for(const CampaignSpec& spec, const SimulateOptions& o) {
-  return compute_guarantee(spec, o.epsilon);
-}
+// Largest |ϑ̃_i(t)| / B_i(t) over t >= D_M (B_i: the theorem's envelope), and the final |ϑ̃_i|.
+struct EnvelopeRatio {
+  const Guarantee* g = nullptr;
+  Eigen::VectorXd initial_abs;
+  double D_M = 0.0, worst = 0.0, worst_t = 0.0;
+  Eigen::VectorXd last;
+  void operator()(const StepView& v) {
+    last = Eigen::Map<const Eigen::VectorXd>(v.vartheta_err.data(),
+                                             static_cast<Eigen::Index>(v.vartheta_err.size()))
+               .cwiseAbs();
+    if (v.t < D_M) return;
+    for (int i = 0; i < g->n; ++i) {
+      const double r = std::abs(v.vartheta_err[i]) / g->envelope(i, v.t, initial_abs(i));
+      if (r > worst) {
+        worst = r;
+        worst_t = v.t;
+      }
+    }
+  }
+};
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
@@ -73,11 +87,6 @@ int run_simulate(const SimulateOptions& opts) {
   SimulateOptions o = opts;
   o.file = campaign_path(opts);
   CampaignSpec spec = load_campaign(o.file);
-  if (o.horizon) spec.simulation.horizon = *o.horizon;
-  if (o.stride) {
-    if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
-    spec.simulation.stride = static_cast<int>(*o.stride);
-  }
   std::optional<Counterexample> cx;
   if (!o.replay.empty()) {
     cx = read_counterexample(o.replay);
@@ -85,19 +94,28 @@ int run_simulate(const SimulateOptions& opts) {
       throw InputError(o.replay, "campaign",
                        fmt::format("belongs to campaign \"{}\", not \"{}\" ({})", cx->campaign,
                                    spec.name, o.file));
+    o.epsilon = cx->epsilon;  // the counterexample's ε, whatever the command line says
   }
-  const Guarantee g =
-      cx ? compute_guarantee(spec, cx->epsilon) : guarantee_for(spec, o);
+  if (o.horizon) spec.simulation.horizon = *o.horizon;
+  if (o.stride) {
+    if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
+    spec.simulation.stride = static_cast<int>(*o.stride);
+  }
+  // The bounds engine resolves ε (--epsilon, the file's ε or q, else ε*) and gives the envelope.
+  const Guarantee g = compute_guarantee(spec, o.epsilon);
   const double epsilon = g.epsilon;
+  if (!(epsilon > 0))
+    throw InputError(spec.source_file, "algorithm.epsilon",
+                     fmt::format("no epsilon to simulate at: none given and no epsilon* ({}); "
+                                 "pass --epsilon",
+                                 g.reason));
   const LoopSpec loop = make_loop_spec(spec, epsilon);
   const Case nominal = cx ? cx->drawn : nominal_case(spec);
   validate(loop, nominal);
   bool replay_failed = false;
   if (cx) {
-    // Judge the replayed case exactly as `esv run` did, then write and plot its trajectory.
-    CampaignSpec judged = spec;
-    judged.simulation.horizon = loop.horizon;
-    const CampaignContext ctx = prepare_campaign(judged);
+    // Judge the replayed case exactly as `esv run` did (same checks, bound_scale, audit).
+    const CampaignContext ctx = prepare_campaign(spec);
     const CaseResult r = evaluate_case(ctx, nominal);
     fmt::print("replay of case {} (seed {}): status {} (recorded {}), worst envelope ratio {:.12g} "
                "(recorded {:.12g}) at t = {:g} on coordinate {}\n",
@@ -105,6 +123,10 @@ int run_simulate(const SimulateOptions& opts) {
                cx->worst_ratio, r.worst_time, r.worst_coordinate + 1);
     replay_failed = r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged;
   }
+  EnvelopeRatio env;
+  env.g = &g;
+  env.D_M = estimator_start(loop);
+  env.initial_abs = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
 
   namespace fs = std::filesystem;
   const fs::path dir = !o.out.empty()             ? fs::path(o.out)
@@ -121,7 +143,8 @@ int run_simulate(const SimulateOptions& opts) {
   std::int64_t rows = 0;
   {
     TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
-    result = simulate(loop, nominal, recorder);
+    result =
+        g.feasible ? simulate(loop, nominal, recorder, env) : simulate(loop, nominal, recorder);
     rows = recorder.rows();
   }
   fmt::print("{}: {} loop, n = {}, epsilon = {:g}, dt = {:g}, D_M = {:g}\n", spec.name,
@@ -130,6 +153,18 @@ int run_simulate(const SimulateOptions& opts) {
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
   fmt::print("trajectory: {} ({} rows, stride {})\n", csv.string(), rows, spec.simulation.stride);
+
+  if (g.feasible) {
+    fmt::print(
+        "envelope: max |vartheta_err_i(t)| / B_i(t) over t >= D_M = {:.4f} (at t = {:g}){}\n",
+        env.worst, env.worst_t, env.worst < 1.0 ? "" : "  ** ABOVE THE ENVELOPE **");
+    for (int i = 0; i < g.n; ++i)
+      fmt::print("channel {}: final |vartheta_err| = {:.4g}, ultimate bound Omega = {:.4g}{}\n",
+                 i + 1, env.last(i), g.Omega(i),
+                 g.refined_B ? fmt::format(", refined B = {:.4g}", (*g.refined_B)(i)) : "");
+  } else {
+    fmt::print("envelope: no guarantee at epsilon = {:g} ({})\n", epsilon, g.reason);
+  }
 
   nlohmann::json j;
   j["campaign"] = spec.name;
@@ -145,34 +180,26 @@ int run_simulate(const SimulateOptions& opts) {
   j["U"] = to_json(loop.U);
   j["delay_profile"] = to_string(nominal.delay.kind);
   j["status"] = to_string(result.status);
-  {
-    // Envelope B_i(t) from D_M for this case's |ϑ̃_i(D_M)| (θ̂ is frozen until D_M), Ω_i and the
-    // refined UB: what the paper's figures would show beside the trajectory.
-    nlohmann::json bounds;
-    bounds["feasible"] = g.feasible;
-    bounds["reason"] = g.reason;
-    const Eigen::VectorXd initial = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
-    for (int i = 0; i < loop.n; ++i) {
-      nlohmann::json ch;
-      if (g.feasible) {
-        nlohmann::json env = nlohmann::json::array();
-        const int points = 600;
-        for (int k = 0; k <= points; ++k) {
-          const double t = g.D_M + (loop.horizon - g.D_M) * k / points;
-          const double b = g.envelope(i, t, initial(i));
-          if (std::isfinite(b)) env.push_back({t, b});
-        }
-        ch["envelope"] = env;
-        ch["ultimate"] = g.Omega(i);
-        if (g.refined_B) ch["refined"] = (*g.refined_B)(i);
-      }
-      bounds["channels"].push_back(ch);
-    }
-    j["bounds"] = bounds;
-  }
   j["time"] = result.time;
   j["steps"] = result.steps;
   j["state_bytes"] = result.state_bytes;
+  if (g.feasible) {
+    nlohmann::json channels = nlohmann::json::array();
+    for (int i = 0; i < g.n; ++i) {
+      nlohmann::json env_pts = nlohmann::json::array();
+      const int samples = 800;
+      for (int s2 = 0; s2 <= samples; ++s2) {
+        const double t = env.D_M + (loop.horizon - env.D_M) * s2 / samples;
+        env_pts.push_back({t, g.envelope(i, t, env.initial_abs(i))});
+      }
+      nlohmann::json ch;
+      ch["envelope"] = env_pts;
+      ch["ultimate"] = g.Omega(i);
+      if (g.refined_B) ch["refined"] = (*g.refined_B)(i);
+      channels.push_back(ch);
+    }
+    j["bounds"] = {{"channels", channels}, {"max_envelope_ratio", env.worst}};
+  }
 
   if (o.audit) {
     if (loop.kind == LoopKind::SampledSquare) {
@@ -214,7 +241,8 @@ int run_simulate(const SimulateOptions& opts) {
     }
     fmt::print("plot: {}\n", png.string());
   }
-  return result.status == SimStatus::Completed && !replay_failed ? 0 : 1;
+  const bool below = !g.feasible || env.worst < 1.0;
+  return result.status == SimStatus::Completed && below && !replay_failed ? 0 : 1;
 }
 
 }  // namespace
