@@ -18,6 +18,10 @@
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
 //   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step.
+// The scheme is the scalar loop's, kinks included: a step that contains a lane's first-generation
+// breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) is split there for that lane, with the
+// same bisection and the same composite Simpson on full sines (a handful of steps per run, done
+// lane by lane in scalar code). Simpson across the kink instead differs by ~1e-12 of θ̂.
 #pragma once
 
 #include <algorithm>
@@ -152,6 +156,7 @@ class BatchedContinuousLoop {
     rhs(origin_, 0.0, 0, f0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta[i], node_slope_[i] = f0[i];
     if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
+    find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
@@ -159,9 +164,16 @@ class BatchedContinuousLoop {
       rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm);
       const double t1 = grid_time(origin_, xk + 1.0, dt_);
       rhs(t1, xk + 1.0, 2 * k + 2, f1);
+      const bool split = k == next_split_k_;
+      if (split) [[unlikely]]
+        split_lanes(k, f0, f1, theta);  // the lanes with a breakpoint in this step
+      for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+      if (split) [[unlikely]]
+        for (int l = 0; l < W; ++l)
+          if ((split_mask_ >> l) & 1u)
+            for (int i = 0; i < N; ++i) theta[i][l] = split_theta_[i][l];
       Lanes norm2 = Lanes{};
       for (int i = 0; i < N; ++i) {
-        theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
       }
@@ -343,6 +355,138 @@ class BatchedContinuousLoop {
     }
   }
 
+  // First-generation breakpoints, per lane, exactly as ContinuousLoop::find_breakpoints: where
+  // channel j's read-back τ_j(t) = t - D̄_j - ΔD(t - D_j^in) first passes D_M strictly inside a
+  // step (bisection to rounding), sorted by time.
+  double crossing(int l, int j, double t) {
+    return t - d_bar_[j] - out_profile_[l](t - d_in_[j]) - origin_;
+  }
+  void find_breakpoints(std::int64_t k_end) {
+    for (int l = 0; l < W; ++l) {
+      n_breaks_[l] = 0;
+      next_break_[l] = 0;
+      if (l >= count_) continue;  // unseen lanes repeat the last case: no split needed
+      Breakpoint* out = breaks_[l];
+      int nb = 0;
+      const double reach = out_profile_[l].bound();
+      for (int j = 0; j < N; ++j) {
+        auto k = std::max<std::int64_t>(
+            0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
+        const auto k_stop = std::min<std::int64_t>(
+            k_end, static_cast<std::int64_t>(std::ceil((d_bar_[j] + reach) * inv_dt_)) + 2);
+        for (; k < k_stop; ++k) {
+          const double ta = grid_time(origin_, static_cast<double>(k), dt_);
+          const double tb = grid_time(origin_, static_cast<double>(k + 1), dt_);
+          if (crossing(l, j, tb) < 0.0) continue;
+          if (crossing(l, j, ta) >= 0.0) break;  // crossed exactly at a node: no kink inside
+          double lo = ta, hi = tb;
+          for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (crossing(l, j, mid) < 0.0 ? lo : hi) = mid;
+          }
+          const double tc = 0.5 * (lo + hi);
+          if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc};
+          break;
+        }
+      }
+      nb = std::min(nb, N);
+      for (int a = 1; a < nb && a < N; ++a)  // insertion sort by time (nb <= N is tiny)
+        for (int b = a; b > 0 && b < N && out[b].t < out[b - 1].t; --b)
+          std::swap(out[b], out[b - 1]);
+      n_breaks_[l] = nb;
+    }
+    update_next_split();
+  }
+  void update_next_split() {
+    next_split_k_ = -1;
+    for (int l = 0; l < W; ++l)
+      if (next_break_[l] < n_breaks_[l]) {
+        const std::int64_t k = breaks_[l][next_break_[l]].k;
+        if (next_split_k_ < 0 || k < next_split_k_) next_split_k_ = k;
+      }
+  }
+
+  // Step k for the lanes with a breakpoint in it: composite Simpson on the smooth pieces (f at the
+  // interior points by the direct right-hand side), as ContinuousLoop::split_step: θ̂ at its end
+  // for the caller to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
+  void split_lanes(std::int64_t k, const Lanes* f_start, const Lanes* f_end, const Lanes* theta) {
+    split_mask_ = 0;
+    for (int l = 0; l < W; ++l) {
+      const bool here = next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k;
+      if (!here) continue;
+      double a = grid_time(origin_, static_cast<double>(k), dt_);
+      const double t_end = grid_time(origin_, static_cast<double>(k + 1), dt_);
+      double fa[N], fb[N], fmid[N], th[N];
+      for (int i = 0; i < N; ++i) fa[i] = f_start[i][l], th[i] = theta[i][l];
+      while (true) {
+        const bool last = !(next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k);
+        const double b = last ? t_end : breaks_[l][next_break_[l]].t;
+        if (last) {
+          for (int i = 0; i < N; ++i) fb[i] = f_end[i][l];
+        } else {
+          rhs_direct(l, b, fb);
+          ++next_break_[l];
+        }
+        rhs_direct(l, 0.5 * (a + b), fmid);
+        const double wp = (b - a) / 6.0;
+        for (int i = 0; i < N; ++i) th[i] += wp * (fa[i] + 4.0 * fmid[i] + fb[i]);
+        if (last) break;
+        a = b;
+        for (int i = 0; i < N; ++i) fa[i] = fb[i];
+      }
+      for (int i = 0; i < N; ++i) split_theta_[i][l] = th[i];
+      split_mask_ |= 1u << l;
+    }
+    update_next_split();
+  }
+
+  // dθ̂/dt of lane l at any t, plainly (full sines, no rotations): ContinuousLoop::rhs_direct.
+  void rhs_direct(int l, double t, double* f) {
+    double sw, cw, dm[N], v[N];
+    esv::sincos_turns(t * inv_eps_, sw, cw);
+    esv::harmonics_sin<N>(sw, cw, dm);
+    const double x = (t - origin_) * inv_dt_;
+    for (int j = 0; j < N; ++j) {
+      const double delay = d_bar_[j] + out_profile_[l](t - d_in_[j]);
+      v[j] = k_M_[j] * dm[j] * output_lane(l, t - delay, x - delay * inv_dt_);
+    }
+    for (int i = 0; i < N; ++i) {
+      double acc = 0.0;
+      for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];
+      f[i] = acc;
+    }
+  }
+
+  // y of lane l at τ (history coordinate x_tau), with a full sine for the dither.
+  double output_lane(int l, double tau, double x_tau) const {
+    double th[N], s[N], e[N];
+    if (x_tau < 0.0) {
+      for (int i = 0; i < N; ++i) th[i] = theta_hat0_[i][l];
+    } else {
+      const auto m = static_cast<std::int64_t>(x_tau);
+      const double u = x_tau - static_cast<double>(m);
+      const Interval& iv = ring_[static_cast<std::size_t>(m & mask_)];
+      for (int i = 0; i < N; ++i)
+        th[i] = iv.c[0][i][l] + u * (iv.c[1][i][l] + u * (iv.c[2][i][l] + u * iv.c[3][i][l]));
+    }
+    double s1, c1;
+    esv::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
+    esv::harmonics_sin<N>(s1, c1, s);
+    for (int i = 0; i < N; ++i) s[i] *= a_[i];
+    for (int i = 0; i < N; ++i) {
+      double v = th[i] - theta_star_[i][l];
+      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];
+      e[i] = v;
+    }
+    double q = 0.0;
+    for (int i = 0; i < N; ++i) {
+      double row = H_half_[i][l] * e[i];
+      for (int j = i + 1; j < N; ++j) row += H_[i][j][l] * e[j];
+      q += e[i] * row;
+    }
+    return Q_star_[l] + q;
+  }
+
   template <bool WantY, class... Obs>
   ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, Obs&... obs) {
     alignas(64) double th[N * W], err[N * W], verr[N * W], y[W];
@@ -398,6 +542,16 @@ class BatchedContinuousLoop {
   Lanes node_value_[N], node_slope_[N];  // newest node, awaiting the next to close its interval
   std::vector<Interval> ring_;
   std::int64_t mask_ = 0;
+  // First-generation breakpoints per lane (see find_breakpoints).
+  struct Breakpoint {
+    std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
+    double t;
+  };
+  Breakpoint breaks_[W][N];
+  int n_breaks_[W] = {}, next_break_[W] = {};
+  std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
+  std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
+  Lanes split_theta_[N];            // their θ̂ at its end
 };
 
 }  // namespace esv
