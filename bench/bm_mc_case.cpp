@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "io/campaign_file.h"
+#include "mc/batch_evaluate.h"
 #include "mc/checks.h"
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
@@ -43,5 +44,20 @@ void BM_Ex32CaseWithChecks(benchmark::State& state) {
         esv::evaluate_case(ctx, esv::draw_case(spec, id++ % 1000, ctx.guarantee.epsilon)));
 }
 BENCHMARK(BM_Ex32CaseWithChecks)->Unit(benchmark::kMillisecond);
+
+// Eight cases through evaluate_batch (SIMD kernel, per-case checks); time per batch, rate per case.
+void BM_Ex32BatchWithChecks(benchmark::State& state) {
+  const auto spec = ex3_2();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state) {
+    std::vector<esv::Case> cases;
+    for (int k = 0; k < 8; ++k)
+      cases.push_back(esv::draw_case(spec, id++ % 1000, ctx.guarantee.epsilon));
+    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, cases));
+  }
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32BatchWithChecks)->Unit(benchmark::kMillisecond);
 
 }  // namespace

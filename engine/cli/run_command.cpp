@@ -1,4 +1,5 @@
-// `esv run FILE [--cases A:B] [--threads N] [--out DIR] [--force | --resume] [--progress M]`:
+// `esv run FILE [--cases A:B] [--threads N] [--out DIR] [--force | --resume] [--progress M]
+// [--kernel scalar|batched]`:
 // the Monte Carlo campaign: sample cases inside the assumed bounds, simulate each, check it
 // against the guarantee, stream the results to DIR (default results/<name>), summarise.
 // Started by an MPI launcher (mpirun, srun) in a build with ESV_WITH_MPI, the ranks share the
@@ -31,9 +32,7 @@ constexpr const char* kMpiFooter = "MPI: not built (configure with -DESV_WITH_MP
 void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
   const PreparedRun p = prepare_run(opt);
   snapshot_campaign(opt.file, p.options);
-  const CampaignContext& ctx = p.ctx;
-  const RunReport rep = run_campaign(
-      p.spec, p.range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, p.options);
+  const RunReport rep = run_prepared(p, p.range, p.options);
   exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,
                            rep.wall_seconds, rep.interrupted, p.options.out_dir);
 }
@@ -56,6 +55,10 @@ void add_run_command(CLI::App& app, int& exit_status) {
                   "progress line on stderr: auto (terminal only), "
                   "always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
+  cmd->add_option("--kernel", opt->kernel,
+                  "simulation kernel: scalar (one case at a time) or batched (8 cases in SIMD "
+                  "lanes; results agree with scalar to 1e-12 relative, not bitwise)")
+      ->check(CLI::IsMember({"scalar", "batched"}));
   cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
 #ifdef ESV_WITH_MPI

@@ -9,6 +9,8 @@
 
 #include "core/input_error.h"
 #include "io/campaign_file.h"
+#include "mc/batch_evaluate.h"
+#include "sim/batched_lanes.h"
 
 namespace esv::cli {
 
@@ -69,7 +71,21 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
                : opt.progress == "never" ? ProgressMode::Never
                                          : ProgressMode::Auto;
   p.range = parse_range(opt.cases, p.spec.sampling.cases);
+  if (opt.kernel != "scalar" && opt.kernel != "batched")
+    throw InputError(opt.file, "--kernel", "must be scalar or batched, not " + opt.kernel);
+  p.batched = opt.kernel == "batched";
   return p;
+}
+
+RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& options) {
+  const CampaignContext& ctx = p.ctx;
+  if (p.batched)
+    return run_campaign_batched(
+        p.spec, range,
+        [&ctx](std::span<const Case> cases) { return evaluate_batch(ctx, cases); }, options,
+        batch::kLanes);
+  return run_campaign(
+      p.spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, options);
 }
 
 void snapshot_campaign(const std::string& file, const RunOptions& o) {

@@ -20,6 +20,7 @@ struct RunCommandOptions {
   bool force = false;
   bool resume = false;
   std::string progress = "auto";
+  std::string kernel = "scalar";  // "scalar": evaluate_case per id; "batched": evaluate_batch
 };
 
 struct PreparedRun {
@@ -27,7 +28,13 @@ struct PreparedRun {
   CampaignContext ctx;
   RunOptions options;
   CaseRange range;
+  bool batched = false;  // --kernel batched
 };
+
+// run_campaign over `range` with the kernel p.batched picks (chunks of 8 ids through
+// evaluate_batch, or one id at a time through evaluate_case); `options` may differ from
+// p.options (an MPI rank's part folder).
+RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& options);
 
 // Loads and checks the campaign (all input errors, InputError, before any case runs).
 PreparedRun prepare_run(const RunCommandOptions& opt);

@@ -8,50 +8,12 @@
 #include <vector>
 
 #include "core/input_error.h"
+#include "mc/batch_case_checks.h"
 #include "mc/checks.h"
 #include "mc/sampler.h"
 #include "sim/simulate.h"
 
 namespace esv {
-
-namespace {
-
-// mc observers take (t, θ̂, θ̃, ϑ̃, y); the simulator hands a StepView.
-template <class Obs>
-struct StepAdapter {
-  Obs& obs;
-  void operator()(const StepView& s) const {
-    obs(s.t, s.theta_hat.data(), s.theta_err.data(), s.vartheta_err.data(), s.y);
-  }
-};
-template <class Obs>
-StepAdapter<Obs> adapt(Obs& o) {
-  return {o};
-}
-
-// Records ϑ̃ at every step of the coarse run, then compares the fine run at the shared times.
-struct TrajectoryRecorder {
-  int n;
-  std::vector<double> t, v;
-  void operator()(double time, const double*, const double*, const double* vt, double) {
-    t.push_back(time);
-    v.insert(v.end(), vt, vt + n);
-  }
-};
-struct TrajectoryComparer {
-  const TrajectoryRecorder& coarse;
-  double tol;
-  std::size_t k = 0;
-  double max_diff = 0.0;
-  void operator()(double time, const double*, const double*, const double* vt, double) {
-    while (k < coarse.t.size() && coarse.t[k] < time - tol) ++k;
-    if (k < coarse.t.size() && std::abs(coarse.t[k] - time) <= tol)
-      for (int i = 0; i < coarse.n; ++i)
-        max_diff = std::max(max_diff, std::abs(vt[i] - coarse.v[k * coarse.n + i]));
-  }
-};
-
-}  // namespace
 
 CampaignContext prepare_campaign(const CampaignSpec& spec) {
   CampaignContext ctx;
@@ -97,47 +59,78 @@ CampaignContext prepare_campaign(const CampaignSpec& spec) {
   return ctx;
 }
 
-CaseResult evaluate_case(const CampaignContext& ctx, const Case& c) {
+CaseEnvelope::CaseEnvelope(const Guarantee& g, Eigen::VectorXd initial, double dt)
+    : g_(&g), initial_(std::move(initial)), dt_(dt), third_(static_cast<std::size_t>(g.n)) {
+  for (int i = 0; i < g.n; ++i) {
+    Third& w = third_[static_cast<std::size_t>(i)];
+    const double x = initial_(i);
+    // The same cases Guarantee::envelope() answers with +inf stay on it.
+    w.stepwise = g.feasible && x >= 0.0 && x <= g.sigma0(i) && dt > 0;
+    // Third window, as in Guarantee::envelope: e^(-δ (t - D_M - D_iM - ε) + growth D_iM) Ξ + Ω.
+    w.start = g.D_M + g.D_iM(i) + g.epsilon;
+    w.d_m = g.D_M;
+    w.d_im = g.D_iM(i);
+    w.eps = g.epsilon;
+    w.delta = g.delta(i);
+    w.growth = g.growth_rate(i) * g.D_iM(i);
+    w.xi = x + 3.0 * g.g(i);
+    w.omega = g.Omega(i);
+    w.step_factor = std::exp(-w.delta * dt);
+  }
+}
+
+std::optional<CaseResult> outside_hypothesis(const CampaignContext& ctx, const Case& c) {
   const Guarantee& g = ctx.guarantee;
-  const int n = g.n;
   const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < g.n; ++i)
     if (initial(i) > g.sigma0(i)) {
-      CaseResult r = blank_case_result(c, n);
+      CaseResult r = blank_case_result(c, g.n);
       r.status = CaseStatus::OutsideAssumptions;
       r.note = "|vartheta_err(D_M)|_" + std::to_string(i + 1) + " above sigma0";
       return r;
     }
-  const auto envelope = [&g, &initial](int i, double t) { return g.envelope(i, t, initial(i)); };
+  return std::nullopt;
+}
+
+CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
+  const Guarantee& g = ctx.guarantee;
+  const int n = g.n;
+  const CaseEnvelope envelope(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), ctx.loop.dt);
   // Lower bound of B_i(t) over t >= D_M: the first two windows are constant and the third decays
   // to Ω_i (THEORY.md §2), so the least of those three values; shaved to stay below rounding.
   std::vector<double> floor(n);
   for (int i = 0; i < n; ++i)
     floor[i] = (1 - 1e-9) * std::min({envelope(i, g.D_M), envelope(i, g.D_M + 1.000001 * g.epsilon),
                                       g.Omega(i)});
-  const double scale = ctx.spec.checks.bound_scale;
-  EnvelopeCheck env(n, envelope, g.U, g.D_M, scale, floor);
-  TailMax tail(ctx.figures.tail_start);
-  DecayFit decay(n, g.D_M, ctx.decay_window);
-  auto checks = observe_all(env, tail, decay);
+  CaseChecks checks{EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M,
+                                                ctx.spec.checks.bound_scale, floor),
+                    TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
+                    std::nullopt};
+  checks.audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
+  if (checks.audited) checks.coarse.emplace(TrajectoryRecorder{n, {}, {}});
+  return checks;
+}
+
+CaseResult finish_case(const CampaignContext& ctx, const Case& c, CaseChecks& checks,
+                       const SimResult& sim) {
   SimulationOutcome outcome;
-  const bool audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
-  SimResult sim;
-  TrajectoryRecorder coarse{n, {}, {}};
-  if (audited) {
-    auto with_recorder = observe_all(checks, coarse);
-    sim = simulate(ctx.loop, c, adapt(with_recorder));
-  } else {
-    sim = simulate(ctx.loop, c, adapt(checks));
-  }
   outcome.diverged = sim.status == SimStatus::Diverged;
   if (outcome.diverged) outcome.note = "diverged at t = " + std::to_string(sim.time);
-  if (audited && !outcome.diverged) {
-    TrajectoryComparer cmp{coarse, 1e-9 * ctx.loop.dt};
-    const SimResult fine = simulate(ctx.audit_loop, c, adapt(cmp));
+  if (checks.audited && !outcome.diverged) {
+    TrajectoryComparer cmp{*checks.coarse, 1e-9 * ctx.loop.dt};
+    const SimResult fine = simulate(ctx.audit_loop, c, cmp);
     outcome.audit_error = fine.status == SimStatus::Diverged ? INFINITY : cmp.max_diff;
   }
-  return judge_case(c, ctx.figures, env.record(), tail, decay, outcome, ctx.spec.checks);
+  checks.coarse.reset();  // the recorded trajectory is large: free it now
+  return judge_case(c, ctx.figures, checks.env.record(), checks.tail, checks.decay, outcome,
+                    ctx.spec.checks);
+}
+
+CaseResult evaluate_case(const CampaignContext& ctx, const Case& c) {
+  if (auto r = outside_hypothesis(ctx, c)) return *r;
+  CaseChecks checks = make_case_checks(ctx, c);
+  const SimResult sim = simulate(ctx.loop, c, checks);
+  return finish_case(ctx, c, checks, sim);
 }
 
 }  // namespace esv

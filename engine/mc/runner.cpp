@@ -13,6 +13,8 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <stdexcept>
+#include <algorithm>
 
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
@@ -87,6 +89,18 @@ std::string format_progress(std::int64_t done, std::int64_t total, double rate,
 
 RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEvaluator& evaluate,
                        const RunOptions& options) {
+  const BatchEvaluator one = [&evaluate](std::span<const Case> cases) {
+    std::vector<CaseResult> r;
+    r.reserve(cases.size());
+    for (const Case& c : cases) r.push_back(evaluate(c));
+    return r;
+  };
+  return run_campaign_batched(spec, range, one, options, 1);
+}
+
+RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
+                               const BatchEvaluator& evaluate, const RunOptions& options,
+                               int chunk) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = campaign_dimension(spec);
   const std::string where = spec.source_file;
@@ -138,28 +152,50 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
     SigintGuard guard;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const auto count = static_cast<std::int64_t>(todo.size());
+    const std::int64_t width = std::max(1, chunk);
+    const std::int64_t chunks = (count + width - 1) / width;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t k = 0; k < count; ++k) {
+    for (std::int64_t q = 0; q < chunks; ++q) {
       if (stop.load() || g_interrupted.load()) continue;
       try {
-        const Case c = draw_case(spec, todo[k], options.epsilon);
-        CaseResult r;
-        if (const auto why = assumption_violation(spec, c)) {
-          r = blank_case_result(c, n);
-          r.status = CaseStatus::OutsideAssumptions;
-          r.note = *why;
-        } else {
-          r = evaluate(c);
-          r.id = c.id;
-          r.drawn = c;
+        const std::int64_t first = q * width, last = std::min(count, first + width);
+        std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
+        std::vector<Case> inside;
+        std::vector<std::size_t> slot;  // inside[j] fills rows[slot[j]]
+        for (std::int64_t k = first; k < last; ++k) {
+          const auto at = static_cast<std::size_t>(k - first);
+          const Case c = draw_case(spec, todo[k], options.epsilon);
+          if (const auto why = assumption_violation(spec, c)) {
+            rows[at] = blank_case_result(c, n);
+            rows[at].status = CaseStatus::OutsideAssumptions;
+            rows[at].note = *why;
+          } else {
+            inside.push_back(c);
+            slot.push_back(at);
+          }
+        }
+        if (!inside.empty()) {
+          std::vector<CaseResult> got = evaluate(std::span<const Case>(inside));
+          if (got.size() != inside.size())
+            throw std::logic_error("run_campaign: the evaluator returned " +
+                                   std::to_string(got.size()) + " results for " +
+                                   std::to_string(inside.size()) + " cases");
+          for (std::size_t j = 0; j < inside.size(); ++j) {
+            CaseResult& r = rows[slot[j]];
+            r = std::move(got[j]);
+            r.id = inside[j].id;
+            r.drawn = inside[j];
+          }
         }
         const std::lock_guard lock(io);
-        writer->write(r);
-        if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
-          ++violations;
-          write_counterexample(cx_dir.string(), spec, options.epsilon, r);
+        for (const CaseResult& r : rows) {
+          writer->write(r);
+          if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
+            ++violations;
+            write_counterexample(cx_dir.string(), spec, options.epsilon, r);
+          }
+          ++finished;
         }
-        ++finished;
         const auto now = std::chrono::steady_clock::now();
         if (show && (now - last_print > std::chrono::milliseconds(500) || finished == count)) {
           last_print = now;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct CaseRange {
 // It never sees outside-assumption cases (the runner records those itself). Its id and drawn
 // fields are overwritten by the runner with the sampled case.
 using CaseEvaluator = std::function<CaseResult(const Case&)>;
+// The same for a chunk of cases at once (results[k] belongs to cases[k]); a case's result must
+// not depend on the other cases of its chunk (resume and splits regroup the ids).
+using BatchEvaluator = std::function<std::vector<CaseResult>(std::span<const Case>)>;
 
 enum class ProgressMode { Auto, Never, Always };  // Auto: only when stderr is a terminal
 
@@ -56,6 +60,14 @@ struct RunReport {
 // exception of `evaluate` after the in-flight cases finished and were written.
 RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEvaluator& evaluate,
                        const RunOptions& options);
+
+// The same with chunks of up to `chunk` consecutive ids (of those still to do) scheduled as one
+// unit: the outside-assumption cases of a chunk are recorded by the runner, the rest go to
+// `evaluate` in one call, and the chunk's rows are written as soon as it returns. SIGINT lets the
+// in-flight chunks finish; a resume recomputes only the ids missing from cases.csv.
+RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
+                               const BatchEvaluator& evaluate, const RunOptions& options,
+                               int chunk = 8);
 
 // The rows of several results folders of one campaign (split ranges), merged and summarised as
 // if one run had done them all.
