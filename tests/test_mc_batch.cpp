@@ -26,7 +26,7 @@ CampaignSpec ex3_2_batch(std::int64_t cases) {
   CampaignSpec spec =
       load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
   spec.sampling.cases = cases;
-  spec.checks.audit_fraction = 0.1;  // some audited cases (scalar dt/2 rerun after the batch)
+  spec.checks.audit_fraction = 0.3;  // some audited cases (scalar dt/2 rerun after the batch)
   return spec;
 }
 

@@ -12,18 +12,15 @@ DecayFit::DecayFit(int n, double t_start, double window)
   if (!(window > 0)) throw std::invalid_argument("DecayFit: window must be > 0");
 }
 
-void DecayFit::operator()(double t, const double*, const double*, const double* vartheta_err,
-                          double) {
-  if (t < t_start_) return;
-  const auto k = static_cast<std::size_t>(std::floor((t - t_start_) / window_));
+void DecayFit::locate(double d) {
+  const auto k = static_cast<std::size_t>(std::floor(d / window_));
   while (mid_.size() <= k) {
     mid_.push_back(t_start_ + (static_cast<double>(mid_.size()) + 0.5) * window_);
     for (auto& m : max_) m.push_back(0.0);
   }
-  for (int i = 0; i < n_; ++i) {
-    const double a = std::abs(vartheta_err[i]);
-    if (a > max_[i][k]) max_[i][k] = a;
-  }
+  k_ = k;
+  k_from_ = d;
+  k_until_ = (static_cast<double>(k) + 1.0) * window_ * (1.0 - 1e-12);
 }
 
 double DecayFit::rate(int i, double floor, double plateau_factor) const {

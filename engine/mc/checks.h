@@ -192,16 +192,31 @@ class TailMax {
 class DecayFit {
  public:
   DecayFit(int n, double t_start, double window);
-  void operator()(double t, const double* theta_hat, const double* theta_err,
-                  const double* vartheta_err, double y);
+  void operator()(double t, const double* /*theta_hat*/, const double* /*theta_err*/,
+                  const double* vartheta_err, double /*y*/) {
+    if (t < t_start_) return;
+    const double d = t - t_start_;
+    // Window index k = floor(d / w), without the division on most steps: within
+    // [first d seen in window k, (k+1) w (1 - 1e-12)) the rounded quotient cannot reach k+1
+    // and, being monotone in d, cannot fall below k, so k is the same as the division gives.
+    if (!(d >= k_from_ && d < k_until_)) locate(d);
+    for (int i = 0; i < n_; ++i) {
+      const double a = std::abs(vartheta_err[i]);
+      double& m = max_[i][k_];
+      if (a > m) m = a;
+    }
+  }
   // Fitted rate of coordinate i (1/s); NaN with fewer than 2 transient windows.
   double rate(int i, double floor = 0.0, double plateau_factor = 3.0) const;
   const std::vector<double>& window_times() const { return mid_; }
   const std::vector<double>& window_maxima(int i) const { return max_[i]; }
 
  private:
+  void locate(double d);  // k_ = floor(d / window_), opening windows up to it
   int n_;
   double t_start_, window_;
+  std::size_t k_ = 0;
+  double k_from_ = 1.0, k_until_ = 0.0;  // empty: the first step locates
   std::vector<double> mid_;
   std::vector<std::vector<double>> max_;
 };
