@@ -89,6 +89,26 @@ TEST_CASE("evaluate_batch: a case's result does not depend on its batch mates", 
   CHECK(audited > 0);  // the audit rerun was exercised
 }
 
+TEST_CASE("evaluate_batch: a sine-ΔD case gives the same bits beside a square-ΔD case",
+          "[mc][batch]") {
+  // The kernel rotates the sine ΔD only when every lane of a batch is sine-like; the evaluator
+  // must not let a square mate change a sine case's path (and bits).
+  auto spec = ex3_2_batch(1000);
+  spec.checks.audit_fraction = 0.0;
+  const auto ctx = prepare_campaign(spec);
+  const double eps = ctx.guarantee.epsilon;
+  std::vector<Case> sine, square;
+  for (std::int64_t id = 0; id < 200 && (sine.size() < 2 || square.empty()); ++id) {
+    const Case c = draw_case(spec, id, eps);
+    if (c.delay.kind == DelayProfileKind::Sine && sine.size() < 2) sine.push_back(c);
+    if (c.delay.kind == DelayProfileKind::Square && square.empty()) square.push_back(c);
+  }
+  REQUIRE(sine.size() == 2);
+  REQUIRE(square.size() == 1);
+  const std::vector<Case> alone = {sine[0], sine[1]}, mixed = {sine[0], square[0]};
+  CHECK(row(evaluate_batch(ctx, alone)[0]) == row(evaluate_batch(ctx, mixed)[0]));
+}
+
 TEST_CASE("evaluate_batch: a too-small bound is caught as in the scalar path", "[mc][batch]") {
   auto spec = ex3_2_batch(1000);
   spec.checks.bound_scale = 0.2;
