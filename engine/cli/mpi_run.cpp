@@ -167,10 +167,9 @@ int run_distributed(const RunCommandOptions& opt) {
     long long evaluated = 0;
     int interrupted = 0;
     agreed(mpi, [&] {
-      const CampaignContext& ctx = p.ctx;
       for (const CaseRange& r : mine) {
-        const RunReport rep = run_campaign(
-            p.spec, r, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, part);
+        // The same kernel choice as a single-process run, so the merged results match it.
+        const RunReport rep = run_prepared(p, r, part);
         evaluated += rep.evaluated;
         if (rep.interrupted) {
           interrupted = 1;

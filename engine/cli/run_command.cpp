@@ -56,9 +56,11 @@ void add_run_command(CLI::App& app, int& exit_status) {
                   "always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
   cmd->add_option("--kernel", opt->kernel,
-                  "simulation kernel: scalar (one case at a time) or batched (8 cases in SIMD "
-                  "lanes; results agree with scalar to 1e-12 relative, not bitwise)")
-      ->check(CLI::IsMember({"scalar", "batched"}));
+                  "simulation kernel: auto (batched on AVX-512 CPUs, else scalar), scalar (one "
+                  "case at a time) or batched (8 cases in SIMD lanes; agrees with scalar to "
+                  "1e-12 relative, not bitwise; either is bitwise reproducible for any thread "
+                  "count and split)")
+      ->check(CLI::IsMember({"auto", "scalar", "batched"}));
   cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
 #ifdef ESV_WITH_MPI

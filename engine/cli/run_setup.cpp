@@ -1,5 +1,7 @@
 #include "cli/run_setup.h"
 
+#include "sim/batched_simulate.h"
+
 #include <fmt/core.h>
 
 #include <charconv>
@@ -71,9 +73,9 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
                : opt.progress == "never" ? ProgressMode::Never
                                          : ProgressMode::Auto;
   p.range = parse_range(opt.cases, p.spec.sampling.cases);
-  if (opt.kernel != "scalar" && opt.kernel != "batched")
-    throw InputError(opt.file, "--kernel", "must be scalar or batched, not " + opt.kernel);
-  p.batched = opt.kernel == "batched";
+  if (opt.kernel != "auto" && opt.kernel != "scalar" && opt.kernel != "batched")
+    throw InputError(opt.file, "--kernel", "must be auto, scalar or batched, not " + opt.kernel);
+  p.batched = opt.kernel == "batched" || (opt.kernel == "auto" && cpu_has_avx512());
   return p;
 }
 

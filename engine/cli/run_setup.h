@@ -20,7 +20,9 @@ struct RunCommandOptions {
   bool force = false;
   bool resume = false;
   std::string progress = "auto";
-  std::string kernel = "scalar";  // "scalar": evaluate_case per id; "batched": evaluate_batch
+  // "auto": batched when the CPU has AVX-512 (the lanes' fast path), else scalar;
+  // "scalar": evaluate_case per id; "batched": evaluate_batch (portable lanes without AVX-512).
+  std::string kernel = "auto";
 };
 
 struct PreparedRun {

@@ -37,11 +37,12 @@ PY
 }
 evaluated_now() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"]["evaluated_now"])' "$1/summary.json"; }
 data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 1 )) || echo 0; }
+# Sections 1-3 use the scalar kernel: its cases are slow enough for the kill below to land mid-run.
 
-"$esv" run camp.toml --out single --threads 1 --progress never > single.log
+"$esv" run camp.toml --out single --kernel scalar --threads 1 --progress never > single.log
 
 # 1. Two ranks = one process.
-mpi -np 2 "$esv" run camp.toml --out dist --progress never > dist.log
+mpi -np 2 "$esv" run camp.toml --out dist --kernel scalar --progress never > dist.log
 cat dist.log
 [ "$(grep -c "^ex3_2_theorem1: 8 cases" dist.log)" = 1 ] || { echo "FAIL: rank 0 must report once"; exit 1; }
 [ "$(data_rows dist/rank-0/cases.csv)" = 4 ] && [ "$(data_rows dist/rank-1/cases.csv)" = 4 ]
@@ -49,7 +50,7 @@ same_results single dist
 
 # 2. A rank killed with SIGKILL halfway through its share: mpirun ends the job, no merge; what the
 #    ranks flushed stays, and --resume runs only the rest.
-mpi -np 2 "$esv" run camp.toml --out killed --progress never > killed.log 2>&1 &
+mpi -np 2 "$esv" run camp.toml --out killed --kernel scalar --progress never > killed.log 2>&1 &
 launcher=$!
 victim=""
 for _ in $(seq 1 600); do
@@ -68,16 +69,21 @@ wait "$launcher" && { echo "FAIL: mpirun must fail when a rank is killed"; exit 
 kept=$(( $(data_rows killed/rank-0/cases.csv) + $(data_rows killed/rank-1/cases.csv) ))
 echo "killed rank 1 (pid $victim); $kept of 8 rows were flushed"
 [ "$kept" -lt 8 ] || { echo "FAIL: the kill came too late to test anything"; exit 1; }
-mpi -np 2 "$esv" run camp.toml --out killed --resume --progress never
+mpi -np 2 "$esv" run camp.toml --out killed --kernel scalar --resume --progress never
 [ "$(evaluated_now killed)" = $(( 8 - kept )) ] || { echo "FAIL: resume must run only the rest"; exit 1; }
 same_results single killed
 
 # 3. A lost node, simulated: rank 0's part cut to 1 row and half a row, no merge; resumed on 3 ranks.
 rm dist/cases.csv dist/summary.json
 { head -n 2 dist/rank-0/cases.csv; printf '2,torn'; } > cut.csv && mv cut.csv dist/rank-0/cases.csv
-mpi -np 3 "$esv" run camp.toml --out dist --resume --progress never
+mpi -np 3 "$esv" run camp.toml --out dist --kernel scalar --resume --progress never
 [ "$(evaluated_now dist)" = 3 ] || { echo "FAIL: resume on 3 ranks must run the 3 lost cases"; exit 1; }
 same_results single dist
+
+# 3b. The default kernel (auto: batched lanes on AVX-512) also merges to the single-process result.
+"$esv" run camp.toml --out single_auto --threads 1 --progress never > /dev/null
+mpi -np 2 "$esv" run camp.toml --out dist_auto --progress never > /dev/null
+same_results single_auto dist_auto
 
 # 4. Errors end every rank with one message and no hang: existing results without --resume, and
 #    a bad campaign (exit status 2).
