@@ -8,7 +8,7 @@
 #
 #   bash bench/run_all.sh [--quick] [--update-baseline] [--strict] [--skip LIST] [--filter REGEX]
 #                         [--build DIR]
-#   --quick            short run: 3 repeats of 0.05 s per benchmark, 20 Monte Carlo cases,
+#   --quick            short run: 5 repeats of 0.1 s per benchmark (full: 9 of 0.5 s), 20 Monte Carlo cases,
 #                      1 MPI repeat of 12 cases, peer at one tolerance, 200 s only (a few minutes)
 #   --update-baseline  also write this run's figures to results/bench/baseline.json (commit it)
 #   --strict           exit 3 when a slow-down beyond 10% against the baseline is flagged
@@ -51,7 +51,7 @@ load "start:"
 if skipped bench; then note "bench: skipped (--skip)"
 elif [ ! -x "$bench" ]; then note "bench: $bench not built (cmake --build --preset release --target esv_bench)"
 else
-  if [ $quick = 1 ]; then reps=3; min_time=0.05; else reps=5; min_time=0.5; fi
+  if [ $quick = 1 ]; then reps=5; min_time=0.1; else reps=9; min_time=0.5; fi
   echo "== esv_bench: $reps repeats, min time ${min_time} s each${filter:+, filter $filter}"
   if "$bench" --benchmark_repetitions=$reps --benchmark_min_time=$min_time \
        --benchmark_enable_random_interleaving=true ${filter:+--benchmark_filter="$filter"} \
