@@ -244,7 +244,7 @@ def baseline_section(out, base, base_path, new_metrics, threshold, error):
         out.append(f"No comparison: {error}.\n")
         return []
     bm = base.get("meta", {})
-    out.append(f"Baseline `{base_path}`: {bm.get('date', '?')}, commit {bm.get('commit', '?')}, "
+    out.append(f"Baseline `{rel(base_path)}`: {bm.get('date', '?')}, commit {bm.get('commit', '?')}, "
                f"mode {bm.get('mode', '?')}, load {'; '.join(bm.get('load', [])) or bm.get('gbench_load_avg')}. "
                f"Slow-down = new/base - 1 for times, base/new - 1 for rates, efficiencies and "
                f"peer ratios; flagged above {100 * threshold:g}%. Absolute times taken at different "
