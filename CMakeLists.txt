@@ -34,7 +34,9 @@ if(ESV_WITH_MPI)
 endif()
 
 add_library(esv_warnings INTERFACE)
-target_compile_options(esv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# -Wno-psabi: GCC notes an ABI change for 64-byte vector arguments of the inline lane helpers
+# (engine/sim/batched_lanes.h); they never cross a library boundary.
+target_compile_options(esv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-psabi)
 if(ESV_WERROR)
   target_compile_options(esv_warnings INTERFACE -Werror)
 endif()
