@@ -28,3 +28,7 @@ foreach(campaign ${ESV_CI_CAMPAIGNS})
                    --out ${CMAKE_BINARY_DIR}/regress --threads 2
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+if(ESV_SANITIZE)
+  # GCC 12 with -fsanitize reports a false -Wmaybe-uninitialized inside <regex> (used by Catch2).
+  target_compile_options(esv_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
