@@ -104,6 +104,11 @@ std::optional<CaseResult> outside_hypothesis(const CampaignContext& ctx, const C
 // The checks of case c (which must be inside the hypothesis).
 CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c);
 
+// The verdict of case c from its fed checks, the coarse run `sim` and the audit's error (NaN: not
+// audited).
+CaseResult judge_checks(const CampaignContext& ctx, const Case& c, const CaseChecks& checks,
+                        const SimResult& sim, double audit_error);
+
 // After the coarse run `sim` fed `checks`: the dt/2 audit rerun (scalar) if audited, then the
 // verdict. The result depends only on (ctx, c, checks, sim).
 CaseResult finish_case(const CampaignContext& ctx, const Case& c, CaseChecks& checks,

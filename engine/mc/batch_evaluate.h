@@ -1,10 +1,13 @@
 // evaluate_batch(): evaluate_case() for many cases of one campaign, the coarse runs done
-// batch::kLanes at a time in SIMD lanes (sim/batched_simulate.h) with each case's checks as its
-// observer; cases are batched only with cases that take the same kernel paths (batch_evaluate.cpp),
-// so a batch of 8 ids may run as several partial SIMD batches. Outside-hypothesis cases are judged without simulation; audit reruns at dt/2 stay
-// scalar. The lanes are independent, so a case's CaseResult does not depend on which other cases
-// shared its batch (tests/test_mc_batch.cpp); it agrees with evaluate_case() to the kernel's
-// rounding (1e-12 relative), not bitwise.
+// batch::kLanes at a time in SIMD lanes (sim/batched_simulate.h) with the lane-wide checks of
+// mc/batched_case_checks.h (bitwise the records the per-case CaseChecks would hold); cases are
+// batched only with cases that take the same kernel paths (batch_evaluate.cpp), so a batch of
+// ids may run as several partial SIMD batches. Outside-hypothesis cases are judged without
+// simulation. The audited cases of the call are rerun at dt/2 in lanes too, batched by the same
+// classes at dt/2. Cases the lanes do not take (n > kMaxBatchedDimension, ΔD with jumps while
+// needs_scalar_path says so) go through evaluate_case(). The lanes are independent, so a case's
+// CaseResult does not depend on which other cases shared its batch (tests/test_mc_batch.cpp); it
+// agrees with evaluate_case() to the kernel's rounding (1e-12 relative), not bitwise.
 #pragma once
 
 #include <span>

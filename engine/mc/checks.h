@@ -80,6 +80,13 @@ class EnvelopeCheck {
     if (t < t_start_) return;
     ++rec_.samples;
     if (!floor_.empty() && cannot_change(theta_err, vartheta_err)) return;
+    update(t, theta_err, vartheta_err);
+  }
+
+  // The exact path of one step at t >= t_start (envelope evaluated, record updated), without the
+  // sample count or the floor test: for a caller that did both itself, lane-wide
+  // (mc/batched_case_checks.h), and adds its count with add_samples().
+  void update(double t, const double* theta_err, const double* vartheta_err) {
     for (int i = 0; i < n_; ++i) {
       const double b = scale_ * envelope_(i, t);
       bound_[i] = b;
@@ -108,6 +115,11 @@ class EnvelopeCheck {
   }
 
   const EnvelopeRecord& record() const { return rec_; }
+  void add_samples(std::int64_t count) { rec_.samples += count; }
+  double t_start() const { return t_start_; }
+  // The scaled floor of B_i and of the θ box (empty: no floor, every step takes update()).
+  const std::vector<double>& floor() const { return floor_; }
+  const std::vector<double>& theta_floor() const { return theta_floor_; }
 
  private:
   // |e|/B <= |e|/floor <= worst and B - |e| >= floor - |e| >= min margin: nothing to update.
@@ -176,6 +188,15 @@ class TailMax {
   }
   std::int64_t samples(int i) const { return samples_[i]; }
   int size() const { return static_cast<int>(start_.size()); }
+  const std::vector<double>& tail_start() const { return start_; }
+  double theta_start() const { return theta_start_; }
+  // Replaces the state with what the same steps gave elsewhere (the lane-wide checks).
+  void restore(std::vector<double> max, std::vector<double> theta_max,
+               std::vector<std::int64_t> samples) {
+    max_ = std::move(max);
+    theta_max_ = std::move(theta_max);
+    samples_ = std::move(samples);
+  }
 
  private:
   std::vector<double> start_;
@@ -210,6 +231,15 @@ class DecayFit {
   double rate(int i, double floor = 0.0, double plateau_factor = 3.0) const;
   const std::vector<double>& window_times() const { return mid_; }
   const std::vector<double>& window_maxima(int i) const { return max_[i]; }
+  double t_start() const { return t_start_; }
+  double window() const { return window_; }
+  // Index of the window of the last step seen (0 before any).
+  std::size_t current_window() const { return k_; }
+  // Replaces the windows with what the same steps gave elsewhere (the lane-wide checks).
+  void restore(std::vector<double> window_times, std::vector<std::vector<double>> maxima) {
+    mid_ = std::move(window_times);
+    max_ = std::move(maxima);
+  }
 
  private:
   void locate(double d);  // k_ = floor(d / window_), opening windows up to it

@@ -111,19 +111,26 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
   return checks;
 }
 
-CaseResult finish_case(const CampaignContext& ctx, const Case& c, CaseChecks& checks,
-                       const SimResult& sim) {
+CaseResult judge_checks(const CampaignContext& ctx, const Case& c, const CaseChecks& checks,
+                        const SimResult& sim, double audit_error) {
   SimulationOutcome outcome;
   outcome.diverged = sim.status == SimStatus::Diverged;
   if (outcome.diverged) outcome.note = "diverged at t = " + std::to_string(sim.time);
-  if (checks.audited && !outcome.diverged) {
-    TrajectoryComparer cmp{*checks.coarse, 1e-9 * ctx.loop.dt};
-    const SimResult fine = simulate(ctx.audit_loop, c, cmp);
-    outcome.audit_error = fine.status == SimStatus::Diverged ? INFINITY : cmp.max_diff;
-  }
-  checks.coarse.reset();  // the recorded trajectory is large: free it now
+  outcome.audit_error = audit_error;
   return judge_case(c, ctx.figures, checks.env.record(), checks.tail, checks.decay, outcome,
                     ctx.spec.checks);
+}
+
+CaseResult finish_case(const CampaignContext& ctx, const Case& c, CaseChecks& checks,
+                       const SimResult& sim) {
+  double audit_error = NAN;
+  if (checks.audited && sim.status != SimStatus::Diverged) {
+    TrajectoryComparer cmp{*checks.coarse, 1e-9 * ctx.loop.dt};
+    const SimResult fine = simulate(ctx.audit_loop, c, cmp);
+    audit_error = fine.status == SimStatus::Diverged ? INFINITY : cmp.max_diff;
+  }
+  checks.coarse.reset();  // the recorded trajectory is large: free it now
+  return judge_checks(ctx, c, checks, sim, audit_error);
 }
 
 CaseResult evaluate_case(const CampaignContext& ctx, const Case& c) {

@@ -1,0 +1,174 @@
+#include "mc/batched_case_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace esv {
+
+namespace {
+
+bool same_times(const CaseChecks& a, const CaseChecks& b) {
+  return a.env.t_start() == b.env.t_start() && a.tail.tail_start() == b.tail.tail_start() &&
+         a.decay.t_start() == b.decay.t_start() && a.decay.window() == b.decay.window();
+}
+
+}  // namespace
+
+BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps)
+    : checks_(checks), values_(checks.size()) {
+  if (checks.empty()) return;
+  const CaseChecks& first = checks.front();
+  n_ = first.tail.size();
+  if (n_ > kMaxN)
+    throw std::invalid_argument("BatchedCaseChecks: n = " + std::to_string(n_) + " above " +
+                                std::to_string(kMaxN));
+  for (const CaseChecks& c : checks)
+    if (!same_times(c, first))
+      throw std::invalid_argument("BatchedCaseChecks: the cases' check times (D_M, T_i, window) differ");
+  env_start_ = first.env.t_start();
+  theta_start_ = first.tail.theta_start();
+  decay_start_ = first.decay.t_start();
+  for (int i = 0; i < n_; ++i) tail_start_[i] = first.tail.tail_start()[static_cast<std::size_t>(i)];
+  const std::size_t count = checks.size();
+  batches_.reserve((count + W - 1) / W);
+  for (std::size_t at = 0; at < count; at += W) {
+    Batch& s = batches_.emplace_back(decay_start_, first.decay.window());
+    s.first = at;
+    s.count = static_cast<int>(std::min<std::size_t>(W, count - at));
+    for (int l = 0; l < W; ++l) {
+      if (l < s.count) {
+        refresh(s, l);
+      } else {  // no case: every comparison false, never live
+        for (int i = 0; i < n_; ++i) s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
+        s.min_margin[l] = NAN;
+      }
+    }
+    for (int l = 0; l < s.count; ++l)
+      if (checks_[at + static_cast<std::size_t>(l)].audited) {
+        s.records = true;
+        if (expected_steps > 0)
+          values_[at + static_cast<std::size_t>(l)].reserve(
+              static_cast<std::size_t>(expected_steps) * static_cast<std::size_t>(n_));
+      }
+    if (s.records && expected_steps > 0) s.times.reserve(static_cast<std::size_t>(expected_steps));
+  }
+}
+
+void BatchedCaseChecks::refresh(Batch& s, int l) {
+  const auto& env = checks_[s.first + static_cast<std::size_t>(l)].env;
+  const EnvelopeRecord& rec = env.record();
+  const bool usable = static_cast<int>(env.floor().size()) == n_;
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (usable) {  // as EnvelopeCheck::cannot_change forms them
+      s.lim_v[i][l] = rec.worst_ratio_by_coordinate[k] * env.floor()[k];
+      s.floor_v[i][l] = env.floor()[k];
+      s.lim_t[i][l] = rec.worst_theta_ratio * env.theta_floor()[k];
+    } else {  // no floor: the exact path at every step, as EnvelopeCheck does
+      s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
+    }
+  }
+  s.min_margin[l] = rec.min_margin;
+}
+
+void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {
+  s.live_bits = live;
+  for (int l = 0; l < W; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
+}
+
+void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b) {
+  double te[kMaxN], ve[kMaxN];
+  for (int l = 0; l < W; ++l) {
+    if (!((lanes >> l) & 1u)) continue;
+    for (int i = 0; i < n_; ++i) {
+      te[i] = b.at(b.theta_err, i, l);
+      ve[i] = b.at(b.vartheta_err, i, l);
+    }
+    checks_[s.first + static_cast<std::size_t>(l)].env.update(b.t, te, ve);
+    ++exact_steps_;
+    refresh(s, l);
+  }
+}
+
+void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
+  s.windows_open = k + 1;
+  s.decay.resize(s.windows_open * static_cast<std::size_t>(n_ * W), 0.0);
+  for (int l = 0; l < W; ++l)
+    if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
+}
+
+void BatchedCaseChecks::record(Batch& s, const BatchedStepView& b) {
+  s.times.push_back(b.t);
+  for (int l = 0; l < s.count; ++l) {
+    const std::size_t c = s.first + static_cast<std::size_t>(l);
+    if (!checks_[c].audited || !s.live_mask[l]) continue;
+    ++s.recorded[l];
+    for (int i = 0; i < n_; ++i) values_[c].push_back(b.at(b.vartheta_err, i, l));
+  }
+}
+
+void BatchedCaseChecks::finish() {
+  for (Batch& s : batches_) {
+    const std::vector<double>& mids = s.locator.window_times();
+    for (int l = 0; l < s.count; ++l) {
+      CaseChecks& ch = checks_[s.first + static_cast<std::size_t>(l)];
+      ch.env.add_samples(s.env_samples[l]);
+      std::vector<double> max(n_), theta_max(n_);
+      std::vector<std::int64_t> samples(n_);
+      for (int i = 0; i < n_; ++i) {
+        max[i] = s.tail_max[i][l];
+        theta_max[i] = s.theta_max[i][l];
+        samples[i] = s.tail_samples[i][l];
+      }
+      ch.tail.restore(std::move(max), std::move(theta_max), std::move(samples));
+      const auto windows = static_cast<std::size_t>(s.windows[l]);
+      std::vector<std::vector<double>> maxima(n_, std::vector<double>(windows));
+      for (std::size_t k = 0; k < windows; ++k)
+        for (int i = 0; i < n_; ++i)
+          maxima[i][k] = s.decay[(k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)) * W +
+                                 static_cast<std::size_t>(l)];
+      ch.decay.restore(std::vector<double>(mids.begin(), mids.begin() + static_cast<long>(windows)),
+                       std::move(maxima));
+    }
+  }
+}
+
+std::span<const double> BatchedCaseChecks::recorded_times(std::size_t c) const {
+  const Batch& s = batches_[c / W];
+  return std::span<const double>(s.times.data(),
+                                 static_cast<std::size_t>(s.recorded[c % W]));
+}
+
+BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol)
+    : n_(n),
+      coarse_(std::move(coarse)),
+      tol_(tol),
+      k_((coarse_.size() + BatchedCaseChecks::W - 1) / BatchedCaseChecks::W, 0),
+      max_diff_(coarse_.size(), 0.0) {
+  for (const Coarse& c : coarse_)
+    if (c.t.size() > grid_.size()) grid_ = c.t;
+  for (const Coarse& c : coarse_) {
+    if (c.v->size() != c.t.size() * static_cast<std::size_t>(n))
+      throw std::logic_error("BatchedTrajectoryComparer: recording of the wrong length");
+    if (!std::equal(c.t.begin(), c.t.end(), grid_.begin()))
+      throw std::logic_error("BatchedTrajectoryComparer: coarse recordings on different grids");
+  }
+}
+
+void BatchedTrajectoryComparer::operator()(const BatchedStepView& b) {
+  // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
+  std::size_t& k = k_[static_cast<std::size_t>(b.first_case / BatchedCaseChecks::W)];
+  while (k < grid_.size() && grid_[k] < b.t - tol_) ++k;
+  if (!(k < grid_.size() && std::abs(grid_[k] - b.t) <= tol_)) return;
+  for (int l = 0; l < BatchedCaseChecks::W; ++l) {
+    if (!b.is_live(l)) continue;
+    const auto c = static_cast<std::size_t>(b.first_case + l);
+    if (!(k < coarse_[c].t.size())) continue;
+    const double* v = coarse_[c].v->data() + k * static_cast<std::size_t>(n_);
+    double& m = max_diff_[c];
+    for (int i = 0; i < n_; ++i) m = std::max(m, std::abs(b.at(b.vartheta_err, i, l) - v[i]));
+  }
+}
+
+}  // namespace esv

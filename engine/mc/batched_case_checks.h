@@ -1,0 +1,177 @@
+// The per-case checks of a batched run, fed whole BatchedStepViews (sim/batched_step_view.h)
+// instead of one scalar StepView per lane: the quick tests of a step are done for all lanes at
+// once in SIMD registers, and only the lanes that fail them take the exact scalar path.
+//
+//   TailMax, DecayFit   running maxima of |ϑ̃_i|, |θ̃_i|: one compare-select per coordinate for all
+//                       lanes. The lanes of a batch share one time grid, so the DecayFit window
+//                       index is located once per step for the whole batch.
+//   EnvelopeCheck       its floor test (EnvelopeCheck::cannot_change: nothing in the record could
+//                       change at this step) lane-wide; a lane that fails it calls the lane's own
+//                       EnvelopeCheck::update(), the scalar exact path, with the lane's values.
+//
+// Every record is BITWISE what the lane's CaseChecks would hold after being fed the lane's
+// StepViews (PerCaseObservers): same comparisons on the same doubles, the same steps taking the
+// exact path (so CaseEnvelope's stepwise factor sees the same call sequence), and TailMax/DecayFit
+// state written back into the lane's CaseChecks by finish(). tests/test_mc_batched_checks.cpp
+// feeds one BatchedStepView sequence to both and compares bit for bit.
+//
+// The times the checks depend on (D_M, T_i, the DecayFit window) are campaign-wide (Guarantee),
+// so every lane of a batch has the same ones; the constructor refuses checks that differ.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "mc/batch_case_checks.h"
+#include "mc/checks.h"
+#include "sim/batched_lanes.h"
+#include "sim/batched_step_view.h"
+
+namespace esv {
+
+class BatchedCaseChecks {
+ public:
+  static constexpr int W = batch::kLanes;
+  static constexpr int kMaxN = 4;  // kMaxBatchedDimension (sim/batched_simulate.h)
+  using Lanes = batch::Lanes;
+  using LaneInts = batch::LaneInts;
+
+  // checks[c] belongs to case c of the span given to simulate_batched_view; none fed yet. An
+  // audited case (checks[c].audited) gets its ϑ̃ recorded for the dt/2 comparison (about
+  // n x expected_steps doubles each; the times are kept once per batch).
+  explicit BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps = 0);
+
+  // Called with every BatchedStepView of the run; inlined into the kernel (both instruction sets).
+  ESV_LANES_INLINE void operator()(const BatchedStepView& b) {
+    Batch& s = batches_[static_cast<std::size_t>(b.first_case / W)];
+    if (b.live != s.live_bits) [[unlikely]]
+      set_live(s, b.live);
+    if (s.records) [[unlikely]]
+      record(s, b);
+    const double t = b.t;
+    Lanes ve[kMaxN], te[kMaxN];
+    for (int i = 0; i < n_; ++i) {
+      ve[i] = abs(load(b.vartheta_err + i * W));
+      te[i] = abs(load(b.theta_err + i * W));
+    }
+    const LaneInts live = s.live_mask;
+    if (t >= env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
+      s.env_samples -= live;
+      LaneInts ok = ~LaneInts{};
+      for (int i = 0; i < n_; ++i)
+        ok &= (ve[i] <= s.lim_v[i]) & ((s.floor_v[i] - ve[i]) >= s.min_margin) &
+              (te[i] <= s.lim_t[i]);
+      const LaneInts fail = live & ~ok;
+      if (batch::any(fail)) [[unlikely]]
+        exact(s, batch::bits(fail), b);
+    }
+    for (int i = 0; i < n_; ++i)  // TailMax
+      if (t >= tail_start_[i]) {
+        s.tail_samples[i] -= live;
+        s.tail_max[i] = running_max(s.tail_max[i], ve[i], live);
+      }
+    if (t >= theta_start_)
+      for (int i = 0; i < n_; ++i) s.theta_max[i] = running_max(s.theta_max[i], te[i], live);
+    if (t >= decay_start_) {  // DecayFit: the shared window index, then the window maxima
+      s.locator(t, nullptr, nullptr, nullptr, 0.0);
+      const std::size_t k = s.locator.current_window();
+      if (k >= s.windows_open) [[unlikely]]
+        open_windows(s, k);
+      double* row = &s.decay[k * static_cast<std::size_t>(n_ * W)];
+      for (int i = 0; i < n_; ++i) {
+        const Lanes m = load(row + i * W);
+        const Lanes updated = batch::select(live & (ve[i] > m), ve[i], m);
+        std::memcpy(row + i * W, &updated, sizeof updated);
+      }
+    }
+  }
+
+  // After the run: writes each lane's TailMax, DecayFit and envelope sample count into its
+  // CaseChecks, which then hold what the scalar feeding would have left.
+  void finish();
+
+  // The recorded coarse trajectory of audited case c: its step times and ϑ̃ ([k * n + i]).
+  std::span<const double> recorded_times(std::size_t c) const;
+  const std::vector<double>& recorded_values(std::size_t c) const { return values_[c]; }
+  // Lane-steps that failed the floor test and took EnvelopeCheck::update() (a diagnostic).
+  std::int64_t exact_steps() const { return exact_steps_; }
+
+ private:
+  struct Batch {
+    explicit Batch(double decay_start, double window) : locator(0, decay_start, window) {}
+    // Floor test per lane: |ϑ̃_i| <= worst_ratio_i floor_i, floor_i - |ϑ̃_i| >= min margin,
+    // |θ̃_i| <= worst_theta_ratio theta_floor_i (the products as cannot_change forms them).
+    Lanes lim_v[kMaxN] = {}, floor_v[kMaxN] = {}, lim_t[kMaxN] = {}, min_margin = {};
+    Lanes tail_max[kMaxN] = {}, theta_max[kMaxN] = {};
+    LaneInts live_mask = {}, env_samples = {}, tail_samples[kMaxN] = {};
+    std::uint32_t live_bits = 0;
+    std::size_t first = 0;  // checks_[first + l] is lane l's
+    int count = 0;
+    bool records = false;     // some lane is audited
+    DecayFit locator;         // n = 0: only the window index, as each lane's DecayFit finds it
+    std::size_t windows_open = 0;
+    std::vector<double> decay;  // window maxima, lane-minor: [(k * n + i) * W + l]
+    std::int64_t windows[W] = {};
+    std::vector<double> times;      // step times while some audited lane was live
+    std::int64_t recorded[W] = {};  // steps recorded for lane l (a prefix of times)
+  };
+
+  ESV_LANES_INLINE static Lanes load(const double* p) {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  ESV_LANES_INLINE static Lanes abs(Lanes x) {  // std::abs bit for bit: clear the sign bit
+    return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneInts, x) & 0x7fffffffffffffffLL);
+  }
+  // TailMax: m = (a > m or a is NaN) ? (NaN ? inf : a) : m, on the live lanes.
+  ESV_LANES_INLINE static Lanes running_max(Lanes m, Lanes a, LaneInts live) {
+    const LaneInts nan = a != a;
+    const Lanes value = batch::select(nan, batch::broadcast(detail::kInf), a);
+    return batch::select(live & ((a > m) | nan), value, m);
+  }
+
+  [[gnu::noinline]] void set_live(Batch& s, std::uint32_t live);
+  [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b);
+  [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
+  [[gnu::noinline]] void record(Batch& s, const BatchedStepView& b);
+  void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
+
+  std::span<CaseChecks> checks_;
+  int n_ = 0;
+  double env_start_ = 0, theta_start_ = 0, decay_start_ = 0;
+  double tail_start_[kMaxN] = {};
+  std::vector<Batch> batches_;
+  std::vector<std::vector<double>> values_;  // per case: recorded ϑ̃ (audited only)
+  std::int64_t exact_steps_ = 0;
+};
+
+// The audit's fine runs (simulate_batched_view at dt/2) compared with the coarse recordings, as
+// TrajectoryComparer (batch_case_checks.h) compares one case: at every fine step whose time is
+// within tol of a coarse step, max |ϑ̃_fine - ϑ̃_coarse|. All coarse recordings are on the same
+// grid (prefixes of one another, checked), so the matching coarse index is found once per step
+// for the whole batch; each lane's max_diff is what TrajectoryComparer gives it.
+class BatchedTrajectoryComparer {
+ public:
+  struct Coarse {
+    std::span<const double> t;
+    const std::vector<double>* v;
+  };
+  // coarse[c] is the recording of case c of the span given to simulate_batched_view.
+  BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol);
+  void operator()(const BatchedStepView& b);
+  double max_diff(std::size_t c) const { return max_diff_[c]; }
+
+ private:
+  int n_;
+  std::vector<Coarse> coarse_;
+  double tol_;
+  std::span<const double> grid_;  // the longest coarse time series
+  std::vector<std::size_t> k_;    // per batch
+  std::vector<double> max_diff_;
+};
+
+}  // namespace esv

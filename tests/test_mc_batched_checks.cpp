@@ -1,0 +1,266 @@
+// The lane-wide checks (mc/batched_case_checks.h) against the per-lane CaseChecks they replace:
+// fed the same BatchedStepViews, every record must be the same bit for bit, and a bound that is
+// too small must still be caught when most steps take the quick floor test.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "io/campaign_file.h"
+#include "mc/batch_case_checks.h"
+#include "mc/batch_evaluate.h"
+#include "mc/batched_case_checks.h"
+#include "mc/cases_csv.h"
+#include "mc/evaluate_case.h"
+#include "mc/sampler.h"
+#include "sim/batched_simulate.h"
+
+using namespace esv;
+
+namespace {
+
+CampaignSpec ex3_2_lanes() {
+  CampaignSpec spec =
+      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+  spec.sampling.profiles = {DelayProfileKind::None, DelayProfileKind::Constant,
+                            DelayProfileKind::Sine};
+  spec.checks.audit_fraction = 0.3;
+  return spec;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * 8) == 0);
+}
+
+// Everything the verdict reads from the checks, compared bit for bit.
+void require_same(const CaseChecks& got, const CaseChecks& want, int n) {
+  const EnvelopeRecord &a = got.env.record(), &b = want.env.record();
+  CHECK(same_bits(a.worst_ratio, b.worst_ratio));
+  CHECK(a.worst_coordinate == b.worst_coordinate);
+  CHECK(same_bits(a.worst_time, b.worst_time));
+  CHECK(same_bits(a.worst_ratio_by_coordinate, b.worst_ratio_by_coordinate));
+  CHECK(same_bits(a.worst_time_by_coordinate, b.worst_time_by_coordinate));
+  CHECK(same_bits(a.worst_theta_ratio, b.worst_theta_ratio));
+  CHECK(same_bits(a.worst_theta_time, b.worst_theta_time));
+  CHECK(same_bits(a.min_margin, b.min_margin));
+  CHECK(a.saw_nonfinite == b.saw_nonfinite);
+  CHECK(a.samples == b.samples);
+  for (int i = 0; i < n; ++i) {
+    CHECK(same_bits(got.tail.max(i), want.tail.max(i)));
+    CHECK(same_bits(got.tail.theta_max(i), want.tail.theta_max(i)));
+    CHECK(got.tail.samples(i) == want.tail.samples(i));
+    CHECK(same_bits(got.decay.window_maxima(i), want.decay.window_maxima(i)));
+    CHECK(same_bits(got.decay.rate(i), want.decay.rate(i)));
+  }
+  CHECK(same_bits(got.decay.window_times(), want.decay.window_times()));
+}
+
+// Feeds each view to the lane-wide checks and, lane by lane, to the scalar CaseChecks.
+struct Both {
+  BatchedCaseChecks& lanes;
+  PerCaseObservers<2, CaseChecks> scalar;
+  void operator()(const BatchedStepView& b) {
+    lanes(b);
+    scalar(b);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("batched checks: the kernel's views give the scalar CaseChecks' records bit for bit",
+          "[mc][batchchecks]") {
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  std::vector<Case> cases;
+  for (std::int64_t id = 0; cases.size() < 11; ++id) {
+    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  }
+  std::vector<CaseChecks> lane_checks, scalar_checks;
+  for (const Case& c : cases) {
+    lane_checks.push_back(make_case_checks(ctx, c));
+    scalar_checks.push_back(make_case_checks(ctx, c));
+  }
+  BatchedCaseChecks lanes(lane_checks, 1000);
+  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
+  const auto sims = simulate_batched_view(ctx.loop, std::span<const Case>(cases), both);
+  lanes.finish();
+  std::int64_t samples = 0;
+  int audited = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    INFO("case " << c);
+    require_same(lane_checks[c], scalar_checks[c], 2);
+    samples += scalar_checks[c].env.record().samples;
+    CHECK(judge_checks(ctx, cases[c], lane_checks[c], sims[c], NAN).status ==
+          judge_checks(ctx, cases[c], scalar_checks[c], sims[c], NAN).status);
+    if (scalar_checks[c].audited) {  // the recorded coarse trajectory, as TrajectoryRecorder
+      ++audited;
+      const TrajectoryRecorder& r = *scalar_checks[c].coarse;
+      const auto t = lanes.recorded_times(c);
+      CHECK(same_bits(std::vector<double>(t.begin(), t.end()), r.t));
+      CHECK(same_bits(lanes.recorded_values(c), r.v));
+    }
+  }
+  CHECK(audited > 0);
+  // The quick path did the work: far fewer exact lane-steps than steps checked, but some.
+  CHECK(lanes.exact_steps() > 0);
+  CHECK(lanes.exact_steps() < samples / 20);  // about 1.3% here
+}
+
+TEST_CASE("batched checks: NaN, inf, dying lanes and steps before D_M, bit for bit",
+          "[mc][batchchecks]") {
+  // A synthetic view sequence with what the kernel rarely shows: non-finite errors, a lane that
+  // dies mid-run (its values garbage afterwards), jumps of the time step, and a partial batch.
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  constexpr int W = batch::kLanes, n = 2;
+  std::vector<Case> cases;
+  for (std::int64_t id = 0; cases.size() < 13; ++id) {
+    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  }
+  std::vector<CaseChecks> lane_checks, scalar_checks;
+  for (const Case& c : cases) {
+    lane_checks.push_back(make_case_checks(ctx, c));
+    scalar_checks.push_back(make_case_checks(ctx, c));
+  }
+  BatchedCaseChecks lanes(lane_checks);
+  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double horizon = ctx.loop.horizon, dt = ctx.loop.dt;
+  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+  for (double& v : y) v = NAN;
+  for (std::int64_t first = 0; first < static_cast<std::int64_t>(cases.size()); first += W) {
+    const int count = std::min<int>(W, static_cast<int>(cases.size() - first));
+    std::uint32_t live = (1u << count) - 1u;
+    double t = 0.0;
+    // Events at given times (the tail starts near 430 s; D_M near 2 s).
+    const auto crossed = [&](double at, double last) { return t >= at && t - last < at; };
+    double step = 0.5;
+    for (int k = 0; t <= horizon; ++k) {
+      if (crossed(300.0, step)) live &= ~(1u << 3);  // lane 3 diverged: garbage afterwards
+      if (crossed(900.0, step)) live &= ~(1u << 0);
+      const double scale = 0.6 * std::exp(-t / 300.0) + 0.02;  // a decaying error, then ripple
+      for (int j = 0; j < n * W; ++j) {
+        err[j] = scale * u(rng);
+        th[j] = err[j];
+      }
+      for (int j = 0; j < n * W; ++j)
+        verr[j] = (j % W == 3 && !((live >> 3) & 1u)) ? NAN : scale * u(rng);
+      if (crossed(200.0, step)) verr[0 * W + 4] = NAN;  // before the tail: envelope, decay
+      if (crossed(600.0, step)) verr[1 * W + 5] = NAN;  // in the tail
+      if (crossed(700.0, step)) verr[0 * W + 6] = INFINITY;
+      if (crossed(800.0, step)) err[1 * W + 2] = NAN;  // a NaN θ̃ only
+      both(BatchedStepView{t, n, live, first, th, err, verr, y});
+      step = (k % 997 == 0) ? 7.3 * dt : (k < 20 ? 0.5 : 20 * dt);  // uneven: reanchors
+      t += step;
+    }
+  }
+  lanes.finish();
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    INFO("case " << c);
+    require_same(lane_checks[c], scalar_checks[c], n);
+  }
+  // The odd values were seen where they were put.
+  CHECK(scalar_checks[4].env.record().saw_nonfinite);
+  CHECK(std::isinf(scalar_checks[5].tail.max(1)));
+  CHECK(std::isinf(scalar_checks[6].tail.max(0)));
+  CHECK(std::isinf(scalar_checks[2].tail.theta_max(1)));
+  CHECK(scalar_checks[0].tail.samples(0) < scalar_checks[1].tail.samples(0));  // died at 900 s
+}
+
+TEST_CASE("batched checks: a bound 0.1% too small is caught through the quick path",
+          "[mc][batchchecks]") {
+  // Run honest, then shrink the bounds so that only the worst step crosses B: the verdict turns
+  // to violation only if that step took the exact path.
+  auto spec = ex3_2_lanes();
+  spec.checks.audit_fraction = 0.0;
+  std::vector<Case> cases;
+  const auto ctx1 = prepare_campaign(spec);
+  for (std::int64_t id = 0; cases.size() < 4; ++id) {
+    const Case c = draw_case(spec, id, ctx1.guarantee.epsilon);
+    if (!outside_hypothesis(ctx1, c)) cases.push_back(c);
+  }
+  const auto honest = evaluate_batch(ctx1, cases);
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    INFO("case " << k);
+    REQUIRE(honest[k].status == CaseStatus::Pass);
+    auto tight = spec;
+    tight.checks.bound_scale = honest[k].worst_ratio * 0.999;
+    const auto ctx = prepare_campaign(tight);
+    const CaseResult r = evaluate_batch(ctx, std::span<const Case>(&cases[k], 1))[0];
+    CHECK(r.status == CaseStatus::Violation);
+    CHECK(r.worst_ratio > 1.0);
+    CHECK(r.worst_time == honest[k].worst_time);  // the same step, found by the exact path
+    CHECK(evaluate_case(ctx, cases[k]).status == CaseStatus::Violation);
+  }
+}
+
+TEST_CASE("batched checks: a late margin and a late 0.1% crossing are found amid quick steps",
+          "[mc][batchchecks]") {
+  // Errors far inside B everywhere, except: lane 2 comes to 95% of B early (worst ratio) and to
+  // 94.5% of B late, where B is smaller (a new least margin, not a new worst ratio); lane 5 crosses
+  // B by 0.1% at t = 1100 s. Both late steps must leave the quick floor test for the exact path
+  // (here many steps take it: B_i decays slowly to its floor, each step a new least margin).
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  const Guarantee& g = ctx.guarantee;
+  constexpr int W = batch::kLanes, n = 2;
+  std::vector<Case> cases;
+  for (std::int64_t id = 0; cases.size() < W; ++id) {
+    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  }
+  std::vector<CaseChecks> lane_checks, scalar_checks;
+  std::vector<CaseEnvelope> bound;
+  for (const Case& c : cases) {
+    lane_checks.push_back(make_case_checks(ctx, c));
+    scalar_checks.push_back(make_case_checks(ctx, c));
+    bound.emplace_back(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), 0.0);  // exp() always
+  }
+  BatchedCaseChecks lanes(lane_checks);
+  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
+  const double dt = ctx.loop.dt, t_early = g.D_M + 0.5 * g.epsilon;
+  const double t_margin = 1000.0, t_cross = 1100.0;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+  double b_early = 0, b_margin = 0, b_cross = 0;
+  for (double& v : y) v = NAN;
+  for (std::int64_t k = 0;; ++k) {
+    const double t = g.D_M + static_cast<double>(k) * dt;
+    if (t > ctx.loop.horizon) break;
+    for (int l = 0; l < W; ++l)
+      for (int i = 0; i < n; ++i) {
+        // θ̃ = ϑ̃ (U = I here): far inside both the ϑ box and the θ box (B_i >= Ω_i ~ 0.4).
+        verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
+      }
+    const auto put = [&](int l, double fraction, double& b) {
+      b = bound[l](0, t);
+      verr[l] = err[l] = fraction * b;
+    };
+    if (std::abs(t - t_early) < 0.5 * dt) put(2, 0.95, b_early);
+    if (std::abs(t - t_margin) < 0.5 * dt) put(2, 0.945, b_margin);
+    if (std::abs(t - t_cross) < 0.5 * dt) put(5, 1.001, b_cross);
+    both(BatchedStepView{t, n, (1u << W) - 1u, 0, th, err, verr, y});
+  }
+  lanes.finish();
+  REQUIRE(g.U.isIdentity());
+  REQUIRE(0.055 * b_margin < 0.05 * b_early);  // the late margin is the least one
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    INFO("case " << c);
+    require_same(lane_checks[c], scalar_checks[c], n);
+  }
+  const EnvelopeRecord &r2 = lane_checks[2].env.record(), &r5 = lane_checks[5].env.record();
+  CHECK(r2.worst_ratio == Approx(0.95).epsilon(1e-9));
+  CHECK(r2.min_margin == Approx(0.055 * b_margin).epsilon(1e-6));
+  CHECK(r5.worst_ratio == Approx(1.001).epsilon(1e-9));
+  CHECK(std::abs(r5.worst_time - t_cross) < dt);
+  CHECK(judge_checks(ctx, cases[5], lane_checks[5], SimResult{}, NAN).status ==
+        CaseStatus::Violation);
+  CHECK(lanes.exact_steps() > 0);
+}
