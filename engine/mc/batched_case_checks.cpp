@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/batched_simulate.h"
+
 namespace esv {
 
 namespace {
@@ -16,7 +18,7 @@ bool same_times(const CaseChecks& a, const CaseChecks& b) {
 }  // namespace
 
 BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps)
-    : checks_(checks), values_(checks.size()) {
+    : checks_(checks), avx512_(cpu_has_avx512()), values_(checks.size()) {
   if (checks.empty()) return;
   const CaseChecks& first = checks.front();
   n_ = first.tail.size();
@@ -53,6 +55,23 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
       }
     if (s.records && expected_steps > 0) s.times.reserve(static_cast<std::size_t>(expected_steps));
   }
+}
+
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma")
+#define ESV_STEP BatchedChecksStepAvx512
+#include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP
+#pragma GCC pop_options
+#define ESV_STEP BatchedChecksStepPortable
+#include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP
+
+void BatchedCaseChecks::step_avx512(const BatchedStepView& b) {
+  BatchedChecksStepAvx512::run(*this, b);
+}
+void BatchedCaseChecks::step_portable(const BatchedStepView& b) {
+  BatchedChecksStepPortable::run(*this, b);
 }
 
 void BatchedCaseChecks::refresh(Batch& s, int l) {

@@ -44,49 +44,13 @@ class BatchedCaseChecks {
   // n x expected_steps doubles each; the times are kept once per batch).
   explicit BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps = 0);
 
-  // Called with every BatchedStepView of the run; inlined into the kernel (both instruction sets).
-  ESV_LANES_INLINE void operator()(const BatchedStepView& b) {
-    Batch& s = batches_[static_cast<std::size_t>(b.first_case / W)];
-    if (b.live != s.live_bits) [[unlikely]]
-      set_live(s, b.live);
-    if (s.records) [[unlikely]]
-      record(s, b);
-    const double t = b.t;
-    Lanes ve[kMaxN], te[kMaxN];
-    for (int i = 0; i < n_; ++i) {
-      ve[i] = abs(load(b.vartheta_err + i * W));
-      te[i] = abs(load(b.theta_err + i * W));
-    }
-    const LaneInts live = s.live_mask;
-    if (t >= env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
-      s.env_samples -= live;
-      LaneInts ok = ~LaneInts{};
-      for (int i = 0; i < n_; ++i)
-        ok &= (ve[i] <= s.lim_v[i]) & ((s.floor_v[i] - ve[i]) >= s.min_margin) &
-              (te[i] <= s.lim_t[i]);
-      const LaneInts fail = live & ~ok;
-      if (batch::any(fail)) [[unlikely]]
-        exact(s, batch::bits(fail), b);
-    }
-    for (int i = 0; i < n_; ++i)  // TailMax
-      if (t >= tail_start_[i]) {
-        s.tail_samples[i] -= live;
-        s.tail_max[i] = running_max(s.tail_max[i], ve[i], live);
-      }
-    if (t >= theta_start_)
-      for (int i = 0; i < n_; ++i) s.theta_max[i] = running_max(s.theta_max[i], te[i], live);
-    if (t >= decay_start_) {  // DecayFit: the shared window index, then the window maxima
-      s.locator(t, nullptr, nullptr, nullptr, 0.0);
-      const std::size_t k = s.locator.current_window();
-      if (k >= s.windows_open) [[unlikely]]
-        open_windows(s, k);
-      double* row = &s.decay[k * static_cast<std::size_t>(n_ * W)];
-      for (int i = 0; i < n_; ++i) {
-        const Lanes m = load(row + i * W);
-        const Lanes updated = batch::select(live & (ve[i] > m), ve[i], m);
-        std::memcpy(row + i * W, &updated, sizeof updated);
-      }
-    }
+  // Called with every BatchedStepView of the run. Out of line, built for AVX-512 when the CPU has
+  // it (else portable): inlined into the kernel's loop, the checks made GCC spill its state.
+  void operator()(const BatchedStepView& b) {
+    if (avx512_)
+      step_avx512(b);
+    else
+      step_portable(b);
   }
 
   // After the run: writes each lane's TailMax, DecayFit and envelope sample count into its
@@ -100,6 +64,16 @@ class BatchedCaseChecks {
   std::int64_t exact_steps() const { return exact_steps_; }
 
  private:
+  // The step, in batched_case_checks_step.inc: compiled twice, once under
+  // #pragma GCC target(avx512...), since GCC lowers vector operations for the ISA of the function
+  // they are written in (an always_inline body inlined into an AVX-512 function came out as scalar
+  // compares).
+  friend struct BatchedChecksStepAvx512;
+  friend struct BatchedChecksStepPortable;
+  void step_avx512(const BatchedStepView& b);
+  void step_portable(const BatchedStepView& b);
+
+
   struct Batch {
     explicit Batch(double decay_start, double window) : locator(0, decay_start, window) {}
     // Floor test per lane: |ϑ̃_i| <= worst_ratio_i floor_i, floor_i - |ϑ̃_i| >= min margin,
@@ -119,21 +93,6 @@ class BatchedCaseChecks {
     std::int64_t recorded[W] = {};  // steps recorded for lane l (a prefix of times)
   };
 
-  ESV_LANES_INLINE static Lanes load(const double* p) {
-    Lanes v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  ESV_LANES_INLINE static Lanes abs(Lanes x) {  // std::abs bit for bit: clear the sign bit
-    return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneInts, x) & 0x7fffffffffffffffLL);
-  }
-  // TailMax: m = (a > m or a is NaN) ? (NaN ? inf : a) : m, on the live lanes.
-  ESV_LANES_INLINE static Lanes running_max(Lanes m, Lanes a, LaneInts live) {
-    const LaneInts nan = a != a;
-    const Lanes value = batch::select(nan, batch::broadcast(detail::kInf), a);
-    return batch::select(live & ((a > m) | nan), value, m);
-  }
-
   [[gnu::noinline]] void set_live(Batch& s, std::uint32_t live);
   [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
@@ -141,6 +100,7 @@ class BatchedCaseChecks {
   void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;
+  bool avx512_ = false;
   int n_ = 0;
   double env_start_ = 0, theta_start_ = 0, decay_start_ = 0;
   double tail_start_[kMaxN] = {};
