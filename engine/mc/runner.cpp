@@ -62,6 +62,40 @@ void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
 
 }  // namespace
 
+std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
+                                      int chunk, int threads) {
+  const auto count = static_cast<std::int64_t>(todo.size());
+  std::vector<std::int64_t> starts{0};
+  std::int64_t width = std::max(1, chunk);
+  if (width > 1) {
+    // Halve the chunk while there are fewer than 4 per thread (a small run would leave a thread
+    // idle behind the last chunks), down to kMinBatchChunk: a chunk still fills a SIMD batch.
+    const std::int64_t floor_width = std::min<std::int64_t>(width, kMinBatchChunk);
+    while (width > floor_width && count < 4 * std::max(1, threads) * width)
+      width = std::max(floor_width, width / 2);
+    // The audited ids first, in chunks of their own: their dt/2 reruns then share SIMD batches
+    // (at 5% audited, a mixed chunk would hold one, rerun alone in a batch of eight lanes). At
+    // most kMinBatchChunk per chunk: each holds its coarse trajectory until the rerun. Heavy
+    // chunks first also balance the threads.
+    std::vector<std::int64_t> audited, plain;
+    for (std::int64_t id : todo) (is_audited(spec, id) ? audited : plain).push_back(id);
+    const std::int64_t audit_width = std::min<std::int64_t>(width, kMinBatchChunk);
+    for (std::int64_t k = audit_width; k < static_cast<std::int64_t>(audited.size());
+         k += audit_width)
+      starts.push_back(k);
+    if (!audited.empty()) starts.push_back(static_cast<std::int64_t>(audited.size()));
+    const std::int64_t base = starts.back();
+    todo = audited;
+    todo.insert(todo.end(), plain.begin(), plain.end());
+    for (std::int64_t k = base + width; k < count; k += width) starts.push_back(k);
+    if (starts.back() != count) starts.push_back(count);
+    return starts;
+  }
+  for (std::int64_t k = width; k < count; k += width) starts.push_back(k);
+  if (starts.back() != count) starts.push_back(count);
+  return starts;
+}
+
 int campaign_dimension(const CampaignSpec& spec) {
   return static_cast<int>(spec.algorithm.gains.size());
 }
@@ -152,13 +186,13 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
     SigintGuard guard;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const auto count = static_cast<std::int64_t>(todo.size());
-    const std::int64_t width = std::max(1, chunk);
-    const std::int64_t chunks = (count + width - 1) / width;
+    const std::vector<std::int64_t> starts = plan_chunks(spec, todo, chunk, threads);
+    const auto chunks = static_cast<std::int64_t>(starts.size()) - 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (std::int64_t q = 0; q < chunks; ++q) {
       if (stop.load() || g_interrupted.load()) continue;
       try {
-        const std::int64_t first = q * width, last = std::min(count, first + width);
+        const std::int64_t first = starts[q], last = starts[q + 1];
         std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
         std::vector<Case> inside;
         std::vector<std::size_t> slot;  // inside[j] fills rows[slot[j]]

@@ -69,6 +69,15 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
                                const BatchEvaluator& evaluate, const RunOptions& options,
                                int chunk = 8);
 
+// How run_campaign_batched cuts the ids still to do into chunks: returns the chunk starts (and
+// count at the end) into `todo`, which it may reorder. chunk == 1: one id per chunk, in order.
+// chunk > 1: the chunk shrinks (not below kMinBatchChunk) when a run has fewer than 4 chunks per
+// thread, and the audited ids (checks.audit_fraction) come first in chunks of their own. Which
+// ids share a chunk never changes a row: the evaluators are pure per case.
+inline constexpr int kMinBatchChunk = 8;  // batch::kLanes
+std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
+                                      int chunk, int threads);
+
 // The rows of several results folders of one campaign (split ranges), merged and summarised as
 // if one run had done them all.
 nlohmann::json merge_results(const CampaignSpec& spec, const std::vector<std::string>& dirs,
