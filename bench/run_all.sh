@@ -9,7 +9,9 @@
 #   bash bench/run_all.sh [--quick] [--update-baseline] [--strict] [--skip LIST] [--filter REGEX]
 #                         [--build DIR]
 #   --quick            short run: 5 repeats of 0.1 s per benchmark (full: 9 of 0.5 s), 20 Monte Carlo cases,
-#                      1 MPI repeat of 12 cases, peer at one tolerance, 200 s only (a few minutes)
+#                      1 MPI repeat of 96 cases (full: 3 of 200), peer at two tolerances (full: six),
+#                      200 s and, for the C peer, 1500 s (a few minutes; the first run also
+#                      computes the 1500 s reference, ~80 s, cached in results/bench/raw/peers)
 #   --update-baseline  also write this run's figures to results/bench/baseline.json (commit it)
 #   --strict           exit 3 when a slow-down beyond 10% against the baseline is flagged
 #   --skip LIST        comma-separated: bench, throughput, mpi, peer
@@ -83,7 +85,7 @@ elif [ ! -x "$esv" ]; then note "mpi: $esv not built (target esv)"
 elif ! "$esv" run --help 2>/dev/null | grep -q "MPI: enabled"; then note "mpi: esv was built without MPI, skipped"
 else
   echo "== bench/mpi_efficiency.sh"
-  if [ $quick = 1 ]; then export CASES=12 REPEATS=1; fi
+  if [ $quick = 1 ]; then export CASES=96 REPEATS=1; else export CASES=200 REPEATS=3; fi
   if JSON_OUT="$raw/mpi.json" bash "$root/bench/mpi_efficiency.sh" "$esv" 2>&1 | tee "$raw/mpi.txt"; then
     report_args+=(--mpi "$raw/mpi.json")
   else note "mpi: bench/mpi_efficiency.sh failed (see results/bench/raw/mpi.txt)$(why "$raw/mpi.txt")"; fi
@@ -99,9 +101,9 @@ elif [ ! -x "$esv" ]; then note "peer: $esv not built (target esv)"
 else
   marker="$raw/peers/.run_all_start"; touch "$marker"
   if [ $quick = 1 ]; then
-    peer_env=(TOLS="1e-12" REPEATS=3 R_REPEATS=1 ESV_REPEATS=3 LONG=0)
+    peer_env=(TOLS="1e-10 1e-12" REPEATS=3 R_REPEATS=1 ESV_REPEATS=5 LONG=1500)
   else
-    peer_env=(TOLS="1e-10 1e-11 1e-12 1e-13 1e-14" REPEATS=11 R_REPEATS=3 ESV_REPEATS=11 LONG=1500)
+    peer_env=(TOLS="1e-8 1e-10 1e-11 1e-12 1e-13 1e-14" REPEATS=11 R_REPEATS=3 ESV_REPEATS=11 LONG=1500)
   fi
   time_kind=${PEER_TIME:-cpu}  # CPU time of each process: steadier than wall on a shared machine
   echo "== bench/peers/run_peer.sh 200 (${peer_env[*]}, TIME=$time_kind)"

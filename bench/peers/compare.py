@@ -22,6 +22,14 @@ at matched accuracy (max_err over the whole horizon):
   bracket   the peer run with the smallest error that is still >= GROUP's error (the peer is no
             more accurate than GROUP, so the ratio understates GROUP's advantage), and
   loglog    wall time interpolated in log-log between the two peer runs that bracket GROUP's error.
+--esv-runs LIST (with --timings): LIST is a text file of `esv simulate ... --time-kernel K` output
+folders (one per line; run_peer.sh writes it), esv at several step sizes. Each folder's
+trajectory.csv is compared with REF, and for every peer run (row of --timings) at the same
+horizon, esv is matched to it: the coarsest esv step whose error, and that of every finer step
+tried, is <= the peer run's error (so a lucky cancellation at one step size cannot pick it). The
+ratio = peer time / esv time per case, for the batched kernel (batch time / lanes) and the scalar
+path, by --time (wall or CPU). Both sides exclude process start-up: the peer's time is the dede()
+call, esv's the bare kernel call (kernel_timing in trajectory.json says what is excluded).
 """
 import argparse
 import csv
@@ -172,6 +180,62 @@ def matched_ratios(rows, group, key="wall_s_median"):
     return out
 
 
+def read_esv_runs(path, ref, t_from):
+    """esv runs listed in `path` (one output folder per line), with their errors against ref."""
+    runs = []
+    for line in open(path):
+        d = line.strip()
+        if not d:
+            continue
+        meta = json.load(open(os.path.join(d, "trajectory.json")))
+        kt = meta.get("kernel_timing")
+        if kt is None:
+            fail(f"{d}/trajectory.json: no kernel_timing (run esv simulate with --time-kernel)")
+        if meta.get("kernel") != "batched":
+            fail(f"{d}: the trajectory is not the batched kernel's (--kernel batched)")
+        r = {"dir": d, "steps_per_period": meta["steps_per_period"], "dt": meta["dt"],
+             "horizon": float(meta["horizon"]), "steps": kt["batched"]["timing"]["steps"],
+             "isa": kt["batched"]["isa"], "excluded": kt["excluded"]}
+        for k in ("batched", "scalar"):
+            t = kt[k]["timing"]
+            r[f"{k}_wall_s"] = t["wall_s_per_case"]
+            r[f"{k}_cpu_s"] = t["cpu_s_per_case"]
+            r[f"{k}_ns_per_step_cpu"] = t["ns_per_case_step_cpu"]
+            r[f"{k}_cases_per_call"] = t["cases_per_call"]
+        r.update(compare(ref, read_trajectory(os.path.join(d, "trajectory.csv")), t_from))
+        runs.append(r)
+    if not runs:
+        fail(f"{path}: no esv runs listed")
+    return runs
+
+
+def matched_esv(rows, esv, time):
+    """For each peer run: esv at the coarsest step at least as accurate as it (see --esv-runs)."""
+    out = []
+    for p in rows:
+        h = p["horizon"]
+        mine = sorted((r for r in esv if r["horizon"] == h), key=lambda r: r["dt"], reverse=True)
+        if not mine:
+            continue
+        pick = None
+        for i, r in enumerate(mine):  # coarse to fine
+            if all(x["max_err"] <= p["max_err"] for x in mine[i:]):
+                pick = r
+                break
+        peer_t = p[f"{time}_s_median"]
+        res = {"time": time, "peer": p["group"], "rtol": p["rtol"], "atol": p["atol"],
+               "horizon": h, "peer_err": p["max_err"], "peer_time_s": peer_t,
+               "peer_steps": p.get("steps"), "esv": None}
+        if pick is not None:
+            res["esv"] = {"steps_per_period": pick["steps_per_period"], "dt": pick["dt"],
+                          "err": pick["max_err"], "batched_s_per_case": pick[f"batched_{time}_s"],
+                          "scalar_s_per_case": pick[f"scalar_{time}_s"],
+                          "ratio_batched": peer_t / pick[f"batched_{time}_s"],
+                          "ratio_scalar": peer_t / pick[f"scalar_{time}_s"]}
+        out.append(res)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--ref", required=True, help="reference CSV, or a directory holding one")
@@ -182,12 +246,13 @@ def main():
     ap.add_argument("--match", help="group whose run the others are matched against (e.g. esv)")
     ap.add_argument("--time", choices=["wall", "cpu"], default="wall",
                     help="time used for the ratio: median wall clock or median CPU time")
+    ap.add_argument("--esv-runs", help="file listing esv output folders (see above)")
     ap.add_argument("peers", nargs="*", help="peer trajectory CSVs")
     a = ap.parse_args()
     if not a.peers and not a.timings:
         fail("give peer CSVs or --timings")
-    if a.match and not a.timings:
-        fail("--match needs --timings")
+    if (a.match or a.esv_runs) and not a.timings:
+        fail("--match and --esv-runs need --timings")
     ref_path = find_reference_csv(a.ref)
     ref = read_trajectory(ref_path)
     print(f"reference: {ref_path} ({len(ref[0])} rows, t in [{ref[0][0]:g}, {ref[0][-1]:g}])")
@@ -228,6 +293,32 @@ def main():
                              f"err {b['err']:.3e}, {b['time_s']:.4g} s)")
                 if m["loglog"] is not None:
                     line += f", loglog ratio {m['loglog']['ratio']:.4g}"
+                print(line)
+        if a.esv_runs:
+            esv = read_esv_runs(a.esv_runs, ref, a.t_from)
+            report["esv_runs"] = esv
+            print(f"esv ({esv[0]['isa']} lanes; time per case of the bare kernel, {a.time}; "
+                  f"{esv[0]['excluded']})")
+            print(f"{'horizon':>7} {'spp':>4} {'dt':>10} {'steps':>8} {'max_err':>10} "
+                  f"{'batched_s':>11} {'ns/step':>8} {'scalar_s':>11} {'ns/step':>8}")
+            for r in sorted(esv, key=lambda r: (r["horizon"], r["dt"])):
+                print(f"{r['horizon']:>7g} {r['steps_per_period']:>4} {r['dt']:>10.4g} "
+                      f"{r['steps']:>8} {r['max_err']:>10.3e} {r[f'batched_{a.time}_s']:>11.4g} "
+                      f"{r['batched_ns_per_step_cpu']:>8.3g} {r[f'scalar_{a.time}_s']:>11.4g} "
+                      f"{r['scalar_ns_per_step_cpu']:>8.3g}")
+            report["matched_esv"] = matched_esv([r for r in rows if r["group"] != "esv"], esv,
+                                                a.time)
+            for m in report["matched_esv"]:
+                line = (f"matched ({a.time}): {m['peer']} rtol={m['rtol']} T={m['horizon']:g}: "
+                        f"peer err {m['peer_err']:.3e} in {m['peer_time_s']:.4g} s; ")
+                e = m["esv"]
+                if e is None:
+                    line += "no esv step tried is as accurate: no ratio"
+                else:
+                    line += (f"esv spp={e['steps_per_period']} err {e['err']:.3e}, batched "
+                             f"{e['batched_s_per_case']:.4g} s/case -> ratio "
+                             f"{e['ratio_batched']:.4g}x; scalar {e['scalar_s_per_case']:.4g} "
+                             f"s -> {e['ratio_scalar']:.4g}x")
                 print(line)
     if a.json:
         with open(a.json, "w") as f:

@@ -15,14 +15,22 @@
 #   REF=path            high-accuracy trajectory (CSV with t, theta_hat_1.., or a directory with
 #                       one, e.g. `esv simulate` output) covering the longest horizon; default:
 #                       reference_ex3_2.py (Simpson + Richardson, ~1e-13), cached
-#   ESV_BIN=path        esv binary: also runs `esv simulate CAMPAIGN --horizon H --stride S --out
-#                       DIR` (ESV_REPEATS=5 repeats, median; S = GRID / esv's dt, read from a
-#                       short first run's trajectory.json), adds it as group "esv" and prints
-#                       the peer/esv time ratio at matched accuracy
+#   ESV_BIN=path        esv binary: also runs esv on the same problem at each step size of
+#                       ESV_SPP (steps per dither period), with `esv simulate CAMPAIGN --horizon H
+#                       --steps-per-period S --grid GRID --kernel batched --time-kernel 8
+#                       --time-repeats ESV_REPEATS` (the trajectory from the SIMD-lane kernel, and
+#                       the bare kernels timed per case: batched = 8-lane batch time / 8, and the
+#                       scalar path; process start-up, parsing, bounds, output excluded), and for
+#                       each peer run prints the time ratio at matched accuracy: esv at the
+#                       coarsest step whose error, and that of every finer step, is <= the
+#                       peer's (compare.py --esv-runs)
+#   ESV_SPP="8 12 16 20 24 32 40 48 64 96 128"   esv's steps per period to try
+#   ESV_REPEATS=5       timed kernel calls per esv run (median)
 #   CAMPAIGN=campaigns/paper/ex3_2_theorem1.toml   the campaign esv runs (same problem)
 #   GRID=1              output spacing (s) of every trajectory
 #   GRID_ORIGIN=zero    zero: 0, GRID, ...; dm: D_M + m GRID (esv's step grid). With ESV_BIN
 #                       set, every trajectory is written at the times of esv's own CSV instead
+#                       (D_M + m GRID: the times every esv step size shares)
 #   OUT=results/bench/peers   where CSVs, timings and the summary go
 #   TIME=wall           which time the ratio uses: wall (median wall clock) or cpu (median CPU
 #                       time of the process: steadier when other jobs share the cores)
@@ -37,6 +45,7 @@ REPEATS="${REPEATS:-11}"
 R_REPEATS="${R_REPEATS:-3}"
 LONG="${LONG:-1500}"
 ESV_REPEATS="${ESV_REPEATS:-5}"
+ESV_SPP="${ESV_SPP:-8 12 16 20 24 32 40 48 64 96 128}"
 OUT="${OUT:-$root/results/bench/peers}"
 CAMPAIGN="${CAMPAIGN:-$root/campaigns/paper/ex3_2_theorem1.toml}"
 GRID="${GRID:-1}"
@@ -57,23 +66,22 @@ horizons=("$horizon")
 if [[ "$LONG" != 0 && "$LONG" != "$horizon" ]]; then horizons+=("$LONG"); fi
 hmax="$(printf '%s\n' "${horizons[@]}" | sort -g | tail -1)"
 
-# With esv, every trajectory is written at the times esv's own CSV holds (its steps are
-# t_k = D_M + k dt, decimated by --stride from its first step), so nothing is interpolated.
+# With esv, every trajectory is written at the times esv's own CSV holds: `--grid GRID` gives
+# rows at D_M + m GRID (its steps are t_k = D_M + k dt, and GRID is a whole number of steps at
+# every step size tried), so every esv run, the reference and the peers share their output times
+# and nothing is interpolated.
 times_args=()
 times_file=""
 ref_tag="${GRID_ORIGIN}_${GRID}"
+esv_sim() {  # dir spp horizon [more args]: esv's batched kernel on the nominal case, rows on the grid
+  local dir="$1" spp="$2" h="$3"; shift 3
+  rm -rf "$dir"
+  "$ESV_BIN" simulate "$CAMPAIGN" --horizon "$h" --steps-per-period "$spp" --grid "$GRID" \
+    --kernel batched --out "$dir" "$@" >"$dir.log" 2>&1 || { cat "$dir.log" >&2; return 1; }
+}
 if [[ -n "${ESV_BIN:-}" ]]; then
-  probe="$OUT/esv_probe"
-  rm -rf "$probe"
-  "$ESV_BIN" simulate "$CAMPAIGN" --horizon 1 --stride 1 --out "$probe" >/dev/null
-  stride=$("$PY" -c "
-import json, sys
-dt = json.load(open('$probe/trajectory.json'))['dt']
-s = round($GRID / dt)
-if s < 1 or abs(s * dt - $GRID) > 1e-9 * $GRID:
-    sys.exit(f'run_peer.sh: GRID=$GRID is not a whole number of esv steps (dt = {dt})')
-print(s)")
-  "$ESV_BIN" simulate "$CAMPAIGN" --horizon "$hmax" --stride "$stride" --out "$OUT/esv_times" >/dev/null
+  first_spp="${ESV_SPP%% *}"
+  esv_sim "$OUT/esv_times" "$first_spp" "$hmax"
   times_file="$OUT/esv_times/trajectory.csv"
   times_args=(times_file="$times_file")
   ref_tag="esv_$(cut -d, -f1 "$times_file" | md5sum | cut -c1-8)"
@@ -108,29 +116,19 @@ done
 
 match=()
 if [[ -n "${ESV_BIN:-}" ]]; then
+  # esv at every step size and horizon: its batched-kernel trajectory (error) and its bare kernel
+  # times per case (trajectory.json: kernel_timing); one row each in esv_runs.
+  esv_runs="${timings%.csv}_esv.txt"
+  : >"$esv_runs"
   for h in "${horizons[@]}"; do
-    dir="$OUT/esv_T${h}"
-    read -r med cpu < <("$PY" - "$ESV_REPEATS" "$dir" "$ESV_BIN" simulate "$CAMPAIGN" \
-      --horizon "$h" --stride "$stride" --out "$dir" <<'PYEOF'
-import resource, shutil, statistics, subprocess, sys, time
-n, out_dir, cmd = int(sys.argv[1]), sys.argv[2], sys.argv[3:]
-walls, cpus = [], []
-for _ in range(n):
-    shutil.rmtree(out_dir, ignore_errors=True)
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    walls.append(time.perf_counter() - t0)
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
-print(statistics.median(walls), statistics.median(cpus))
-PYEOF
-)
-    csv=$("$PY" -c "import sys; sys.path.insert(0, '$here'); import compare; print(compare.find_reference_csv('$dir'))")
-    echo "esv simulate horizon=$h stride=$stride repeats=$ESV_REPEATS wall_s_median=$med cpu_s_median=$cpu (whole CLI process, CSV writing included)"
-    echo "esv,esv,simulate,,,${h},${ESV_REPEATS},${med},,${cpu},,,${csv}" >>"$timings"
+    for spp in $ESV_SPP; do
+      dir="$OUT/esv_T${h}_spp${spp}"
+      esv_sim "$dir" "$spp" "$h" --time-kernel 8 --time-repeats "$ESV_REPEATS"
+      echo "$dir" >>"$esv_runs"
+      grep -h "kernel time per case" "$dir.log" | sed "s|^|esv T=$h spp=$spp: |"
+    done
   done
-  match=(--match esv)
+  match=(--esv-runs "$esv_runs")
 fi
 
 echo "== errors against $REF"

@@ -29,7 +29,11 @@ def metrics(benchmarks, throughput, mpi, peer):
             if kind in mpi:
                 m[f"mpi:{kind}_efficiency"] = {"value": mpi[kind]["efficiency"], "unit": "E",
                                                "better": "higher"}
-    for r in peer or []:
+    for r in (peer or {}).get("matched_esv", []):  # esv's batched kernel per case, matched
+        if r.get("esv"):
+            m[f"peer:{r['peer']}/esv-kernel:T{r['horizon']:g}:tol{r['rtol']}"] = {
+                "value": r["esv"]["ratio_batched"], "unit": "time ratio", "better": "higher"}
+    for r in (peer or {}).get("matched", []):  # older format: whole esv process
         if r.get("bracket"):
             m[f"peer:{r['peer']}/esv:T{r['horizon']:g}"] = {
                 "value": r["bracket"]["ratio"], "unit": "time ratio", "better": "higher"}

@@ -44,10 +44,15 @@ def mpi(path):
 
 
 def peer(path):
-    """-> list of matched ratios (compare.py --match esv), or None."""
+    """-> {"matched_esv": [...], "esv_runs": [...]} (compare.py --esv-runs: esv's kernel per case
+    at the coarsest step as accurate as each peer run), or {"matched": [...]} (the older
+    whole-process comparison, compare.py --match esv), or None."""
     try:
         with open(path) as f:
             d = json.load(f)
     except (OSError, ValueError):
         return None
-    return d.get("matched") or None
+    if d.get("matched_esv"):
+        return {"matched_esv": d["matched_esv"], "esv_runs": d.get("esv_runs", []),
+                "runs": d.get("runs", [])}
+    return {"matched": d["matched"]} if d.get("matched") else None

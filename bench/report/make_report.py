@@ -186,10 +186,55 @@ def mpi_section(out, mp, note):
 
 
 def peer_section(out, pr, note):
-    out.append("## Peer: deSolve `dede` time / esv time at matched accuracy\n")
+    out.append("## Peer: deSolve `dede` time / esv time per case at matched accuracy\n")
     if not pr:
         out.append(f"Not measured: {note or 'no bench/peers/run_peer.sh timings JSON given'}.\n")
         return
+    if "matched_esv" not in pr:
+        legacy_peer_section(out, pr["matched"])
+        return
+    ms, runs = pr["matched_esv"], pr["esv_runs"]
+    kind = ms[0]["time"]
+    excluded = runs[0]["excluded"] if runs else "?"
+    out.append(
+        f"`bench/peers/run_peer.sh` with ESV_BIN ({kind} time, medians of repeats). Both sides are "
+        "timed without process start-up: the peer's time is the `dede()` call (R start-up, "
+        "`dyn.load`, CSV excluded); esv's is the bare kernel on the nominal case (excluded: "
+        f"{excluded}). esv batched = one `simulate_batched` call on 8 lane copies of the case / 8; "
+        "esv scalar = one `simulate` call. Errors: max |θ̂ - θ̂_ref| over the same output times "
+        "(D_M + m s) against the same high-accuracy reference (bench/peers/reference_ex3_2.py); "
+        "esv's error is its batched kernel's trajectory. Matched: for each peer run, esv at the "
+        "coarsest step (steps per period, spp) whose error, and that of every finer step tried, "
+        "is <= the peer's.\n")
+    out.append("| peer | tol | horizon s | peer error | peer s | esv spp | esv error | esv batched s/case "
+               "| **ratio (batched)** | esv scalar s/case | ratio (scalar) |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in sorted(ms, key=lambda r: (r["peer"], r["horizon"], float(r["rtol"]))):
+        e = r["esv"]
+        head = (f"| {r['peer']} | {r['rtol']} | {r['horizon']:g} | {r['peer_err']:.2e} "
+                f"| {r['peer_time_s']:.4g} ")
+        if e is None:
+            out.append(head + "| – | no esv step tried is as accurate | | – | | – |")
+        else:
+            out.append(head + f"| {e['steps_per_period']} | {e['err']:.2e} | {e['batched_s_per_case']:.3g} "
+                       f"| **{e['ratio_batched']:.0f}x** | {e['scalar_s_per_case']:.3g} "
+                       f"| {e['ratio_scalar']:.0f}x |")
+    out.append("")
+    if runs:
+        out.append(f"esv's accuracy against step size ({runs[0]['isa']} lanes; {kind} time per case of "
+                   "the bare kernel; ns per step = CPU ns per case-step):\n")
+        out.append("| horizon s | spp | dt s | steps | error | batched s/case | batched ns/step "
+                   "| scalar s/case | scalar ns/step |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
+        for r in sorted(runs, key=lambda r: (r["horizon"], r["dt"])):
+            out.append(f"| {r['horizon']:g} | {r['steps_per_period']} | {r['dt']:.4g} | {r['steps']} "
+                       f"| {r['max_err']:.2e} | {r[f'batched_{kind}_s']:.3g} "
+                       f"| {r['batched_ns_per_step_cpu']:.3g} | {r[f'scalar_{kind}_s']:.3g} "
+                       f"| {r['scalar_ns_per_step_cpu']:.3g} |")
+        out.append("")
+
+
+def legacy_peer_section(out, pr):
     kind = pr[0].get("time", "wall_s_median").split("_")[0]
     out.append(f"`bench/peers/run_peer.sh` with ESV_BIN ({kind} time, medians of repeats; esv's "
                "time is the whole `esv simulate` process). bracket = the peer run with the "
@@ -223,12 +268,19 @@ def targets_section(out, entries, tp, mp, pr):
     rows.append(("MPI efficiency at 2 ranks (engine)", e and 100 * e, f">= {100 * TARGET_MPI_E:g}%",
                  e is not None and e >= TARGET_MPI_E, ".1f"))
     def peer_min(prefix):
-        xs = [r["bracket"]["ratio"] for r in pr or [] if r.get("bracket") and r["peer"].startswith(prefix)]
+        if pr and "matched_esv" in pr:  # esv's batched kernel per case; an unmatched run counts as 0
+            xs = [r["esv"]["ratio_batched"] if r["esv"] else 0.0 for r in pr["matched_esv"]
+                  if r["peer"].startswith(prefix)]
+        else:
+            xs = [r["bracket"]["ratio"] for r in (pr or {}).get("matched", [])
+                  if r.get("bracket") and r["peer"].startswith(prefix)]
         return min(xs) if xs else None
+    per_case = bool(pr and "matched_esv" in pr)
+    what = "esv kernel per case, matched accuracy" if per_case else "whole esv process"
     pc, prr = peer_min("deSolve-C"), peer_min("deSolve-R")
-    rows.append(("deSolve C / esv (smallest over methods and horizons)", pc, f">= {TARGET_PEER_C:g}x",
-                 pc is not None and pc >= TARGET_PEER_C, ".1f"))
-    rows.append(("deSolve R / esv (smallest)", prr, f">= {TARGET_PEER_R:g}x",
+    rows.append((f"deSolve C / esv ({what}; smallest over methods, tolerances, horizons)", pc,
+                 f">= {TARGET_PEER_C:g}x", pc is not None and pc >= TARGET_PEER_C, ".1f"))
+    rows.append((f"deSolve R / esv ({what}; smallest)", prr, f">= {TARGET_PEER_R:g}x",
                  prr is not None and prr >= TARGET_PEER_R, ".0f"))
     out.append("## Issue 5 targets\n")
     out.append("| figure | measured | target | met |")

@@ -18,6 +18,8 @@
 #include "core/input_error.h"
 #include "dist/rank_share.h"
 #include "dist/result_parts.h"
+#include "dist/work_blocks.h"
+#include "sim/batched_lanes.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 
@@ -123,6 +125,48 @@ int default_threads() {
   return std::max(1, cores / std::max(1, local));
 }
 
+// Hands out work-block numbers: rank k first takes block k, then asks for the next unclaimed one
+// (an atomic fetch-and-add on a counter in rank 0's memory, passive target: rank 0 keeps
+// computing while others take blocks). Every rank calls the constructor and destructor
+// (collectives).
+class BlockCounter {
+ public:
+  explicit BlockCounter(const MpiSession& mpi) : rank_(mpi.rank()), ranks_(mpi.size()) {
+    MPI_Win_allocate(mpi.root() ? static_cast<MPI_Aint>(sizeof(long long)) : 0,
+                     sizeof(long long), MPI_INFO_NULL, MPI_COMM_WORLD, &base_, &win_);
+    if (mpi.root()) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win_);
+      *base_ = ranks_;  // blocks 0..ranks-1 are taken by their rank without asking
+      MPI_Win_unlock(0, win_);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Win_lock_all(0, win_);
+  }
+  ~BlockCounter() {
+    MPI_Win_unlock_all(win_);
+    MPI_Win_free(&win_);
+  }
+  BlockCounter(const BlockCounter&) = delete;
+  BlockCounter& operator=(const BlockCounter&) = delete;
+  long long next() {
+    if (first_) {
+      first_ = false;
+      return rank_;
+    }
+    const long long one = 1;
+    long long got = 0;
+    MPI_Fetch_and_op(&one, &got, MPI_LONG_LONG, 0, 0, MPI_SUM, win_);
+    MPI_Win_flush(0, win_);
+    return got;
+  }
+
+ private:
+  int rank_, ranks_;
+  bool first_ = true;
+  long long* base_ = nullptr;
+  MPI_Win win_ = MPI_WIN_NULL;
+};
+
 }  // namespace
 
 bool started_by_mpi_launcher() {
@@ -149,34 +193,44 @@ int run_distributed(const RunCommandOptions& opt) {
       snapshot_campaign(opt.file, snap);
     });
 
-    // Every rank reads the same parts after the folder was prepared and before anyone writes.
-    std::vector<CaseRange> mine;
-    std::int64_t resumed = 0;
-    agreed(mpi, [&] {
-      const auto missing = missing_ranges(p.range, done_ids(p.spec, result_parts(dir)));
-      resumed = (p.range.end - p.range.begin) - case_count(missing);
-      mine = rank_slice(missing, mpi.rank(), mpi.size());
-    });
-
     RunOptions part = p.options;
     part.out_dir = rank_part_dir(dir, mpi.rank());
     part.resume = true;  // a part folder may hold rows of an earlier run (kept, never rerun)
     part.force = false;
     part.threads = opt.threads > 0 ? opt.threads : default_threads();
     if (!mpi.root()) part.progress = ProgressMode::Never;  // one progress line: rank 0's share
+
+    // Every rank reads the same parts after the folder was prepared and before anyone writes,
+    // and cuts the missing ids into the same blocks (dist/work_blocks.h).
+    std::vector<std::vector<CaseRange>> blocks;
+    std::int64_t resumed = 0;
+    agreed(mpi, [&] {
+      const auto missing = missing_ranges(p.range, done_ids(p.spec, result_parts(dir)));
+      resumed = (p.range.end - p.range.begin) - case_count(missing);
+      // The runner's chunk: 2 batches of lanes (run_setup.cpp), so blocks fill batches as a
+      // single-process run does.
+      const std::int64_t size = work_block_size(case_count(missing), mpi.size(), part.threads,
+                                                2 * batch::kLanes);
+      blocks = work_blocks(missing, size);
+    });
+
     long long evaluated = 0;
     int interrupted = 0;
-    agreed(mpi, [&] {
-      for (const CaseRange& r : mine) {
-        // The same kernel choice as a single-process run, so the merged results match it.
-        const RunReport rep = run_prepared(p, r, part);
-        evaluated += rep.evaluated;
-        if (rep.interrupted) {
-          interrupted = 1;
-          break;
+    {
+      BlockCounter counter(mpi);
+      agreed(mpi, [&] {
+        for (long long b = counter.next(); b < static_cast<long long>(blocks.size());
+             b = counter.next()) {
+          for (const CaseRange& r : blocks[static_cast<std::size_t>(b)]) {
+            // The same kernel choice as a single-process run, so the merged results match it.
+            const RunReport rep = run_prepared(p, r, part);
+            evaluated += rep.evaluated;
+            if (rep.interrupted) interrupted = 1;
+          }
+          if (interrupted) break;
         }
-      }
-    });
+      });
+    }
     long long evaluated_all = 0;
     int interrupted_any = 0;
     MPI_Allreduce(&evaluated, &evaluated_all, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);

@@ -1,10 +1,14 @@
 // `esv simulate FILE`: runs the campaign's nominal case ([simulation]) and writes its trajectory
 // (CSV) and a JSON sidecar; --audit reruns at half the step, --plot draws the PNG.
+// Bench options (bench/peers/): --steps-per-period, --grid (rows at D_M + m·G), --kernel batched
+// (the trajectory from the SIMD-lane kernel) and --time-kernel K (kernel time per case, JSON).
 #include <fmt/core.h>
 #include <fmt/ostream.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,10 +16,12 @@
 
 #include "bounds/guarantee.h"
 #include "cli/commands.h"
+#include "cli/simulate_timing.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
+#include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/trajectory_recorder.h"
 
@@ -29,6 +35,11 @@ struct SimulateOptions {
   std::optional<double> horizon;
   std::optional<double> epsilon;
   std::optional<std::int64_t> stride;
+  std::optional<std::int64_t> steps_per_period;
+  std::optional<double> grid;           // rows at D_M + m·grid only
+  std::string kernel = "scalar";        // which path writes the trajectory: scalar | batched
+  std::optional<int> time_kernel;       // lane copies for the kernel timing
+  int time_repeats = 5;
   std::string replay;  // counterexample JSON of `esv run`
   bool audit = false;
   bool plot = false;
@@ -52,6 +63,18 @@ struct EnvelopeRatio {
         worst_t = v.t;
       }
     }
+  }
+};
+
+// What one simulation feeds: the CSV recorder (from `from` on) and, with a guarantee, the envelope.
+struct TrajectorySink {
+  static constexpr bool needs_output = true;  // the CSV has y
+  TrajectoryRecorder* recorder = nullptr;
+  EnvelopeRatio* envelope = nullptr;
+  double from = -std::numeric_limits<double>::infinity();
+  void operator()(const StepView& v) {
+    if (v.t >= from) (*recorder)(v);
+    if (envelope) (*envelope)(v);
   }
 };
 
@@ -101,6 +124,18 @@ int run_simulate(const SimulateOptions& opts) {
     if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
     spec.simulation.stride = static_cast<int>(*o.stride);
   }
+  if (o.steps_per_period) {
+    if (*o.steps_per_period < 1 || *o.steps_per_period > 1000000)
+      throw InputError("<command line>", "--steps-per-period", "must be in [1, 1e6]");
+    spec.simulation.steps_per_period = static_cast<int>(*o.steps_per_period);
+    spec.simulation.dt.reset();  // the step follows from steps_per_period, not the file's dt
+  }
+  if (o.kernel != "scalar" && o.kernel != "batched")
+    throw InputError("<command line>", "--kernel", "must be scalar or batched, got " + o.kernel);
+  if (o.time_kernel && (*o.time_kernel < 1 || *o.time_kernel > 4096))
+    throw InputError("<command line>", "--time-kernel", "must be in [1, 4096] copies");
+  if (o.time_repeats < 1 || o.time_repeats > 1000)
+    throw InputError("<command line>", "--time-repeats", "must be in [1, 1000]");
   // The bounds engine resolves ε (--epsilon, the file's ε or q, else ε*) and gives the envelope.
   const Guarantee g = compute_guarantee(spec, o.epsilon);
   const double epsilon = g.epsilon;
@@ -112,6 +147,17 @@ int run_simulate(const SimulateOptions& opts) {
   const LoopSpec loop = make_loop_spec(spec, epsilon);
   const Case nominal = cx ? cx->drawn : nominal_case(spec);
   validate(loop, nominal);
+  if (o.grid) {
+    // Rows at D_M + m·grid: the recorder starts at D_M (a grid point: t_k = D_M + k dt), and
+    // keeps every (grid/dt)-th step. Output times shared by runs at different steps.
+    const double steps = *o.grid / loop.dt;
+    if (!(*o.grid > 0) || !std::isfinite(steps) || std::round(steps) < 1 ||
+        std::abs(std::round(steps) - steps) > 1e-9 * steps)
+      throw InputError("<command line>", "--grid",
+                       fmt::format("{:g} s is not a whole number of steps (dt = {:g} s)", *o.grid,
+                                   loop.dt));
+    spec.simulation.stride = static_cast<int>(std::round(steps));
+  }
   bool replay_failed = false;
   if (cx) {
     // Judge the replayed case exactly as `esv run` did (same checks, bound_scale, audit).
@@ -143,8 +189,18 @@ int run_simulate(const SimulateOptions& opts) {
   std::int64_t rows = 0;
   {
     TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
-    result =
-        g.feasible ? simulate(loop, nominal, recorder, env) : simulate(loop, nominal, recorder);
+    TrajectorySink sink{&recorder, g.feasible ? &env : nullptr,
+                        o.grid ? estimator_start(loop) : -std::numeric_limits<double>::infinity()};
+    if (o.kernel == "batched") {
+      // The lanes kernel (one case in a batch of one), so that the trajectory compared with a
+      // reference is the one the timed kernel computes.
+      std::vector<TrajectorySink> sinks{sink};
+      result = simulate_batched(loop, std::span<const Case>(&nominal, 1),
+                                std::span<TrajectorySink>(sinks))
+                   .front();
+    } else {
+      result = simulate(loop, nominal, sink);
+    }
     rows = recorder.rows();
   }
   fmt::print("{}: {} loop, n = {}, epsilon = {:g}, dt = {:g}, D_M = {:g}\n", spec.name,
@@ -152,7 +208,8 @@ int run_simulate(const SimulateOptions& opts) {
              loop.epsilon, loop.dt, estimator_start(loop));
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
-  fmt::print("trajectory: {} ({} rows, stride {})\n", csv.string(), rows, spec.simulation.stride);
+  fmt::print("trajectory: {} ({} rows, stride {}, {} kernel)\n", csv.string(), rows,
+             spec.simulation.stride, o.kernel);
 
   if (g.feasible) {
     fmt::print(
@@ -183,6 +240,24 @@ int run_simulate(const SimulateOptions& opts) {
   j["time"] = result.time;
   j["steps"] = result.steps;
   j["state_bytes"] = result.state_bytes;
+  j["kernel"] = o.kernel;
+  j["steps_per_period"] = spec.simulation.steps_per_period;
+  j["stride"] = spec.simulation.stride;
+  if (o.grid) j["grid"] = *o.grid;
+  if (o.time_kernel) {
+    const nlohmann::json kt =
+        time_kernels(loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats});
+    const auto& b = kt["batched"]["timing"];
+    const auto& s = kt["scalar"]["timing"];
+    fmt::print(
+        "kernel time per case (median of {}, CPU): batched {:.6g} s ({} copies, {:.3g} ns per "
+        "case-step), scalar {:.6g} s ({:.3g} ns per step); start-up, parsing, bounds and output "
+        "excluded\n",
+        o.time_repeats, b["cpu_s_per_case"].get<double>(), *o.time_kernel,
+        b["ns_per_case_step_cpu"].get<double>(), s["cpu_s_per_case"].get<double>(),
+        s["ns_per_case_step_cpu"].get<double>());
+    j["kernel_timing"] = kt;
+  }
   if (g.feasible) {
     nlohmann::json channels = nlohmann::json::array();
     for (int i = 0; i < g.n; ++i) {
@@ -261,6 +336,19 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
                   "rerun a counterexample (counterexamples/case_<id>.json of `esv run`) instead "
                   "of the nominal case, judge it and write its trajectory")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--steps-per-period", o->steps_per_period,
+                  "steps per period of the fastest dither (overrides [simulation] "
+                  "steps_per_period and dt)");
+  cmd->add_option("--grid", o->grid,
+                  "write rows at D_M + m*G only (G a whole number of steps; overrides --stride)");
+  cmd->add_option("--kernel", o->kernel,
+                  "which path simulates the written trajectory: scalar (default) or batched "
+                  "(the SIMD-lane kernel)");
+  cmd->add_option("--time-kernel", o->time_kernel,
+                  "also time the bare kernels on the nominal case: simulate_batched on K copies "
+                  "and scalar simulate; per-case times into trajectory.json (kernel_timing)");
+  cmd->add_option("--time-repeats", o->time_repeats,
+                  "timed calls per kernel with --time-kernel (median; default 5)");
   cmd->add_flag("--audit", o->audit, "rerun at half the step and print the largest change");
   cmd->add_flag("--plot", o->plot, "draw trajectory.png (matplotlib)");
   cmd->callback([o, &exit_status] { exit_status = run_simulate(*o); });
