@@ -1,8 +1,9 @@
-// Which cases each rank of a distributed campaign runs. The rule is one for a fresh run and for a
-// resume: the ids of the range not yet in any results part, in increasing order, are cut into N
-// contiguous slices of near-equal length (rank k gets slice k). A fresh run therefore gives rank k
-// the contiguous block [A + kL/N, A + (k+1)L/N); a resume spreads only the missing cases, so it
-// balances whatever N it is rerun with. Pure and deterministic: every rank computes the same plan.
+// Which cases of a distributed campaign are still to run: the ids of the range not yet in any
+// results part, in increasing order (one rule for a fresh run and a resume, so a resume balances
+// whatever N it is rerun with). engine/cli/mpi_run.cpp cuts them into work blocks that the ranks
+// take dynamically (dist/work_blocks.h); rank_slice, a static cut into N near-equal contiguous
+// slices, is the simpler plan kept for callers that need one fixed share per rank.
+// Pure and deterministic: every rank computes the same plan.
 #pragma once
 
 #include <cstdint>
