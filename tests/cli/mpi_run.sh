@@ -85,6 +85,27 @@ same_results single dist
 mpi -np 2 "$esv" run camp.toml --out dist_auto --progress never > /dev/null
 same_results single_auto dist_auto
 
+# 3c. 40 cases: blocks of 16 ids (dist/work_blocks.h), rank k starts with block k and the third
+#     goes to whichever rank asks first (MPI_Fetch_and_op); merged = single process, each rank's
+#     part made of whole blocks.
+sed 's/^cases = 8$/cases = 40/' camp.toml > camp40.toml
+grep -q '^cases = 40$' camp40.toml || { echo "FAIL: could not make the 40-case campaign"; exit 1; }
+"$esv" run camp40.toml --out single40 --threads 1 --progress never > /dev/null
+mpi -np 2 "$esv" run camp40.toml --out dist40 --progress never > /dev/null
+/usr/bin/python3 - single40 dist40 <<'PY'
+import csv, json, sys
+a, b = sys.argv[1], sys.argv[2]
+sa, sb = (json.load(open(f"{d}/summary.json")) for d in (a, b))
+assert sa["complete"] and sb["complete"] and sa["statistics"] == sb["statistics"], "statistics differ"
+ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[1:]) for d in (a, b))
+assert len(ra) == 40 and ra == rb, (len(ra), len(rb))
+blocks = [set(range(0, 16)), set(range(16, 32)), set(range(32, 40))]
+parts = [{int(r["id"]) for r in csv.DictReader(open(f"{b}/rank-{k}/cases.csv"))} for k in (0, 1)]
+assert blocks[0] <= parts[0] and blocks[1] <= parts[1], "rank k must start with block k"
+assert parts[0] | parts[1] == set(range(40)) and not parts[0] & parts[1], parts
+assert all(blk <= p or not blk & p for blk in blocks for p in parts), "a block was split"
+PY
+
 # 4. Errors end every rank with one message and no hang: existing results without --resume, and
 #    a bad campaign (exit status 2).
 set +e
