@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Parallel efficiency of `mpirun -np 2 esv run` against `mpirun -np 1 esv run` on the same
-# campaign: Example 3.2 (Theorem 1), horizon 1500 s, CASES cases (default 40), one thread per rank.
+# campaign: Example 3.2 (Theorem 1), horizon 1500 s, CASES cases (default 200), one thread per rank.
+# Few cases say little: the lanes kernel runs up to 8 cases of one ΔD class per batch, so with 12
+# cases the two ranks each run half-empty batches that cost what the one rank's fuller batches
+# cost (measured: 78% CPU-based at 12 cases, ~96% at 96); and a fixed start-up per rank.
 #   E = T(1 rank) / (2 · T(2 ranks)),  target >= 0.85 (issue 5).
 # T is the median over REPEATS runs (default 3, 1 and 2 ranks alternating so that a burst of load
 # from other processes hits both). Two figures: "engine" = wall_seconds that rank 0 writes in
@@ -17,7 +20,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 esv=$(realpath "${1:-$root/build/release/esv}")
-cases=${CASES:-40}; repeats=${REPEATS:-3}
+cases=${CASES:-200}; repeats=${REPEATS:-3}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
 "$esv" run --help | grep -q "MPI: enabled" || { echo "esv was built without MPI"; exit 2; }
@@ -63,8 +66,10 @@ for r in range(1, repeats + 1):
     a, b = (json.load(open(f"{tmp}/np{np}_{r}/summary.json")) for np in (1, 2))
     assert a["complete"] and b["complete"] and a["statistics"] == b["statistics"], "results differ"
 import glob
+def rank_cpus(np, r):
+    return [sum(map(float, open(f).read().split())) for f in sorted(glob.glob(f"{tmp}/np{np}_{r}.cpu.*"))]
 def cpu(np, r):  # busiest rank's CPU seconds
-    return max(sum(map(float, open(f).read().split())) for f in glob.glob(f"{tmp}/np{np}_{r}.cpu.*"))
+    return max(rank_cpus(np, r))
 fig = {}
 for name, col in (("engine", 1), ("launch", 2), ("cpu", None)):
     if col is None:
@@ -75,6 +80,12 @@ for name, col in (("engine", 1), ("launch", 2), ("cpu", None)):
     fig[name] = {"t1_seconds": t1, "t2_seconds": t2, "efficiency": t1 / (2 * t2)}
     print(f"{name:6s}: T1 = {t1:.2f} s, T2 = {t2:.2f} s, efficiency E = T1/(2 T2) = {t1 / (2 * t2):.1%}")
 print("statistics of the 1-rank and 2-rank runs: identical")
+# Balance of the 2-rank runs: each rank's CPU seconds, and busiest / mean (1 = perfect).
+per_rank = [rank_cpus(2, r) for r in range(1, repeats + 1)]
+imbalance = statistics.median(max(c) / statistics.mean(c) for c in per_rank)
+print(f"2-rank CPU seconds per rank: {per_rank}; busiest / mean = {imbalance:.3f} (median)")
+fig["cpu_per_rank_seconds"] = per_rank
+fig["imbalance"] = imbalance
 if out:
     json.dump({"cases": cases, "repeats": repeats, "isolate": os.environ.get("ISOLATE", "0") == "1", **fig}, open(out, "w"), indent=2)
 PY

@@ -94,4 +94,36 @@ set -e
 /usr/bin/python3 "$gen" --gbench "$tmp/bench.json" --throughput "$tmp/tp.txt" --baseline "$tmp/base.json" \
   --threshold 0.3 --out "$tmp/R4.md" > /dev/null
 grep -q "SLOWER" "$tmp/R4.md" && fail "threshold 0.3 still flags"
+# Peer rows from compare.py --esv-runs: per peer run, esv's kernel per case at matched accuracy;
+# the target row takes the smallest ratio (C: 40x and 60x -> 40x, met; R: 900x, not met), and an
+# unmatched C run (no esv step as accurate) makes the C figure 0.
+/usr/bin/python3 - "$tmp/peer.json" "$tmp/peer_unmatched.json" <<'PY'
+import json, sys
+def m(peer, rtol, err, t, ratio):
+    return {"time": "cpu", "peer": peer, "rtol": rtol, "atol": rtol, "horizon": 200.0,
+            "peer_err": err, "peer_time_s": t, "peer_steps": 1,
+            "esv": {"steps_per_period": 24, "dt": 0.005, "err": err / 2,
+                    "batched_s_per_case": t / ratio, "scalar_s_per_case": 6 * t / ratio,
+                    "ratio_batched": ratio, "ratio_scalar": ratio / 6}}
+runs = [{"horizon": 200.0, "steps_per_period": 24, "dt": 0.005, "steps": 40000, "max_err": 1e-10,
+         "isa": "avx512", "excluded": "start-up", "batched_cpu_s": 4e-4, "scalar_cpu_s": 2.4e-3,
+         "batched_ns_per_step_cpu": 10.0, "scalar_ns_per_step_cpu": 60.0}]
+d = {"runs": [], "esv_runs": runs, "matched_esv": [m("deSolve-C-adams", "1e-12", 3e-10, 0.045, 40.0),
+     m("deSolve-C-lsoda", "1e-12", 2.5e-10, 0.06, 60.0), m("deSolve-R-lsoda", "1e-12", 2.8e-10, 3.0, 900.0)]}
+json.dump(d, open(sys.argv[1], "w"))
+d["matched_esv"].append(dict(m("deSolve-C-lsoda", "1e-14", 4e-12, 0.1, 1.0), esv=None))
+json.dump(d, open(sys.argv[2], "w"))
+PY
+/usr/bin/python3 "$gen" --peer "$tmp/peer.json" --out "$tmp/R5.md" > /dev/null
+grep -F "deSolve C / esv (esv kernel per case, matched accuracy" "$tmp/R5.md" | grep -qF "| 40.0 | >= 30x | yes |" \
+  || { cat "$tmp/R5.md"; fail "C target row: smallest matched ratio 40x, met"; }
+grep -F "deSolve R / esv (esv kernel per case" "$tmp/R5.md" | grep -qF "| 900 | >= 1000x | no |" \
+  || fail "R target row: 900x, not met"
+grep -qF "| deSolve-C-adams | 1e-12 | 200 | 3.00e-10 | 0.045 | 24 | 1.50e-10 | 0.00112 | **40x** | 0.00675 | 7x |" "$tmp/R5.md" \
+  || fail "matched peer row"
+grep -qF "| 200 | 24 | 0.005 | 40000 | 1.00e-10 | 0.0004 | 10 | 0.0024 | 60 |" "$tmp/R5.md" || fail "esv step row"
+/usr/bin/python3 "$gen" --peer "$tmp/peer_unmatched.json" --out "$tmp/R6.md" > /dev/null
+grep -F "deSolve C / esv (esv kernel" "$tmp/R6.md" | grep -qF "| 0.0 | >= 30x | no |" \
+  || fail "an unmatched peer run must make the C target unmet"
+grep -qF "no esv step tried is as accurate" "$tmp/R6.md" || fail "unmatched row"
 echo "benchreport_basic: ok"
