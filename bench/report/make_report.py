@@ -173,7 +173,7 @@ def mpi_section(out, mp, note):
         out.append(f"Not measured: {note or 'no bench/mpi_efficiency.sh JSON given'}.\n")
         return
     out.append(f"`bench/mpi_efficiency.sh`: {mp.get('cases')} cases, horizon 1500 s, median of "
-               f"{mp.get('repeats')} repeats, E = T1 / (2 T2).\n")
+               f"{mp.get('repeats')} repeats, one thread per rank{', ranks in their own sessions (ISOLATE=1)' if mp.get('isolate') else ''}, E = T1 / (2 T2).\n")
     out.append("| figure | T1 s | T2 s | E |")
     out.append("|---|---|---|---|")
     what = {"engine": "engine (rank 0's wall_seconds)", "launch": "launch (whole mpirun)",
@@ -183,6 +183,13 @@ def mpi_section(out, mp, note):
             r = mp[k]
             out.append(f"| {what[k]} | {r['t1_seconds']:.2f} | {r['t2_seconds']:.2f} | **{100 * r['efficiency']:.1f}%** |")
     out.append("")
+    if "imbalance" in mp:
+        per = "; ".join(", ".join(f"{c:.2f}" for c in rep) for rep in mp.get("cpu_per_rank_seconds", []))
+        out.append(f"2-rank balance: CPU seconds per rank {per} (busiest / mean = {mp['imbalance']:.3f}). "
+                   "The wall figures on this shared machine measure the scheduler as much as esv "
+                   "(a session's ranks share its CPU share; `ISOLATE=1` gives each rank its own); "
+                   "the CPU figure is what 2 dedicated cores would give while the ranks are "
+                   "compute-bound. Cases are shared in dynamic blocks (docs/cluster.md).\n")
 
 
 def peer_section(out, pr, note):
@@ -265,8 +272,12 @@ def targets_section(out, entries, tp, mp, pr):
     rows.append(("Monte Carlo Ex 3.2, 1500 s, cases/s (best thread count, wall)", cps, f">= {TARGET_CASES_PER_S:g}",
                  cps is not None and cps >= TARGET_CASES_PER_S, ".1f"))
     e = mp["engine"]["efficiency"] if mp else None
-    rows.append(("MPI efficiency at 2 ranks (engine)", e and 100 * e, f">= {100 * TARGET_MPI_E:g}%",
-                 e is not None and e >= TARGET_MPI_E, ".1f"))
+    ncases = f"{mp.get('cases')} cases, " if mp else ""
+    rows.append((f"MPI efficiency at 2 ranks ({ncases}engine wall clock; load-dependent)",
+                 e and 100 * e, f">= {100 * TARGET_MPI_E:g}%", e is not None and e >= TARGET_MPI_E, ".1f"))
+    ec = mp["cpu"]["efficiency"] if mp and "cpu" in mp else None
+    rows.append((f"MPI efficiency at 2 ranks ({ncases}CPU time of the busiest rank)",
+                 ec and 100 * ec, f">= {100 * TARGET_MPI_E:g}%", ec is not None and ec >= TARGET_MPI_E, ".1f"))
     def peer_min(prefix):
         if pr and "matched_esv" in pr:  # esv's batched kernel per case; an unmatched run counts as 0
             xs = [r["esv"]["ratio_batched"] if r["esv"] else 0.0 for r in pr["matched_esv"]
