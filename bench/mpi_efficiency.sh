@@ -86,6 +86,20 @@ imbalance = statistics.median(max(c) / statistics.mean(c) for c in per_rank)
 print(f"2-rank CPU seconds per rank: {per_rank}; busiest / mean = {imbalance:.3f} (median)")
 fig["cpu_per_rank_seconds"] = per_rank
 fig["imbalance"] = imbalance
+# Where the 2-rank runs' wall time goes, from rank 0's summary.json (esv with phase timing):
+# per rank the median over repeats of prepare (start to plan), compute (its blocks) and idle
+# (waiting for the slowest rank), and the blocks and cases it ran.
+runs = [json.load(open(f"{tmp}/np2_{r}/summary.json"))["run"] for r in range(1, repeats + 1)]
+if all("phases" in x for x in runs):
+    ph = []
+    for k in range(len(runs[0]["phases"])):
+        m = lambda key: statistics.median(x["phases"][k][key] for x in runs)
+        ph.append({key: m(key) for key in ("prepare_seconds", "compute_seconds", "idle_seconds",
+                                           "blocks", "cases")})
+        print(f"rank {k}: prepare {ph[-1]['prepare_seconds']:.3f} s, compute "
+              f"{ph[-1]['compute_seconds']:.2f} s, idle {ph[-1]['idle_seconds']:.3f} s, "
+              f"{ph[-1]['blocks']:g} blocks, {ph[-1]['cases']:g} cases (medians)")
+    fig["phases_2_ranks"] = ph
 if out:
     json.dump({"cases": cases, "repeats": repeats, "isolate": os.environ.get("ISOLATE", "0") == "1", **fig}, open(out, "w"), indent=2)
 PY

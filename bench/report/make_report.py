@@ -190,6 +190,14 @@ def mpi_section(out, mp, note):
                    "(a session's ranks share its CPU share; `ISOLATE=1` gives each rank its own); "
                    "the CPU figure is what 2 dedicated cores would give while the ranks are "
                    "compute-bound. Cases are shared in dynamic blocks (docs/cluster.md).\n")
+    if mp.get("phases_2_ranks"):
+        out.append("Where the 2-rank run's time goes (rank 0's summary.json `run.phases`, medians):\n")
+        out.append("| rank | prepare s | compute s | idle s (waiting for the slowest) | blocks | cases |")
+        out.append("|---|---|---|---|---|---|")
+        for k, r in enumerate(mp["phases_2_ranks"]):
+            out.append(f"| {k} | {r['prepare_seconds']:.3f} | {r['compute_seconds']:.2f} "
+                       f"| {r['idle_seconds']:.3f} | {r['blocks']:g} | {r['cases']:g} |")
+        out.append("")
 
 
 def peer_section(out, pr, note):

@@ -167,6 +167,22 @@ class BlockCounter {
   MPI_Win win_ = MPI_WIN_NULL;
 };
 
+// Per rank: seconds from t0 to the plan, computing its blocks, idle until the slowest rank was
+// done, and how many blocks and cases it ran (the merge is after, outside wall_seconds too).
+nlohmann::json rank_phases(const std::vector<double>& p, int ranks) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int r = 0; r < ranks; ++r) {
+    const double* q = p.data() + 5 * static_cast<std::size_t>(r);
+    out.push_back({{"rank", r},
+                   {"prepare_seconds", q[0]},
+                   {"compute_seconds", q[1] - q[0]},
+                   {"idle_seconds", q[2] - q[1]},
+                   {"blocks", static_cast<long long>(q[3])},
+                   {"cases", static_cast<long long>(q[4])}});
+  }
+  return out;
+}
+
 }  // namespace
 
 bool started_by_mpi_launcher() {
@@ -216,11 +232,19 @@ int run_distributed(const RunCommandOptions& opt) {
 
     long long evaluated = 0;
     int interrupted = 0;
+    // Where each rank's time goes (seconds since t0): prepared = cases planned, computed = its
+    // last block done, synced = every rank done. Reported in summary.json "run" (phases).
+    const auto since_t0 = [&t0] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    double phase[5] = {since_t0(), 0.0, 0.0, 0.0, 0.0};  // prepared, computed, synced, blocks, cases
     {
       BlockCounter counter(mpi);
       agreed(mpi, [&] {
         for (long long b = counter.next(); b < static_cast<long long>(blocks.size());
              b = counter.next()) {
+          phase[3] += 1;
+          phase[4] += static_cast<double>(case_count(blocks[static_cast<std::size_t>(b)]));
           for (const CaseRange& r : blocks[static_cast<std::size_t>(b)]) {
             // The same kernel choice as a single-process run, so the merged results match it.
             const RunReport rep = run_prepared(p, r, part);
@@ -229,8 +253,12 @@ int run_distributed(const RunCommandOptions& opt) {
           }
           if (interrupted) break;
         }
+        phase[1] = since_t0();
       });
     }
+    phase[2] = since_t0();
+    std::vector<double> phases(mpi.root() ? 5 * static_cast<std::size_t>(mpi.size()) : 0);
+    MPI_Gather(phase, 5, MPI_DOUBLE, phases.data(), 5, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     long long evaluated_all = 0;
     int interrupted_any = 0;
     MPI_Allreduce(&evaluated, &evaluated_all, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
@@ -247,7 +275,8 @@ int run_distributed(const RunCommandOptions& opt) {
                                   {"ranks", mpi.size()},
                                   {"threads", part.threads},
                                   {"wall_seconds", wall},
-                                  {"cases_per_second", wall > 0 ? evaluated_all / wall : 0.0}};
+                                  {"cases_per_second", wall > 0 ? evaluated_all / wall : 0.0},
+                                  {"phases", rank_phases(phases, mpi.size())}};
       const nlohmann::json summary = merge_parts(p.spec, dir, p.range, run, p.options.summary);
       status = report_run(p.spec.name, p.range, summary, evaluated_all, resumed, wall,
                           interrupted_any != 0, dir);
