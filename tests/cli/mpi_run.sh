@@ -104,6 +104,10 @@ parts = [{int(r["id"]) for r in csv.DictReader(open(f"{b}/rank-{k}/cases.csv"))}
 assert blocks[0] <= parts[0] and blocks[1] <= parts[1], "rank k must start with block k"
 assert parts[0] | parts[1] == set(range(40)) and not parts[0] & parts[1], parts
 assert all(blk <= p or not blk & p for blk in blocks for p in parts), "a block was split"
+ph = sb["run"]["phases"]  # where each rank's time went: its blocks and cases add up
+assert [p["rank"] for p in ph] == [0, 1], ph
+assert sum(p["blocks"] for p in ph) == 3 and [p["cases"] for p in ph] == [len(x) for x in parts], ph
+assert all(p["compute_seconds"] > 0 and p["idle_seconds"] >= 0 for p in ph), ph
 PY
 
 # 4. Errors end every rank with one message and no hang: existing results without --resume, and
