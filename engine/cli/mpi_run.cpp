@@ -19,9 +19,9 @@
 #include "dist/rank_share.h"
 #include "dist/result_parts.h"
 #include "dist/work_blocks.h"
-#include "sim/batched_lanes.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
+#include "sim/batched_lanes.h"
 
 namespace esv::cli {
 
@@ -132,8 +132,8 @@ int default_threads() {
 class BlockCounter {
  public:
   explicit BlockCounter(const MpiSession& mpi) : rank_(mpi.rank()), ranks_(mpi.size()) {
-    MPI_Win_allocate(mpi.root() ? static_cast<MPI_Aint>(sizeof(long long)) : 0,
-                     sizeof(long long), MPI_INFO_NULL, MPI_COMM_WORLD, &base_, &win_);
+    MPI_Win_allocate(mpi.root() ? static_cast<MPI_Aint>(sizeof(long long)) : 0, sizeof(long long),
+                     MPI_INFO_NULL, MPI_COMM_WORLD, &base_, &win_);
     if (mpi.root()) {
       MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win_);
       *base_ = ranks_;  // blocks 0..ranks-1 are taken by their rank without asking
@@ -225,8 +225,8 @@ int run_distributed(const RunCommandOptions& opt) {
       resumed = (p.range.end - p.range.begin) - case_count(missing);
       // The runner's chunk: 2 batches of lanes (run_setup.cpp), so blocks fill batches as a
       // single-process run does.
-      const std::int64_t size = work_block_size(case_count(missing), mpi.size(), part.threads,
-                                                2 * batch::kLanes);
+      const std::int64_t size =
+          work_block_size(case_count(missing), mpi.size(), part.threads, 2 * batch::kLanes);
       blocks = work_blocks(missing, size);
     });
 
@@ -237,7 +237,8 @@ int run_distributed(const RunCommandOptions& opt) {
     const auto since_t0 = [&t0] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
-    double phase[5] = {since_t0(), 0.0, 0.0, 0.0, 0.0};  // prepared, computed, synced, blocks, cases
+    // prepared, computed, synced, blocks, cases
+    double phase[5] = {since_t0(), 0.0, 0.0, 0.0, 0.0};
     {
       BlockCounter counter(mpi);
       agreed(mpi, [&] {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -36,9 +36,9 @@ struct SimulateOptions {
   std::optional<double> epsilon;
   std::optional<std::int64_t> stride;
   std::optional<std::int64_t> steps_per_period;
-  std::optional<double> grid;           // rows at D_M + m·grid only
-  std::string kernel = "scalar";        // which path writes the trajectory: scalar | batched
-  std::optional<int> time_kernel;       // lane copies for the kernel timing
+  std::optional<double> grid;      // rows at D_M + m·grid only
+  std::string kernel = "scalar";   // which path writes the trajectory: scalar | batched
+  std::optional<int> time_kernel;  // lane copies for the kernel timing
   int time_repeats = 5;
   std::string replay;  // counterexample JSON of `esv run`
   bool audit = false;
@@ -101,9 +101,9 @@ std::string campaign_path(const SimulateOptions& o) {
   if (std::filesystem::exists(copy)) return copy.string();
   const std::string recorded = read_counterexample(o.replay).source_file;
   if (!recorded.empty() && std::filesystem::exists(recorded)) return recorded;
-  throw InputError(o.replay, "source_file",
-                   "cannot find the campaign file: give it as FILE (" + copy.string() +
-                       " does not exist)");
+  throw InputError(
+      o.replay, "source_file",
+      "cannot find the campaign file: give it as FILE (" + copy.string() + " does not exist)");
 }
 
 int run_simulate(const SimulateOptions& opts) {
@@ -153,9 +153,9 @@ int run_simulate(const SimulateOptions& opts) {
     const double steps = *o.grid / loop.dt;
     if (!(*o.grid > 0) || !std::isfinite(steps) || std::round(steps) < 1 ||
         std::abs(std::round(steps) - steps) > 1e-9 * steps)
-      throw InputError("<command line>", "--grid",
-                       fmt::format("{:g} s is not a whole number of steps (dt = {:g} s)", *o.grid,
-                                   loop.dt));
+      throw InputError(
+          "<command line>", "--grid",
+          fmt::format("{:g} s is not a whole number of steps (dt = {:g} s)", *o.grid, loop.dt));
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
   bool replay_failed = false;
@@ -163,10 +163,11 @@ int run_simulate(const SimulateOptions& opts) {
     // Judge the replayed case exactly as `esv run` did (same checks, bound_scale, audit).
     const CampaignContext ctx = prepare_campaign(spec);
     const CaseResult r = evaluate_case(ctx, nominal);
-    fmt::print("replay of case {} (seed {}): status {} (recorded {}), worst envelope ratio {:.12g} "
-               "(recorded {:.12g}) at t = {:g} on coordinate {}\n",
-               cx->id, cx->seed, to_string(r.status), to_string(cx->status), r.worst_ratio,
-               cx->worst_ratio, r.worst_time, r.worst_coordinate + 1);
+    fmt::print(
+        "replay of case {} (seed {}): status {} (recorded {}), worst envelope ratio {:.12g} "
+        "(recorded {:.12g}) at t = {:g} on coordinate {}\n",
+        cx->id, cx->seed, to_string(r.status), to_string(cx->status), r.worst_ratio,
+        cx->worst_ratio, r.worst_time, r.worst_coordinate + 1);
     replay_failed = r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged;
   }
   EnvelopeRatio env;

@@ -84,21 +84,22 @@ nlohmann::json time_kernels(const LoopSpec& loop, const Case& c, const KernelTim
     t.status = to_string(r.status);
   });
   const bool lanes = loop.n <= kMaxBatchedDimension && !detail::needs_scalar_path(loop, c);
-  return {{"batched",
-           {{"kernel", lanes ? "simulate_batched (SIMD lanes)" : "simulate_batched (scalar fallback)"},
-            {"isa", lanes ? (resolve(BatchIsa::Auto) == BatchIsa::Avx512 ? "avx512" : "portable")
-                          : "scalar"},
-            {"lanes", batch::kLanes},
-            {"timing", figures(batched, o.copies)}}},
-          {"scalar", {{"kernel", "simulate (scalar)"}, {"timing", figures(scalar, 1)}}},
-          {"repeats", o.repeats},
-          {"statistic", "median over repeats after one untimed warm-up call"},
-          {"clock", "wall: steady_clock; cpu: CLOCK_THREAD_CPUTIME_ID"},
-          {"excluded",
-           "process start-up, campaign parsing, the guarantee computation, writing the "
-           "trajectory (the kernels run bare: no observer, no output)"},
-          {"dt", loop.dt},
-          {"horizon", loop.horizon}};
+  return {
+      {"batched",
+       {{"kernel", lanes ? "simulate_batched (SIMD lanes)" : "simulate_batched (scalar fallback)"},
+        {"isa",
+         lanes ? (resolve(BatchIsa::Auto) == BatchIsa::Avx512 ? "avx512" : "portable") : "scalar"},
+        {"lanes", batch::kLanes},
+        {"timing", figures(batched, o.copies)}}},
+      {"scalar", {{"kernel", "simulate (scalar)"}, {"timing", figures(scalar, 1)}}},
+      {"repeats", o.repeats},
+      {"statistic", "median over repeats after one untimed warm-up call"},
+      {"clock", "wall: steady_clock; cpu: CLOCK_THREAD_CPUTIME_ID"},
+      {"excluded",
+       "process start-up, campaign parsing, the guarantee computation, writing the "
+       "trajectory (the kernels run bare: no observer, no output)"},
+      {"dt", loop.dt},
+      {"horizon", loop.horizon}};
 }
 
 }  // namespace esv::cli

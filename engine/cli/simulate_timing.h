@@ -11,8 +11,8 @@
 namespace esv::cli {
 
 struct KernelTimingOptions {
-  int copies = 8;    // lane copies of the case in one simulate_batched() call (8 = one full batch)
-  int repeats = 5;   // timed calls of each kernel; the median is reported
+  int copies = 8;   // lane copies of the case in one simulate_batched() call (8 = one full batch)
+  int repeats = 5;  // timed calls of each kernel; the median is reported
 };
 
 // Runs simulate_batched(loop, `copies` copies of c) and the scalar simulate(loop, c), both bare

@@ -11,8 +11,8 @@ std::int64_t work_block_size(std::int64_t total, int ranks, int threads, int chu
     throw std::invalid_argument("work_block_size: ranks, threads, chunk, blocks must be >= 1");
   if (total <= 0) return 1;
   const std::int64_t grain = static_cast<std::int64_t>(chunk) * threads;  // one chunk per thread
-  const std::int64_t wanted = (total + std::int64_t{ranks} * blocks_per_rank - 1) /
-                              (std::int64_t{ranks} * blocks_per_rank);
+  const std::int64_t wanted =
+      (total + std::int64_t{ranks} * blocks_per_rank - 1) / (std::int64_t{ranks} * blocks_per_rank);
   const std::int64_t rounded = (wanted + grain - 1) / grain * grain;
   const std::int64_t even_share = total / ranks;  // rounded down: at least `ranks` blocks
   return std::max<std::int64_t>(1, std::min(rounded, even_share));
