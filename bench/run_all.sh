@@ -86,7 +86,11 @@ elif ! "$esv" run --help 2>/dev/null | grep -q "MPI: enabled"; then note "mpi: e
 else
   echo "== bench/mpi_efficiency.sh"
   if [ $quick = 1 ]; then export CASES=96 REPEATS=1; else export CASES=200 REPEATS=3; fi
-  if JSON_OUT="$raw/mpi.json" bash "$root/bench/mpi_efficiency.sh" "$esv" 2>&1 | tee "$raw/mpi.txt"; then
+  # ISOLATE=1: each rank (and the 1-rank run) in its own session, so that on this shared machine
+  # a rank gets a core's share as it would on a cluster node (sched_autogroup gives one session
+  # one share however many ranks it runs: without it, 2 ranks get the CPU of 1). MPI_ISOLATE=0
+  # measures the plain mpirun instead.
+  if ISOLATE="${MPI_ISOLATE:-1}" JSON_OUT="$raw/mpi.json" bash "$root/bench/mpi_efficiency.sh" "$esv" 2>&1 | tee "$raw/mpi.txt"; then
     report_args+=(--mpi "$raw/mpi.json")
   else note "mpi: bench/mpi_efficiency.sh failed (see results/bench/raw/mpi.txt)$(why "$raw/mpi.txt")"; fi
   unset CASES REPEATS
