@@ -8,33 +8,43 @@
 
 namespace esv {
 
+// The reduction and polynomial of sincos_turns for T = double or a SIMD vector of doubles
+// (batch::Lanes, sim/batched_lanes.h, which adds its own branch-free quadrant selection): one
+// definition of the fdlibm coefficients, so the lane and scalar paths compute the same values.
+// sx, cx: sin and cos of x = 2π (r - q/4), |x| <= π/4, r = u - round(u); qd: the quadrant q
+// (as a double, in [-2, 2]). Always inlined: a vector value must not cross a call between code
+// built for different instruction sets.
+template <class T>
+[[gnu::always_inline]] inline void sincos_turns_kernel(T u, T& sx, T& cx, T& qd) {
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+  const T whole = (u + kMagic) - kMagic;         // round(u)
+  const T r = u - whole;                         // [-1/2, 1/2], exact
+  qd = (4.0 * r + kMagic) - kMagic;
+  const T x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
+  const T z = x * x;
+  // fdlibm __kernel_sin / __kernel_cos coefficients.
+  const T ps = -1.66666666666666324348e-01 +
+               z * (8.33333333332248946124e-03 +
+                    z * (-1.98412698298579493134e-04 +
+                         z * (2.75573137070700676789e-06 +
+                              z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
+  const T pc = 4.16666666666666019037e-02 +
+               z * (-1.38888888888741095749e-03 +
+                    z * (2.48015872894767294178e-05 +
+                         z * (-2.75573143513906633035e-07 +
+                              z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
+  sx = x + x * z * ps;
+  cx = 1.0 - 0.5 * z + z * z * pc;
+}
+
 // sin(2π u) and cos(2π u). Exact reduction to |r| <= 1/8 turn (r = u - round(u) and
 // r - q/4 are exact in floating point), then the fdlibm kernels on [-π/4, π/4], which are
 // accurate to about one ulp; the absolute error is below 2e-16 for |u| < 2^51.
 // Rounding uses u + 1.5·2^52 - 1.5·2^52 (exact IEEE arithmetic, |u| < 2^51; never build this
 // with -ffast-math, which would fold it away).
 inline void sincos_turns(double u, double& s, double& c) {
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
-  const double whole = (u + kMagic) - kMagic;    // round(u)
-  const double r = u - whole;                    // [-1/2, 1/2], exact
-  const double qd = (4.0 * r + kMagic) - kMagic;
-  const double x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
-  const double z = x * x;
-  // fdlibm __kernel_sin / __kernel_cos coefficients.
-  const double ps =
-      -1.66666666666666324348e-01 +
-      z * (8.33333333332248946124e-03 +
-           z * (-1.98412698298579493134e-04 +
-                z * (2.75573137070700676789e-06 +
-                     z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
-  const double pc =
-      4.16666666666666019037e-02 +
-      z * (-1.38888888888741095749e-03 +
-           z * (2.48015872894767294178e-05 +
-                z * (-2.75573143513906633035e-07 +
-                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
-  const double sx = x + x * z * ps;
-  const double cx = 1.0 - 0.5 * z + z * z * pc;
+  double sx, cx, qd;
+  sincos_turns_kernel(u, sx, cx, qd);
   // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx). Selected without a branch
   // (the quadrant is effectively random from call to call; a mispredicted branch costs more than
   // the polynomial).

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/dither.h"
+
 // A 64-byte vector returned by value makes GCC warn (-Wpsabi) that the ABI differs without
 // AVX-512; no such value crosses a non-inlined call (see above). The warning is reported where
 // templates are instantiated, at the end of the including file, so it cannot be pushed/popped
@@ -53,28 +55,10 @@ ESV_LANES_INLINE std::uint32_t bits(LaneInts mask) {
 }
 
 // sin(2π u), cos(2π u) per lane: the same reduction and fdlibm kernels as sincos_turns
-// (core/dither.h), so each lane agrees with the scalar path to about one ulp.
+// (core/dither.h, sincos_turns_kernel), so each lane agrees with the scalar path to about one ulp.
 ESV_LANES_INLINE void sincos_turns(Lanes u, Lanes& s, Lanes& c) {
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: adding and removing it rounds
-  const Lanes whole = (u + kMagic) - kMagic;     // round(u)
-  const Lanes r = u - whole;                     // [-1/2, 1/2], exact
-  const Lanes qd = (4.0 * r + kMagic) - kMagic;
-  const Lanes x = (r - 0.25 * qd) * 6.283185307179586476925;  // |x| <= π/4
-  const Lanes z = x * x;
-  const Lanes ps =
-      -1.66666666666666324348e-01 +
-      z * (8.33333333332248946124e-03 +
-           z * (-1.98412698298579493134e-04 +
-                z * (2.75573137070700676789e-06 +
-                     z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10))));
-  const Lanes pc =
-      4.16666666666666019037e-02 +
-      z * (-1.38888888888741095749e-03 +
-           z * (2.48015872894767294178e-05 +
-                z * (-2.75573143513906633035e-07 +
-                     z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11))));
-  const Lanes sx = x + x * z * ps;
-  const Lanes cx = 1.0 - 0.5 * z + z * z * pc;
+  Lanes sx, cx, qd;
+  sincos_turns_kernel(u, sx, cx, qd);
   // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx).
   const LaneInts q = truncate_to_int(qd) & 3;
   const LaneInts odd = (q & 1) != 0;
