@@ -163,6 +163,72 @@ TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles", 
   for (const auto isa : isas()) worst_lane(loop, cases, isa);
 }
 
+// Square and switching ΔD lanes, each with its own jump times: ν, φ, amplitude per lane
+// (lane_cases) and, for switching, seed, dwell range and level mode.
+std::vector<esv::Case> jump_cases(const esv::CampaignSpec& spec, int count) {
+  auto cases = lane_cases(spec, count);
+  for (int c = 0; c < count; ++c) {
+    esv::DelayProfileSpec& d = cases[static_cast<std::size_t>(c)].delay;
+    d.nu = 3.0 + 1.7 * c;  // square: a jump every π/ν ≈ 0.2 .. 1 s
+    if (c % 2) {
+      d.kind = esv::DelayProfileKind::Switching;
+      d.min_dwell = c % 3 ? 0.0 : 0.2;  // 0: one step, the shortest dwell allowed
+      d.max_dwell = 0.3 + 0.1 * c;
+      d.seed = 11u + static_cast<unsigned>(c);
+      d.levels = c % 4 == 1 ? esv::SwitchingLevels::Extremes : esv::SwitchingLevels::Interval;
+    } else {
+      d.kind = esv::DelayProfileKind::Square;
+    }
+  }
+  return cases;
+}
+
+TEST_CASE("batched continuous loop: square and switching ΔD on the lanes match simulate()",
+          "[sim][batched]") {
+  esv::CampaignSpec large = esv::test::example_3_2(25.0);
+  large.plant.mu = 0.02;  // larger jumps of ΔD, the full lagged sincos, and ρ/dt > 2
+  for (const auto& spec : {esv::test::example_3_2(25.0), esv::test::example_3_3(25.0), large}) {
+    INFO(spec.source_file << " mu " << spec.plant.mu);
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    auto cases = jump_cases(spec, 11);  // a full batch and a partial one
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
+    // Square only, and with none/constant lanes in the batch (held values, no jumps).
+    for (auto& c : cases) c.delay.kind = esv::DelayProfileKind::Square;
+    cases[3].delay.kind = esv::DelayProfileKind::None;
+    cases[4].delay.kind = esv::DelayProfileKind::Constant;
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
+  }
+}
+
+// The cuts at the jumps are what keeps the scheme's order: with them the error at dt against a
+// fine run falls by well over the factor 2 of a first-order scheme when dt halves (Simpson
+// across a jump of dθ̂/dt is first order, and the jumps dominate the error then).
+TEST_CASE("batched continuous loop: jump cuts keep the order on a square ΔD", "[sim][batched]") {
+  esv::CampaignSpec spec = esv::test::example_3_2(12.0);
+  spec.plant.mu = 0.02;
+  spec.algorithm.gains = Eigen::Vector2d(-0.03, -0.03);  // a larger dθ̂/dt, and its jumps
+  auto cases = jump_cases(spec, 2);
+  cases[1].delay.kind = esv::DelayProfileKind::Square;
+  cases[1].delay.phi = 0.4;
+  auto final_theta = [&](double dt) {
+    spec.simulation.dt = dt;
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    std::vector<Recorder> rec(cases.size());
+    esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec));
+    std::vector<double> out;
+    for (const auto& r : rec) out.insert(out.end(), r.theta_hat.end() - 2, r.theta_hat.end());
+    return out;
+  };
+  const double dt = 0.25 / 16;
+  const auto coarse = final_theta(dt), half = final_theta(dt / 2), fine = final_theta(dt / 16);
+  for (std::size_t i = 0; i < coarse.size(); ++i) {
+    const double e1 = std::abs(coarse[i] - fine[i]), e2 = std::abs(half[i] - fine[i]);
+    INFO("component " << i << ": error " << e1 << " at dt, " << e2 << " at dt/2");
+    CHECK(e1 > 0.0);
+    CHECK(e2 * 6.0 < e1);
+  }
+}
+
 TEST_CASE("batched sampled loop matches simulate(): Example 4.2", "[sim][batched]") {
   esv::CampaignSpec spec = esv::test::example_4_2(200.0);
   spec.plant.input_delays = Eigen::Vector2d(2.0, 2.4);  // distinct lags and update offsets

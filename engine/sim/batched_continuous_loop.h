@@ -13,15 +13,19 @@
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
 //   scalar rotations by ω_1 dt/2 per half step, re-anchored exactly every kReanchor half steps;
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
-//   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); other profile
-//   kinds (square, switching) are evaluated per lane by DelayProfile, as in the scalar loop;
+//   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); the piecewise
+//   constant kinds (square, switching) hold each lane's DelayProfile value until its next jump
+//   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps; a batch that
+//   mixes sine lanes with square or switching ones evaluates DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
 //   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step.
-// The scheme is the scalar loop's, kinks included: a step that contains a lane's first-generation
-// breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) is split there for that lane, with the
-// same bisection and the same composite Simpson on full sines (a handful of steps per run, done
-// lane by lane in scalar code). Simpson across the kink instead differs by ~1e-12 of θ̂.
+// The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
+// first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
+// square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
+// the same bisection, the same cuts and the same composite Simpson on full sines as
+// ContinuousLoop::split_step (done lane by lane in scalar code; the other lanes take the plain
+// step). Simpson across a kink instead differs by ~1e-12 of θ̂; across a jump it is first order.
 #pragma once
 
 #include <algorithm>
@@ -53,13 +57,20 @@ namespace esv {
   return t0 + rounded_product(x, dt);
 }
 
+// Largest |ω_1 ΔD| of the Taylor lag rotation (lagged_dither); the kernel takes it for a batch
+// whose every lane has 2π ρ_l / ε within it (same expression: batched_kernel_class relies on it).
+inline constexpr double kBatchedSmallLag = 0.1;
+inline bool batched_small_lag(double rho, double inv_eps) {
+  constexpr double kTwoPi = 6.283185307179586476925;
+  return kTwoPi * rho * inv_eps <= kBatchedSmallLag;
+}
+
 template <int N>
 class BatchedContinuousLoop {
   using Lanes = batch::Lanes;
   using LaneInts = batch::LaneInts;
   static constexpr int W = batch::kLanes;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
-  static constexpr double kSmallLag = 0.1;       // largest |ω_1 ΔD| of the Taylor rotation
 
  public:
   // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
@@ -92,7 +103,8 @@ class BatchedContinuousLoop {
         for (int j = 0; j < N; ++j) H_[i][j][l] = 0.5 * (c.H(i, j) + c.H(j, i));
         H_half_[i][l] = 0.5 * c.H(i, i);
       }
-      const DelayProfile profile(c.delay, loop.rho, loop.dt, loop.file);
+      const DelayProfile profile(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt,
+                                 loop.file);
       rho_max_ = std::max(rho_max_, profile.bound());
       out_profile_[l] = profile;
       for (int j = 0; j < N; ++j) profile_[j][l] = profile;
@@ -112,9 +124,16 @@ class BatchedContinuousLoop {
           break;
         default:
           sine_like_ = false;
+          has_jumps_ = true;
       }
+      any_sine_ = any_sine_ || c.delay.kind == DelayProfileKind::Sine;
     }
-    small_lag_ = kTwoPi * rho_max_ * inv_eps_ <= kSmallLag;
+    piecewise_ = !sine_like_ && !any_sine_;
+    for (int j = 0; j < N; ++j) {
+      piece_end_min_[j] = -std::numeric_limits<double>::infinity();
+      for (int l = 0; l < W; ++l) piece_end_[j][l] = -std::numeric_limits<double>::infinity();
+    }
+    small_lag_ = batched_small_lag(rho_max_, inv_eps_);
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
@@ -157,6 +176,7 @@ class BatchedContinuousLoop {
     for (int i = 0; i < N; ++i) node_value_[i] = theta[i], node_slope_[i] = f0[i];
     if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
     find_breakpoints(k_end);
+    first_jumps();
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
@@ -164,9 +184,9 @@ class BatchedContinuousLoop {
       rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm);
       const double t1 = grid_time(origin_, xk + 1.0, dt_);
       rhs(t1, xk + 1.0, 2 * k + 2, f1);
-      const bool split = k == next_split_k_;
+      const bool split = k == next_split_k_ || next_jump_ < t1;
       if (split) [[unlikely]]
-        split_lanes(k, f0, f1, theta);  // the lanes with a breakpoint in this step
+        split_lanes(k, t1, f0, f1, theta);  // the lanes with a breakpoint or jump in this step
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       if (split) [[unlikely]]
         for (int l = 0; l < W; ++l)
@@ -257,7 +277,7 @@ class BatchedContinuousLoop {
   // sin, cos of ω_1 τ + shift at the lagged times τ = τ0 - ΔD (τ0 = t - nominal delay, shared).
   // |ω_1 ΔD| <= 2π ρ/ε = 2π μ is small (ρ = μ ε, eq21a): rotate the shared sincos of ω_1 τ0 by
   // the small angle, whose sin and cos are Taylor polynomials (degree 7 and 8; the first omitted
-  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kSmallLag). Larger ΔD: the full
+  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag). Larger ΔD: the full
   // polynomial sincos on lanes.
   // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path.
   ESV_LANES_INLINE void lagged_dither(double tau0, double s0, double c0, Lanes dD, Lanes& s1,
@@ -302,6 +322,11 @@ class BatchedContinuousLoop {
   // rotation by one half step, re-anchored exactly every kReanchor half steps. Called for
   // h = 0, 1, 2, ... in order, once per channel.
   ESV_LANES_INLINE Lanes channel_delay(int j, std::int64_t h, double t) {
+    if (piecewise_) {
+      if (t >= piece_end_min_[j]) [[unlikely]]
+        next_pieces(j, t);
+      return piece_value_[j];
+    }
     if (!sine_like_) {
       Lanes out;
       for (int l = 0; l < W; ++l) out[l] = profile_[j][l](t);
@@ -406,38 +431,97 @@ class BatchedContinuousLoop {
       }
   }
 
-  // Step k for the lanes with a breakpoint in it: composite Simpson on the smooth pieces (f at the
-  // interior points by the direct right-hand side), as ContinuousLoop::split_step: θ̂ at its end
-  // for the caller to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
-  void split_lanes(std::int64_t k, const Lanes* f_start, const Lanes* f_end, const Lanes* theta) {
-    split_mask_ = 0;
+  // Square and switching ΔD: each channel's value per lane, held until that lane's next jump
+  // (profile time piece_end_); refreshed from DelayProfile when t reaches the earliest of them.
+  // ΔD is constant between jumps, so this is DelayProfile's value at every t, as the scalar loop
+  // gets it by calling DelayProfile at every stage.
+  void next_pieces(int j, double t) {
+    double earliest = std::numeric_limits<double>::infinity();
     for (int l = 0; l < W; ++l) {
-      const bool here = next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k;
-      if (!here) continue;
-      double a = grid_time(origin_, static_cast<double>(k), dt_);
-      const double t_end = grid_time(origin_, static_cast<double>(k + 1), dt_);
-      double fa[N], fb[N], fmid[N], th[N];
-      for (int i = 0; i < N; ++i) fa[i] = f_start[i][l], th[i] = theta[i][l];
-      while (true) {
-        const bool last = !(next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k);
-        const double b = last ? t_end : breaks_[l][next_break_[l]].t;
-        if (last) {
-          for (int i = 0; i < N; ++i) fb[i] = f_end[i][l];
-        } else {
-          rhs_direct(l, b, fb);
-          ++next_break_[l];
-        }
-        rhs_direct(l, 0.5 * (a + b), fmid);
-        const double wp = (b - a) / 6.0;
-        for (int i = 0; i < N; ++i) th[i] += wp * (fa[i] + 4.0 * fmid[i] + fb[i]);
-        if (last) break;
-        a = b;
-        for (int i = 0; i < N; ++i) fa[i] = fb[i];
+      if (t >= piece_end_[j][l]) {
+        piece_value_[j][l] = profile_[j][l](t);
+        piece_end_[j][l] = profile_[j][l].next_jump_after(t);
       }
+      earliest = std::min(earliest, piece_end_[j][l]);
+    }
+    piece_end_min_[j] = earliest;
+  }
+
+  // Jumps of a square or switching ΔD, as ContinuousLoop::run tracks them: channel j of lane l
+  // sees its next jump at jump_at_[j][l] + D_j^in (jump_at_: profile time), where dθ̂/dt jumps.
+  void first_jumps() {
+    for (int j = 0; j < N; ++j)
+      for (int l = 0; l < W; ++l)
+        jump_at_[j][l] = has_jumps_ && l < count_
+                             ? out_profile_[l].next_jump_after(origin_ - d_in_[j])
+                             : std::numeric_limits<double>::infinity();
+    update_next_jump();
+  }
+  void update_next_jump() {
+    next_jump_ = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < count_; ++l)
+      if ((live_ >> l) & 1u)
+        for (int j = 0; j < N; ++j) next_jump_ = std::min(next_jump_, jump_at_[j][l] + d_in_[j]);
+  }
+
+  // Step k, ending at t1, for the lanes with a breakpoint or a jump in it: the cuts the scalar
+  // loop collects (ContinuousLoop::run), integrated by split_step; θ̂ at the step's end for the
+  // caller to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
+  static constexpr int kMaxCuts = 4 * N;
+  void split_lanes(std::int64_t k, double t1, const Lanes* f_start, const Lanes* f_end,
+                   const Lanes* theta) {
+    split_mask_ = 0;
+    const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
+    for (int l = 0; l < count_; ++l) {
+      double cuts[kMaxCuts];
+      int n_cuts = 0;
+      while (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) {
+        if (n_cuts < kMaxCuts) cuts[n_cuts++] = breaks_[l][next_break_[l]].t;
+        ++next_break_[l];
+      }
+      for (int j = 0; j < N; ++j)
+        while (jump_at_[j][l] + d_in_[j] < t1) {
+          if (n_cuts < kMaxCuts) cuts[n_cuts++] = jump_at_[j][l] + d_in_[j];
+          jump_at_[j][l] = out_profile_[l].next_jump_after(jump_at_[j][l]);
+        }
+      if (n_cuts == 0 || !((live_ >> l) & 1u)) continue;
+      double fa[N], fb[N], th[N];
+      for (int i = 0; i < N; ++i) fa[i] = f_start[i][l], fb[i] = f_end[i][l], th[i] = theta[i][l];
+      split_step(l, t0, t1, cuts, n_cuts, fa, fb, th);
       for (int i = 0; i < N; ++i) split_theta_[i][l] = th[i];
       split_mask_ |= 1u << l;
     }
     update_next_split();
+    update_next_jump();
+  }
+
+  // ContinuousLoop::split_step for lane l: composite Simpson on the smooth pieces of [a0, b1],
+  // f at the interior points by the direct right-hand side; at each cut c the pieces end at
+  // c ∓ δ (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own limit of a jump.
+  void split_step(int l, double a0, double b1, double* cuts, int n_cuts, const double* f_start,
+                  const double* f_end, double* theta) {
+    const double delta = 1e-9 * dt_;
+    for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
+      for (int q = p; q > 0 && q < kMaxCuts && cuts[q] < cuts[q - 1]; --q)
+        std::swap(cuts[q], cuts[q - 1]);
+    double a = a0, fa[N], fl[N], fr[N], fmid[N];
+    for (int i = 0; i < N; ++i) fa[i] = f_start[i];
+    auto simpson = [&](double lo, double hi, const double* flo, const double* fhi) {
+      rhs_direct(l, 0.5 * (lo + hi), fmid);
+      const double w = (hi - lo) / 6.0;
+      for (int i = 0; i < N; ++i) theta[i] += w * (flo[i] + 4.0 * fmid[i] + fhi[i]);
+    };
+    for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
+      const double cl = cuts[p] - delta, cr = cuts[p] + delta;
+      if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
+      rhs_direct(l, cl, fl);
+      simpson(a, cl, fa, fl);
+      rhs_direct(l, cr, fr);
+      for (int i = 0; i < N; ++i) theta[i] += delta * (fl[i] + fr[i]);  // the gap [cl, cr]
+      a = cr;
+      for (int i = 0; i < N; ++i) fa[i] = fr[i];
+    }
+    simpson(a, b1, fa, f_end);
   }
 
   // dθ̂/dt of lane l at any t, plainly (full sines, no rotations): ContinuousLoop::rhs_direct.
@@ -536,6 +620,9 @@ class BatchedContinuousLoop {
   // Per lane.
   Lanes Q_star_, theta_star_[N], theta_hat0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
+  bool has_jumps_ = false;  // some lane has a square or switching ΔD
+  bool any_sine_ = false;   // some lane has a sine ΔD
+  bool piecewise_ = false;  // square/switching/constant/none lanes only: ΔD held between jumps
   Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
@@ -552,6 +639,12 @@ class BatchedContinuousLoop {
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
   Lanes split_theta_[N];            // their θ̂ at its end
+  // Square and switching ΔD (see next_pieces, first_jumps).
+  Lanes piece_value_[N] = {};
+  double piece_end_[N][W];
+  double piece_end_min_[N];
+  double jump_at_[N][W];
+  double next_jump_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace esv

@@ -41,6 +41,22 @@ inline BatchIsa resolve(BatchIsa isa) {
   return isa;
 }
 
+// The batched continuous kernel picks two code paths per batch, not per lane: the rotated sine
+// ΔD only when every lane's profile is none, constant or sine (square and switching lanes hold
+// their value between jumps instead), and the Taylor lag rotation only when every lane's
+// 2π ρ_l / ε <= kBatchedSmallLag (batched_continuous_loop.h). The paths agree to rounding, not
+// bitwise, so a case's bits depend on its batch mates unless every batch holds cases of one
+// class: the class is the pair of paths the case takes in a batch of its own.
+inline constexpr int kBatchedKernelClasses = 4;
+inline int batched_kernel_class(const LoopSpec& loop, const Case& c) {
+  if (loop.kind == LoopKind::SampledSquare) return 0;
+  const bool sine_like = c.delay.kind == DelayProfileKind::None ||
+                         c.delay.kind == DelayProfileKind::Constant ||
+                         c.delay.kind == DelayProfileKind::Sine;
+  const double rho = std::max(0.0, DelayProfile(c.delay, loop.rho, loop.dt, loop.file).bound());
+  return (sine_like ? 1 : 0) + (batched_small_lag(rho, 1.0 / loop.epsilon) ? 2 : 0);
+}
+
 namespace detail {
 
 template <class Loop, class... Obs>
@@ -100,52 +116,6 @@ inline void validate_all(const LoopSpec& loop, std::span<const Case> cases) {
   for (const Case& c : cases) validate(loop, c);
 }
 
-// ΔD profiles with jumps (square, switching): the scalar loop cuts its steps at every jump (else
-// Simpson across it is first order); the lanes do not, so such cases take the scalar path. They
-// gain little from lanes anyway: their profile is evaluated per lane by the scalar DelayProfile.
-inline bool needs_scalar_path(const LoopSpec& loop, const Case& c) {
-  return loop.kind == LoopKind::ContinuousSine &&
-         (c.delay.kind == DelayProfileKind::Square || c.delay.kind == DelayProfileKind::Switching);
-}
-
-// Forwards to an observer held elsewhere, so that a subset of cases can be batched.
-template <class Obs>
-struct ObserverRef {
-  static constexpr bool needs_output = esv::needs_output<Obs>();
-  Obs* target;
-  void operator()(const StepView& v) { (*target)(v); }
-};
-
-// Runs the cases that need the scalar path one by one and the rest through `batched`
-// (callable(span<const Case>, span<ObserverRef<Obs>>) -> results); results in input order.
-template <class Obs, class Batched>
-std::vector<SimResult> split_by_path(const LoopSpec& loop, std::span<const Case> cases,
-                                     std::span<Obs> observers, Batched&& batched) {
-  std::vector<SimResult> results(cases.size());
-  std::vector<Case> lane_cases;
-  std::vector<ObserverRef<Obs>> lane_obs;
-  std::vector<std::size_t> lane_index;
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    if (needs_scalar_path(loop, cases[c])) {
-      results[c] = simulate(loop, cases[c], observers[c]);
-    } else {
-      lane_cases.push_back(cases[c]);
-      lane_obs.push_back({&observers[c]});
-      lane_index.push_back(c);
-    }
-  }
-  if (!lane_cases.empty()) {
-    const auto got = batched(std::span<const Case>(lane_cases),
-                             std::span<ObserverRef<Obs>>(lane_obs));
-    for (std::size_t k = 0; k < got.size(); ++k) results[lane_index[k]] = got[k];
-  }
-  return results;
-}
-
-struct NoObserver {
-  void operator()(const StepView&) {}
-};
-
 }  // namespace detail
 
 // The bare kernel (no observers): the benchmark path. results[c] belongs to cases[c].
@@ -157,16 +127,7 @@ inline std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<c
     for (const Case& c : cases) results.push_back(simulate(loop, c));
     return results;
   }
-  bool any_scalar = false;
-  for (const Case& c : cases) any_scalar = any_scalar || detail::needs_scalar_path(loop, c);
-  if (!any_scalar)
-    return detail::dispatch_batched<1>(loop, cases, resolve(isa), []<int N>(auto&& go) { go(); });
-  std::vector<detail::NoObserver> none(cases.size());
-  return detail::split_by_path(
-      loop, cases, std::span<detail::NoObserver>(none), [&](auto sub_cases, auto) {
-        return detail::dispatch_batched<1>(loop, sub_cases, resolve(isa),
-                                           []<int N>(auto&& go) { go(); });
-      });
+  return detail::dispatch_batched<1>(loop, cases, resolve(isa), []<int N>(auto&& go) { go(); });
 }
 
 // Per-case observers: observers[c] is called with case c's StepView at every step, as
@@ -185,14 +146,10 @@ std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<const Ca
       results.push_back(simulate(loop, cases[c], observers[c]));
     return results;
   }
-  return detail::split_by_path(
-      loop, cases, observers, [&](auto sub_cases, auto sub_observers) {
-        using Ref = typename decltype(sub_observers)::value_type;
-        return detail::dispatch_batched<1>(loop, sub_cases, resolve(isa), [&]<int N>(auto&& go) {
-          PerCaseObservers<N, Ref> adapter{sub_observers};
-          go(adapter);
-        });
-      });
+  return detail::dispatch_batched<1>(loop, cases, resolve(isa), [&]<int N>(auto&& go) {
+    PerCaseObservers<N, Obs> adapter{observers};
+    go(adapter);
+  });
 }
 
 // Batch observer: obs(const BatchedStepView&) at every step of every batch (n <= 4 only).
@@ -203,9 +160,6 @@ std::vector<SimResult> simulate_batched_view(const LoopSpec& loop, std::span<con
   if (loop.n > kMaxBatchedDimension)
     throw InputError(loop.file, "algorithm.gains",
                      fmt::format("batched view: n = {} exceeds {}", loop.n, kMaxBatchedDimension));
-  for (const Case& c : cases)
-    if (detail::needs_scalar_path(loop, c))
-      throw std::invalid_argument("batched view: square/switching ΔD needs the scalar path");
   return detail::dispatch_batched<1>(loop, cases, resolve(isa), [&]<int N>(auto&& go) { go(obs); });
 }
 
