@@ -13,24 +13,9 @@ namespace esv {
 
 namespace {
 
-// The batched continuous kernel picks two code paths per batch, not per lane: the rotated sine
-// ΔD only when every lane's profile is none/constant/sine, and the Taylor lag rotation only when
-// every lane's 2π ρ_l / ε <= kSmallLag (batched_continuous_loop.h). The two paths agree to
-// rounding, not bitwise, so a case's bits would depend on its mates. Batching only cases of the
-// same class makes each batch take the path the case would take alone.
-int kernel_class(const LoopSpec& loop, const Case& c) {
-  if (loop.kind == LoopKind::SampledSquare) return 0;
-  const bool sine_like = c.delay.kind == DelayProfileKind::None ||
-                         c.delay.kind == DelayProfileKind::Constant ||
-                         c.delay.kind == DelayProfileKind::Sine;
-  // Same expression as the kernel's small_lag_ for a batch of this one lane.
-  constexpr double kTwoPi = 6.283185307179586476925;
-  constexpr double kSmallLag = 0.1;  // BatchedContinuousLoop's (private) kSmallLag
-  const double rho = std::max(0.0, DelayProfile(c.delay, loop.rho, loop.dt, loop.file).bound());
-  const bool small_lag =
-      kTwoPi * rho * (1.0 / loop.epsilon) <= kSmallLag;
-  return (sine_like ? 1 : 0) + (small_lag ? 2 : 0);
-}
+// Batching only cases of one kernel class makes each batch take the code paths its case would
+// take alone, so a case's bits do not depend on its batch mates (sim/batched_simulate.h).
+int kernel_class(const LoopSpec& loop, const Case& c) { return batched_kernel_class(loop, c); }
 
 }  // namespace
 
@@ -48,7 +33,7 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
     }
   }
   if (inside.empty()) return results;
-  std::array<std::vector<std::size_t>, 4> classes;  // indices into inside
+  std::array<std::vector<std::size_t>, kBatchedKernelClasses> classes;  // indices into inside
   for (std::size_t k = 0; k < inside.size(); ++k)
     classes[static_cast<std::size_t>(kernel_class(ctx.loop, inside[k]))].push_back(k);
   for (const auto& members : classes) {
