@@ -89,9 +89,26 @@ class BatchedContinuousLoop {
     for (int j = 0; j < N; ++j) {
       d_in_[j] = loop.input_delays(j);
       d_bar_[j] = loop.input_delays(j) + loop.output_delay;
-      a_[j] = loop.amplitudes(j);
       k_M_[j] = 2.0 * loop.gains(j) / loop.amplitudes(j);
-      for (int i = 0; i < N; ++i) U_[j][i] = loop.U(j, i);
+      for (int i = 0; i < N; ++i) {
+        U_[j][i] = loop.U(j, i);
+        Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
+      }
+    }
+    {
+      // Chebyshev U_j in powers of c: U_0 = 1, U_1 = 2c, U_(j+1) = 2c U_j - U_(j-1).
+      double cheb[N][N] = {};
+      cheb[0][0] = 1.0;
+      if (N > 1) cheb[1][1] = 2.0;
+      for (int j = 2; j < N; ++j)
+        for (int d = 0; d < N; ++d)
+          cheb[j][d] = (d > 0 ? 2.0 * cheb[j - 1][d - 1] : 0.0) - cheb[j - 2][d];
+      for (int i = 0; i < N; ++i)
+        for (int d = 0; d < N; ++d) {
+          double acc = 0.0;
+          for (int j = 0; j < N; ++j) acc += Ua_[j][i] * cheb[j][d];
+          dither_poly_[i][d] = acc;
+        }
     }
     constexpr double kTwoPi = 6.283185307179586476925;
     for (int l = 0; l < W; ++l) {
@@ -100,6 +117,7 @@ class BatchedContinuousLoop {
       for (int i = 0; i < N; ++i) {
         theta_star_[i][l] = c.theta_star(i);
         theta_hat0_[i][l] = c.theta_hat0(i);
+        theta_err0_[i][l] = c.theta_hat0(i) - c.theta_star(i);
         for (int j = 0; j < N; ++j) H_[i][j][l] = 0.5 * (c.H(i, j) + c.H(j, i));
         H_half_[i][l] = 0.5 * c.H(i, i);
       }
@@ -173,7 +191,7 @@ class BatchedContinuousLoop {
     Lanes theta[N], f0[N], fm[N], f1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     rhs(origin_, 0.0, 0, f0);  // right limit at D_M: the estimator is on
-    for (int i = 0; i < N; ++i) node_value_[i] = theta[i], node_slope_[i] = f0[i];
+    for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
     if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
     find_breakpoints(k_end);
     first_jumps();
@@ -217,8 +235,9 @@ class BatchedContinuousLoop {
   }
 
  private:
-  // Interval k of the history, between nodes k and k+1, as θ̂(t_k + s dt) = c0 + s(c1 + s(c2 +
-  // s c3)), s ∈ [0, 1]: the cubic Hermite through (θ̂_k, θ̂'_k), (θ̂_k+1, θ̂'_k+1).
+  // Interval k of the history, between nodes k and k+1, as θ̂(t_k + s dt) - θ* = c0 + s(c1 +
+  // s(c2 + s c3)), s ∈ [0, 1]: the cubic Hermite through (θ̂_k, θ̂'_k), (θ̂_k+1, θ̂'_k+1), offset
+  // by the lane's θ* (the plant only ever needs θ - θ*).
   struct Interval {
     Lanes c[4][N];
   };
@@ -226,23 +245,24 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void push(const Lanes* value, const Lanes* slope, std::int64_t k) {
     Interval& iv = ring_[static_cast<std::size_t>(k & mask_)];
     for (int i = 0; i < N; ++i) {
-      const Lanes a = node_value_[i], b = value[i];
-      const Lanes da = dt_ * node_slope_[i], db = dt_ * slope[i];
+      const Lanes a = node_value_[i], b = value[i] - theta_star_[i];
+      const Lanes da = node_slope_[i], db = dt_ * slope[i];
+      const Lanes d = b - a;
       iv.c[0][i] = a;
       iv.c[1][i] = da;
-      iv.c[2][i] = 3.0 * (b - a) - (2.0 * da + db);
-      iv.c[3][i] = 2.0 * (a - b) + (da + db);
+      iv.c[2][i] = 3.0 * d - (2.0 * da + db);
+      iv.c[3][i] = (da + db) - 2.0 * d;
       node_value_[i] = b;
-      node_slope_[i] = slope[i];
+      node_slope_[i] = db;
     }
   }
 
-  // θ̂ at history coordinate x (per lane; x < 0: the initial function θ̂0). Every lane's x lies in
-  // [lo, hi] (scalars), so the intervals floor(lo)..floor(hi) cover all lanes.
+  // θ̂ - θ* at history coordinate x (per lane; x < 0: the initial function θ̂0). Every lane's x lies
+  // in [lo, hi] (scalars), so the intervals floor(lo)..floor(hi) cover all lanes.
   ESV_LANES_INLINE void read(Lanes x, double lo, double hi, Lanes* out) const {
     const auto m_hi = static_cast<std::int64_t>(std::floor(hi));
     if (m_hi < 0) {
-      for (int i = 0; i < N; ++i) out[i] = theta_hat0_[i];
+      for (int i = 0; i < N; ++i) out[i] = theta_err0_[i];
       return;
     }
     const std::int64_t m_lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(lo)));
@@ -263,7 +283,7 @@ class BatchedContinuousLoop {
     for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
     if (lo < 0.0) {  // some lane may still read the initial function
       const LaneInts before = x < 0.0;
-      for (int i = 0; i < N; ++i) out[i] = batch::select(before, theta_hat0_[i], out[i]);
+      for (int i = 0; i < N; ++i) out[i] = batch::select(before, theta_err0_[i], out[i]);
     }
   }
 
@@ -294,28 +314,37 @@ class BatchedContinuousLoop {
     }
   }
 
-  // y at lagged times τ = tau0 - dD (per lane) whose history coordinate is x_tau.
-  ESV_LANES_INLINE Lanes output_at(double tau0, double s0, double c0, Lanes dD, Lanes x_tau,
-                                   double lo, double hi) const {
-    Lanes th[N], s[N], e[N];
-    read(x_tau, lo, hi, th);
+  // y at lagged times τ = tau0 - dD (per lane), θ̂ - θ* there being th. The dither term
+  // (U^T S)_i = Σ_j U_ji a_j sin((j+1) ω_1 τ) = sin(ω_1 τ) P_i(cos ω_1 τ), P_i = Σ_j U_ji a_j U_j
+  // (U_j: Chebyshev polynomials of the second kind, sin((j+1)x) = sin x U_j(cos x)), by Horner:
+  // N multiply-adds per component instead of the harmonics and N products.
+  ESV_LANES_INLINE Lanes output_from(const Lanes* th, double tau0, double s0, double c0,
+                                     Lanes dD) const {
+    Lanes e[N];
     Lanes s1, c1;
     lagged_dither(tau0, s0, c0, dD, s1, c1);
-    batch::harmonics_sin<N>(s1, c1, s);  // sin(ω_i τ)
-    for (int i = 0; i < N; ++i) s[i] *= a_[i];
     for (int i = 0; i < N; ++i) {
-      Lanes v = th[i] - theta_star_[i];
-      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
-      e[i] = v;
+      Lanes p = Lanes{} + dither_poly_[i][N - 1];
+      for (int d = N - 2; d >= 0; --d) p = p * c1 + dither_poly_[i][d];
+      e[i] = th[i] + s1 * p;  // θ - θ* = θ̂ - θ* + U^T S
     }
-    // ½ e^T H e with H symmetric (true H = H̄ + ΔH, A4): ½ Σ_i e_i (H_ii e_i + 2 Σ_{j>i} H_ij e_j).
-    Lanes q = Lanes{};
+    // Q* + ½ e^T H e with H symmetric (true H = H̄ + ΔH, A4):
+    // Q* + ½ Σ_i e_i (H_ii e_i + 2 Σ_{j>i} H_ij e_j).
+    Lanes q = Q_star_;
     for (int i = 0; i < N; ++i) {
       Lanes row = H_half_[i] * e[i];
       for (int j = i + 1; j < N; ++j) row += H_[i][j] * e[j];
       q += e[i] * row;
     }
-    return Q_star_ + q;
+    return q;
+  }
+
+  // y at lagged times τ = tau0 - dD (per lane) whose history coordinate is x_tau.
+  ESV_LANES_INLINE Lanes output_at(double tau0, double s0, double c0, Lanes dD, Lanes x_tau,
+                                   double lo, double hi) const {
+    Lanes th[N];
+    read(x_tau, lo, hi, th);  // θ̂ - θ*
+    return output_from(th, tau0, s0, c0, dD);
   }
 
   // ΔD of every lane for channel j at half step h (time t = t_h - D_j^in). Sine-like profiles:
@@ -333,13 +362,16 @@ class BatchedContinuousLoop {
       return out;
     }
     if (h % kReanchor == 0) {
-      batch::sincos_turns(nu_turns_ * t + phi_turns_, rot_s_[j], rot_c_[j]);
+      Lanes ps, pc;
+      batch::sincos_turns(nu_turns_ * t + phi_turns_, ps, pc);
+      rot_s_[j] = level_ * ps;  // ΔD and its quadrature partner: the rotation is linear
+      rot_c_[j] = level_ * pc;
     } else {
       const Lanes s = rot_s_[j], c = rot_c_[j];
       rot_s_[j] = s * rot_dc_ + c * rot_ds_;
       rot_c_[j] = c * rot_dc_ - s * rot_ds_;
     }
-    return level_ * rot_s_[j];
+    return rot_s_[j];
   }
 
   // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
@@ -360,23 +392,24 @@ class BatchedContinuousLoop {
     }
   }
 
+  // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
+  // f_i = Σ_j U_ji k_j M_j(t) y_j: the shared factors U_ji k_j M_j(t) are scalars.
   ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f) {
     double m[N];
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
-    Lanes v[N];
+    Lanes y[N];
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       double lo, hi;
       bounds(x, d_bar_[j], lo, hi);
       const Lanes x_tau = (x - d_bar_[j] * inv_dt_) - dD * inv_dt_;
-      v[j] =
-          (k_M_[j] * m[j]) * output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi);
+      y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi);
     }
     for (int i = 0; i < N; ++i) {
-      Lanes s = Lanes{};
-      for (int j = 0; j < N; ++j) s += U_[j][i] * v[j];  // U^T v
-      f[i] = s;
+      Lanes acc = (U_[0][i] * (k_M_[0] * m[0])) * y[0];
+      for (int j = 1; j < N; ++j) acc += (U_[j][i] * (k_M_[j] * m[j])) * y[j];  // U^T v
+      f[i] = acc;
     }
   }
 
@@ -545,7 +578,7 @@ class BatchedContinuousLoop {
   double output_lane(int l, double tau, double x_tau) const {
     double th[N], s[N], e[N];
     if (x_tau < 0.0) {
-      for (int i = 0; i < N; ++i) th[i] = theta_hat0_[i][l];
+      for (int i = 0; i < N; ++i) th[i] = theta_err0_[i][l];
     } else {
       const auto m = static_cast<std::int64_t>(x_tau);
       const double u = x_tau - static_cast<double>(m);
@@ -556,10 +589,9 @@ class BatchedContinuousLoop {
     double s1, c1;
     esv::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
     esv::harmonics_sin<N>(s1, c1, s);
-    for (int i = 0; i < N; ++i) s[i] *= a_[i];
     for (int i = 0; i < N; ++i) {
-      double v = th[i] - theta_star_[i][l];
-      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];
+      double v = th[i];  // θ̂ - θ*
+      for (int j = 0; j < N; ++j) v += Ua_[j][i] * s[j];
       e[i] = v;
     }
     double q = 0.0;
@@ -613,12 +645,14 @@ class BatchedContinuousLoop {
   double shift_turns_ = 0.0, rho_max_ = 0.0;
   double half_step_s_ = 0.0, half_step_c_ = 1.0;      // sin, cos of ω_1 dt/2
   double phase_s_[N + 1] = {}, phase_c_[N + 1] = {};  // lags j < N; demodulation at [N]
-  double d_in_[N], d_bar_[N], a_[N], k_M_[N], U_[N][N];
+  double d_in_[N], d_bar_[N], k_M_[N], U_[N][N];
+  double Ua_[N][N];           // U_[j][i] · a_j: U^T S with the amplitudes folded in
+  double dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from)
   int count_;
   std::int64_t first_case_;
   std::uint32_t live_ = 0;
   // Per lane.
-  Lanes Q_star_, theta_star_[N], theta_hat0_[N], H_[N][N], H_half_[N];
+  Lanes Q_star_, theta_star_[N], theta_hat0_[N], theta_err0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
   bool has_jumps_ = false;  // some lane has a square or switching ΔD
   bool any_sine_ = false;   // some lane has a sine ΔD
