@@ -399,6 +399,7 @@ class BatchedContinuousLoop {
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
     Lanes y[N];
+#pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       double lo, hi;
