@@ -83,7 +83,7 @@ nlohmann::json time_kernels(const LoopSpec& loop, const Case& c, const KernelTim
     t.steps = r.steps;
     t.status = to_string(r.status);
   });
-  const bool lanes = loop.n <= kMaxBatchedDimension && !detail::needs_scalar_path(loop, c);
+  const bool lanes = loop.n <= kMaxBatchedDimension;
   return {
       {"batched",
        {{"kernel", lanes ? "simulate_batched (SIMD lanes)" : "simulate_batched (scalar fallback)"},
