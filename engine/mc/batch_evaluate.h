@@ -4,8 +4,8 @@
 // batched only with cases that take the same kernel paths (batch_evaluate.cpp), so a batch of
 // ids may run as several partial SIMD batches. Outside-hypothesis cases are judged without
 // simulation. The audited cases of the call are rerun at dt/2 in lanes too, batched by the same
-// classes at dt/2. Cases the lanes do not take (n > kMaxBatchedDimension, ΔD with jumps while
-// needs_scalar_path says so) go through evaluate_case(). The lanes are independent, so a case's
+// classes at dt/2. Cases the lanes do not take (n > kMaxBatchedDimension) go through
+// evaluate_case(). The lanes are independent, so a case's
 // CaseResult does not depend on which other cases shared its batch (tests/test_mc_batch.cpp); it
 // agrees with evaluate_case() to the kernel's rounding (1e-12 relative), not bitwise.
 #pragma once
