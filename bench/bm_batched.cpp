@@ -4,14 +4,21 @@
 // frequency, so lanes read different history intervals. The rate counters use CPU time
 // (Google Benchmark's default), which on this shared machine is the cost on one core.
 //
-// Floating-point operations (a fused multiply-add counts 2), n = 2, per case:
-//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x (2 channels x ~69: ΔD
-//   rotation 7, history coordinate 2, Hermite read 13, lagged dither rotation 23, harmonics 3,
-//   θ = θ̂ + U^T S 12, ½ e^T H e 8, demodulation 1; + U^T v 8 + shared phases ~4) + Simpson and
-//   divergence test 14 + Hermite coefficients 22  =  ~336 flop;
+// Floating-point operations (a fused multiply-add counts 2; conversions, compares and blends
+// not counted), n = 2, per case (lane):
+//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x 2 channels x 63 (ΔD rotation 6,
+//   history coordinate 2, Hermite read 13, lagged dither rotation 23, dither sum U^T S by
+//   Chebyshev-Horner 8, Q* + ½ e^T H e 8, U^T k M y with scalar factors 3) + Simpson 10 +
+//   divergence test 3 + Hermite coefficients 20 + ΔD re-anchoring ~5 = ~290 flop (the scalar
+//   phases the lanes share are not counted);
 //   sampled event (Ex 4.2): anchors and slopes 8, θ̂ = U^T ϑ̂ 6, θ 4, |θ̂|² 3, y 11, slopes 2
 //   = ~34 flop.
-// Peak of one core: 2 AVX-512 FMA units x 8 doubles x 2 = 32 flop/cycle (83 Gflop/s at 2.6 GHz).
+// Peak of one core of this machine, measured: 2.5 AVX-512 FMA instructions per ns (a loop of 12
+// independent zmm FMA chains; on this VM 512-bit FMAs issue once per cycle at ~2.5 GHz), i.e.
+// 40 Gflop/s in double precision. The nominal figure of the core (2 FMA units x 8 doubles x 2 at
+// 2.6 GHz) is 83 Gflop/s. The gflops counter of BM_BatchedContinuousEx32 is ~290 flop per
+// case-step over CPU time: 10 ns per case-step is 29 Gflop/s, ~72% of the measured peak (35% of
+// the nominal one).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -53,18 +60,37 @@ const Problem& ex3_2() {
   static const Problem p = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
   return p;
 }
+// Example 3.2 with the piecewise-constant ΔD kinds of its campaign (ex3_2_theorem1.toml: square
+// and switching, 40% of its cases), alternating per lane, each with its own jump times.
+const Problem& ex3_2_jumps() {
+  static const Problem p = [] {
+    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
+    for (std::size_t c = 0; c < q.cases.size(); ++c) {
+      esv::DelayProfileSpec& d = q.cases[c].delay;
+      d.kind = c % 2 ? esv::DelayProfileKind::Switching : esv::DelayProfileKind::Square;
+      d.min_dwell = 0.0;
+      d.max_dwell = 1.0;
+      d.seed = 3 + c;
+    }
+    return q;
+  }();
+  return p;
+}
 const Problem& ex4_2() {
   static const Problem p = problem("ex4_2_theorem2.toml", 2000.0, esv::batch::kLanes);
   return p;
 }
 
-void report(benchmark::State& state, std::int64_t case_steps) {
+void report(benchmark::State& state, std::int64_t case_steps, double flop_per_step = 0.0) {
   state.counters["ns_per_case_step"] = benchmark::Counter(
       static_cast<double>(case_steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  if (flop_per_step > 0)  // Gflop/s over CPU time, from the operation count above
+    state.counters["gflops"] = benchmark::Counter(
+        1e-9 * flop_per_step * static_cast<double>(case_steps), benchmark::Counter::kIsRate);
 }
 
 // range(0): 0 = portable build of the kernel, 1 = AVX-512 (when the CPU has it).
-void batched(benchmark::State& state, const Problem& p) {
+void batched(benchmark::State& state, const Problem& p, double flop_per_step = 0.0) {
   const auto isa = state.range(0) ? esv::BatchIsa::Avx512 : esv::BatchIsa::Portable;
   if (isa == esv::BatchIsa::Avx512 && !esv::cpu_has_avx512()) {
     state.SkipWithError("no AVX-512 on this CPU");
@@ -76,7 +102,7 @@ void batched(benchmark::State& state, const Problem& p) {
     benchmark::DoNotOptimize(r.data());
     for (const auto& x : r) steps += x.steps;
   }
-  report(state, steps);
+  report(state, steps, flop_per_step);
 }
 
 void scalar(benchmark::State& state, const Problem& p) {
@@ -91,13 +117,21 @@ void scalar(benchmark::State& state, const Problem& p) {
   report(state, steps);
 }
 
-void BM_BatchedContinuousEx32(benchmark::State& s) { batched(s, ex3_2()); }
+constexpr double kContinuousFlopPerStep = 290.0;  // n = 2, see above
+
+void BM_BatchedContinuousEx32(benchmark::State& s) {
+  batched(s, ex3_2(), s.range(0) ? kContinuousFlopPerStep : 0.0);
+}
 void BM_ScalarContinuousEx32(benchmark::State& s) { scalar(s, ex3_2()); }
+void BM_BatchedContinuousEx32Jumps(benchmark::State& s) { batched(s, ex3_2_jumps()); }
+void BM_ScalarContinuousEx32Jumps(benchmark::State& s) { scalar(s, ex3_2_jumps()); }
 void BM_BatchedSampledEx42(benchmark::State& s) { batched(s, ex4_2()); }
 void BM_ScalarSampledEx42(benchmark::State& s) { scalar(s, ex4_2()); }
 
 BENCHMARK(BM_BatchedContinuousEx32)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarContinuousEx32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchedContinuousEx32Jumps)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ScalarContinuousEx32Jumps)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchedSampledEx42)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarSampledEx42)->Unit(benchmark::kMillisecond);
 
