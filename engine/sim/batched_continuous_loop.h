@@ -71,6 +71,7 @@ class BatchedContinuousLoop {
   using LaneInts = batch::LaneInts;
   static constexpr int W = batch::kLanes;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
+  static constexpr double kShortCosLag = 0.035;  // see lagged_dither
 
  public:
   // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
@@ -152,6 +153,7 @@ class BatchedContinuousLoop {
       for (int l = 0; l < W; ++l) piece_end_[j][l] = -std::numeric_limits<double>::infinity();
     }
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
+    short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
@@ -297,8 +299,9 @@ class BatchedContinuousLoop {
   // sin, cos of ω_1 τ + shift at the lagged times τ = τ0 - ΔD (τ0 = t - nominal delay, shared).
   // |ω_1 ΔD| <= 2π ρ/ε = 2π μ is small (ρ = μ ε, eq21a): rotate the shared sincos of ω_1 τ0 by
   // the small angle, whose sin and cos are Taylor polynomials (degree 7 and 8; the first omitted
-  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag). Larger ΔD: the full
-  // polynomial sincos on lanes.
+  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag; cos to degree 6 when
+  // the campaign's 2π ρ/ε <= kShortCosLag: φ^8/8! < 6e-17, below half an ulp of 1). Larger ΔD:
+  // the full polynomial sincos on lanes.
   // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path.
   ESV_LANES_INLINE void lagged_dither(double tau0, double s0, double c0, Lanes dD, Lanes& s1,
                                       Lanes& c1) const {
@@ -306,7 +309,9 @@ class BatchedContinuousLoop {
       const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
       const Lanes z = phi * phi;
       const Lanes sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-      const Lanes cp = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+      const Lanes cp =
+          short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
+                     : 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
       s1 = s0 * cp + c0 * sp;
       c1 = c0 * cp - s0 * sp;
     } else {
@@ -655,6 +660,7 @@ class BatchedContinuousLoop {
   // Per lane.
   Lanes Q_star_, theta_star_[N], theta_hat0_[N], theta_err0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
+  bool short_cos_ = false;  // see lagged_dither
   bool has_jumps_ = false;  // some lane has a square or switching ΔD
   bool any_sine_ = false;   // some lane has a sine ΔD
   bool piecewise_ = false;  // square/switching/constant/none lanes only: ΔD held between jumps
