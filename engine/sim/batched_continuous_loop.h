@@ -6,8 +6,9 @@
 //   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  t >= D_M (eq67);  0 before
 // Simpson's rule over the step plus cubic-Hermite history, on the grid t_k = D_M + k dt, as the
 // scalar loop; the differences from it are rounding only:
-// - the history ring stores each interval's Hermite polynomial in power form (c0..c3 per lane),
-//   so a read is three fused multiply-adds per component; lanes whose lagged time falls in
+// - the history ring stores each interval's Hermite polynomial of θ̂ - θ* (the plant needs only
+//   θ - θ*) in power form (c0..c3 per lane), so a read is three fused multiply-adds per
+//   component; lanes whose lagged time falls in
 //   different intervals (ΔD differs per lane) pick theirs by a masked blend over the few
 //   intervals that |ΔD| <= ρ can reach;
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
@@ -19,7 +20,12 @@
 //   mixes sine lanes with square or switching ones evaluates DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
-//   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step.
+//   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step;
+// - U^T S with the amplitudes folded in, as sin(ω_1 τ) times a polynomial in cos(ω_1 τ)
+//   (Chebyshev; see output_from), and U^T [k_j M_j y_j] with the shared factors as scalars.
+// Speed: the kernel is bound by the issue rate of 512-bit floating-point operations (one per
+// cycle on the benchmark machine), so what counts is their number per step (~282 flop per lane
+// for n = 2, bench/bm_batched.cpp) and that GCC unrolls the channel loop.
 // The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
 // first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
