@@ -200,6 +200,29 @@ TEST_CASE("batched continuous loop: square and switching ΔD on the lanes match 
   }
 }
 
+TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend on its mates",
+          "[sim][batched]") {
+  // Within one kernel class (batched_kernel_class) the held ΔD values and the per-lane cuts are
+  // the lane's own: the same case alone, beside others, in another lane gives the same bits.
+  const esv::CampaignSpec spec = esv::test::example_3_2(15.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  const auto all = jump_cases(spec, 8);
+  REQUIRE(esv::batched_kernel_class(loop, all[3]) == esv::batched_kernel_class(loop, all[4]));
+  auto run = [&](const std::vector<esv::Case>& cases) {
+    std::vector<Recorder> rec(cases.size());
+    esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec));
+    return rec;
+  };
+  const auto full = run(all);
+  const auto alone = run({all[3]});
+  const auto pair = run({all[6], all[3]});
+  for (const auto* other : {&alone[0], &pair[1]}) {
+    CHECK(other->t == full[3].t);
+    CHECK(other->theta_hat == full[3].theta_hat);
+    CHECK(other->y == full[3].y);
+  }
+}
+
 // The cuts at the jumps are what keeps the scheme's order: with them the error at dt against a
 // fine run falls by well over the factor 2 of a first-order scheme when dt halves (Simpson
 // across a jump of dθ̂/dt is first order, and the jumps dominate the error then).
