@@ -6,8 +6,9 @@
 //   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  t >= D_M (eq67);  0 before
 // Simpson's rule over the step plus cubic-Hermite history, on the grid t_k = D_M + k dt, as the
 // scalar loop; the differences from it are rounding only:
-// - the history ring stores each interval's Hermite polynomial in power form (c0..c3 per lane),
-//   so a read is three fused multiply-adds per component; lanes whose lagged time falls in
+// - the history ring stores each interval's Hermite polynomial of θ̂ - θ* (the plant needs only
+//   θ - θ*) in power form (c0..c3 per lane), so a read is three fused multiply-adds per
+//   component; lanes whose lagged time falls in
 //   different intervals (ΔD differs per lane) pick theirs by a masked blend over the few
 //   intervals that |ΔD| <= ρ can reach;
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
@@ -19,7 +20,12 @@
 //   mixes sine lanes with square or switching ones evaluates DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
-//   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step.
+//   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step;
+// - U^T S with the amplitudes folded in, as sin(ω_1 τ) times a polynomial in cos(ω_1 τ)
+//   (Chebyshev; see output_from), and U^T [k_j M_j y_j] with the shared factors as scalars.
+// Speed: the kernel is bound by the issue rate of 512-bit floating-point operations (one per
+// cycle on the benchmark machine), so what counts is their number per step (~282 flop per lane
+// for n = 2, bench/bm_batched.cpp) and that GCC unrolls the channel loop.
 // The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
 // first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
@@ -71,6 +77,7 @@ class BatchedContinuousLoop {
   using LaneInts = batch::LaneInts;
   static constexpr int W = batch::kLanes;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
+  static constexpr double kShortCosLag = 0.035;  // see lagged_dither
 
  public:
   // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
@@ -152,6 +159,7 @@ class BatchedContinuousLoop {
       for (int l = 0; l < W; ++l) piece_end_[j][l] = -std::numeric_limits<double>::infinity();
     }
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
+    short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
@@ -297,8 +305,9 @@ class BatchedContinuousLoop {
   // sin, cos of ω_1 τ + shift at the lagged times τ = τ0 - ΔD (τ0 = t - nominal delay, shared).
   // |ω_1 ΔD| <= 2π ρ/ε = 2π μ is small (ρ = μ ε, eq21a): rotate the shared sincos of ω_1 τ0 by
   // the small angle, whose sin and cos are Taylor polynomials (degree 7 and 8; the first omitted
-  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag). Larger ΔD: the full
-  // polynomial sincos on lanes.
+  // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag; cos to degree 6 when
+  // the campaign's 2π ρ/ε <= kShortCosLag: φ^8/8! < 6e-17, below half an ulp of 1). Larger ΔD:
+  // the full polynomial sincos on lanes.
   // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path.
   ESV_LANES_INLINE void lagged_dither(double tau0, double s0, double c0, Lanes dD, Lanes& s1,
                                       Lanes& c1) const {
@@ -306,7 +315,9 @@ class BatchedContinuousLoop {
       const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
       const Lanes z = phi * phi;
       const Lanes sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-      const Lanes cp = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+      const Lanes cp =
+          short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
+                     : 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
       s1 = s0 * cp + c0 * sp;
       c1 = c0 * cp - s0 * sp;
     } else {
@@ -655,6 +666,7 @@ class BatchedContinuousLoop {
   // Per lane.
   Lanes Q_star_, theta_star_[N], theta_hat0_[N], theta_err0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
+  bool short_cos_ = false;  // see lagged_dither
   bool has_jumps_ = false;  // some lane has a square or switching ΔD
   bool any_sine_ = false;   // some lane has a sine ΔD
   bool piecewise_ = false;  // square/switching/constant/none lanes only: ΔD held between jumps
