@@ -3,6 +3,7 @@
 // the same cases.csv bit for bit; and it must agree with the scalar evaluate_case().
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -154,4 +155,47 @@ TEST_CASE("run_campaign_batched: 1 and 2 threads, split and resumed ranges give 
   CHECK(rows_of(d3) == rows_of(d1));
   CHECK(r3.summary["statistics"] == r1.summary["statistics"]);
   for (const auto& d : {d1, d2, d3}) fs::remove_all(d);
+}
+
+TEST_CASE("plan_chunks: every id once, audited ids first in chunks of their own, small runs "
+          "in smaller chunks",
+          "[mc][batch]") {
+  auto spec = ex3_2_batch(1000);
+  spec.checks.audit_fraction = 0.2;
+  const auto check = [&](std::int64_t count, int chunk, int threads, std::int64_t want_width) {
+    std::vector<std::int64_t> todo;
+    for (std::int64_t id = 0; id < count; ++id) todo.push_back(3 * id);  // gaps, as after resume
+    const std::vector<std::int64_t> before = todo;
+    const auto starts = plan_chunks(spec, todo, chunk, threads);
+    REQUIRE(starts.front() == 0);
+    REQUIRE(starts.back() == count);
+    CHECK(std::multiset<std::int64_t>(todo.begin(), todo.end()) ==
+          std::multiset<std::int64_t>(before.begin(), before.end()));
+    std::int64_t widest = 0, audited_chunks = 0;
+    bool plain_seen = false;
+    for (std::size_t q = 0; q + 1 < starts.size(); ++q) {
+      const std::int64_t width = starts[q + 1] - starts[q];
+      REQUIRE(width > 0);
+      widest = std::max(widest, width);
+      int audited = 0;
+      for (std::int64_t k = starts[q]; k < starts[q + 1]; ++k) audited += is_audited(spec, todo[k]);
+      if (chunk > 1) {
+        CHECK((audited == 0 || audited == width));  // never mixed
+        if (audited) {
+          CHECK_FALSE(plain_seen);  // audited chunks come first
+          CHECK(width <= kMinBatchChunk);
+          ++audited_chunks;
+        } else {
+          plain_seen = true;
+        }
+      }
+    }
+    CHECK(widest == want_width);
+    if (chunk > 1) CHECK(audited_chunks > 0);
+    if (chunk == 1) CHECK(todo == before);  // one id per chunk, in order
+  };
+  check(400, 16, 2, 16);  // enough chunks per thread: the full width
+  check(60, 16, 2, 8);    // a small run: half width
+  check(60, 16, 1, 8);
+  check(10, 1, 2, 1);     // the scalar path: unchanged
 }

@@ -264,3 +264,34 @@ TEST_CASE("batched checks: a late margin and a late 0.1% crossing are found amid
         CaseStatus::Violation);
   CHECK(lanes.exact_steps() > 0);
 }
+
+TEST_CASE("batched audit: the dt/2 reruns in lanes give bits independent of the mates",
+          "[mc][batchchecks]") {
+  auto spec = ex3_2_lanes();
+  spec.sampling.profiles = {DelayProfileKind::None, DelayProfileKind::Constant,
+                            DelayProfileKind::Sine, DelayProfileKind::Square,
+                            DelayProfileKind::Switching};
+  spec.checks.audit_fraction = 0.5;
+  const auto ctx = prepare_campaign(spec);
+  std::vector<Case> audited, plain;
+  for (std::int64_t id = 0; audited.size() < 5 || plain.size() < 3; ++id) {
+    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+    if (outside_hypothesis(ctx, c)) continue;
+    (is_audited(spec, id) ? audited : plain).push_back(c);
+  }
+  std::vector<Case> all = audited;
+  all.insert(all.end(), plain.begin(), plain.end());
+  const auto together = evaluate_batch(ctx, all);
+  for (std::size_t k = 0; k < audited.size(); ++k) {
+    INFO("audited case " << audited[k].id);
+    const auto alone = evaluate_batch(ctx, std::span<const Case>(&audited[k], 1))[0];
+    REQUIRE_FALSE(std::isnan(together[k].audit_error));
+    CHECK(same_bits(alone.audit_error, together[k].audit_error));
+    CHECK(format_case_row(alone, 2) == format_case_row(together[k], 2));
+    // Against the scalar rerun: the same comparison, values equal to the kernels' rounding.
+    const CaseResult scalar = evaluate_case(ctx, audited[k]);
+    CHECK(together[k].audit_error == Approx(scalar.audit_error).epsilon(1e-3));
+    CHECK(together[k].status == scalar.status);
+  }
+  for (std::size_t k = audited.size(); k < all.size(); ++k) CHECK(std::isnan(together[k].audit_error));
+}
