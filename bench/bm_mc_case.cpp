@@ -7,6 +7,7 @@
 #include "mc/checks.h"
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
+#include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 
 namespace {
@@ -59,5 +60,57 @@ void BM_Ex32BatchWithChecks(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 8);
 }
 BENCHMARK(BM_Ex32BatchWithChecks)->Unit(benchmark::kMillisecond);
+
+// The checks' overhead on the lanes: eight sine-ΔD cases (one kernel class, one full batch)
+// through the bare kernel, through the kernel emitting views to an empty observer, and through
+// evaluate_batch (lane-wide checks, judged). Time per batch; rate per case.
+esv::CampaignSpec ex3_2_sine() {
+  auto spec = ex3_2();
+  spec.sampling.profiles = {esv::DelayProfileKind::Sine};
+  return spec;
+}
+std::vector<esv::Case> eight(const esv::CampaignSpec& spec, double eps, std::int64_t& id) {
+  std::vector<esv::Case> cases;
+  for (int k = 0; k < 8; ++k) cases.push_back(esv::draw_case(spec, id++ % 1000, eps));
+  return cases;
+}
+struct EmptyView {
+  double sink = 0;
+  void operator()(const esv::BatchedStepView& b) { sink += b.vartheta_err[0]; }
+};
+
+void BM_Ex32SineBatchBare(benchmark::State& state) {
+  const auto spec = ex3_2_sine();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32SineBatchBare)->Unit(benchmark::kMillisecond);
+
+void BM_Ex32SineBatchViews(benchmark::State& state) {
+  const auto spec = ex3_2_sine();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  EmptyView obs;
+  for (auto _ : state) {
+    const auto cases = eight(spec, ctx.guarantee.epsilon, id);
+    benchmark::DoNotOptimize(esv::simulate_batched_view(ctx.loop, std::span<const esv::Case>(cases), obs));
+  }
+  benchmark::DoNotOptimize(obs.sink);
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32SineBatchViews)->Unit(benchmark::kMillisecond);
+
+void BM_Ex32SineBatchWithChecks(benchmark::State& state) {
+  const auto spec = ex3_2_sine();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, eight(spec, ctx.guarantee.epsilon, id)));
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32SineBatchWithChecks)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -59,8 +59,11 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
 
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma")
+#include <immintrin.h>
 #define ESV_STEP BatchedChecksStepAvx512
+#define ESV_STEP_AVX512
 #include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP_AVX512
 #undef ESV_STEP
 #pragma GCC pop_options
 #define ESV_STEP BatchedChecksStepPortable
