@@ -198,4 +198,16 @@ TEST_CASE("plan_chunks: every id once, audited ids first in chunks of their own,
   check(60, 16, 2, 8);    // a small run: half width
   check(60, 16, 1, 8);
   check(10, 1, 2, 1);     // the scalar path: unchanged
+
+  // With a key, no chunk holds two keys.
+  std::vector<std::int64_t> todo;
+  for (std::int64_t id = 0; id < 200; ++id) todo.push_back(id);
+  const auto key = [](std::int64_t id) { return static_cast<int>(id % 3); };
+  const auto starts = plan_chunks(spec, todo, 16, 2, key);
+  REQUIRE(starts.back() == 200);
+  for (std::size_t q = 0; q + 1 < starts.size(); ++q)
+    for (std::int64_t k = starts[q]; k < starts[q + 1]; ++k) {
+      CHECK(key(todo[k]) == key(todo[starts[q]]));
+      CHECK(is_audited(spec, todo[k]) == is_audited(spec, todo[starts[q]]));
+    }
 }

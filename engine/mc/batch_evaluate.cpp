@@ -22,6 +22,11 @@ int kernel_class(const LoopSpec& loop, const Case& c) { return batched_kernel_cl
 
 }  // namespace
 
+int batch_group(const CampaignContext& ctx, const Case& c) {
+  if (outside_hypothesis(ctx, c)) return -1;
+  return ctx.loop.n <= kMaxBatchedDimension ? kernel_class(ctx.loop, c) : 0;
+}
+
 std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases) {
   std::vector<CaseResult> results(cases.size());
   std::vector<Case> inside;

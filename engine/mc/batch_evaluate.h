@@ -19,6 +19,10 @@
 
 namespace esv {
 
+// The batch a case joins (its kernel class; -1 outside the hypothesis): a runner that gives
+// evaluate_batch cases of one group gets whole SIMD batches (run_campaign_batched's group).
+int batch_group(const CampaignContext& ctx, const Case& c);
+
 // results[k] belongs to cases[k]. Thread-safe (pure in ctx and cases).
 std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases);
 

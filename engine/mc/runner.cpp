@@ -63,36 +63,50 @@ void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
 }  // namespace
 
 std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
-                                      int chunk, int threads) {
+                                      int chunk, int threads,
+                                      const std::function<int(std::int64_t)>& key) {
   const auto count = static_cast<std::int64_t>(todo.size());
   std::vector<std::int64_t> starts{0};
   std::int64_t width = std::max(1, chunk);
-  if (width > 1) {
-    // Halve the chunk while there are fewer than 4 per thread (a small run would leave a thread
-    // idle behind the last chunks), down to kMinBatchChunk: a chunk still fills a SIMD batch.
-    const std::int64_t floor_width = std::min<std::int64_t>(width, kMinBatchChunk);
-    while (width > floor_width && count < 4 * std::max(1, threads) * width)
-      width = std::max(floor_width, width / 2);
-    // The audited ids first, in chunks of their own: their dt/2 reruns then share SIMD batches
-    // (at 5% audited, a mixed chunk would hold one, rerun alone in a batch of eight lanes). At
-    // most kMinBatchChunk per chunk: each holds its coarse trajectory until the rerun. Heavy
-    // chunks first also balance the threads.
-    std::vector<std::int64_t> audited, plain;
-    for (std::int64_t id : todo) (is_audited(spec, id) ? audited : plain).push_back(id);
-    const std::int64_t audit_width = std::min<std::int64_t>(width, kMinBatchChunk);
-    for (std::int64_t k = audit_width; k < static_cast<std::int64_t>(audited.size());
-         k += audit_width)
-      starts.push_back(k);
-    if (!audited.empty()) starts.push_back(static_cast<std::int64_t>(audited.size()));
-    const std::int64_t base = starts.back();
-    todo = audited;
-    todo.insert(todo.end(), plain.begin(), plain.end());
-    for (std::int64_t k = base + width; k < count; k += width) starts.push_back(k);
-    if (starts.back() != count) starts.push_back(count);
+  if (width == 1) {
+    for (std::int64_t k = 1; k < count; ++k) starts.push_back(k);
+    if (count > 0) starts.push_back(count);
     return starts;
   }
-  for (std::int64_t k = width; k < count; k += width) starts.push_back(k);
-  if (starts.back() != count) starts.push_back(count);
+  // Halve the chunk while there are fewer than 4 per thread (a small run would leave a thread
+  // idle behind the last chunks), down to kMinBatchChunk: a chunk still fills a SIMD batch.
+  const std::int64_t floor_width = std::min<std::int64_t>(width, kMinBatchChunk);
+  while (width > floor_width && count < 4 * std::max(1, threads) * width)
+    width = std::max(floor_width, width / 2);
+  // The audited ids first, in chunks of their own: their dt/2 reruns then share SIMD batches
+  // (at 5% audited, a mixed chunk would hold one, rerun alone in a batch of eight lanes). At most
+  // kMinBatchChunk per chunk: each holds its coarse trajectory until the rerun. Heavy chunks
+  // first also balance the threads. Within each part, ids of one key are kept together.
+  struct Item {
+    bool audited;
+    int key;
+    std::int64_t id;
+  };
+  std::vector<Item> items;
+  items.reserve(todo.size());
+  for (std::int64_t id : todo) items.push_back({is_audited(spec, id), key ? key(id) : 0, id});
+  std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) {
+    if (a.audited != b.audited) return a.audited;
+    return a.key < b.key;
+  });
+  const std::int64_t audit_width = std::min<std::int64_t>(width, kMinBatchChunk);
+  std::int64_t open = 0;  // start of the chunk being filled
+  for (std::int64_t k = 0; k < count; ++k) {
+    todo[static_cast<std::size_t>(k)] = items[static_cast<std::size_t>(k)].id;
+    if (k == open) continue;
+    const Item &a = items[static_cast<std::size_t>(open)], &b = items[static_cast<std::size_t>(k)];
+    const std::int64_t limit = a.audited ? audit_width : width;
+    if (a.audited != b.audited || a.key != b.key || k - open >= limit) {
+      starts.push_back(k);
+      open = k;
+    }
+  }
+  if (count > 0) starts.push_back(count);
   return starts;
 }
 
@@ -134,7 +148,7 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
 
 RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
                                const BatchEvaluator& evaluate, const RunOptions& options,
-                               int chunk) {
+                               int chunk, const CaseGroup& group) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = campaign_dimension(spec);
   const std::string where = spec.source_file;
@@ -186,7 +200,13 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
     SigintGuard guard;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const auto count = static_cast<std::int64_t>(todo.size());
-    const std::vector<std::int64_t> starts = plan_chunks(spec, todo, chunk, threads);
+    std::function<int(std::int64_t)> key;
+    if (group)
+      key = [&](std::int64_t id) {
+        const Case c = draw_case(spec, id, options.epsilon);
+        return assumption_violation(spec, c) ? -1 : group(c);
+      };
+    const std::vector<std::int64_t> starts = plan_chunks(spec, todo, chunk, threads, key);
     const auto chunks = static_cast<std::int64_t>(starts.size()) - 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (std::int64_t q = 0; q < chunks; ++q) {

@@ -65,18 +65,23 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
 // unit: the outside-assumption cases of a chunk are recorded by the runner, the rest go to
 // `evaluate` in one call, and the chunk's rows are written as soon as it returns. SIGINT lets the
 // in-flight chunks finish; a resume recomputes only the ids missing from cases.csv.
+// group (optional): a key per drawn case; chunks then hold cases of one key only (the batched
+// evaluator's kernel class: a chunk of one class fills whole SIMD batches).
+using CaseGroup = std::function<int(const Case&)>;
 RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
                                const BatchEvaluator& evaluate, const RunOptions& options,
-                               int chunk = 8);
+                               int chunk = 8, const CaseGroup& group = {});
 
 // How run_campaign_batched cuts the ids still to do into chunks: returns the chunk starts (and
 // count at the end) into `todo`, which it may reorder. chunk == 1: one id per chunk, in order.
 // chunk > 1: the chunk shrinks (not below kMinBatchChunk) when a run has fewer than 4 chunks per
-// thread, and the audited ids (checks.audit_fraction) come first in chunks of their own. Which
-// ids share a chunk never changes a row: the evaluators are pure per case.
+// thread, and the audited ids (checks.audit_fraction) come first in chunks of their own; with a
+// key (key(id), optional), ids are ordered by key (stably) and no chunk holds two keys. Which ids
+// share a chunk never changes a row: the evaluators are pure per case.
 inline constexpr int kMinBatchChunk = 8;  // batch::kLanes
 std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
-                                      int chunk, int threads);
+                                      int chunk, int threads,
+                                      const std::function<int(std::int64_t)>& key = {});
 
 // The rows of several results folders of one campaign (split ranges), merged and summarised as
 // if one run had done them all.
