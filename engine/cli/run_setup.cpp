@@ -85,7 +85,8 @@ RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& 
     return run_campaign_batched(
         p.spec, range,
         [&ctx](std::span<const Case> cases) { return evaluate_batch(ctx, cases); }, options,
-        2 * batch::kLanes);  // 16 ids: the ΔD classes split a chunk into fuller batches
+        2 * batch::kLanes,  // 16 ids, of one kernel class each: whole SIMD batches
+        [&ctx](const Case& c) { return batch_group(ctx, c); });
   return run_campaign(
       p.spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, options);
 }
