@@ -84,7 +84,8 @@ void BM_Ex32SineBatchBare(benchmark::State& state) {
   const auto ctx = esv::prepare_campaign(spec);
   std::int64_t id = 10;
   for (auto _ : state)
-    benchmark::DoNotOptimize(esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
+    benchmark::DoNotOptimize(
+        esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
   state.SetItemsProcessed(state.iterations() * 8);
 }
 BENCHMARK(BM_Ex32SineBatchBare)->Unit(benchmark::kMillisecond);
@@ -96,7 +97,8 @@ void BM_Ex32SineBatchViews(benchmark::State& state) {
   EmptyView obs;
   for (auto _ : state) {
     const auto cases = eight(spec, ctx.guarantee.epsilon, id);
-    benchmark::DoNotOptimize(esv::simulate_batched_view(ctx.loop, std::span<const esv::Case>(cases), obs));
+    benchmark::DoNotOptimize(
+        esv::simulate_batched_view(ctx.loop, std::span<const esv::Case>(cases), obs));
   }
   benchmark::DoNotOptimize(obs.sink);
   state.SetItemsProcessed(state.iterations() * 8);

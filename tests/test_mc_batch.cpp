@@ -157,9 +157,10 @@ TEST_CASE("run_campaign_batched: 1 and 2 threads, split and resumed ranges give 
   for (const auto& d : {d1, d2, d3}) fs::remove_all(d);
 }
 
-TEST_CASE("plan_chunks: every id once, audited ids first in chunks of their own, small runs "
-          "in smaller chunks",
-          "[mc][batch]") {
+TEST_CASE(
+    "plan_chunks: every id once, audited ids first in chunks of their own, small runs "
+    "in smaller chunks",
+    "[mc][batch]") {
   auto spec = ex3_2_batch(1000);
   spec.checks.audit_fraction = 0.2;
   const auto check = [&](std::int64_t count, int chunk, int threads, std::int64_t want_width) {
@@ -197,7 +198,7 @@ TEST_CASE("plan_chunks: every id once, audited ids first in chunks of their own,
   check(400, 16, 2, 16);  // enough chunks per thread: the full width
   check(60, 16, 2, 8);    // a small run: half width
   check(60, 16, 1, 8);
-  check(10, 1, 2, 1);     // the scalar path: unchanged
+  check(10, 1, 2, 1);  // the scalar path: unchanged
 
   // With a key, no chunk holds two keys.
   std::vector<std::int64_t> todo;

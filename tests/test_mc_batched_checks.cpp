@@ -293,5 +293,6 @@ TEST_CASE("batched audit: the dt/2 reruns in lanes give bits independent of the 
     CHECK(together[k].audit_error == Approx(scalar.audit_error).epsilon(1e-3));
     CHECK(together[k].status == scalar.status);
   }
-  for (std::size_t k = audited.size(); k < all.size(); ++k) CHECK(std::isnan(together[k].audit_error));
+  for (std::size_t k = audited.size(); k < all.size(); ++k)
+    CHECK(std::isnan(together[k].audit_error));
 }

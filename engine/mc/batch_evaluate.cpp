@@ -7,7 +7,6 @@
 #include <memory>
 
 #include "core/delay_profile.h"
-
 #include "mc/batch_case_checks.h"
 #include "mc/batched_case_checks.h"
 #include "sim/batched_simulate.h"
@@ -72,7 +71,8 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
       g.cases.push_back(inside[k]);
       g.checks.push_back(make_case_checks(ctx, inside[k]));
     }
-    g.observer = std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.checks), expected_steps);
+    g.observer =
+        std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.checks), expected_steps);
     g.sims = simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), *g.observer);
     g.observer->finish();
     g.audit_error.assign(members.size(), NAN);
@@ -96,7 +96,8 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
     for (const Audited& a : members) {
       const Group& g = groups[a.group];
       fine_cases.push_back(g.cases[a.member]);
-      coarse.push_back({g.observer->recorded_times(a.member), &g.observer->recorded_values(a.member)});
+      coarse.push_back(
+          {g.observer->recorded_times(a.member), &g.observer->recorded_values(a.member)});
     }
     BatchedTrajectoryComparer cmp(ctx.loop.n, std::move(coarse), 1e-9 * ctx.loop.dt);
     const std::vector<SimResult> fine =

@@ -27,11 +27,13 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
                                 std::to_string(kMaxN));
   for (const CaseChecks& c : checks)
     if (!same_times(c, first))
-      throw std::invalid_argument("BatchedCaseChecks: the cases' check times (D_M, T_i, window) differ");
+      throw std::invalid_argument(
+          "BatchedCaseChecks: the cases' check times (D_M, T_i, window) differ");
   env_start_ = first.env.t_start();
   theta_start_ = first.tail.theta_start();
   decay_start_ = first.decay.t_start();
-  for (int i = 0; i < n_; ++i) tail_start_[i] = first.tail.tail_start()[static_cast<std::size_t>(i)];
+  for (int i = 0; i < n_; ++i)
+    tail_start_[i] = first.tail.tail_start()[static_cast<std::size_t>(i)];
   const std::size_t count = checks.size();
   batches_.reserve((count + W - 1) / W);
   for (std::size_t at = 0; at < count; at += W) {
@@ -148,8 +150,9 @@ void BatchedCaseChecks::finish() {
       std::vector<std::vector<double>> maxima(n_, std::vector<double>(windows));
       for (std::size_t k = 0; k < windows; ++k)
         for (int i = 0; i < n_; ++i)
-          maxima[i][k] = s.decay[(k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)) * W +
-                                 static_cast<std::size_t>(l)];
+          maxima[i][k] =
+              s.decay[(k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)) * W +
+                      static_cast<std::size_t>(l)];
       ch.decay.restore(std::vector<double>(mids.begin(), mids.begin() + static_cast<long>(windows)),
                        std::move(maxima));
     }
@@ -158,8 +161,7 @@ void BatchedCaseChecks::finish() {
 
 std::span<const double> BatchedCaseChecks::recorded_times(std::size_t c) const {
   const Batch& s = batches_[c / W];
-  return std::span<const double>(s.times.data(),
-                                 static_cast<std::size_t>(s.recorded[c % W]));
+  return std::span<const double>(s.times.data(), static_cast<std::size_t>(s.recorded[c % W]));
 }
 
 BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol)

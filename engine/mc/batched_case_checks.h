@@ -73,7 +73,6 @@ class BatchedCaseChecks {
   void step_avx512(const BatchedStepView& b);
   void step_portable(const BatchedStepView& b);
 
-
   struct Batch {
     explicit Batch(double decay_start, double window) : locator(0, decay_start, window) {}
     // Floor test per lane: |ϑ̃_i| <= worst_ratio_i floor_i, floor_i - |ϑ̃_i| >= min margin,
@@ -84,8 +83,8 @@ class BatchedCaseChecks {
     std::uint32_t live_bits = 0;
     std::size_t first = 0;  // checks_[first + l] is lane l's
     int count = 0;
-    bool records = false;     // some lane is audited
-    DecayFit locator;         // n = 0: only the window index, as each lane's DecayFit finds it
+    bool records = false;  // some lane is audited
+    DecayFit locator;      // n = 0: only the window index, as each lane's DecayFit finds it
     std::size_t windows_open = 0;
     std::vector<double> decay;  // window maxima, lane-minor: [(k * n + i) * W + l]
     std::int64_t windows[W] = {};

@@ -28,14 +28,15 @@ CampaignContext prepare_campaign(const CampaignSpec& spec) {
   {
     const Eigen::VectorXd centre = 0.5 * (spec.plant.theta_lo + spec.plant.theta_hi);
     const Eigen::VectorXd half = 0.5 * (spec.plant.theta_hi - spec.plant.theta_lo);
-    const Eigen::VectorXd need = (g.U * (spec.simulation.theta_hat0 - centre)).cwiseAbs() +
-                                 g.U.cwiseAbs() * half;
+    const Eigen::VectorXd need =
+        (g.U * (spec.simulation.theta_hat0 - centre)).cwiseAbs() + g.U.cwiseAbs() * half;
     for (Eigen::Index i = 0; i < need.size(); ++i)
       if (need(i) > g.sigma0(i) * (1 + 1e-12))
-        throw InputError(spec.source_file, "guarantee.sigma0",
-                         fmt::format("entry {} = {} is smaller than the sampled box needs: "
-                                     "max |U (theta_hat0 - theta*)|_{} over the theta* box is {:.6g}",
-                                     i + 1, g.sigma0(i), i + 1, need(i)));
+        throw InputError(
+            spec.source_file, "guarantee.sigma0",
+            fmt::format("entry {} = {} is smaller than the sampled box needs: "
+                        "max |U (theta_hat0 - theta*)|_{} over the theta* box is {:.6g}",
+                        i + 1, g.sigma0(i), i + 1, need(i)));
   }
   ctx.loop = make_loop_spec(spec, g.epsilon);
   ctx.audit_loop = ctx.loop;
@@ -102,10 +103,9 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
   for (int i = 0; i < n; ++i)
     floor[i] = (1 - 1e-9) * std::min({envelope(i, g.D_M), envelope(i, g.D_M + 1.000001 * g.epsilon),
                                       g.Omega(i)});
-  CaseChecks checks{EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M,
-                                                ctx.spec.checks.bound_scale, floor),
-                    TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
-                    std::nullopt};
+  CaseChecks checks{
+      EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M, ctx.spec.checks.bound_scale, floor),
+      TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false, std::nullopt};
   checks.audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
   if (checks.audited) checks.coarse.emplace(TrajectoryRecorder{n, {}, {}});
   return checks;

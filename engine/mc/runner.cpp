@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -14,7 +15,6 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
-#include <algorithm>
 
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
@@ -147,8 +147,8 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
 }
 
 RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
-                               const BatchEvaluator& evaluate, const RunOptions& options,
-                               int chunk, const CaseGroup& group) {
+                               const BatchEvaluator& evaluate, const RunOptions& options, int chunk,
+                               const CaseGroup& group) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = campaign_dimension(spec);
   const std::string where = spec.source_file;
