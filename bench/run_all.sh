@@ -8,7 +8,7 @@
 #
 #   bash bench/run_all.sh [--quick] [--update-baseline] [--strict] [--skip LIST] [--filter REGEX]
 #                         [--build DIR]
-#   --quick            short run: 5 repeats of 0.1 s per benchmark (full: 9 of 0.5 s), 20 Monte Carlo cases,
+#   --quick            short run: 5 repeats of 0.1 s per benchmark (full: 9 of 0.5 s), 200 Monte Carlo cases (full: 1000),
 #                      1 MPI repeat of 96 cases (full: 3 of 200), peer at two tolerances (full: six),
 #                      200 s and, for the C peer, 1500 s (a few minutes; the first run also
 #                      computes the 1500 s reference, ~80 s, cached in results/bench/raw/peers)
@@ -70,7 +70,7 @@ fi
 if skipped throughput; then note "throughput: skipped (--skip)"
 elif [ ! -x "$esv" ]; then note "throughput: $esv not built (target esv)"
 else
-  cases=$([ $quick = 1 ] && echo 20 || echo 60)
+  cases=$([ $quick = 1 ] && echo 200 || echo 1000)
   echo "== bench/mc_throughput.sh $cases"
   if bash "$root/bench/mc_throughput.sh" "$cases" "$build" 2>&1 | tee "$raw/mc_throughput.txt"; then
     report_args+=(--throughput "$raw/mc_throughput.txt")
