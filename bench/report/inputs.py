@@ -15,7 +15,7 @@ def throughput(path):
     out = {"header": None, "cases": None, "threads": {}, "efficiency_pct": None,
            "overhead_line": None}
     for line in text.splitlines():
-        m = re.search(r"(\d+) cases, audit", line)
+        m = re.search(r"(\d+) cases, (?:steps_per_period \d+, )?audit", line)
         if m:
             out["header"], out["cases"] = line.strip(), int(m.group(1))
         m = re.match(r"\s*(\d+) threads?\s*:\s*([\d.]+) s, ([\d.]+) cases/s \(CPU ([\d.]+) s", line)

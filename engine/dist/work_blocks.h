@@ -1,10 +1,10 @@
 // How the ranks of a distributed campaign share the cases dynamically. The ids still to run (in
 // increasing order) are cut into contiguous blocks of equal length; rank k starts with block k,
 // and every further block goes to whichever rank asks first (an atomic counter on rank 0, see
-// engine/cli/mpi_run.cpp). Cases differ in cost (a square or switching ΔD takes the scalar path,
-// ~5x a lane of the batched kernel), so equal counts per rank leave one rank idle at the end;
-// blocks bound that idle time by one block.
-// Pure and deterministic: every rank computes the same blocks.
+// engine/cli/mpi_run.cpp). Cases differ in cost (a square or switching ΔD lane cuts its steps at
+// every jump, an audited case is rerun at dt/2), so equal counts per rank leave one rank idle at
+// the end; blocks bound that idle time by one block. Pure and deterministic: every rank computes
+// the same blocks.
 #pragma once
 
 #include <cstdint>
