@@ -67,18 +67,4 @@ ESV_LANES_INLINE void sincos_turns(Lanes u, Lanes& s, Lanes& c) {
   c = select(((q + 1) & 2) != 0, -c0, c0);
 }
 
-// sin(i x) for i = 1..N from s = sin x, c = cos x (angle addition, as harmonics_sin).
-template <int N>
-ESV_LANES_INLINE void harmonics_sin(Lanes s, Lanes c, Lanes* out) {
-  Lanes sk = s, ck = c;
-  out[0] = s;
-  for (int i = 1; i < N; ++i) {
-    const Lanes sn = sk * c + ck * s;
-    const Lanes cn = ck * c - sk * s;
-    sk = sn;
-    ck = cn;
-    out[i] = sk;
-  }
-}
-
 }  // namespace esv::batch
