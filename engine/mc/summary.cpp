@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "io/json_number.h"
 #include "mc/cases_csv.h"
 #include "mc/stats.h"
 
@@ -14,12 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-// NaN and inf are not JSON numbers: null and the strings "inf"/"-inf".
-json number(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
+json number(double v) { return json_number(v); }
 
 bool covered(const CaseResult& r) { return r.status != CaseStatus::OutsideAssumptions; }
 bool judged(const CaseResult& r) {  // a trajectory whose figures mean something

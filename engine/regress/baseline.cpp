@@ -6,17 +6,15 @@
 #include <cmath>
 #include <utility>
 
+#include "io/json_number.h"
+
 namespace esv::regress {
 
 namespace {
 
 using nlohmann::json;
 
-json number(double v) {  // as summary.json writes them: NaN -> null, inf -> "inf"
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
+json number(double v) { return json_number(v); }
 
 json vector_json(const Eigen::VectorXd& v) {
   json a = json::array();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "io/json_number.h"
 #include "sim/loop_spec.h"
 
 namespace esv {
@@ -12,12 +13,7 @@ namespace {
 
 using nlohmann::json;
 
-// NaN and inf are not JSON numbers: null and "inf"/"-inf" (as summary.json does).
-json number(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
+json number(double v) { return json_number(v); }
 json numbers(const std::vector<double>& v) {
   json a = json::array();
   for (double x : v) a.push_back(number(x));
