@@ -155,7 +155,9 @@ int run_simulate(const SimulateOptions& opts) {
         std::abs(std::round(steps) - steps) > 1e-9 * steps)
       throw InputError(
           "<command line>", "--grid",
-          fmt::format("{:g} s is not a whole number of steps (dt = {:g} s)", *o.grid, loop.dt));
+          *o.grid > 0
+              ? fmt::format("{:g} s is not a whole number of steps (dt = {:g} s)", *o.grid, loop.dt)
+              : fmt::format("must be > 0 s, got {:g}", *o.grid));
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
   bool replay_failed = false;

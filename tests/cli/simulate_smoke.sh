@@ -1,6 +1,7 @@
 #!/bin/bash
 # esv simulate on Example 3.2 (short horizon): trajectory + sidecar written, audit printed,
-# bad input exits 2 with a one-line message.
+# bad input (campaign step, --horizon, --steps-per-period, --grid, --time-kernel) exits 2 with a
+# one-line message naming the key.
 set -euo pipefail
 esv="$1"; root="$2"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
@@ -21,4 +22,18 @@ set -e
 [ "$(wc -l < "$out/err")" -eq 1 ]
 grep -q 'simulation.dt' "$out/err"
 "$esv" simulate "$root/campaigns/paper/ex3_2_theorem1.toml" --out "$out" --horizon -1 2>/dev/null && exit 1
+# The timing and grid options: out-of-range values exit 2 with one line naming the option.
+refuse() {  # refuse KEY REASON ARGS...
+  local key="$1" why="$2"; shift 2
+  set +e
+  "$esv" simulate "$root/campaigns/paper/ex3_2_theorem1.toml" --out "$out/bad" --horizon 5 "$@" \
+    > /dev/null 2> "$out/err"; local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] && [ "$(wc -l < "$out/err")" -eq 1 ] && grep -q -- "$key: .*$why" "$out/err" ||
+    { echo "not refused as expected: $* -> rc $rc: $(cat "$out/err")"; exit 1; }
+}
+refuse --steps-per-period 'must be in' --steps-per-period 0
+refuse --grid 'must be > 0 s' --grid -1
+refuse --grid 'not a whole number of steps' --grid 0.001
+refuse --time-kernel 'must be in' --time-kernel 0
 echo ok
