@@ -23,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,27 @@ const Problem& ex3_2_jumps() {
       d.kind = c % 2 ? esv::DelayProfileKind::Switching : esv::DelayProfileKind::Square;
       d.min_dwell = 0.0;
       d.max_dwell = 1.0;
+      d.seed = 3 + c;
+    }
+    return q;
+  }();
+  return p;
+}
+// Jumps as often as the campaigns draw them (sampler.cpp: square ν up to twice the highest dither
+// resonance, switching dwell from ε/10): square at ω_2 (a jump every ε/4 = 32 steps at 64 steps per
+// period), switching dwell in [ε/10, ε]. Most steps of some lane are cut: the cost of the splits.
+const Problem& ex3_2_fast_jumps() {
+  static const Problem p = [] {
+    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
+    const double eps = 0.25;  // the file's ε
+    for (std::size_t c = 0; c < q.cases.size(); ++c) {
+      esv::DelayProfileSpec& d = q.cases[c].delay;
+      d.kind = c % 2 ? esv::DelayProfileKind::Switching : esv::DelayProfileKind::Square;
+      d.amplitude = 1.0;
+      d.nu = 2.0 * (2.0 * std::numbers::pi / eps) * (1.0 + 0.01 * static_cast<double>(c));
+      d.phi = 0.3 * static_cast<double>(c);
+      d.min_dwell = eps / 10;
+      d.max_dwell = eps;
       d.seed = 3 + c;
     }
     return q;
@@ -126,6 +148,7 @@ void BM_BatchedContinuousEx32(benchmark::State& s) {
 void BM_ScalarContinuousEx32(benchmark::State& s) { scalar(s, ex3_2()); }
 void BM_BatchedContinuousEx32Jumps(benchmark::State& s) { batched(s, ex3_2_jumps()); }
 void BM_ScalarContinuousEx32Jumps(benchmark::State& s) { scalar(s, ex3_2_jumps()); }
+void BM_BatchedContinuousEx32FastJumps(benchmark::State& s) { batched(s, ex3_2_fast_jumps()); }
 void BM_BatchedSampledEx42(benchmark::State& s) { batched(s, ex4_2()); }
 void BM_ScalarSampledEx42(benchmark::State& s) { scalar(s, ex4_2()); }
 
@@ -133,6 +156,7 @@ BENCHMARK(BM_BatchedContinuousEx32)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecon
 BENCHMARK(BM_ScalarContinuousEx32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchedContinuousEx32Jumps)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarContinuousEx32Jumps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchedContinuousEx32FastJumps)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchedSampledEx42)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarSampledEx42)->Unit(benchmark::kMillisecond);
 

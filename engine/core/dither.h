@@ -76,13 +76,14 @@ inline double sin_turns(double u) {
 
 // sin(i·x) for i = 1..n from s = sin x, c = cos x (angle addition; ω_i = i ω_1 for every
 // dither of Section 3, eq34a). out[0] = sin x.
-template <int N>
-inline void harmonics_sin(double s, double c, double* out) {
-  double sk = s, ck = c;
+// T: double, or batch::Lanes (one lane per case; always inlined, see sincos_turns_kernel).
+template <int N, class T>
+[[gnu::always_inline]] inline void harmonics_sin(T s, T c, T* out) {
+  T sk = s, ck = c;
   out[0] = s;
   for (int i = 1; i < N; ++i) {
-    const double sn = sk * c + ck * s;
-    const double cn = ck * c - sk * s;
+    const T sn = sk * c + ck * s;
+    const T cn = ck * c - sk * s;
     sk = sn;
     ck = cn;
     out[i] = sk;

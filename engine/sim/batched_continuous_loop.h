@@ -30,8 +30,9 @@
 // first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
 // the same bisection, the same cuts and the same composite Simpson on full sines as
-// ContinuousLoop::split_step (done lane by lane in scalar code; the other lanes take the plain
-// step). Simpson across a kink instead differs by ~1e-12 of θ̂; across a jump it is first order.
+// ContinuousLoop::split_step (on the lanes, all cut lanes of the step at once, only the channel
+// that has the cut evaluated again; the other lanes take the plain step). Simpson across a kink
+// instead differs by ~1e-12 of θ̂; across a jump it is first order.
 #pragma once
 
 #include <algorithm>
@@ -196,9 +197,11 @@ class BatchedContinuousLoop {
       return;
     }
 
-    Lanes theta[N], f0[N], fm[N], f1[N];
+    // f = U^T v, v_j = km_j y_j (km_j = k_j M_j(t), shared): y and km kept for split_lanes.
+    Lanes theta[N], f0[N], fm[N], f1[N], y0[N], ym[N], y1[N];
+    double km0[N], kmm[N], km1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
-    rhs(origin_, 0.0, 0, f0);  // right limit at D_M: the estimator is on
+    rhs(origin_, 0.0, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
     if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
     find_breakpoints(k_end);
@@ -207,12 +210,12 @@ class BatchedContinuousLoop {
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
-      rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm);
+      rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm, ym, kmm);
       const double t1 = grid_time(origin_, xk + 1.0, dt_);
-      rhs(t1, xk + 1.0, 2 * k + 2, f1);
+      rhs(t1, xk + 1.0, 2 * k + 2, f1, y1, km1);
       const bool split = k == next_split_k_ || next_jump_ < t1;
-      if (split) [[unlikely]]
-        split_lanes(k, t1, f0, f1, theta);  // the lanes with a breakpoint or jump in this step
+      if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
+        split_lanes(k, t1, y0, ym, y1, km0, kmm, km1, theta);
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       if (split) [[unlikely]]
         for (int l = 0; l < W; ++l)
@@ -222,6 +225,8 @@ class BatchedContinuousLoop {
       for (int i = 0; i < N; ++i) {
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
+        y0[i] = y1[i];
+        km0[i] = km1[i];
       }
       const LaneInts over = !(norm2 <= blowup2_);  // also NaN
       const std::uint32_t bad = batch::any(over) ? batch::bits(over) & live_ : 0u;
@@ -405,11 +410,12 @@ class BatchedContinuousLoop {
 
   // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
   // f_i = Σ_j U_ji k_j M_j(t) y_j: the shared factors U_ji k_j M_j(t) are scalars.
-  ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f) {
+  // y[j]: channel j's output y_j, km[j] = k_j M_j(t) (f = U^T [km_j y_j]).
+  ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f, Lanes* y, double* km) {
     double m[N];
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
-    Lanes y[N];
+    for (int j = 0; j < N; ++j) km[j] = k_M_[j] * m[j];
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
@@ -419,8 +425,8 @@ class BatchedContinuousLoop {
       y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi);
     }
     for (int i = 0; i < N; ++i) {
-      Lanes acc = (U_[0][i] * (k_M_[0] * m[0])) * y[0];
-      for (int j = 1; j < N; ++j) acc += (U_[j][i] * (k_M_[j] * m[j])) * y[j];  // U^T v
+      Lanes acc = (U_[0][i] * km[0]) * y[0];
+      for (int j = 1; j < N; ++j) acc += (U_[j][i] * km[j]) * y[j];  // U^T v
       f[i] = acc;
     }
   }
@@ -455,7 +461,7 @@ class BatchedContinuousLoop {
             (crossing(l, j, mid) < 0.0 ? lo : hi) = mid;
           }
           const double tc = 0.5 * (lo + hi);
-          if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc};
+          if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc, j};
           break;
         }
       }
@@ -509,110 +515,143 @@ class BatchedContinuousLoop {
         for (int j = 0; j < N; ++j) next_jump_ = std::min(next_jump_, jump_at_[j][l] + d_in_[j]);
   }
 
-  // Step k, ending at t1, for the lanes with a breakpoint or a jump in it: the cuts the scalar
-  // loop collects (ContinuousLoop::run), integrated by split_step; θ̂ at the step's end for the
-  // caller to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
+  // Step k = [t0, t1] for the lanes with a breakpoint or a jump in it, as ContinuousLoop's
+  // split_step integrates it: each channel's part v_j = km_j y_j of f on its own, by Simpson on
+  // the step from the stage values where the lane's channel j has no cut, by composite Simpson on
+  // its smooth pieces otherwise (same cuts: sorted, those at an end or on the previous cut of the
+  // channel dropped; same δ gaps). Lane-wide: round r takes every lane's r-th cut of channel j,
+  // masked to the lanes that have one, so the evaluations (channel_direct) serve all cut lanes at
+  // once and a lane's values never depend on its batch mates. θ̂ at the step's end for the caller
+  // to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
   static constexpr int kMaxCuts = 4 * N;
-  void split_lanes(std::int64_t k, double t1, const Lanes* f_start, const Lanes* f_end,
-                   const Lanes* theta) {
+  ESV_LANES_INLINE static Lanes simpson(Lanes lo, Lanes hi, Lanes flo, Lanes fmid, Lanes fhi) {
+    return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
+  }
+  ESV_LANES_INLINE void split_lanes(std::int64_t k, double t1, const Lanes* y_start,
+                                    const Lanes* y_mid, const Lanes* y_end, const double* km_start,
+                                    const double* km_mid, const double* km_end,
+                                    const Lanes* theta) {
     split_mask_ = 0;
     const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
+    const double delta = 1e-9 * dt_;
+    Lanes kept[N][kMaxCuts];  // kept[j][r][l]: the r-th kept cut of lane l's channel j
+    int n_kept[N][W] = {};
     for (int l = 0; l < count_; ++l) {
-      double cuts[kMaxCuts];
-      int n_cuts = 0;
+      double cuts[N][kMaxCuts];
+      int n_cuts[N] = {};
+      bool any_cut = false;
       while (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) {
-        if (n_cuts < kMaxCuts) cuts[n_cuts++] = breaks_[l][next_break_[l]].t;
+        const Breakpoint& b = breaks_[l][next_break_[l]];
+        if (n_cuts[b.j] < kMaxCuts) cuts[b.j][n_cuts[b.j]++] = b.t, any_cut = true;
         ++next_break_[l];
       }
       for (int j = 0; j < N; ++j)
         while (jump_at_[j][l] + d_in_[j] < t1) {
-          if (n_cuts < kMaxCuts) cuts[n_cuts++] = jump_at_[j][l] + d_in_[j];
+          if (n_cuts[j] < kMaxCuts)
+            cuts[j][n_cuts[j]++] = jump_at_[j][l] + d_in_[j], any_cut = true;
           jump_at_[j][l] = out_profile_[l].next_jump_after(jump_at_[j][l]);
         }
-      if (n_cuts == 0 || !((live_ >> l) & 1u)) continue;
-      double fa[N], fb[N], th[N];
-      for (int i = 0; i < N; ++i) fa[i] = f_start[i][l], fb[i] = f_end[i][l], th[i] = theta[i][l];
-      split_step(l, t0, t1, cuts, n_cuts, fa, fb, th);
-      for (int i = 0; i < N; ++i) split_theta_[i][l] = th[i];
+      if (!any_cut || !((live_ >> l) & 1u)) continue;
+      for (int j = 0; j < N; ++j) {
+        double* c = cuts[j];
+        for (int p = 1; p < n_cuts[j]; ++p)  // insertion sort (n_cuts <= kMaxCuts)
+          for (int q = p; q > 0 && c[q] < c[q - 1]; --q) std::swap(c[q], c[q - 1]);
+        double a = t0;
+        int m = 0;
+        for (int p = 0; p < n_cuts[j]; ++p) {
+          const double cl = c[p] - delta, cr = c[p] + delta;
+          if (cl <= a + delta || cr >= t1 - delta) continue;  // at an end or on the previous cut
+          kept[j][m++][l] = c[p];
+          a = cr;
+        }
+        n_kept[j][l] = m;
+      }
       split_mask_ |= 1u << l;
     }
     update_next_split();
     update_next_jump();
-  }
+    if (!split_mask_) return;
 
-  // ContinuousLoop::split_step for lane l: composite Simpson on the smooth pieces of [a0, b1],
-  // f at the interior points by the direct right-hand side; at each cut c the pieces end at
-  // c ∓ δ (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own limit of a jump.
-  void split_step(int l, double a0, double b1, double* cuts, int n_cuts, const double* f_start,
-                  const double* f_end, double* theta) {
-    const double delta = 1e-9 * dt_;
-    for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
-      for (int q = p; q > 0 && q < kMaxCuts && cuts[q] < cuts[q - 1]; --q)
-        std::swap(cuts[q], cuts[q - 1]);
-    double a = a0, fa[N], fl[N], fr[N], fmid[N];
-    for (int i = 0; i < N; ++i) fa[i] = f_start[i];
-    auto simpson = [&](double lo, double hi, const double* flo, const double* fhi) {
-      rhs_direct(l, 0.5 * (lo + hi), fmid);
-      const double w = (hi - lo) / 6.0;
-      for (int i = 0; i < N; ++i) theta[i] += w * (flo[i] + 4.0 * fmid[i] + fhi[i]);
-    };
-    for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
-      const double cl = cuts[p] - delta, cr = cuts[p] + delta;
-      if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
-      rhs_direct(l, cl, fl);
-      simpson(a, cl, fa, fl);
-      rhs_direct(l, cr, fr);
-      for (int i = 0; i < N; ++i) theta[i] += delta * (fl[i] + fr[i]);  // the gap [cl, cr]
-      a = cr;
-      for (int i = 0; i < N; ++i) fa[i] = fr[i];
-    }
-    simpson(a, b1, fa, f_end);
-  }
-
-  // dθ̂/dt of lane l at any t, plainly (full sines, no rotations): ContinuousLoop::rhs_direct.
-  void rhs_direct(int l, double t, double* f) {
-    double sw, cw, dm[N], v[N];
-    esv::sincos_turns(t * inv_eps_, sw, cw);
-    esv::harmonics_sin<N>(sw, cw, dm);
-    const double x = (t - origin_) * inv_dt_;
+    const Lanes a0 = Lanes{} + t0, b1 = Lanes{} + t1;
+    const double t_mid = 0.5 * (t0 + t1);  // where masked-out lanes evaluate, unseen
+    Lanes integral[N];
     for (int j = 0; j < N; ++j) {
-      const double delay = d_bar_[j] + out_profile_[l](t - d_in_[j]);
-      v[j] = k_M_[j] * dm[j] * output_lane(l, t - delay, x - delay * inv_dt_);
+      const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
+      const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
+      LaneInts cut = {};
+      std::uint32_t cut_mask = 0;
+      int rounds = 0;
+      for (int l = 0; l < W; ++l)
+        if (n_kept[j][l] > 0)
+          cut[l] = -1, cut_mask |= 1u << l, rounds = std::max(rounds, n_kept[j][l]);
+      if (!cut_mask) {
+        integral[j] = plain;
+        continue;
+      }
+      Lanes a = a0, va = v_start, sum = {};
+      for (int r = 0; r < rounds; ++r) {
+        LaneInts on = {};
+        Lanes c = Lanes{} + t_mid;
+        std::uint32_t mask = 0;
+        for (int l = 0; l < W; ++l)
+          if (r < n_kept[j][l]) on[l] = -1, c[l] = kept[j][r][l], mask |= 1u << l;
+        const Lanes cl = c - delta, cr = c + delta;
+        const Lanes vl = channel_direct(j, cl, mask, k);
+        Lanes next = sum + simpson(a, cl, va, channel_direct(j, 0.5 * (a + cl), mask, k), vl);
+        const Lanes vr = channel_direct(j, cr, mask, k);
+        next += delta * (vl + vr);  // the gap [cl, cr], by the trapezoid rule
+        sum = batch::select(on, next, sum);
+        va = batch::select(on, vr, va);
+        a = batch::select(on, cr, a);
+      }
+      const Lanes tail = simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1), cut_mask, k), v_end);
+      integral[j] = batch::select(cut, sum + tail, plain);
     }
     for (int i = 0; i < N; ++i) {
-      double acc = 0.0;
-      for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];
-      f[i] = acc;
+      Lanes acc = {};
+      for (int j = 0; j < N; ++j) acc += U_[j][i] * integral[j];  // U^T v
+      split_theta_[i] = theta[i] + acc;
     }
   }
 
-  // y of lane l at τ (history coordinate x_tau), with a full sine for the dither.
-  double output_lane(int l, double tau, double x_tau) const {
-    double th[N], s[N], e[N];
-    if (x_tau < 0.0) {
-      for (int i = 0; i < N; ++i) th[i] = theta_err0_[i][l];
-    } else {
-      const auto m = static_cast<std::int64_t>(x_tau);
-      const double u = x_tau - static_cast<double>(m);
-      const Interval& iv = ring_[static_cast<std::size_t>(m & mask_)];
-      for (int i = 0; i < N; ++i)
-        th[i] = iv.c[0][i][l] + u * (iv.c[1][i][l] + u * (iv.c[2][i][l] + u * iv.c[3][i][l]));
-    }
-    double s1, c1;
-    esv::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, plainly (full
+  // sines, no rotations), as ContinuousLoop::channel_direct computes it for one case. ΔD from
+  // each lane's DelayProfile, on the lanes of mask only (the others get ΔD = 0, unseen).
+  ESV_LANES_INLINE Lanes channel_direct(int j, Lanes t, std::uint32_t mask, std::int64_t k) {
+    Lanes sw, cw, dm[N];
+    batch::sincos_turns(t * inv_eps_, sw, cw);
+    esv::harmonics_sin<N>(sw, cw, dm);
+    const Lanes x = (t - origin_) * inv_dt_;
+    Lanes dD = {};
+    for (int l = 0; l < W; ++l)
+      if ((mask >> l) & 1u) dD[l] = out_profile_[l](t[l] - d_in_[j]);
+    const Lanes delay = d_bar_[j] + dD;
+    double lo, hi, unused;  // every lane's x lies in [k, k + 1]
+    bounds(static_cast<double>(k), d_bar_[j], lo, unused);
+    bounds(static_cast<double>(k + 1), d_bar_[j], unused, hi);
+    return k_M_[j] * dm[j] * output_direct(t - delay, x - delay * inv_dt_, lo, hi);
+  }
+
+  // y at per-lane times τ (history coordinate x_tau in [lo, hi]) with a full sine for the dither:
+  // ContinuousLoop::output_at, per lane.
+  ESV_LANES_INLINE Lanes output_direct(Lanes tau, Lanes x_tau, double lo, double hi) const {
+    Lanes th[N], s[N], e[N];
+    read(x_tau, lo, hi, th);  // θ̂ - θ*
+    Lanes s1, c1;
+    batch::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
     esv::harmonics_sin<N>(s1, c1, s);
     for (int i = 0; i < N; ++i) {
-      double v = th[i];  // θ̂ - θ*
+      Lanes v = th[i];
       for (int j = 0; j < N; ++j) v += Ua_[j][i] * s[j];
       e[i] = v;
     }
-    double q = 0.0;
+    Lanes q = {};
     for (int i = 0; i < N; ++i) {
-      double row = H_half_[i][l] * e[i];
-      for (int j = i + 1; j < N; ++j) row += H_[i][j][l] * e[j];
+      Lanes row = H_half_[i] * e[i];
+      for (int j = i + 1; j < N; ++j) row += H_[i][j] * e[j];
       q += e[i] * row;
     }
-    return Q_star_[l] + q;
+    return Q_star_ + q;
   }
 
   template <bool WantY, class... Obs>
@@ -680,6 +719,7 @@ class BatchedContinuousLoop {
   struct Breakpoint {
     std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
     double t;
+    int j;  // the channel whose read-back passes D_M there
   };
   Breakpoint breaks_[W][N];
   int n_breaks_[W] = {}, next_break_[W] = {};

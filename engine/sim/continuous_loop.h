@@ -93,13 +93,14 @@ class ContinuousLoop {
       return result;
     }
 
-    double theta[N], f0[N], fm[N], f1[N];
+    // f = U^T v: v_j = k_j M_j y_j, channel j's part, kept for the split steps (split_step).
+    double theta[N], f0[N], fm[N], f1[N], v0[N], vm[N], v1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     {
       const std::int64_t m0[1] = {0};
-      double f00[1][N];
-      rhs<1>(m0, f00);  // right limit at D_M: the estimator is on
-      for (int i = 0; i < N; ++i) f0[i] = f00[0][i];
+      double f00[1][N], v00[1][N];
+      rhs<1>(m0, f00, v00);  // right limit at D_M: the estimator is on
+      for (int i = 0; i < N; ++i) f0[i] = f00[0][i], v0[i] = v00[0][i];
     }
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
@@ -122,30 +123,30 @@ class ContinuousLoop {
       const double xk = static_cast<double>(k);
       {
         const std::int64_t ms[2] = {2 * k + 1, 2 * k + 2};  // midpoint and end of the step
-        double fs[2][N];
-        rhs<2>(ms, fs);
+        double fs[2][N], vs[2][N];
+        rhs<2>(ms, fs, vs);
         for (int i = 0; i < N; ++i) {
-          fm[i] = fs[0][i];
-          f1[i] = fs[1][i];
+          fm[i] = fs[0][i], f1[i] = fs[1][i];
+          vm[i] = vs[0][i], v1[i] = vs[1][i];
         }
       }
       const double t1 = origin_ + (xk + 1.0) * dt_;
       if ((next_break < n_breaks && breaks[next_break].k == k) || next_jump < t1) [[unlikely]] {
-        double cuts[kMaxCuts];
+        Cut cuts[kMaxCuts];
         int n_cuts = 0;
         while (next_break < n_breaks && breaks[next_break].k == k) {
-          if (n_cuts < kMaxCuts) cuts[n_cuts++] = breaks[next_break].t;
+          if (n_cuts < kMaxCuts) cuts[n_cuts++] = Cut{breaks[next_break].t, breaks[next_break].j};
           ++next_break;
         }
         next_jump = std::numeric_limits<double>::infinity();
         for (int j = 0; j < N; ++j) {
           while (jump_at[j] + d_in_[j] < t1) {
-            if (n_cuts < kMaxCuts) cuts[n_cuts++] = jump_at[j] + d_in_[j];
+            if (n_cuts < kMaxCuts) cuts[n_cuts++] = Cut{jump_at[j] + d_in_[j], j};
             jump_at[j] = break_profile_.next_jump_after(jump_at[j]);
           }
           next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
         }
-        split_step(origin_ + xk * dt_, t1, cuts, n_cuts, f0, f1, theta);
+        split_step(origin_ + xk * dt_, t1, cuts, n_cuts, v0, vm, v1, theta);
       } else {
         for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       }
@@ -153,6 +154,7 @@ class ContinuousLoop {
       for (int i = 0; i < N; ++i) {
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
+        v0[i] = v1[i];
       }
       result.steps = k + 1;
       result.time = t1;
@@ -199,8 +201,9 @@ class ContinuousLoop {
   // measured D_j^in ago, whose output delay D + ΔD is taken at that measurement time (§1a).
   // Written as L = S·N independent lanes (stage, channel) so the compiler can interleave or
   // vectorise them: the work is latency-bound otherwise.
+  // v[s][j]: channel j's k_j M_j y_j at stage s (f = U^T v).
   template <int S>
-  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[N]) {
+  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[N], double (*v)[N]) {
     constexpr int L = S * N;
     double t[S], x[S], dm[S][N];
     for (int s = 0; s < S; ++s) {
@@ -249,9 +252,9 @@ class ContinuousLoop {
       harmonics_sin<N>(sn[l], cs[l], sd);  // sin(ω_i τ)
       double e[N];
       for (int i = 0; i < N; ++i) {
-        double v = th[l][i] - theta_star_[i];
-        for (int j = 0; j < N; ++j) v += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
-        e[i] = v;
+        double ei = th[l][i] - theta_star_[i];
+        for (int j = 0; j < N; ++j) ei += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
+        e[i] = ei;
       }
       double q = 0.0;
       for (int i = 0; i < N; ++i) {
@@ -262,11 +265,10 @@ class ContinuousLoop {
       y[l] = Q_star_ + 0.5 * q;
     }
     for (int s = 0; s < S; ++s) {
-      double v[N];
-      for (int j = 0; j < N; ++j) v[j] = k_M_[j] * dm[s][j] * y[s * N + j];
+      for (int j = 0; j < N; ++j) v[s][j] = k_M_[j] * dm[s][j] * y[s * N + j];
       for (int i = 0; i < N; ++i) {
         double acc = 0.0;
-        for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];  // U^T v
+        for (int j = 0; j < N; ++j) acc += U_[j][i] * v[s][j];  // U^T v
         f[s][i] = acc;
       }
     }
@@ -275,6 +277,7 @@ class ContinuousLoop {
   struct Breakpoint {
     std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
     double t;
+    int j;  // the channel whose read-back passes D_M there
   };
 
   // g_j(t) = τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in).
@@ -304,7 +307,7 @@ class ContinuousLoop {
           (crossing(j, mid) < 0.0 ? lo : hi) = mid;
         }
         const double tc = 0.5 * (lo + hi);
-        if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc};
+        if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc, j};
         break;
       }
     }
@@ -314,51 +317,61 @@ class ContinuousLoop {
     return nb;
   }
 
-  // A step [a0, b1] cut at kinks or jumps of dθ̂/dt: composite Simpson on the smooth pieces, f at
-  // the interior points by the direct right-hand side. At each cut c the pieces end at c ∓ δ
-  // (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own limit of a jump.
+  // A step [a0, b1] cut at kinks or jumps of dθ̂/dt. Each belongs to one channel j (its read-back
+  // passes D_M, or its ΔD(t - D_j^in) jumps), and only that channel's part v_j of f = U^T v is not
+  // smooth there: the step integrates each v_j on its own, by Simpson on the step from the
+  // stage values (v_start, v_mid, v_end) where channel j has no cut, and by composite Simpson on
+  // its smooth pieces otherwise, v_j at the interior points by channel_direct. At each cut c the
+  // pieces end at c ∓ δ (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own
+  // limit of a jump. Cost: 4 one-channel evaluations per cut instead of 4 whole right-hand sides.
+  struct Cut {
+    double t;
+    int j;
+  };
   static constexpr int kMaxCuts = 4 * N;
-  void split_step(double a0, double b1, double* cuts, int n_cuts, const double* f_start,
-                  const double* f_end, double* theta) {
+  static double simpson(double lo, double hi, double flo, double fmid, double fhi) {
+    return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
+  }
+  void split_step(double a0, double b1, Cut* cuts, int n_cuts, const double* v_start,
+                  const double* v_mid, const double* v_end, double* theta) {
     const double delta = 1e-9 * dt_;
     for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
-      for (int q = p; q > 0 && q < kMaxCuts && cuts[q] < cuts[q - 1]; --q)
+      for (int q = p; q > 0 && q < kMaxCuts && cuts[q].t < cuts[q - 1].t; --q)
         std::swap(cuts[q], cuts[q - 1]);
-    double a = a0, fa[N], fl[N], fr[N], fmid[N];
-    for (int i = 0; i < N; ++i) fa[i] = f_start[i];
-    auto simpson = [&](double lo, double hi, const double* flo, const double* fhi) {
-      rhs_direct(0.5 * (lo + hi), fmid);
-      const double w = (hi - lo) / 6.0;
-      for (int i = 0; i < N; ++i) theta[i] += w * (flo[i] + 4.0 * fmid[i] + fhi[i]);
-    };
-    for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
-      const double cl = cuts[p] - delta, cr = cuts[p] + delta;
-      if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
-      rhs_direct(cl, fl);
-      simpson(a, cl, fa, fl);
-      rhs_direct(cr, fr);
-      for (int i = 0; i < N; ++i) theta[i] += delta * (fl[i] + fr[i]);  // the gap [cl, cr]
-      a = cr;
-      for (int i = 0; i < N; ++i) fa[i] = fr[i];
-    }
-    simpson(a, b1, fa, f_end);
-  }
-
-  // dθ̂/dt at any t, plainly (full sines, no rotors): for the split steps.
-  void rhs_direct(double t, double* f) {
-    double sw, cw, dm[N], v[N];
-    sincos_turns(t * inv_eps_, sw, cw);
-    harmonics_sin<N>(sw, cw, dm);
-    const double x = (t - origin_) * inv_dt_;
+    double integral[N];
     for (int j = 0; j < N; ++j) {
-      const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
-      v[j] = k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
+      double a = a0, va = v_start[j], sum = 0.0;
+      bool cut = false;
+      for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
+        if (cuts[p].j != j) continue;
+        const double cl = cuts[p].t - delta, cr = cuts[p].t + delta;
+        if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
+        const double vl = channel_direct(j, cl);
+        sum += simpson(a, cl, va, channel_direct(j, 0.5 * (a + cl)), vl);
+        const double vr = channel_direct(j, cr);
+        sum += delta * (vl + vr);
+        a = cr;
+        va = vr;
+        cut = true;
+      }
+      integral[j] = cut ? sum + simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1)), v_end[j])
+                        : simpson(a0, b1, v_start[j], v_mid[j], v_end[j]);
     }
     for (int i = 0; i < N; ++i) {
       double acc = 0.0;
-      for (int j = 0; j < N; ++j) acc += U_[j][i] * v[j];
-      f[i] = acc;
+      for (int j = 0; j < N; ++j) acc += U_[j][i] * integral[j];  // U^T v
+      theta[i] += acc;
     }
+  }
+
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at any t, plainly (full sines, no rotors).
+  double channel_direct(int j, double t) {
+    double sw, cw, dm[N];
+    sincos_turns(t * inv_eps_, sw, cw);
+    harmonics_sin<N>(sw, cw, dm);
+    const double x = (t - origin_) * inv_dt_;
+    const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
+    return k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
   }
 
   template <class... Obs>
