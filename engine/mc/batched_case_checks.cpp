@@ -72,11 +72,21 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
 #include "mc/batched_case_checks_step.inc"
 #undef ESV_STEP
 
-void BatchedCaseChecks::step_avx512(const BatchedStepView& b) {
-  BatchedChecksStepAvx512::run(*this, b);
+void BatchedCaseChecks::flush() {
+  if (buffered_ == 0) return;
+  if (avx512_)
+    BatchedChecksStepAvx512::run(*this);
+  else
+    BatchedChecksStepPortable::run(*this);
+  buffered_ = 0;
 }
-void BatchedCaseChecks::step_portable(const BatchedStepView& b) {
-  BatchedChecksStepPortable::run(*this, b);
+
+void BatchedCaseChecks::begin_batch(std::int64_t first_case, int n) {
+  flush();
+  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+      static_cast<std::size_t>(first_case) >= checks_.size())
+    throw std::logic_error("BatchedCaseChecks: a view of no batch of these checks");
+  buffer_first_ = first_case;
 }
 
 void BatchedCaseChecks::refresh(Batch& s, int l) {
@@ -101,15 +111,15 @@ void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {
   for (int l = 0; l < W; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
 }
 
-void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b) {
+void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, double t, const double* slot) {
   double te[kMaxN], ve[kMaxN];
   for (int l = 0; l < W; ++l) {
     if (!((lanes >> l) & 1u)) continue;
     for (int i = 0; i < n_; ++i) {
-      te[i] = b.at(b.theta_err, i, l);
-      ve[i] = b.at(b.vartheta_err, i, l);
+      ve[i] = slot[i * W + l];
+      te[i] = slot[(n_ + i) * W + l];
     }
-    checks_[s.first + static_cast<std::size_t>(l)].env.update(b.t, te, ve);
+    checks_[s.first + static_cast<std::size_t>(l)].env.update(t, te, ve);
     ++exact_steps_;
     refresh(s, l);
   }
@@ -122,17 +132,18 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
-void BatchedCaseChecks::record(Batch& s, const BatchedStepView& b) {
-  s.times.push_back(b.t);
+void BatchedCaseChecks::record(Batch& s, double t, const double* slot) {
+  s.times.push_back(t);
   for (int l = 0; l < s.count; ++l) {
     const std::size_t c = s.first + static_cast<std::size_t>(l);
     if (!checks_[c].audited || !s.live_mask[l]) continue;
     ++s.recorded[l];
-    for (int i = 0; i < n_; ++i) values_[c].push_back(b.at(b.vartheta_err, i, l));
+    for (int i = 0; i < n_; ++i) values_[c].push_back(slot[i * W + l]);
   }
 }
 
 void BatchedCaseChecks::finish() {
+  flush();
   for (Batch& s : batches_) {
     const std::vector<double>& mids = s.locator.window_times();
     for (int l = 0; l < s.count; ++l) {

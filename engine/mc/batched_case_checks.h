@@ -44,34 +44,49 @@ class BatchedCaseChecks {
   // n x expected_steps doubles each; the times are kept once per batch).
   explicit BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps = 0);
 
-  // Called with every BatchedStepView of the run. Out of line, built for AVX-512 when the CPU has
-  // it (else portable): inlined into the kernel's loop, the checks made GCC spill its state.
+  // Called with every BatchedStepView of the run: inline, it only copies the step's θ̃ and ϑ̃
+  // into a buffer; every kBuffered steps (and at a new batch, and in finish()) the checks run on
+  // the buffered steps out of line, built for AVX-512 when the CPU has it (else portable), with
+  // the batch's running state in registers. One call per step made the kernel spill and reload
+  // its state around it (every vector register is caller-saved), and made the checks reload
+  // theirs; inlining the whole step instead made GCC spill the kernel's state.
   void operator()(const BatchedStepView& b) {
-    if (avx512_)
-      step_avx512(b);
-    else
-      step_portable(b);
+    if (b.first_case != buffer_first_) [[unlikely]]
+      begin_batch(b.first_case, b.n);
+    const int k = buffered_;
+    buffer_t_[k] = b.t;
+    buffer_live_[k] = b.live;
+    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(2 * b.n * W);
+    for (int i = 0; i < b.n; ++i) {  // b.n is the kernel's constant N once inlined
+      std::memcpy(slot + i * W, b.vartheta_err + i * W, sizeof(Lanes));
+      std::memcpy(slot + (b.n + i) * W, b.theta_err + i * W, sizeof(Lanes));
+    }
+    if (++buffered_ == kBuffered) [[unlikely]]
+      flush();
   }
 
-  // After the run: writes each lane's TailMax, DecayFit and envelope sample count into its
-  // CaseChecks, which then hold what the scalar feeding would have left.
+  // After the run: checks the steps still buffered, then writes each lane's TailMax, DecayFit and
+  // envelope sample count into its CaseChecks, which then hold what the scalar feeding would have
+  // left.
   void finish();
 
   // The recorded coarse trajectory of audited case c: its step times and ϑ̃ ([k * n + i]).
   std::span<const double> recorded_times(std::size_t c) const;
   const std::vector<double>& recorded_values(std::size_t c) const { return values_[c]; }
-  // Lane-steps that failed the floor test and took EnvelopeCheck::update() (a diagnostic).
+  // Lane-steps that failed the floor test and took EnvelopeCheck::update() (a diagnostic; all
+  // of them after finish()).
   std::int64_t exact_steps() const { return exact_steps_; }
 
  private:
-  // The step, in batched_case_checks_step.inc: compiled twice, once under
-  // #pragma GCC target(avx512...), since GCC lowers vector operations for the ISA of the function
-  // they are written in (an always_inline body inlined into an AVX-512 function came out as scalar
-  // compares).
+  // The checks of the buffered steps, in batched_case_checks_step.inc: compiled twice, once
+  // under #pragma GCC target(avx512...), since GCC lowers vector operations for the ISA of the
+  // function they are written in (an always_inline body inlined into an AVX-512 function came out
+  // as scalar compares).
   friend struct BatchedChecksStepAvx512;
   friend struct BatchedChecksStepPortable;
-  void step_avx512(const BatchedStepView& b);
-  void step_portable(const BatchedStepView& b);
+  static constexpr int kBuffered = 32;  // steps: 8 KiB at n = 2, 16 KiB at n = kMaxN
+  [[gnu::noinline]] void flush();
+  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n);
 
   struct Batch {
     explicit Batch(double decay_start, double window) : locator(0, decay_start, window) {}
@@ -93,9 +108,10 @@ class BatchedCaseChecks {
   };
 
   [[gnu::noinline]] void set_live(Batch& s, std::uint32_t live);
-  [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b);
+  // Buffered step `slot`: ϑ̃_i of lane l at slot[i * W + l], θ̃_i at slot[(n + i) * W + l].
+  [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, double t, const double* slot);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
-  [[gnu::noinline]] void record(Batch& s, const BatchedStepView& b);
+  [[gnu::noinline]] void record(Batch& s, double t, const double* slot);
   void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;
@@ -106,6 +122,12 @@ class BatchedCaseChecks {
   std::vector<Batch> batches_;
   std::vector<std::vector<double>> values_;  // per case: recorded ϑ̃ (audited only)
   std::int64_t exact_steps_ = 0;
+  // The steps not yet checked, all of the batch of lanes starting at case buffer_first_.
+  std::int64_t buffer_first_ = -1;
+  int buffered_ = 0;
+  double buffer_t_[kBuffered];
+  std::uint32_t buffer_live_[kBuffered];
+  alignas(64) double buffer_[kBuffered * 2 * kMaxN * W];  // step k at [k * 2 n W], see exact()
 };
 
 // The audit's fine runs (simulate_batched_view at dt/2) compared with the coarse recordings, as

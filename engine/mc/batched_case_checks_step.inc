@@ -1,4 +1,4 @@
-// The body of BatchedCaseChecks' step, included twice by batched_case_checks.cpp: under
+// The body of BatchedCaseChecks' flush, included twice by batched_case_checks.cpp: under
 // #pragma GCC target(avx512...) with ESV_STEP = BatchedChecksStepAvx512, and portable with
 // ESV_STEP = BatchedChecksStepPortable. Its vector helpers are defined here too, so that each
 // copy is lowered for its own instruction set. Only compares, selects, masks and sign clearing:
@@ -14,6 +14,7 @@ struct ESV_STEP {
     std::memcpy(&v, p, sizeof v);
     return v;
   }
+  static void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
   static Lanes abs(Lanes x) {  // std::abs bit for bit: clear the sign bit
     return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneInts, x) & 0x7fffffffffffffffLL);
   }
@@ -45,58 +46,99 @@ struct ESV_STEP {
     return select(live & ((a > m) | nan), value, m);
   }
 
-  // Dimension N at compile time: the coordinate loops unroll and the lanes stay in registers.
+  // Dimension N at compile time: the coordinate loops unroll, and the batch's running state
+  // (maxima, counts, floor-test thresholds, the current DecayFit row) stays in registers over the
+  // buffered steps; it goes back to the Batch at the end and around the rare out-of-line calls
+  // that read or change it. Per step, in the order the scalar CaseChecks sees them: liveness,
+  // the audit recording, EnvelopeCheck, TailMax, DecayFit.
   template <int N>
-  static void run_n(BatchedCaseChecks& c, const BatchedStepView& b) {
-    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(b.first_case / W)];
-    if (b.live != s.live_bits) [[unlikely]]
-      c.set_live(s, b.live);
-    if (s.records) [[unlikely]]
-      c.record(s, b);
-    const double t = b.t;
-    Lanes ve[N], te[N];
+  static void run_n(BatchedCaseChecks& c) {
+    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
+    const int steps = c.buffered_;
+    Lanes lim_v[N], floor_v[N], lim_t[N], min_margin;
+    const auto thresholds = [&] {  // the floor test's, after refresh()
+      for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
+      for (int i = 0; i < N; ++i) lim_t[i] = s.lim_t[i];
+      min_margin = s.min_margin;
+    };
+    thresholds();
+    Lanes tail_max[N], theta_max[N];
+    LaneInts tail_samples[N], env_samples = s.env_samples, live = s.live_mask;
     for (int i = 0; i < N; ++i) {
-      ve[i] = abs(load(b.vartheta_err + i * W));
-      te[i] = abs(load(b.theta_err + i * W));
+      tail_max[i] = s.tail_max[i];
+      theta_max[i] = s.theta_max[i];
+      tail_samples[i] = s.tail_samples[i];
     }
-    const LaneInts live = s.live_mask;
-    if (t >= c.env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
-      s.env_samples -= live;
-      LaneInts ok = ~LaneInts{};
-      for (int i = 0; i < N; ++i)
-        ok &= (ve[i] <= s.lim_v[i]) & ((s.floor_v[i] - ve[i]) >= s.min_margin) &
-              (te[i] <= s.lim_t[i]);
-      const LaneInts fail = live & ~ok;
-      if (const std::uint32_t lanes = bits(fail)) [[unlikely]]
-        c.exact(s, lanes, b);
-    }
-    for (int i = 0; i < N; ++i)  // TailMax
-      if (t >= c.tail_start_[i]) {
-        s.tail_samples[i] -= live;
-        s.tail_max[i] = running_max(s.tail_max[i], ve[i], live);
+    constexpr std::size_t kNoRow = ~std::size_t{0};
+    std::size_t row_k = kNoRow;  // the DecayFit window whose maxima are in `row`
+    Lanes row[N] = {};
+    const auto put_row = [&] {
+      if (row_k == kNoRow) return;
+      double* at = &s.decay[row_k * static_cast<std::size_t>(N * W)];
+      for (int i = 0; i < N; ++i) store(at + i * W, row[i]);
+    };
+
+    for (int j = 0; j < steps; ++j) {
+      const double t = c.buffer_t_[j];
+      const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
+      if (c.buffer_live_[j] != s.live_bits) [[unlikely]] {
+        c.set_live(s, c.buffer_live_[j]);
+        live = s.live_mask;
       }
-    if (t >= c.theta_start_)
-      for (int i = 0; i < N; ++i) s.theta_max[i] = running_max(s.theta_max[i], te[i], live);
-    if (t >= c.decay_start_) {  // DecayFit: the shared window index, then the window maxima
-      s.locator(t, nullptr, nullptr, nullptr, 0.0);
-      const std::size_t k = s.locator.current_window();
-      if (k >= s.windows_open) [[unlikely]]
-        c.open_windows(s, k);
-      double* row = &s.decay[k * static_cast<std::size_t>(N * W)];
+      if (s.records) [[unlikely]]
+        c.record(s, t, slot);
+      Lanes ve[N], te[N];
       for (int i = 0; i < N; ++i) {
-        const Lanes m = load(row + i * W);
-        const Lanes updated = select(live & (ve[i] > m), ve[i], m);
-        std::memcpy(row + i * W, &updated, sizeof updated);
+        ve[i] = abs(load(slot + i * W));
+        te[i] = abs(load(slot + (N + i) * W));
       }
+      if (t >= c.env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
+        env_samples -= live;
+        LaneInts ok = ~LaneInts{};
+        for (int i = 0; i < N; ++i)
+          ok &= (ve[i] <= lim_v[i]) & ((floor_v[i] - ve[i]) >= min_margin) & (te[i] <= lim_t[i]);
+        const LaneInts fail = live & ~ok;
+        if (const std::uint32_t lanes = bits(fail)) [[unlikely]] {
+          c.exact(s, lanes, t, slot);
+          thresholds();
+        }
+      }
+      for (int i = 0; i < N; ++i)  // TailMax
+        if (t >= c.tail_start_[i]) {
+          tail_samples[i] -= live;
+          tail_max[i] = running_max(tail_max[i], ve[i], live);
+        }
+      if (t >= c.theta_start_)
+        for (int i = 0; i < N; ++i) theta_max[i] = running_max(theta_max[i], te[i], live);
+      if (t >= c.decay_start_) {  // DecayFit: the shared window index, then the window maxima
+        s.locator(t, nullptr, nullptr, nullptr, 0.0);
+        const std::size_t k = s.locator.current_window();
+        if (k != row_k) [[unlikely]] {
+          put_row();
+          if (k >= s.windows_open) c.open_windows(s, k);
+          row_k = k;
+          const double* at = &s.decay[k * static_cast<std::size_t>(N * W)];
+          for (int i = 0; i < N; ++i) row[i] = load(at + i * W);
+        }
+        for (int i = 0; i < N; ++i) row[i] = select(live & (ve[i] > row[i]), ve[i], row[i]);
+      }
+    }
+
+    put_row();
+    s.env_samples = env_samples;
+    for (int i = 0; i < N; ++i) {
+      s.tail_max[i] = tail_max[i];
+      s.theta_max[i] = theta_max[i];
+      s.tail_samples[i] = tail_samples[i];
     }
   }
 
-  static void run(BatchedCaseChecks& c, const BatchedStepView& b) {
+  static void run(BatchedCaseChecks& c) {
     switch (c.n_) {
-      case 1: return run_n<1>(c, b);
-      case 2: return run_n<2>(c, b);
-      case 3: return run_n<3>(c, b);
-      default: return run_n<4>(c, b);  // n <= kMaxN (constructor)
+      case 1: return run_n<1>(c);
+      case 2: return run_n<2>(c);
+      case 3: return run_n<3>(c);
+      default: return run_n<4>(c);  // n <= kMaxN (constructor)
     }
   }
 };
