@@ -132,11 +132,13 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
-void BatchedCaseChecks::record(Batch& s, double t, const double* slot) {
-  s.times.push_back(t);
-  for (int l = 0; l < s.count; ++l) {
+void BatchedCaseChecks::record(Batch& s, int step) {
+  s.times.push_back(buffer_t_[step]);
+  const double* slot =
+      buffer_ + static_cast<std::size_t>(step) * static_cast<std::size_t>(2 * n_ * W);
+  for (int l = 0; l < s.count; ++l) {  // the lanes live at this step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
-    if (!checks_[c].audited || !s.live_mask[l]) continue;
+    if (!checks_[c].audited || !((buffer_live_[step] >> l) & 1u)) continue;
     ++s.recorded[l];
     for (int i = 0; i < n_; ++i) values_[c].push_back(slot[i * W + l]);
   }

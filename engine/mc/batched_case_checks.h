@@ -111,7 +111,7 @@ class BatchedCaseChecks {
   // Buffered step `slot`: ϑ̃_i of lane l at slot[i * W + l], θ̃_i at slot[(n + i) * W + l].
   [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, double t, const double* slot);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
-  [[gnu::noinline]] void record(Batch& s, double t, const double* slot);
+  [[gnu::noinline]] void record(Batch& s, int step);  // buffered step `step`
   void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;

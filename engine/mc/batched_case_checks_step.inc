@@ -48,13 +48,19 @@ struct ESV_STEP {
 
   // Dimension N at compile time: the coordinate loops unroll, and the batch's running state
   // (maxima, counts, floor-test thresholds, the current DecayFit row) stays in registers over the
-  // buffered steps; it goes back to the Batch at the end and around the rare out-of-line calls
-  // that read or change it. Per step, in the order the scalar CaseChecks sees them: liveness,
-  // the audit recording, EnvelopeCheck, TailMax, DecayFit.
+  // buffered steps. The steps run in a tight loop without calls as long as nothing but the
+  // register state changes; a step where something else happens (a lane's liveness changes, a
+  // lane fails the floor test, a new DecayFit window) leaves it for the general step, which
+  // makes the out-of-line calls (every vector register is caller-saved: calls inside the tight
+  // loop made GCC keep its state in memory). Per step, in the order the scalar CaseChecks sees
+  // them: liveness, the audit recording (done first for all the buffered steps), EnvelopeCheck,
+  // TailMax, DecayFit.
   template <int N>
   static void run_n(BatchedCaseChecks& c) {
     BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
     const int steps = c.buffered_;
+    if (s.records) [[unlikely]]
+      for (int j = 0; j < steps; ++j) c.record(s, j);
     Lanes lim_v[N], floor_v[N], lim_t[N], min_margin;
     const auto thresholds = [&] {  // the floor test's, after refresh()
       for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
@@ -64,64 +70,101 @@ struct ESV_STEP {
     thresholds();
     Lanes tail_max[N], theta_max[N];
     LaneInts tail_samples[N], env_samples = s.env_samples, live = s.live_mask;
+    std::uint32_t live_bits = s.live_bits;
     for (int i = 0; i < N; ++i) {
       tail_max[i] = s.tail_max[i];
       theta_max[i] = s.theta_max[i];
       tail_samples[i] = s.tail_samples[i];
     }
-    constexpr std::size_t kNoRow = ~std::size_t{0};
-    std::size_t row_k = kNoRow;  // the DecayFit window whose maxima are in `row`
+    // The DecayFit window whose maxima are in `row`: the locator's, once it has located a step.
+    bool row_valid = false;
+    std::size_t row_k = 0;
     Lanes row[N] = {};
+    const auto get_row = [&] {
+      row_k = s.locator.current_window();
+      row_valid = true;
+      const double* at = &s.decay[row_k * static_cast<std::size_t>(N * W)];
+      for (int i = 0; i < N; ++i) row[i] = load(at + i * W);
+    };
     const auto put_row = [&] {
-      if (row_k == kNoRow) return;
+      if (!row_valid) return;
       double* at = &s.decay[row_k * static_cast<std::size_t>(N * W)];
       for (int i = 0; i < N; ++i) store(at + i * W, row[i]);
     };
+    if (s.windows_open > 0) get_row();
+    const double env_start = c.env_start_, theta_start = c.theta_start_;
+    const double decay_start = c.decay_start_;
+    double tail_start[N];
+    for (int i = 0; i < N; ++i) tail_start[i] = c.tail_start_[i];
 
-    for (int j = 0; j < steps; ++j) {
+    // TailMax and DecayFit of one step whose window is row_k.
+    const auto maxima = [&](double t, const Lanes* ve, const Lanes* te) {
+      for (int i = 0; i < N; ++i)
+        if (t >= tail_start[i]) {
+          tail_samples[i] -= live;
+          tail_max[i] = running_max(tail_max[i], ve[i], live);
+        }
+      if (t >= theta_start)
+        for (int i = 0; i < N; ++i) theta_max[i] = running_max(theta_max[i], te[i], live);
+      if (t >= decay_start)
+        for (int i = 0; i < N; ++i) row[i] = select(live & (ve[i] > row[i]), ve[i], row[i]);
+    };
+    const auto floor_fail = [&](const Lanes* ve, const Lanes* te) {
+      LaneInts ok = ~LaneInts{};
+      for (int i = 0; i < N; ++i)
+        ok &= (ve[i] <= lim_v[i]) & ((floor_v[i] - ve[i]) >= min_margin) & (te[i] <= lim_t[i]);
+      return bits(live & ~ok);
+    };
+
+    int j = 0;
+    while (j < steps) {
+      Lanes ve[N], te[N];
+      for (; j < steps; ++j) {  // the tight loop: no calls
+        const double t = c.buffer_t_[j];
+        const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
+        if (c.buffer_live_[j] != live_bits) break;
+        if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
+        for (int i = 0; i < N; ++i) {
+          ve[i] = abs(load(slot + i * W));
+          te[i] = abs(load(slot + (N + i) * W));
+        }
+        if (t >= env_start) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
+          if (floor_fail(ve, te)) break;
+          env_samples -= live;
+        }
+        maxima(t, ve, te);
+      }
+      if (j == steps) break;
+      // The general step j.
       const double t = c.buffer_t_[j];
       const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-      if (c.buffer_live_[j] != s.live_bits) [[unlikely]] {
+      if (c.buffer_live_[j] != live_bits) {
         c.set_live(s, c.buffer_live_[j]);
         live = s.live_mask;
+        live_bits = s.live_bits;
       }
-      if (s.records) [[unlikely]]
-        c.record(s, t, slot);
-      Lanes ve[N], te[N];
       for (int i = 0; i < N; ++i) {
         ve[i] = abs(load(slot + i * W));
         te[i] = abs(load(slot + (N + i) * W));
       }
-      if (t >= c.env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
+      if (t >= env_start) {
         env_samples -= live;
-        LaneInts ok = ~LaneInts{};
-        for (int i = 0; i < N; ++i)
-          ok &= (ve[i] <= lim_v[i]) & ((floor_v[i] - ve[i]) >= min_margin) & (te[i] <= lim_t[i]);
-        const LaneInts fail = live & ~ok;
-        if (const std::uint32_t lanes = bits(fail)) [[unlikely]] {
+        if (const std::uint32_t lanes = floor_fail(ve, te)) {
           c.exact(s, lanes, t, slot);
           thresholds();
         }
       }
-      for (int i = 0; i < N; ++i)  // TailMax
-        if (t >= c.tail_start_[i]) {
-          tail_samples[i] -= live;
-          tail_max[i] = running_max(tail_max[i], ve[i], live);
-        }
-      if (t >= c.theta_start_)
-        for (int i = 0; i < N; ++i) theta_max[i] = running_max(theta_max[i], te[i], live);
-      if (t >= c.decay_start_) {  // DecayFit: the shared window index, then the window maxima
+      if (t >= decay_start) {  // DecayFit: the shared window index
         s.locator(t, nullptr, nullptr, nullptr, 0.0);
         const std::size_t k = s.locator.current_window();
-        if (k != row_k) [[unlikely]] {
+        if (!row_valid || k != row_k) {
           put_row();
           if (k >= s.windows_open) c.open_windows(s, k);
-          row_k = k;
-          const double* at = &s.decay[k * static_cast<std::size_t>(N * W)];
-          for (int i = 0; i < N; ++i) row[i] = load(at + i * W);
+          get_row();
         }
-        for (int i = 0; i < N; ++i) row[i] = select(live & (ve[i] > row[i]), ve[i], row[i]);
       }
+      maxima(t, ve, te);
+      ++j;
     }
 
     put_row();

@@ -233,6 +233,12 @@ class DecayFit {
   const std::vector<double>& window_maxima(int i) const { return max_[i]; }
   double t_start() const { return t_start_; }
   double window() const { return window_; }
+  // Whether a step at t >= t_start would fall in the window of the last step seen without
+  // locating it anew (false before any step): then current_window() is its window too.
+  bool same_window(double t) const {
+    const double d = t - t_start_;
+    return d >= k_from_ && d < k_until_;
+  }
   // Index of the window of the last step seen (0 before any).
   std::size_t current_window() const { return k_; }
   // Replaces the windows with what the same steps gave elsewhere (the lane-wide checks).
