@@ -10,6 +10,19 @@ namespace esv {
 
 namespace {
 
+// A value q <= lim with fl(floor - q) >= margin (then fl(floor - a) >= margin for every a <= q,
+// rounding being monotone), as large as a few steps down from floor - margin find; NaN when there
+// is none or an input is NaN (the quick test then always sends the lane to the exact floor test).
+double quick_limit(double lim, double floor, double margin) {
+  if (std::isnan(lim) || std::isnan(floor) || std::isnan(margin)) return NAN;
+  double q = floor - margin;
+  for (int tries = 0; !(floor - q >= margin); ++tries) {
+    if (tries == 4 || std::isnan(q)) return NAN;
+    q = std::nextafter(q, -INFINITY);
+  }
+  return q <= lim ? q : lim;
+}
+
 bool same_times(const CaseChecks& a, const CaseChecks& b) {
   return a.env.t_start() == b.env.t_start() && a.tail.tail_start() == b.tail.tail_start() &&
          a.decay.t_start() == b.decay.t_start() && a.decay.window() == b.decay.window();
@@ -44,7 +57,8 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
       if (l < s.count) {
         refresh(s, l);
       } else {  // no case: every comparison false, never live
-        for (int i = 0; i < n_; ++i) s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
+        for (int i = 0; i < n_; ++i)
+          s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = s.quick_v[i][l] = NAN;
         s.min_margin[l] = NAN;
       }
     }
@@ -102,6 +116,7 @@ void BatchedCaseChecks::refresh(Batch& s, int l) {
     } else {  // no floor: the exact path at every step, as EnvelopeCheck does
       s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
     }
+    s.quick_v[i][l] = quick_limit(s.lim_v[i][l], s.floor_v[i][l], rec.min_margin);
   }
   s.min_margin[l] = rec.min_margin;
 }

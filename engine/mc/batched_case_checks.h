@@ -93,6 +93,9 @@ class BatchedCaseChecks {
     // Floor test per lane: |ϑ̃_i| <= worst_ratio_i floor_i, floor_i - |ϑ̃_i| >= min margin,
     // |θ̃_i| <= worst_theta_ratio theta_floor_i (the products as cannot_change forms them).
     Lanes lim_v[kMaxN] = {}, floor_v[kMaxN] = {}, lim_t[kMaxN] = {}, min_margin = {};
+    // quick_v_i <= lim_v_i with floor_v_i - a >= min_margin for every a <= quick_v_i (the
+    // subtraction is monotone), so |ϑ̃_i| <= quick_v_i is both ϑ tests in one compare (NaN: none).
+    Lanes quick_v[kMaxN] = {};
     Lanes tail_max[kMaxN] = {}, theta_max[kMaxN] = {};
     LaneInts live_mask = {}, env_samples = {}, tail_samples[kMaxN] = {};
     std::uint32_t live_bits = 0;

@@ -39,6 +39,44 @@ struct ESV_STEP {
     return b;
 #endif
   }
+  // m = (a > m) ? a : m on the lanes of `live` (bits `live_bits`), for m never NaN: DecayFit's
+  // window maximum, and TailMax's for an a that is not NaN. AVX-512's masked max gives the same
+  // bits: it returns its second operand m when a is NaN and when a == m (never ±0 apart here:
+  // both are absolute values or m's initial +0).
+  static Lanes raise(Lanes m, Lanes a, LaneInts live, std::uint32_t live_bits) {
+#ifdef ESV_STEP_AVX512
+    (void)live;
+    return __builtin_bit_cast(
+        Lanes, _mm512_mask_max_pd(__builtin_bit_cast(__m512d, m), static_cast<__mmask8>(live_bits),
+                                  __builtin_bit_cast(__m512d, a), __builtin_bit_cast(__m512d, m)));
+#else
+    (void)live_bits;
+    return select(live & (a > m), a, m);
+#endif
+  }
+  // The lanes of `live` failing ve_i <= quick_v_i or te_i <= lim_t_i for some i: a superset of
+  // those failing the floor test (quick_v <= lim_v and, for ve <= quick_v, floor_v - ve >=
+  // min_margin: refresh()), and only live lanes whose ve, te are not NaN pass it.
+  template <int N>
+  static std::uint32_t quick_fail(const Lanes* ve, const Lanes* te, const Lanes* quick_v,
+                                  const Lanes* lim_t, LaneInts live, std::uint32_t live_bits) {
+#ifdef ESV_STEP_AVX512
+    (void)live;
+    __mmask8 ok = static_cast<__mmask8>(live_bits);
+    for (int i = 0; i < N; ++i) {
+      ok = _mm512_mask_cmp_pd_mask(ok, __builtin_bit_cast(__m512d, ve[i]),
+                                   __builtin_bit_cast(__m512d, quick_v[i]), _CMP_LE_OQ);
+      ok = _mm512_mask_cmp_pd_mask(ok, __builtin_bit_cast(__m512d, te[i]),
+                                   __builtin_bit_cast(__m512d, lim_t[i]), _CMP_LE_OQ);
+    }
+    return live_bits & ~static_cast<std::uint32_t>(ok);
+#else
+    (void)live_bits;
+    LaneInts ok = ~LaneInts{};
+    for (int i = 0; i < N; ++i) ok &= (ve[i] <= quick_v[i]) & (te[i] <= lim_t[i]);
+    return bits(live & ~ok);
+#endif
+  }
   // TailMax: m = (a > m or a is NaN) ? (NaN ? inf : a) : m, on the live lanes.
   static Lanes running_max(Lanes m, Lanes a, LaneInts live) {
     const LaneInts nan = a != a;
@@ -61,10 +99,10 @@ struct ESV_STEP {
     const int steps = c.buffered_;
     if (s.records) [[unlikely]]
       for (int j = 0; j < steps; ++j) c.record(s, j);
-    Lanes lim_v[N], floor_v[N], lim_t[N], min_margin;
+    Lanes lim_v[N], floor_v[N], lim_t[N], quick_v[N], min_margin;
     const auto thresholds = [&] {  // the floor test's, after refresh()
       for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
-      for (int i = 0; i < N; ++i) lim_t[i] = s.lim_t[i];
+      for (int i = 0; i < N; ++i) lim_t[i] = s.lim_t[i], quick_v[i] = s.quick_v[i];
       min_margin = s.min_margin;
     };
     thresholds();
@@ -97,17 +135,21 @@ struct ESV_STEP {
     double tail_start[N];
     for (int i = 0; i < N; ++i) tail_start[i] = c.tail_start_[i];
 
-    // TailMax and DecayFit of one step whose window is row_k.
-    const auto maxima = [&](double t, const Lanes* ve, const Lanes* te) {
+    // TailMax and DecayFit of one step whose window is row_k; `finite`: no live lane's ve, te is
+    // NaN (TailMax's NaN case cannot arise).
+    const auto maxima = [&](double t, const Lanes* ve, const Lanes* te, bool finite) {
       for (int i = 0; i < N; ++i)
         if (t >= tail_start[i]) {
           tail_samples[i] -= live;
-          tail_max[i] = running_max(tail_max[i], ve[i], live);
+          tail_max[i] = finite ? raise(tail_max[i], ve[i], live, live_bits)
+                               : running_max(tail_max[i], ve[i], live);
         }
       if (t >= theta_start)
-        for (int i = 0; i < N; ++i) theta_max[i] = running_max(theta_max[i], te[i], live);
+        for (int i = 0; i < N; ++i)
+          theta_max[i] = finite ? raise(theta_max[i], te[i], live, live_bits)
+                                : running_max(theta_max[i], te[i], live);
       if (t >= decay_start)
-        for (int i = 0; i < N; ++i) row[i] = select(live & (ve[i] > row[i]), ve[i], row[i]);
+        for (int i = 0; i < N; ++i) row[i] = raise(row[i], ve[i], live, live_bits);
     };
     const auto floor_fail = [&](const Lanes* ve, const Lanes* te) {
       LaneInts ok = ~LaneInts{};
@@ -122,17 +164,16 @@ struct ESV_STEP {
       for (; j < steps; ++j) {  // the tight loop: no calls
         const double t = c.buffer_t_[j];
         const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-        if (c.buffer_live_[j] != live_bits) break;
+        if (c.buffer_live_[j] != live_bits || !(t >= env_start)) break;
         if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
         for (int i = 0; i < N; ++i) {
           ve[i] = abs(load(slot + i * W));
           te[i] = abs(load(slot + (N + i) * W));
         }
-        if (t >= env_start) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
-          if (floor_fail(ve, te)) break;
-          env_samples -= live;
-        }
-        maxima(t, ve, te);
+        // EnvelopeCheck: the quick floor test passed, so cannot_change holds: ++samples only.
+        if (quick_fail<N>(ve, te, quick_v, lim_t, live, live_bits)) break;
+        env_samples -= live;
+        maxima(t, ve, te, true);
       }
       if (j == steps) break;
       // The general step j.
@@ -163,7 +204,7 @@ struct ESV_STEP {
           get_row();
         }
       }
-      maxima(t, ve, te);
+      maxima(t, ve, te, false);
       ++j;
     }
 
