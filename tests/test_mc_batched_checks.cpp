@@ -296,3 +296,68 @@ TEST_CASE("batched audit: the dt/2 reruns in lanes give bits independent of the 
   for (std::size_t k = audited.size(); k < all.size(); ++k)
     CHECK(std::isnan(together[k].audit_error));
 }
+
+TEST_CASE("batched checks: a new least margin at a small ratio near the floor takes the exact path",
+          "[mc][batchchecks]") {
+  // The lane-wide quick test folds the floor test's two ϑ conditions (|ϑ̃_i| <= worst_i floor_i,
+  // floor_i - |ϑ̃_i| >= least margin) into one limit. Here a late step of lane 3 is well below its
+  // worst ratio but, B_i being at its floor, makes a new least margin: a quick limit that
+  // dropped the margin condition would skip it. The floor is the envelope at the last step (B is
+  // non-increasing, so it is a floor), which puts B at the floor at the end of the run.
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  const Guarantee& g = ctx.guarantee;
+  REQUIRE(g.U.isIdentity());  // θ̃ = ϑ̃ below
+  constexpr int W = batch::kLanes, n = 2, lane = 3;
+  const double dt = ctx.loop.dt;
+  const auto last = static_cast<std::int64_t>(std::floor((ctx.loop.horizon - g.D_M) / dt));
+  const double t_last = g.D_M + static_cast<double>(last) * dt;
+  std::vector<Case> cases;
+  for (std::int64_t id = 0; cases.size() < W; ++id) {
+    const Case c = draw_case(spec, id, g.epsilon);
+    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  }
+  std::vector<CaseChecks> lane_checks, scalar_checks;
+  std::vector<CaseEnvelope> bound;
+  for (const Case& c : cases) {
+    const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
+    bound.emplace_back(g, initial, 0.0);  // exp() always
+    std::vector<double> floor(n);
+    for (int i = 0; i < n; ++i) floor[i] = (1 - 1e-9) * bound.back()(i, t_last);
+    for (auto* into : {&lane_checks, &scalar_checks})
+      into->push_back(CaseChecks{
+          EnvelopeCheck<CaseEnvelope>(n, CaseEnvelope(g, initial, dt), g.U, g.D_M, 1.0, floor),
+          TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
+          std::nullopt});
+  }
+  BatchedCaseChecks lanes(lane_checks);
+  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+  for (double& v : y) v = NAN;
+  const double t_early = g.D_M + 0.5 * g.epsilon;
+  double margin_before = NAN, late_value = NAN;
+  for (std::int64_t k = 0; k <= last; ++k) {
+    const double t = g.D_M + static_cast<double>(k) * dt;
+    for (int l = 0; l < W; ++l)
+      for (int i = 0; i < n; ++i) verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
+    if (std::abs(t - t_early) < 0.5 * dt) verr[lane] = err[lane] = 0.5 * bound[lane](0, t);
+    if (k == last) {  // half the worst ratio's limit, but a margin below the least one
+      margin_before = scalar_checks[lane].env.record().min_margin;
+      late_value = 0.99 * 0.5 * lane_checks[lane].env.floor()[0];
+      verr[lane] = err[lane] = late_value;
+      verr[W + lane] = err[W + lane] = 0.0;
+    }
+    both(BatchedStepView{t, n, (1u << W) - 1u, 0, th, err, verr, y});
+  }
+  lanes.finish();
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    INFO("case " << c);
+    require_same(lane_checks[c], scalar_checks[c], n);
+  }
+  const EnvelopeRecord& r = lane_checks[lane].env.record();
+  REQUIRE(r.worst_ratio == Approx(0.5).epsilon(1e-12));  // the early step's
+  CHECK(bound[lane](0, t_last) - late_value < margin_before);
+  CHECK(r.min_margin == Approx(bound[lane](0, t_last) - late_value).epsilon(1e-9));
+}
