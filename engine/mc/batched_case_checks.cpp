@@ -147,15 +147,19 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
-void BatchedCaseChecks::record(Batch& s, int step) {
-  s.times.push_back(buffer_t_[step]);
-  const double* slot =
-      buffer_ + static_cast<std::size_t>(step) * static_cast<std::size_t>(2 * n_ * W);
-  for (int l = 0; l < s.count; ++l) {  // the lanes live at this step, as set_live() marks them
+void BatchedCaseChecks::record(Batch& s, int steps) {
+  s.times.insert(s.times.end(), buffer_t_, buffer_t_ + steps);
+  const auto stride = static_cast<std::size_t>(2 * n_ * W);
+  for (int l = 0; l < s.count; ++l) {  // the lanes live at each step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
-    if (!checks_[c].audited || !((buffer_live_[step] >> l) & 1u)) continue;
-    ++s.recorded[l];
-    for (int i = 0; i < n_; ++i) values_[c].push_back(slot[i * W + l]);
+    if (!checks_[c].audited) continue;
+    std::vector<double>& v = values_[c];
+    for (int j = 0; j < steps; ++j) {
+      if (!((buffer_live_[j] >> l) & 1u)) continue;
+      ++s.recorded[l];
+      const double* slot = buffer_ + static_cast<std::size_t>(j) * stride;
+      for (int i = 0; i < n_; ++i) v.push_back(slot[i * W + l]);
+    }
   }
 }
 
@@ -208,19 +212,33 @@ BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> 
   }
 }
 
-void BatchedTrajectoryComparer::operator()(const BatchedStepView& b) {
+void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n) {
+  flush();
+  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+      static_cast<std::size_t>(first_case) >= coarse_.size())
+    throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
+  buffer_first_ = first_case;
+}
+
+void BatchedTrajectoryComparer::flush() const {
+  if (buffered_ == 0) return;
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
-  std::size_t& k = k_[static_cast<std::size_t>(b.first_case / BatchedCaseChecks::W)];
-  while (k < grid_.size() && grid_[k] < b.t - tol_) ++k;
-  if (!(k < grid_.size() && std::abs(grid_[k] - b.t) <= tol_)) return;
-  for (int l = 0; l < BatchedCaseChecks::W; ++l) {
-    if (!b.is_live(l)) continue;
-    const auto c = static_cast<std::size_t>(b.first_case + l);
-    if (!(k < coarse_[c].t.size())) continue;
-    const double* v = coarse_[c].v->data() + k * static_cast<std::size_t>(n_);
-    double& m = max_diff_[c];
-    for (int i = 0; i < n_; ++i) m = std::max(m, std::abs(b.at(b.vartheta_err, i, l) - v[i]));
+  std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / W)];
+  for (int j = 0; j < buffered_; ++j) {
+    const double t = buffer_t_[j];
+    while (k < grid_.size() && grid_[k] < t - tol_) ++k;
+    if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
+    const double* fine = buffer_ + static_cast<std::size_t>(j) * static_cast<std::size_t>(n_ * W);
+    for (int l = 0; l < W; ++l) {
+      if (!((buffer_live_[j] >> l) & 1u)) continue;
+      const auto c = static_cast<std::size_t>(buffer_first_ + l);
+      if (!(k < coarse_[c].t.size())) continue;
+      const double* v = coarse_[c].v->data() + k * static_cast<std::size_t>(n_);
+      double& m = max_diff_[c];
+      for (int i = 0; i < n_; ++i) m = std::max(m, std::abs(fine[i * W + l] - v[i]));
+    }
   }
+  buffered_ = 0;
 }
 
 }  // namespace esv

@@ -114,7 +114,7 @@ class BatchedCaseChecks {
   // Buffered step `slot`: ϑ̃_i of lane l at slot[i * W + l], θ̃_i at slot[(n + i) * W + l].
   [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, double t, const double* slot);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
-  [[gnu::noinline]] void record(Batch& s, int step);  // buffered step `step`
+  [[gnu::noinline]] void record(Batch& s, int steps);  // the buffered steps, for the audit
   void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;
@@ -140,22 +140,50 @@ class BatchedCaseChecks {
 // for the whole batch; each lane's max_diff is what TrajectoryComparer gives it.
 class BatchedTrajectoryComparer {
  public:
+  static constexpr int W = batch::kLanes;
   struct Coarse {
     std::span<const double> t;
     const std::vector<double>* v;
   };
   // coarse[c] is the recording of case c of the span given to simulate_batched_view.
   BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol);
-  void operator()(const BatchedStepView& b);
-  double max_diff(std::size_t c) const { return max_diff_[c]; }
+  // As BatchedCaseChecks: inline, the step's ϑ̃ goes into a buffer, compared out of line every
+  // kBuffered steps (at a new batch, and before max_diff() answers), so that the kernel makes no
+  // call at most steps.
+  void operator()(const BatchedStepView& b) {
+    if (b.first_case != buffer_first_) [[unlikely]]
+      begin_batch(b.first_case, b.n);
+    const int k = buffered_;
+    buffer_t_[k] = b.t;
+    buffer_live_[k] = b.live;
+    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(b.n * W);
+    for (int i = 0; i < b.n; ++i)
+      std::memcpy(slot + i * W, b.vartheta_err + i * W, sizeof(batch::Lanes));
+    if (++buffered_ == kBuffered) [[unlikely]]
+      flush();
+  }
+  double max_diff(std::size_t c) const {
+    flush();
+    return max_diff_[c];
+  }
 
  private:
+  static constexpr int kBuffered = 32;
+  [[gnu::noinline]] void flush() const;
+  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n);
+
   int n_;
   std::vector<Coarse> coarse_;
   double tol_;
-  std::span<const double> grid_;  // the longest coarse time series
-  std::vector<std::size_t> k_;    // per batch
-  std::vector<double> max_diff_;
+  std::span<const double> grid_;        // the longest coarse time series
+  mutable std::vector<std::size_t> k_;  // per batch
+  mutable std::vector<double> max_diff_;
+  // The steps not yet compared (the pending state is logically part of max_diff_).
+  std::int64_t buffer_first_ = -1;
+  mutable int buffered_ = 0;
+  double buffer_t_[kBuffered];
+  std::uint32_t buffer_live_[kBuffered];
+  alignas(64) double buffer_[kBuffered * BatchedCaseChecks::kMaxN * W];  // [(k n + i) W + l]
 };
 
 }  // namespace esv

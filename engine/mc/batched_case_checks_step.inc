@@ -98,7 +98,7 @@ struct ESV_STEP {
     BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
     const int steps = c.buffered_;
     if (s.records) [[unlikely]]
-      for (int j = 0; j < steps; ++j) c.record(s, j);
+      c.record(s, steps);
     Lanes lim_v[N], floor_v[N], lim_t[N], quick_v[N], min_margin;
     const auto thresholds = [&] {  // the floor test's, after refresh()
       for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
