@@ -154,11 +154,15 @@ void BatchedCaseChecks::record(Batch& s, int steps) {
     const std::size_t c = s.first + static_cast<std::size_t>(l);
     if (!checks_[c].audited) continue;
     std::vector<double>& v = values_[c];
+    std::size_t at = v.size();
+    int live = 0;
+    for (int j = 0; j < steps; ++j) live += (buffer_live_[j] >> l) & 1u;
+    v.resize(at + static_cast<std::size_t>(live * n_));
+    s.recorded[l] += live;
     for (int j = 0; j < steps; ++j) {
       if (!((buffer_live_[j] >> l) & 1u)) continue;
-      ++s.recorded[l];
-      const double* slot = buffer_ + static_cast<std::size_t>(j) * stride;
-      for (int i = 0; i < n_; ++i) v.push_back(slot[i * W + l]);
+      const double* slot = buffer_ + static_cast<std::size_t>(j) * stride + l;
+      for (int i = 0; i < n_; ++i) v[at++] = slot[i * W];
     }
   }
 }
@@ -224,20 +228,30 @@ void BatchedTrajectoryComparer::flush() const {
   if (buffered_ == 0) return;
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
   std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / W)];
+  const auto first = static_cast<std::size_t>(buffer_first_);
+  const int lanes = static_cast<int>(std::min<std::size_t>(W, coarse_.size() - first));
+  std::size_t length[W];
+  const double* values[W];
+  double m[W];
+  for (int l = 0; l < lanes; ++l) {
+    const Coarse& c = coarse_[first + static_cast<std::size_t>(l)];
+    length[l] = c.t.size();
+    values[l] = c.v->data();
+    m[l] = max_diff_[first + static_cast<std::size_t>(l)];
+  }
+  const auto n = static_cast<std::size_t>(n_);
   for (int j = 0; j < buffered_; ++j) {
     const double t = buffer_t_[j];
     while (k < grid_.size() && grid_[k] < t - tol_) ++k;
     if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
-    const double* fine = buffer_ + static_cast<std::size_t>(j) * static_cast<std::size_t>(n_ * W);
-    for (int l = 0; l < W; ++l) {
-      if (!((buffer_live_[j] >> l) & 1u)) continue;
-      const auto c = static_cast<std::size_t>(buffer_first_ + l);
-      if (!(k < coarse_[c].t.size())) continue;
-      const double* v = coarse_[c].v->data() + k * static_cast<std::size_t>(n_);
-      double& m = max_diff_[c];
-      for (int i = 0; i < n_; ++i) m = std::max(m, std::abs(fine[i * W + l] - v[i]));
+    const double* fine = buffer_ + static_cast<std::size_t>(j) * n * W;
+    for (int l = 0; l < lanes; ++l) {
+      if (!((buffer_live_[j] >> l) & 1u) || !(k < length[l])) continue;
+      const double* v = values[l] + k * n;
+      for (std::size_t i = 0; i < n; ++i) m[l] = std::max(m[l], std::abs(fine[i * W + l] - v[i]));
     }
   }
+  for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];
   buffered_ = 0;
 }
 
