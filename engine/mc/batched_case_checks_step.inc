@@ -108,7 +108,9 @@ struct ESV_STEP {
     thresholds();
     Lanes tail_max[N], theta_max[N];
     LaneInts tail_samples[N], env_samples = s.env_samples, live = s.live_mask;
-    std::uint32_t live_bits = s.live_bits;
+    // The view's live bits, and those of the lanes holding a case (the bits of `live`).
+    const std::uint32_t cases = s.count >= 32 ? ~0u : (1u << s.count) - 1u;
+    std::uint32_t view_live = s.live_bits, live_bits = view_live & cases;
     for (int i = 0; i < N; ++i) {
       tail_max[i] = s.tail_max[i];
       theta_max[i] = s.theta_max[i];
@@ -164,7 +166,7 @@ struct ESV_STEP {
       for (; j < steps; ++j) {  // the tight loop: no calls
         const double t = c.buffer_t_[j];
         const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-        if (c.buffer_live_[j] != live_bits || !(t >= env_start)) break;
+        if (c.buffer_live_[j] != view_live || !(t >= env_start)) break;
         if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
         for (int i = 0; i < N; ++i) {
           ve[i] = abs(load(slot + i * W));
@@ -179,10 +181,11 @@ struct ESV_STEP {
       // The general step j.
       const double t = c.buffer_t_[j];
       const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-      if (c.buffer_live_[j] != live_bits) {
+      if (c.buffer_live_[j] != view_live) {
         c.set_live(s, c.buffer_live_[j]);
         live = s.live_mask;
-        live_bits = s.live_bits;
+        view_live = s.live_bits;
+        live_bits = view_live & cases;
       }
       for (int i = 0; i < N; ++i) {
         ve[i] = abs(load(slot + i * W));
@@ -219,10 +222,14 @@ struct ESV_STEP {
 
   static void run(BatchedCaseChecks& c) {
     switch (c.n_) {
-      case 1: return run_n<1>(c);
-      case 2: return run_n<2>(c);
-      case 3: return run_n<3>(c);
-      default: return run_n<4>(c);  // n <= kMaxN (constructor)
+      case 1:
+        return run_n<1>(c);
+      case 2:
+        return run_n<2>(c);
+      case 3:
+        return run_n<3>(c);
+      default:
+        return run_n<4>(c);  // n <= kMaxN (constructor)
     }
   }
 };
