@@ -10,6 +10,19 @@ namespace esv {
 
 namespace {
 
+// A value q <= lim with fl(floor - q) >= margin (then fl(floor - a) >= margin for every a <= q,
+// rounding being monotone), as large as a few steps down from floor - margin find; NaN when there
+// is none or an input is NaN (the quick test then always sends the lane to the exact floor test).
+double quick_limit(double lim, double floor, double margin) {
+  if (std::isnan(lim) || std::isnan(floor) || std::isnan(margin)) return NAN;
+  double q = floor - margin;
+  for (int tries = 0; !(floor - q >= margin); ++tries) {
+    if (tries == 4 || std::isnan(q)) return NAN;
+    q = std::nextafter(q, -INFINITY);
+  }
+  return q <= lim ? q : lim;
+}
+
 bool same_times(const CaseChecks& a, const CaseChecks& b) {
   return a.env.t_start() == b.env.t_start() && a.tail.tail_start() == b.tail.tail_start() &&
          a.decay.t_start() == b.decay.t_start() && a.decay.window() == b.decay.window();
@@ -44,7 +57,8 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
       if (l < s.count) {
         refresh(s, l);
       } else {  // no case: every comparison false, never live
-        for (int i = 0; i < n_; ++i) s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
+        for (int i = 0; i < n_; ++i)
+          s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = s.quick_v[i][l] = NAN;
         s.min_margin[l] = NAN;
       }
     }
@@ -72,11 +86,21 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
 #include "mc/batched_case_checks_step.inc"
 #undef ESV_STEP
 
-void BatchedCaseChecks::step_avx512(const BatchedStepView& b) {
-  BatchedChecksStepAvx512::run(*this, b);
+void BatchedCaseChecks::flush() {
+  if (buffered_ == 0) return;
+  if (avx512_)
+    BatchedChecksStepAvx512::run(*this);
+  else
+    BatchedChecksStepPortable::run(*this);
+  buffered_ = 0;
 }
-void BatchedCaseChecks::step_portable(const BatchedStepView& b) {
-  BatchedChecksStepPortable::run(*this, b);
+
+void BatchedCaseChecks::begin_batch(std::int64_t first_case, int n) {
+  flush();
+  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+      static_cast<std::size_t>(first_case) >= checks_.size())
+    throw std::logic_error("BatchedCaseChecks: a view of no batch of these checks");
+  buffer_first_ = first_case;
 }
 
 void BatchedCaseChecks::refresh(Batch& s, int l) {
@@ -92,6 +116,7 @@ void BatchedCaseChecks::refresh(Batch& s, int l) {
     } else {  // no floor: the exact path at every step, as EnvelopeCheck does
       s.lim_v[i][l] = s.floor_v[i][l] = s.lim_t[i][l] = NAN;
     }
+    s.quick_v[i][l] = quick_limit(s.lim_v[i][l], s.floor_v[i][l], rec.min_margin);
   }
   s.min_margin[l] = rec.min_margin;
 }
@@ -101,15 +126,15 @@ void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {
   for (int l = 0; l < W; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
 }
 
-void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b) {
+void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, double t, const double* slot) {
   double te[kMaxN], ve[kMaxN];
   for (int l = 0; l < W; ++l) {
     if (!((lanes >> l) & 1u)) continue;
     for (int i = 0; i < n_; ++i) {
-      te[i] = b.at(b.theta_err, i, l);
-      ve[i] = b.at(b.vartheta_err, i, l);
+      ve[i] = slot[i * W + l];
+      te[i] = slot[(n_ + i) * W + l];
     }
-    checks_[s.first + static_cast<std::size_t>(l)].env.update(b.t, te, ve);
+    checks_[s.first + static_cast<std::size_t>(l)].env.update(t, te, ve);
     ++exact_steps_;
     refresh(s, l);
   }
@@ -122,17 +147,28 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
-void BatchedCaseChecks::record(Batch& s, const BatchedStepView& b) {
-  s.times.push_back(b.t);
-  for (int l = 0; l < s.count; ++l) {
+void BatchedCaseChecks::record(Batch& s, int steps) {
+  s.times.insert(s.times.end(), buffer_t_, buffer_t_ + steps);
+  const auto stride = static_cast<std::size_t>(2 * n_ * W);
+  for (int l = 0; l < s.count; ++l) {  // the lanes live at each step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
-    if (!checks_[c].audited || !s.live_mask[l]) continue;
-    ++s.recorded[l];
-    for (int i = 0; i < n_; ++i) values_[c].push_back(b.at(b.vartheta_err, i, l));
+    if (!checks_[c].audited) continue;
+    std::vector<double>& v = values_[c];
+    std::size_t at = v.size();
+    int live = 0;
+    for (int j = 0; j < steps; ++j) live += (buffer_live_[j] >> l) & 1u;
+    v.resize(at + static_cast<std::size_t>(live * n_));
+    s.recorded[l] += live;
+    for (int j = 0; j < steps; ++j) {
+      if (!((buffer_live_[j] >> l) & 1u)) continue;
+      const double* slot = buffer_ + static_cast<std::size_t>(j) * stride + l;
+      for (int i = 0; i < n_; ++i) v[at++] = slot[i * W];
+    }
   }
 }
 
 void BatchedCaseChecks::finish() {
+  flush();
   for (Batch& s : batches_) {
     const std::vector<double>& mids = s.locator.window_times();
     for (int l = 0; l < s.count; ++l) {
@@ -180,19 +216,43 @@ BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> 
   }
 }
 
-void BatchedTrajectoryComparer::operator()(const BatchedStepView& b) {
+void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n) {
+  flush();
+  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+      static_cast<std::size_t>(first_case) >= coarse_.size())
+    throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
+  buffer_first_ = first_case;
+}
+
+void BatchedTrajectoryComparer::flush() const {
+  if (buffered_ == 0) return;
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
-  std::size_t& k = k_[static_cast<std::size_t>(b.first_case / BatchedCaseChecks::W)];
-  while (k < grid_.size() && grid_[k] < b.t - tol_) ++k;
-  if (!(k < grid_.size() && std::abs(grid_[k] - b.t) <= tol_)) return;
-  for (int l = 0; l < BatchedCaseChecks::W; ++l) {
-    if (!b.is_live(l)) continue;
-    const auto c = static_cast<std::size_t>(b.first_case + l);
-    if (!(k < coarse_[c].t.size())) continue;
-    const double* v = coarse_[c].v->data() + k * static_cast<std::size_t>(n_);
-    double& m = max_diff_[c];
-    for (int i = 0; i < n_; ++i) m = std::max(m, std::abs(b.at(b.vartheta_err, i, l) - v[i]));
+  std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / W)];
+  const auto first = static_cast<std::size_t>(buffer_first_);
+  const int lanes = static_cast<int>(std::min<std::size_t>(W, coarse_.size() - first));
+  std::size_t length[W];
+  const double* values[W];
+  double m[W];
+  for (int l = 0; l < lanes; ++l) {
+    const Coarse& c = coarse_[first + static_cast<std::size_t>(l)];
+    length[l] = c.t.size();
+    values[l] = c.v->data();
+    m[l] = max_diff_[first + static_cast<std::size_t>(l)];
   }
+  const auto n = static_cast<std::size_t>(n_);
+  for (int j = 0; j < buffered_; ++j) {
+    const double t = buffer_t_[j];
+    while (k < grid_.size() && grid_[k] < t - tol_) ++k;
+    if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
+    const double* fine = buffer_ + static_cast<std::size_t>(j) * n * W;
+    for (int l = 0; l < lanes; ++l) {
+      if (!((buffer_live_[j] >> l) & 1u) || !(k < length[l])) continue;
+      const double* v = values[l] + k * n;
+      for (std::size_t i = 0; i < n; ++i) m[l] = std::max(m[l], std::abs(fine[i * W + l] - v[i]));
+    }
+  }
+  for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];
+  buffered_ = 0;
 }
 
 }  // namespace esv

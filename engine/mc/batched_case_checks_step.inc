@@ -1,4 +1,4 @@
-// The body of BatchedCaseChecks' step, included twice by batched_case_checks.cpp: under
+// The body of BatchedCaseChecks' flush, included twice by batched_case_checks.cpp: under
 // #pragma GCC target(avx512...) with ESV_STEP = BatchedChecksStepAvx512, and portable with
 // ESV_STEP = BatchedChecksStepPortable. Its vector helpers are defined here too, so that each
 // copy is lowered for its own instruction set. Only compares, selects, masks and sign clearing:
@@ -14,6 +14,7 @@ struct ESV_STEP {
     std::memcpy(&v, p, sizeof v);
     return v;
   }
+  static void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
   static Lanes abs(Lanes x) {  // std::abs bit for bit: clear the sign bit
     return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneInts, x) & 0x7fffffffffffffffLL);
   }
@@ -38,6 +39,44 @@ struct ESV_STEP {
     return b;
 #endif
   }
+  // m = (a > m) ? a : m on the lanes of `live` (bits `live_bits`), for m never NaN: DecayFit's
+  // window maximum, and TailMax's for an a that is not NaN. AVX-512's masked max gives the same
+  // bits: it returns its second operand m when a is NaN and when a == m (never ±0 apart here:
+  // both are absolute values or m's initial +0).
+  static Lanes raise(Lanes m, Lanes a, LaneInts live, std::uint32_t live_bits) {
+#ifdef ESV_STEP_AVX512
+    (void)live;
+    return __builtin_bit_cast(
+        Lanes, _mm512_mask_max_pd(__builtin_bit_cast(__m512d, m), static_cast<__mmask8>(live_bits),
+                                  __builtin_bit_cast(__m512d, a), __builtin_bit_cast(__m512d, m)));
+#else
+    (void)live_bits;
+    return select(live & (a > m), a, m);
+#endif
+  }
+  // The lanes of `live` failing ve_i <= quick_v_i or te_i <= lim_t_i for some i: a superset of
+  // those failing the floor test (quick_v <= lim_v and, for ve <= quick_v, floor_v - ve >=
+  // min_margin: refresh()), and only live lanes whose ve, te are not NaN pass it.
+  template <int N>
+  static std::uint32_t quick_fail(const Lanes* ve, const Lanes* te, const Lanes* quick_v,
+                                  const Lanes* lim_t, LaneInts live, std::uint32_t live_bits) {
+#ifdef ESV_STEP_AVX512
+    (void)live;
+    __mmask8 ok = static_cast<__mmask8>(live_bits);
+    for (int i = 0; i < N; ++i) {
+      ok = _mm512_mask_cmp_pd_mask(ok, __builtin_bit_cast(__m512d, ve[i]),
+                                   __builtin_bit_cast(__m512d, quick_v[i]), _CMP_LE_OQ);
+      ok = _mm512_mask_cmp_pd_mask(ok, __builtin_bit_cast(__m512d, te[i]),
+                                   __builtin_bit_cast(__m512d, lim_t[i]), _CMP_LE_OQ);
+    }
+    return live_bits & ~static_cast<std::uint32_t>(ok);
+#else
+    (void)live_bits;
+    LaneInts ok = ~LaneInts{};
+    for (int i = 0; i < N; ++i) ok &= (ve[i] <= quick_v[i]) & (te[i] <= lim_t[i]);
+    return bits(live & ~ok);
+#endif
+  }
   // TailMax: m = (a > m or a is NaN) ? (NaN ? inf : a) : m, on the live lanes.
   static Lanes running_max(Lanes m, Lanes a, LaneInts live) {
     const LaneInts nan = a != a;
@@ -45,58 +84,152 @@ struct ESV_STEP {
     return select(live & ((a > m) | nan), value, m);
   }
 
-  // Dimension N at compile time: the coordinate loops unroll and the lanes stay in registers.
+  // Dimension N at compile time: the coordinate loops unroll, and the batch's running state
+  // (maxima, counts, floor-test thresholds, the current DecayFit row) stays in registers over the
+  // buffered steps. The steps run in a tight loop without calls as long as nothing but the
+  // register state changes; a step where something else happens (a lane's liveness changes, a
+  // lane fails the floor test, a new DecayFit window) leaves it for the general step, which
+  // makes the out-of-line calls (every vector register is caller-saved: calls inside the tight
+  // loop made GCC keep its state in memory). Per step, in the order the scalar CaseChecks sees
+  // them: liveness, the audit recording (done first for all the buffered steps), EnvelopeCheck,
+  // TailMax, DecayFit.
   template <int N>
-  static void run_n(BatchedCaseChecks& c, const BatchedStepView& b) {
-    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(b.first_case / W)];
-    if (b.live != s.live_bits) [[unlikely]]
-      c.set_live(s, b.live);
+  static void run_n(BatchedCaseChecks& c) {
+    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
+    const int steps = c.buffered_;
     if (s.records) [[unlikely]]
-      c.record(s, b);
-    const double t = b.t;
-    Lanes ve[N], te[N];
+      c.record(s, steps);
+    Lanes lim_v[N], floor_v[N], lim_t[N], quick_v[N], min_margin;
+    const auto thresholds = [&] {  // the floor test's, after refresh()
+      for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
+      for (int i = 0; i < N; ++i) lim_t[i] = s.lim_t[i], quick_v[i] = s.quick_v[i];
+      min_margin = s.min_margin;
+    };
+    thresholds();
+    Lanes tail_max[N], theta_max[N];
+    LaneInts tail_samples[N], env_samples = s.env_samples, live = s.live_mask;
+    // The view's live bits, and those of the lanes holding a case (the bits of `live`).
+    const std::uint32_t cases = s.count >= 32 ? ~0u : (1u << s.count) - 1u;
+    std::uint32_t view_live = s.live_bits, live_bits = view_live & cases;
     for (int i = 0; i < N; ++i) {
-      ve[i] = abs(load(b.vartheta_err + i * W));
-      te[i] = abs(load(b.theta_err + i * W));
+      tail_max[i] = s.tail_max[i];
+      theta_max[i] = s.theta_max[i];
+      tail_samples[i] = s.tail_samples[i];
     }
-    const LaneInts live = s.live_mask;
-    if (t >= c.env_start_) {  // EnvelopeCheck: ++samples, then the floor test (cannot_change)
-      s.env_samples -= live;
+    // The DecayFit window whose maxima are in `row`: the locator's, once it has located a step.
+    bool row_valid = false;
+    std::size_t row_k = 0;
+    Lanes row[N] = {};
+    const auto get_row = [&] {
+      row_k = s.locator.current_window();
+      row_valid = true;
+      const double* at = &s.decay[row_k * static_cast<std::size_t>(N * W)];
+      for (int i = 0; i < N; ++i) row[i] = load(at + i * W);
+    };
+    const auto put_row = [&] {
+      if (!row_valid) return;
+      double* at = &s.decay[row_k * static_cast<std::size_t>(N * W)];
+      for (int i = 0; i < N; ++i) store(at + i * W, row[i]);
+    };
+    if (s.windows_open > 0) get_row();
+    const double env_start = c.env_start_, theta_start = c.theta_start_;
+    const double decay_start = c.decay_start_;
+    double tail_start[N];
+    for (int i = 0; i < N; ++i) tail_start[i] = c.tail_start_[i];
+
+    // TailMax and DecayFit of one step whose window is row_k; `finite`: no live lane's ve, te is
+    // NaN (TailMax's NaN case cannot arise).
+    const auto maxima = [&](double t, const Lanes* ve, const Lanes* te, bool finite) {
+      for (int i = 0; i < N; ++i)
+        if (t >= tail_start[i]) {
+          tail_samples[i] -= live;
+          tail_max[i] = finite ? raise(tail_max[i], ve[i], live, live_bits)
+                               : running_max(tail_max[i], ve[i], live);
+        }
+      if (t >= theta_start)
+        for (int i = 0; i < N; ++i)
+          theta_max[i] = finite ? raise(theta_max[i], te[i], live, live_bits)
+                                : running_max(theta_max[i], te[i], live);
+      if (t >= decay_start)
+        for (int i = 0; i < N; ++i) row[i] = raise(row[i], ve[i], live, live_bits);
+    };
+    const auto floor_fail = [&](const Lanes* ve, const Lanes* te) {
       LaneInts ok = ~LaneInts{};
       for (int i = 0; i < N; ++i)
-        ok &= (ve[i] <= s.lim_v[i]) & ((s.floor_v[i] - ve[i]) >= s.min_margin) &
-              (te[i] <= s.lim_t[i]);
-      const LaneInts fail = live & ~ok;
-      if (const std::uint32_t lanes = bits(fail)) [[unlikely]]
-        c.exact(s, lanes, b);
-    }
-    for (int i = 0; i < N; ++i)  // TailMax
-      if (t >= c.tail_start_[i]) {
-        s.tail_samples[i] -= live;
-        s.tail_max[i] = running_max(s.tail_max[i], ve[i], live);
+        ok &= (ve[i] <= lim_v[i]) & ((floor_v[i] - ve[i]) >= min_margin) & (te[i] <= lim_t[i]);
+      return bits(live & ~ok);
+    };
+
+    int j = 0;
+    while (j < steps) {
+      Lanes ve[N], te[N];
+      for (; j < steps; ++j) {  // the tight loop: no calls
+        const double t = c.buffer_t_[j];
+        const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
+        if (c.buffer_live_[j] != view_live || !(t >= env_start)) break;
+        if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
+        for (int i = 0; i < N; ++i) {
+          ve[i] = abs(load(slot + i * W));
+          te[i] = abs(load(slot + (N + i) * W));
+        }
+        // EnvelopeCheck: the quick floor test passed, so cannot_change holds: ++samples only.
+        if (quick_fail<N>(ve, te, quick_v, lim_t, live, live_bits)) break;
+        env_samples -= live;
+        maxima(t, ve, te, true);
       }
-    if (t >= c.theta_start_)
-      for (int i = 0; i < N; ++i) s.theta_max[i] = running_max(s.theta_max[i], te[i], live);
-    if (t >= c.decay_start_) {  // DecayFit: the shared window index, then the window maxima
-      s.locator(t, nullptr, nullptr, nullptr, 0.0);
-      const std::size_t k = s.locator.current_window();
-      if (k >= s.windows_open) [[unlikely]]
-        c.open_windows(s, k);
-      double* row = &s.decay[k * static_cast<std::size_t>(N * W)];
+      if (j == steps) break;
+      // The general step j.
+      const double t = c.buffer_t_[j];
+      const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
+      if (c.buffer_live_[j] != view_live) {
+        c.set_live(s, c.buffer_live_[j]);
+        live = s.live_mask;
+        view_live = s.live_bits;
+        live_bits = view_live & cases;
+      }
       for (int i = 0; i < N; ++i) {
-        const Lanes m = load(row + i * W);
-        const Lanes updated = select(live & (ve[i] > m), ve[i], m);
-        std::memcpy(row + i * W, &updated, sizeof updated);
+        ve[i] = abs(load(slot + i * W));
+        te[i] = abs(load(slot + (N + i) * W));
       }
+      if (t >= env_start) {
+        env_samples -= live;
+        if (const std::uint32_t lanes = floor_fail(ve, te)) {
+          c.exact(s, lanes, t, slot);
+          thresholds();
+        }
+      }
+      if (t >= decay_start) {  // DecayFit: the shared window index
+        s.locator(t, nullptr, nullptr, nullptr, 0.0);
+        const std::size_t k = s.locator.current_window();
+        if (!row_valid || k != row_k) {
+          put_row();
+          if (k >= s.windows_open) c.open_windows(s, k);
+          get_row();
+        }
+      }
+      maxima(t, ve, te, false);
+      ++j;
+    }
+
+    put_row();
+    s.env_samples = env_samples;
+    for (int i = 0; i < N; ++i) {
+      s.tail_max[i] = tail_max[i];
+      s.theta_max[i] = theta_max[i];
+      s.tail_samples[i] = tail_samples[i];
     }
   }
 
-  static void run(BatchedCaseChecks& c, const BatchedStepView& b) {
+  static void run(BatchedCaseChecks& c) {
     switch (c.n_) {
-      case 1: return run_n<1>(c, b);
-      case 2: return run_n<2>(c, b);
-      case 3: return run_n<3>(c, b);
-      default: return run_n<4>(c, b);  // n <= kMaxN (constructor)
+      case 1:
+        return run_n<1>(c);
+      case 2:
+        return run_n<2>(c);
+      case 3:
+        return run_n<3>(c);
+      default:
+        return run_n<4>(c);  // n <= kMaxN (constructor)
     }
   }
 };
