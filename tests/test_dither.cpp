@@ -42,3 +42,17 @@ TEST_CASE("harmonics and square waves", "[dither]") {
     CHECK(esv::square_at_sample(p, 2, 2) == esv::square_wave(2 * p / 4.0));
   }
 }
+
+TEST_CASE("floor_exact is std::floor (up to the sign of zero)", "[dither]") {
+  const double specials[] = {0.0,     -0.5,   -1.0,    -1.0 - 1e-16, 1.0 - 1e-16,     2.5,
+                             -2.5,    0x1p52, -0x1p52, 0x1p52 - 0.5, -(0x1p52 - 0.5), 0x1p60,
+                             -0x1p60, 1e300,  -1e300,  INFINITY,     -INFINITY};
+  for (double x : specials) CHECK(esv::floor_exact(x) == std::floor(x));
+  CHECK(std::isnan(esv::floor_exact(NAN)));
+  for (int i = -100000; i < 100000; ++i) {  // halves, near-integers, and everything between
+    const double x = i * 0.01 + 1e-3 * std::sin(i);
+    CHECK(esv::floor_exact(x) == std::floor(x));
+    const double y = std::nextafter(static_cast<double>(i / 100), -INFINITY);
+    CHECK(esv::floor_exact(y) == std::floor(y));
+  }
+}

@@ -94,34 +94,35 @@ DelayProfile::Cell DelayProfile::cell(std::int64_t c) const {
   return out;
 }
 
-double DelayProfile::switching(double t) {
-  const auto c = static_cast<std::int64_t>(std::floor(t * inv_cell_length_));
-  if (cache_now_.index != c) {  // moved to another cell: reuse what the cache still holds
-    const Cell prev = cache_now_.index == c - 1    ? cache_now_
-                      : cache_prev_.index == c - 1 ? cache_prev_
-                                                   : cell(c - 1);
-    const Cell now = cache_prev_.index == c ? cache_prev_ : cell(c);
-    cache_prev_ = prev;
-    cache_now_ = now;
-  }
-  return t >= cache_now_.switch_time ? cache_now_.after : cache_prev_.after;
+// Cell c from the cache (slot c mod 4: the cells a reader moving forward in time needs at once,
+// c - 1 .. c + 1, never share a slot), computed on a miss.
+const DelayProfile::Cell& DelayProfile::cached_cell(std::int64_t c) {
+  Cell& slot = cells_[static_cast<std::size_t>(c & 3)];
+  if (slot.index != c) slot = cell(c);
+  return slot;
 }
 
-double DelayProfile::next_jump_after(double s) const {
+double DelayProfile::switching(double t) {
+  const auto c = static_cast<std::int64_t>(floor_exact(t * inv_cell_length_));
+  const Cell& now = cached_cell(c);
+  return t >= now.switch_time ? now.after : cached_cell(c - 1).after;
+}
+
+double DelayProfile::next_jump_after(double s) {
   switch (kind_) {
     case DelayProfileKind::Square: {
       if (nu_turns_ == 0.0 || level_ == 0.0) break;
       // Jumps where ν_turns t + φ_turns is a multiple of 1/2.
-      double h = std::floor(2.0 * (nu_turns_ * s + phi_turns_)) + 1.0;
+      double h = floor_exact(2.0 * (nu_turns_ * s + phi_turns_)) + 1.0;
       double t = (0.5 * h - phi_turns_) / nu_turns_;
       while (!(t > s)) t = (0.5 * (++h) - phi_turns_) / nu_turns_;
       return t;
     }
     case DelayProfileKind::Switching: {
       if (level_ == 0.0) break;
-      const auto c = static_cast<std::int64_t>(std::floor(s * inv_cell_length_));
-      const double t = cell(c).switch_time;
-      return t > s ? t : cell(c + 1).switch_time;
+      const auto c = static_cast<std::int64_t>(floor_exact(s * inv_cell_length_));
+      const double t = cached_cell(c).switch_time;
+      return t > s ? t : cached_cell(c + 1).switch_time;
     }
     default:
       break;

@@ -17,7 +17,7 @@ class DelayProfile {
   // min_dwell is 0. Throws InputError(file, "simulation.delay.<key>", ...) on a bad spec.
   DelayProfile(const DelayProfileSpec& spec, double rho, double step, const std::string& file = "");
 
-  // ΔD(t). Non-const only for the switching cache (one cell remembered); copy the profile to
+  // ΔD(t). Non-const only for the switching cache (a few cells remembered); copy the profile to
   // give each reader its own cache. Deterministic: the value never depends on the call order.
   double operator()(double t) {
     switch (kind_) {
@@ -38,7 +38,8 @@ class DelayProfile {
   DelayProfileKind kind() const { return kind_; }
   // The first time > s at which ΔD jumps (square, switching); +inf for the continuous kinds.
   // Lets the simulator split its steps there instead of integrating across a jump.
-  double next_jump_after(double s) const;
+  // Non-const for the switching cache, as operator().
+  double next_jump_after(double s);
   double bound() const { return bound_; }  // sup |ΔD| this profile can reach (<= ρ)
   // Sine profile ρA sin(2π(ν_turns t + φ_turns)): lets a caller on a uniform grid step it by
   // rotation instead of evaluating a sine per call.
@@ -57,6 +58,7 @@ class DelayProfile {
     double after;
   };
   Cell cell(std::int64_t c) const;
+  const Cell& cached_cell(std::int64_t c);
 
   DelayProfileKind kind_ = DelayProfileKind::None;
   double level_ = 0.0;  // ρ·A (constant, sine and square amplitude; switching: max level)
@@ -68,8 +70,10 @@ class DelayProfile {
   double inv_cell_length_ = 1.0;
   double offset_range_ = 0.0;  // switch offset within a cell: [0, (max_dwell - min_dwell)/2]
   std::uint64_t seed_ = 0;
-  Cell cache_now_{INT64_MIN, 0.0, 0.0};   // cell c
-  Cell cache_prev_{INT64_MIN, 0.0, 0.0};  // cell c-1
+  Cell cells_[4] = {{INT64_MIN, 0.0, 0.0},  // cell c in slot c mod 4 (cached_cell)
+                    {INT64_MIN, 0.0, 0.0},
+                    {INT64_MIN, 0.0, 0.0},
+                    {INT64_MIN, 0.0, 0.0}};
 };
 
 }  // namespace esv

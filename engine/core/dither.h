@@ -119,8 +119,17 @@ class Rotor {
   std::int64_t m_ = -2;
 };
 
+// std::floor without the libm call that the portable (SSE2) build makes of it: the delay profiles
+// take it at every jump. Exact: below 2^52 in magnitude the truncation is exact; beyond that (and
+// NaN) std::floor itself. (-0.0 gives +0.0: no caller tells them apart.)
+inline double floor_exact(double x) {
+  if (!(std::abs(x) < 0x1p52)) return std::floor(x);
+  const double r = static_cast<double>(static_cast<std::int64_t>(x));
+  return r > x ? r - 1.0 : r;
+}
+
 // Square wave of period 1 (THEORY.md §1b): +1 on [p, p+1/2), -1 on [p+1/2, p+1).
-inline double square_wave(double u) { return (u - std::floor(u)) < 0.5 ? 1.0 : -1.0; }
+inline double square_wave(double u) { return (u - floor_exact(u)) < 0.5 ? 1.0 : -1.0; }
 
 // sq(l_i s_p / ε) at the sample instants s_p = p ε / 2^n, l_i = 2^(i-1) (eq93): exact in
 // integers, sq(p / 2^(n-i+1)) = +1 iff bit (n-i) of p is 0. i is 1-based.

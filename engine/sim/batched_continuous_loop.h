@@ -520,7 +520,7 @@ class BatchedContinuousLoop {
   // the step from the stage values where the lane's channel j has no cut, by composite Simpson on
   // its smooth pieces otherwise (same cuts: sorted, those at an end or on the previous cut of the
   // channel dropped; same δ gaps). Lane-wide: round r takes every lane's r-th cut of channel j,
-  // masked to the lanes that have one, so the evaluations (channel_direct) serve all cut lanes at
+  // masked to the lanes that have one, so the evaluations (channel_at) serve all cut lanes at
   // once and a lane's values never depend on its batch mates. θ̂ at the step's end for the caller
   // to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
   static constexpr int kMaxCuts = 4 * N;
@@ -534,8 +534,8 @@ class BatchedContinuousLoop {
     split_mask_ = 0;
     const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
     const double delta = 1e-9 * dt_;
-    Lanes kept[N][kMaxCuts];  // kept[j][r][l]: the r-th kept cut of lane l's channel j
-    int n_kept[N][W] = {};
+    alignas(64) double kept[N][kMaxCuts][W];  // the r-th kept cut of lane l's channel j
+    alignas(64) std::int64_t n_kept[N][W] = {};
     for (int l = 0; l < count_; ++l) {
       double cuts[N][kMaxCuts];
       int n_cuts[N] = {};
@@ -578,34 +578,55 @@ class BatchedContinuousLoop {
     for (int j = 0; j < N; ++j) {
       const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
       const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
-      LaneInts cut = {};
-      std::uint32_t cut_mask = 0;
       int rounds = 0;
-      for (int l = 0; l < W; ++l)
-        if (n_kept[j][l] > 0)
-          cut[l] = -1, cut_mask |= 1u << l, rounds = std::max(rounds, n_kept[j][l]);
-      if (!cut_mask) {
+      for (int l = 0; l < W; ++l) rounds = std::max(rounds, static_cast<int>(n_kept[j][l]));
+      if (rounds == 0) {
         integral[j] = plain;
         continue;
       }
-      Lanes a = a0, va = v_start, sum = {};
+      // Per lane and round r: the piece start a, the cut's sides cl, cr, the piece's midpoint
+      // ml; at [rounds]: the last piece's start and midpoint. ΔD of channel j at each evaluation
+      // time, taken here, outside the vector code (a call there makes every lane value spill).
+      alignas(64) double pa[kMaxCuts + 1][W], pl[kMaxCuts][W], pm[kMaxCuts + 1][W], pr[kMaxCuts][W];
+      alignas(64) double dl[kMaxCuts][W], dm[kMaxCuts + 1][W], dr[kMaxCuts][W];
+      for (int l = 0; l < W; ++l) {
+        const int m = static_cast<int>(n_kept[j][l]);
+        DelayProfile& profile = out_profile_[l];
+        double a = t0;
+        for (int r = 0; r < rounds; ++r) {
+          if (r < m) {
+            const double cl = kept[j][r][l] - delta, cr = kept[j][r][l] + delta;
+            const double ml = 0.5 * (a + cl);
+            pa[r][l] = a, pl[r][l] = cl, pm[r][l] = ml, pr[r][l] = cr;
+            dl[r][l] = profile(cl - d_in_[j]);
+            dm[r][l] = profile(ml - d_in_[j]);
+            dr[r][l] = profile(cr - d_in_[j]);
+            a = cr;
+          } else {
+            pa[r][l] = t0, pl[r][l] = pm[r][l] = pr[r][l] = t_mid;
+            dl[r][l] = dm[r][l] = dr[r][l] = 0.0;
+          }
+        }
+        pa[rounds][l] = a;
+        pm[rounds][l] = m > 0 ? 0.5 * (a + t1) : t_mid;
+        dm[rounds][l] = m > 0 ? profile(pm[rounds][l] - d_in_[j]) : 0.0;
+      }
+      const LaneInts n = batch::load(n_kept[j]);
+      Lanes va = v_start, sum = {};
       for (int r = 0; r < rounds; ++r) {
-        LaneInts on = {};
-        Lanes c = Lanes{} + t_mid;
-        std::uint32_t mask = 0;
-        for (int l = 0; l < W; ++l)
-          if (r < n_kept[j][l]) on[l] = -1, c[l] = kept[j][r][l], mask |= 1u << l;
-        const Lanes cl = c - delta, cr = c + delta;
-        const Lanes vl = channel_direct(j, cl, mask, k);
-        Lanes next = sum + simpson(a, cl, va, channel_direct(j, 0.5 * (a + cl), mask, k), vl);
-        const Lanes vr = channel_direct(j, cr, mask, k);
+        const LaneInts on = static_cast<std::int64_t>(r) < n;
+        const Lanes a = batch::load(pa[r]), cl = batch::load(pl[r]), cr = batch::load(pr[r]);
+        const Lanes vl = channel_at(j, cl, batch::load(dl[r]), k);
+        const Lanes vm = channel_at(j, batch::load(pm[r]), batch::load(dm[r]), k);
+        Lanes next = sum + simpson(a, cl, va, vm, vl);
+        const Lanes vr = channel_at(j, cr, batch::load(dr[r]), k);
         next += delta * (vl + vr);  // the gap [cl, cr], by the trapezoid rule
         sum = batch::select(on, next, sum);
         va = batch::select(on, vr, va);
-        a = batch::select(on, cr, a);
       }
-      const Lanes tail = simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1), cut_mask, k), v_end);
-      integral[j] = batch::select(cut, sum + tail, plain);
+      const Lanes vm = channel_at(j, batch::load(pm[rounds]), batch::load(dm[rounds]), k);
+      const Lanes tail = simpson(batch::load(pa[rounds]), b1, va, vm, v_end);
+      integral[j] = batch::select(n > 0, sum + tail, plain);
     }
     for (int i = 0; i < N; ++i) {
       Lanes acc = {};
@@ -614,17 +635,13 @@ class BatchedContinuousLoop {
     }
   }
 
-  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, plainly (full
-  // sines, no rotations), as ContinuousLoop::channel_direct computes it for one case. ΔD from
-  // each lane's DelayProfile, on the lanes of mask only (the others get ΔD = 0, unseen).
-  ESV_LANES_INLINE Lanes channel_direct(int j, Lanes t, std::uint32_t mask, std::int64_t k) {
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, ΔD = dD,
+  // plainly (full sines, no rotations), as ContinuousLoop::channel_direct computes it for one case.
+  ESV_LANES_INLINE Lanes channel_at(int j, Lanes t, Lanes dD, std::int64_t k) const {
     Lanes sw, cw, dm[N];
     batch::sincos_turns(t * inv_eps_, sw, cw);
     esv::harmonics_sin<N>(sw, cw, dm);
     const Lanes x = (t - origin_) * inv_dt_;
-    Lanes dD = {};
-    for (int l = 0; l < W; ++l)
-      if ((mask >> l) & 1u) dD[l] = out_profile_[l](t[l] - d_in_[j]);
     const Lanes delay = d_bar_[j] + dD;
     double lo, hi, unused;  // every lane's x lies in [k, k + 1]
     bounds(static_cast<double>(k), d_bar_[j], lo, unused);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "core/dither.h"
 
@@ -30,6 +31,18 @@ static_assert(alignof(Lanes) == 64 && sizeof(Lanes) == 64);
 #define ESV_LANES_INLINE [[gnu::always_inline]] inline
 
 ESV_LANES_INLINE Lanes broadcast(double x) { return Lanes{} + x; }
+
+// kLanes consecutive values as one (p need not be 64-byte aligned).
+ESV_LANES_INLINE Lanes load(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+ESV_LANES_INLINE LaneInts load(const std::int64_t* p) {
+  LaneInts v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
 
 ESV_LANES_INLINE Lanes select(LaneInts mask, Lanes if_true, Lanes if_false) {
   return mask ? if_true : if_false;
