@@ -313,16 +313,16 @@ class BatchedContinuousLoop {
   // terms, φ^9/9! and φ^10/10!, are below 3e-15 for |φ| <= kBatchedSmallLag; cos to degree 6 when
   // the campaign's 2π ρ/ε <= kShortCosLag: φ^8/8! < 6e-17, below half an ulp of 1). Larger ΔD:
   // the full polynomial sincos on lanes.
-  // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path.
+  // (s0, c0): sin, cos of ω_1 τ0 + shift, used only on the Taylor path. rot: the small-angle
+  // rotation of this dD when the caller has it already (a ΔD held between jumps), else null.
   ESV_LANES_INLINE void lagged_dither(double tau0, double s0, double c0, Lanes dD, Lanes& s1,
-                                      Lanes& c1) const {
+                                      Lanes& c1, const Lanes* rot = nullptr) const {
     if (small_lag_) {
-      const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
-      const Lanes z = phi * phi;
-      const Lanes sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-      const Lanes cp =
-          short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
-                     : 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+      Lanes sp, cp;
+      if (rot)
+        sp = rot[0], cp = rot[1];
+      else
+        lag_rotation(dD, sp, cp);
       s1 = s0 * cp + c0 * sp;
       c1 = c0 * cp - s0 * sp;
     } else {
@@ -330,15 +330,24 @@ class BatchedContinuousLoop {
     }
   }
 
+  // sin, cos of the small angle -ω_1 dD (see lagged_dither).
+  ESV_LANES_INLINE void lag_rotation(Lanes dD, Lanes& sp, Lanes& cp) const {
+    const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
+    const Lanes z = phi * phi;
+    sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
+    cp = short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
+                    : 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+  }
+
   // y at lagged times τ = tau0 - dD (per lane), θ̂ - θ* there being th. The dither term
   // (U^T S)_i = Σ_j U_ji a_j sin((j+1) ω_1 τ) = sin(ω_1 τ) P_i(cos ω_1 τ), P_i = Σ_j U_ji a_j U_j
   // (U_j: Chebyshev polynomials of the second kind, sin((j+1)x) = sin x U_j(cos x)), by Horner:
   // N multiply-adds per component instead of the harmonics and N products.
-  ESV_LANES_INLINE Lanes output_from(const Lanes* th, double tau0, double s0, double c0,
-                                     Lanes dD) const {
+  ESV_LANES_INLINE Lanes output_from(const Lanes* th, double tau0, double s0, double c0, Lanes dD,
+                                     const Lanes* rot = nullptr) const {
     Lanes e[N];
     Lanes s1, c1;
-    lagged_dither(tau0, s0, c0, dD, s1, c1);
+    lagged_dither(tau0, s0, c0, dD, s1, c1, rot);
     for (int i = 0; i < N; ++i) {
       Lanes p = Lanes{} + dither_poly_[i][N - 1];
       for (int d = N - 2; d >= 0; --d) p = p * c1 + dither_poly_[i][d];
@@ -357,19 +366,21 @@ class BatchedContinuousLoop {
 
   // y at lagged times τ = tau0 - dD (per lane) whose history coordinate is x_tau.
   ESV_LANES_INLINE Lanes output_at(double tau0, double s0, double c0, Lanes dD, Lanes x_tau,
-                                   double lo, double hi) const {
+                                   double lo, double hi, const Lanes* rot = nullptr) const {
     Lanes th[N];
     read(x_tau, lo, hi, th);  // θ̂ - θ*
-    return output_from(th, tau0, s0, c0, dD);
+    return output_from(th, tau0, s0, c0, dD, rot);
   }
 
   // ΔD of every lane for channel j at half step h (time t = t_h - D_j^in). Sine-like profiles:
   // rotation by one half step, re-anchored exactly every kReanchor half steps. Called for
   // h = 0, 1, 2, ... in order, once per channel.
   ESV_LANES_INLINE Lanes channel_delay(int j, std::int64_t h, double t) {
-    if (piecewise_) {
-      if (t >= piece_end_min_[j]) [[unlikely]]
+    if (piecewise_) {  // held between jumps, and so is its lag rotation (piece_rot_)
+      if (t >= piece_end_min_[j]) [[unlikely]] {
         next_pieces(j, t);
+        lag_rotation(piece_value_[j], piece_rot_[j][0], piece_rot_[j][1]);
+      }
       return piece_value_[j];
     }
     if (!sine_like_) {
@@ -422,7 +433,8 @@ class BatchedContinuousLoop {
       double lo, hi;
       bounds(x, d_bar_[j], lo, hi);
       const Lanes x_tau = (x - d_bar_[j] * inv_dt_) - dD * inv_dt_;
-      y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi);
+      y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi,
+                       piecewise_ ? piece_rot_[j] : nullptr);
     }
     for (int i = 0; i < N; ++i) {
       Lanes acc = (U_[0][i] * km[0]) * y[0];
@@ -745,6 +757,7 @@ class BatchedContinuousLoop {
   Lanes split_theta_[N];            // their θ̂ at its end
   // Square and switching ΔD (see next_pieces, first_jumps).
   Lanes piece_value_[N] = {};
+  Lanes piece_rot_[N][2] = {};  // lag_rotation(piece_value_[j]): its sin and cos
   double piece_end_[N][W];
   double piece_end_min_[N];
   double jump_at_[N][W];
