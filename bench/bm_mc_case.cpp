@@ -115,4 +115,31 @@ void BM_Ex32SineBatchWithChecks(benchmark::State& state) {
 }
 BENCHMARK(BM_Ex32SineBatchWithChecks)->Unit(benchmark::kMillisecond);
 
+// The same for eight square-ΔD cases as the campaign draws them (ν at or near a dither resonance
+// or log-uniform): the cost of the jump cuts, bare and with the checks.
+esv::CampaignSpec ex3_2_square() {
+  auto spec = ex3_2();
+  spec.sampling.profiles = {esv::DelayProfileKind::Square};
+  return spec;
+}
+void BM_Ex32SquareBatchBare(benchmark::State& state) {
+  const auto spec = ex3_2_square();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32SquareBatchBare)->Unit(benchmark::kMillisecond);
+void BM_Ex32SquareBatchWithChecks(benchmark::State& state) {
+  const auto spec = ex3_2_square();
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, eight(spec, ctx.guarantee.epsilon, id)));
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+BENCHMARK(BM_Ex32SquareBatchWithChecks)->Unit(benchmark::kMillisecond);
+
 }  // namespace

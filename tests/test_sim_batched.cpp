@@ -200,6 +200,23 @@ TEST_CASE("batched continuous loop: square and switching ΔD on the lanes match 
   }
 }
 
+TEST_CASE("batched continuous loop: several jumps in one step match simulate()", "[sim][batched]") {
+  // Square ΔD faster than the step: 2-3 jumps per step (several cuts per channel: the per-lane
+  // path of split_lanes) and ~12 (more than the kernel keeps per channel: the profile is asked
+  // directly), beside slow square lanes (one cut: the lane-wide path) in the same batch.
+  const esv::CampaignSpec spec = esv::test::example_3_2(6.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  auto cases = jump_cases(spec, 8);
+  const double pi = 3.14159265358979323846;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    esv::DelayProfileSpec& d = cases[c].delay;
+    d.kind = esv::DelayProfileKind::Square;
+    if (c % 4 == 1) d.nu = pi / (loop.dt / 2.6);  // half period dt/2.6
+    if (c % 4 == 3) d.nu = pi / (loop.dt / 12.3);
+  }
+  for (const auto isa : isas()) worst_lane(loop, cases, isa);
+}
+
 TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend on its mates",
           "[sim][batched]") {
   // Within one kernel class (batched_kernel_class) the held ΔD values and the per-lane cuts are

@@ -16,8 +16,9 @@
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
 //   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); the piecewise
 //   constant kinds (square, switching) hold each lane's DelayProfile value until its next jump
-//   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps; a batch that
-//   mixes sine lanes with square or switching ones evaluates DelayProfile per lane and stage;
+//   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps, twice per jump
+//   (collect_cuts); a batch that mixes sine lanes with square or switching ones evaluates
+//   DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
 //   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step;
@@ -29,10 +30,11 @@
 // The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
 // first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
-// the same bisection, the same cuts and the same composite Simpson on full sines as
-// ContinuousLoop::split_step (on the lanes, all cut lanes of the step at once, only the channel
-// that has the cut evaluated again; the other lanes take the plain step). Simpson across a kink
-// instead differs by ~1e-12 of θ̂; across a jump it is first order.
+// the same bisection, the same cuts and the same composite Simpson as ContinuousLoop::split_step
+// (on the lanes, all cut lanes of the step at once, only the channel that has the cut evaluated
+// again, its phases by small rotations from the step's end (channel_at); the other lanes take
+// the plain step). Simpson across a kink instead differs by ~1e-12 of θ̂; across a jump it is
+// first order.
 #pragma once
 
 #include <algorithm>
@@ -79,6 +81,7 @@ class BatchedContinuousLoop {
   static constexpr int W = batch::kLanes;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kShortCosLag = 0.035;  // see lagged_dither
+  static constexpr double kCutRotation = 0.1;    // see channel_at
 
  public:
   // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
@@ -153,13 +156,11 @@ class BatchedContinuousLoop {
           has_jumps_ = true;
       }
       any_sine_ = any_sine_ || c.delay.kind == DelayProfileKind::Sine;
+      held_lane_[l] = c.delay.kind != DelayProfileKind::Sine;
     }
     piecewise_ = !sine_like_ && !any_sine_;
-    for (int j = 0; j < N; ++j) {
-      piece_end_min_[j] = -std::numeric_limits<double>::infinity();
-      for (int l = 0; l < W; ++l) piece_end_[j][l] = -std::numeric_limits<double>::infinity();
-    }
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
+    cut_rotation_ = kTwoPi * (loop.dt + rho_max_) * inv_eps_ <= kCutRotation;
     short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
@@ -201,26 +202,35 @@ class BatchedContinuousLoop {
     Lanes theta[N], f0[N], fm[N], f1[N], y0[N], ym[N], y1[N];
     double km0[N], kmm[N], km1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
+    first_jumps();
     rhs(origin_, 0.0, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
     if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
     find_breakpoints(k_end);
-    first_jumps();
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
-      rhs(grid_time(origin_, xk + 0.5, dt_), xk + 0.5, 2 * k + 1, fm, ym, kmm);
-      const double t1 = grid_time(origin_, xk + 1.0, dt_);
-      rhs(t1, xk + 1.0, 2 * k + 2, f1, y1, km1);
-      const bool split = k == next_split_k_ || next_jump_ < t1;
+      const double tm = grid_time(origin_, xk + 0.5, dt_), t1 = grid_time(origin_, xk + 1.0, dt_);
+      const bool split = k == next_split_k_ || jump_due(t1);
       if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
+        collect_cuts(k, tm, t1);
+      if (jumped_) [[unlikely]]
+        hold_pieces(0);  // ΔD at t_m of the lanes that jumped
+      rhs(tm, xk + 0.5, 2 * k + 1, fm, ym, kmm);
+      if (jumped_) [[unlikely]]
+        hold_pieces(1);  // and at t_(k+1)
+      rhs(t1, xk + 1.0, 2 * k + 2, f1, y1, km1);
+      if (split_mask_) [[unlikely]]
         split_lanes(k, t1, y0, ym, y1, km0, kmm, km1, theta);
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
-      if (split) [[unlikely]]
+      if (split) [[unlikely]] {
         for (int l = 0; l < W; ++l)
           if ((split_mask_ >> l) & 1u)
             for (int i = 0; i < N; ++i) theta[i][l] = split_theta_[i][l];
+        split_mask_ = 0;
+        jumped_ = false;
+      }
       Lanes norm2 = Lanes{};
       for (int i = 0; i < N; ++i) {
         norm2 += theta[i] * theta[i];
@@ -235,6 +245,7 @@ class BatchedContinuousLoop {
           if ((bad >> l) & 1u) results[l] = SimResult{SimStatus::Diverged, t1, k + 1, bytes};
         live_ &= ~bad;
         if (!live_) return;
+        drop_jumps(bad);
       }
       push(theta, f1, k);
       if constexpr (observe) emit<want_y>(t1, xk + 1.0, theta, obs...);
@@ -345,9 +356,13 @@ class BatchedContinuousLoop {
   // N multiply-adds per component instead of the harmonics and N products.
   ESV_LANES_INLINE Lanes output_from(const Lanes* th, double tau0, double s0, double c0, Lanes dD,
                                      const Lanes* rot = nullptr) const {
-    Lanes e[N];
     Lanes s1, c1;
     lagged_dither(tau0, s0, c0, dD, s1, c1, rot);
+    return output_of(th, s1, c1);
+  }
+  // y from θ̂ - θ* (th) and sin, cos of ω_1 τ + shift at the lagged times (s1, c1).
+  ESV_LANES_INLINE Lanes output_of(const Lanes* th, Lanes s1, Lanes c1) const {
+    Lanes e[N];
     for (int i = 0; i < N; ++i) {
       Lanes p = Lanes{} + dither_poly_[i][N - 1];
       for (int d = N - 2; d >= 0; --d) p = p * c1 + dither_poly_[i][d];
@@ -376,13 +391,7 @@ class BatchedContinuousLoop {
   // rotation by one half step, re-anchored exactly every kReanchor half steps. Called for
   // h = 0, 1, 2, ... in order, once per channel.
   ESV_LANES_INLINE Lanes channel_delay(int j, std::int64_t h, double t) {
-    if (piecewise_) {  // held between jumps, and so is its lag rotation (piece_rot_)
-      if (t >= piece_end_min_[j]) [[unlikely]] {
-        next_pieces(j, t);
-        lag_rotation(piece_value_[j], piece_rot_[j][0], piece_rot_[j][1]);
-      }
-      return piece_value_[j];
-    }
+    if (piecewise_) return piece_value_[j];  // held between jumps (collect_cuts, hold_pieces)
     if (!sine_like_) {
       Lanes out;
       for (int l = 0; l < W; ++l) out[l] = profile_[j][l](t);
@@ -494,125 +503,234 @@ class BatchedContinuousLoop {
       }
   }
 
-  // Square and switching ΔD: each channel's value per lane, held until that lane's next jump
-  // (profile time piece_end_); refreshed from DelayProfile when t reaches the earliest of them.
-  // ΔD is constant between jumps, so this is DelayProfile's value at every t, as the scalar loop
-  // gets it by calling DelayProfile at every stage.
-  void next_pieces(int j, double t) {
-    double earliest = std::numeric_limits<double>::infinity();
-    for (int l = 0; l < W; ++l) {
-      if (t >= piece_end_[j][l]) {
-        piece_value_[j][l] = profile_[j][l](t);
-        piece_end_[j][l] = profile_[j][l].next_jump_after(t);
-      }
-      earliest = std::min(earliest, piece_end_[j][l]);
-    }
-    piece_end_min_[j] = earliest;
-  }
-
-  // Jumps of a square or switching ΔD, as ContinuousLoop::run tracks them: channel j of lane l
-  // sees its next jump at jump_at_[j][l] + D_j^in (jump_at_: profile time), where dθ̂/dt jumps.
+  // Square, switching (and constant, none) ΔD: channel j of lane l sees the value held_[j][l]
+  // until its next jump jump_at_[j][l] (profile time: t - D_j^in), where dθ̂/dt jumps. The jumps
+  // come from DelayProfile::next_jump_after, as ContinuousLoop::run tracks them, and each new
+  // value from one DelayProfile call inside its piece: ΔD is constant between jumps, so this is
+  // DelayProfile's value at every t, as the scalar loop gets it by calling it at every stage.
   void first_jumps() {
-    for (int j = 0; j < N; ++j)
-      for (int l = 0; l < W; ++l)
-        jump_at_[j][l] = has_jumps_ && l < count_
-                             ? out_profile_[l].next_jump_after(origin_ - d_in_[j])
-                             : std::numeric_limits<double>::infinity();
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < N; ++j) {
+      for (int l = 0; l < W; ++l) {
+        const bool tracked = has_jumps_ && l < count_;
+        jump_at_[j][l] = tracked ? profile_[j][l].next_jump_after(origin_ - d_in_[j]) : inf;
+        held_[j][l] = held_lane_[l] ? profile_[j][l](origin_ - d_in_[j]) : 0.0;
+        piece_value_[j][l] = held_[j][l];
+      }
+      lag_rotation(piece_value_[j], piece_rot_[j][0], piece_rot_[j][1]);
+    }
     update_next_jump();
   }
-  void update_next_jump() {
-    next_jump_ = std::numeric_limits<double>::infinity();
-    for (int l = 0; l < count_; ++l)
-      if ((live_ >> l) & 1u)
-        for (int j = 0; j < N; ++j) next_jump_ = std::min(next_jump_, jump_at_[j][l] + d_in_[j]);
+  // Dead lanes and the unseen ones hold jump_at_ = +inf, so the minimum needs no mask.
+  ESV_LANES_INLINE void update_next_jump() {
+    for (int j = 0; j < N; ++j) {
+      Lanes m = batch::load(jump_at_[j]);
+      m = m < __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3)
+              ? m
+              : __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+      m = m < __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5)
+              ? m
+              : __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+      next_jump_[j] = std::min(m[0], m[1]);
+    }
+  }
+  void drop_jumps(std::uint32_t dead) {  // diverged lanes: their jumps no longer matter
+    for (int l = 0; l < W; ++l)
+      if ((dead >> l) & 1u)
+        for (int j = 0; j < N; ++j) jump_at_[j][l] = std::numeric_limits<double>::infinity();
+    update_next_jump();
+  }
+  // Whether some channel sees a jump in the step ending at t1: the same comparison of profile
+  // times as collect_cuts makes, so a due jump is never skipped.
+  ESV_LANES_INLINE bool jump_due(double t1) const {
+    bool due = false;
+    for (int j = 0; j < N; ++j) due |= next_jump_[j] <= t1 - d_in_[j];
+    return due;
+  }
+  // ΔD of channel j, lane l, at profile time s inside the step collect_cuts took: the value
+  // before the step, or after the last of its jumps at or before s.
+  double held_at(int j, int l, double s) {
+    if (jump_overflow_[j][l]) return profile_[j][l](s);
+    double v = before_[j][l];
+    for (int i = 0; i < n_jumps_[j][l]; ++i)
+      if (jump_t_[j][i][l] <= s) v = jump_after_[j][i][l];
+    return v;
+  }
+  // Piecewise batches: channel j's held ΔD at the step's midpoint (stage 0) or end (stage 1), and
+  // its lag rotation, for rhs.
+  ESV_LANES_INLINE void hold_pieces(int stage) {
+    for (int j = 0; j < N; ++j)
+      if (stage_moved_[j]) {
+        piece_value_[j] = batch::load(stage_value_[stage][j]);
+        lag_rotation(piece_value_[j], piece_rot_[j][0], piece_rot_[j][1]);
+      }
   }
 
-  // Step k = [t0, t1] for the lanes with a breakpoint or a jump in it, as ContinuousLoop's
+  // Step k = [t0, t1] (t_m its midpoint) has a breakpoint or a jump for some lane: before the
+  // step's stages, take each lane's jumps seen by each channel (jump_at_ <= t1 - D_j^in) and their
+  // new values, the held ΔD at t_m and t1 for rhs (piecewise batches: jumped_, stage_value_),
+  // and the cuts split_lanes integrates: sorted per channel, those at an end or on the previous
+  // cut dropped (as ContinuousLoop::split_step). split_mask_: the lanes with a kept cut. Only the
+  // lanes with something in the step are visited.
+  ESV_LANES_INLINE void collect_cuts(std::int64_t k, double tm, double t1) {
+    split_mask_ = 0;
+    jumped_ = false;
+    const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
+    const double t_mid = 0.5 * (t0 + t1);  // where lanes without a cut evaluate, unseen
+    double stage_s[2][N];                  // profile times of the stages, as rhs computes them
+    std::uint32_t due[N], any_due = 0;
+    for (int j = 0; j < N; ++j) {
+      stage_s[0][j] = tm - d_in_[j], stage_s[1][j] = t1 - d_in_[j];
+      due[j] = batch::bits(batch::load(jump_at_[j]) <= stage_s[1][j]);
+      any_due |= due[j];
+      stage_moved_[j] = false;
+      simple_[j] = true;
+      std::memcpy(before_[j], held_[j], sizeof before_[j]);
+      std::memset(n_kept_[j], 0, sizeof n_kept_[j]);
+      std::memset(n_jumps_[j], 0, sizeof n_jumps_[j]);
+      std::memset(jump_overflow_[j], 0, sizeof jump_overflow_[j]);
+      const Lanes inf = Lanes{} + std::numeric_limits<double>::infinity(), mid = Lanes{} + t_mid;
+      std::memcpy(jump_t_[j][0], &inf, sizeof inf);
+      std::memcpy(kept_[j][0], &mid, sizeof mid);
+      if (piecewise_) {
+        std::memcpy(stage_value_[0][j], &piece_value_[j], sizeof(Lanes));
+        std::memcpy(stage_value_[1][j], &piece_value_[j], sizeof(Lanes));
+      }
+    }
+    const bool breaks = k == next_split_k_;
+    if (breaks)
+      for (int l = 0; l < count_; ++l)
+        if (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) any_due |= 1u << l;
+    any_due &= live_;
+    for (std::uint32_t rest = any_due; rest; rest &= rest - 1) {
+      const int l = __builtin_ctz(rest);
+      collect_lane(l, k, t0, t1, stage_s, due);
+    }
+    if (breaks) update_next_split();
+    update_next_jump();
+  }
+  void collect_lane(int l, std::int64_t k, double t0, double t1, const double (&stage_s)[2][N],
+                    const std::uint32_t* due) {
+    const double delta = 1e-9 * dt_;
+    // At most kMaxCuts cuts per lane and step, taken in ContinuousLoop::run's order (the
+    // breakpoints, then each channel's jumps): the same cuts as the scalar loop makes.
+    double cuts[N][kMaxCuts];
+    int n_cuts[N] = {}, total = 0;
+    while (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) {
+      const Breakpoint& b = breaks_[l][next_break_[l]];
+      if (total < kMaxCuts) cuts[b.j][n_cuts[b.j]++] = b.t, ++total;
+      ++next_break_[l];
+    }
+    for (int j = 0; j < N; ++j) {
+      if (!((due[j] >> l) & 1u)) continue;
+      DelayProfile& profile = profile_[j][l];
+      int n = 0;
+      while (jump_at_[j][l] <= stage_s[1][j]) {
+        const double jump = jump_at_[j][l], next = profile.next_jump_after(jump);
+        const double after = profile(next < std::numeric_limits<double>::infinity()
+                                         ? 0.5 * (jump + next)
+                                         : jump + 1.0);  // inside the new piece
+        if (n < kMaxJumps)
+          jump_t_[j][n][l] = jump, jump_after_[j][n][l] = after, ++n;
+        else
+          jump_overflow_[j][l] = true;  // too many to keep: held_at asks the profile
+        if (total < kMaxCuts) cuts[j][n_cuts[j]++] = jump + d_in_[j], ++total;
+        held_[j][l] = after;
+        jump_at_[j][l] = next;
+      }
+      n_jumps_[j][l] = n;
+      if (piecewise_) {
+        stage_value_[0][j][l] = held_at(j, l, stage_s[0][j]);
+        stage_value_[1][j][l] = held_[j][l];
+        stage_moved_[j] = true;
+        jumped_ = true;
+      }
+    }
+    for (int j = 0; j < N; ++j) {
+      double* c = cuts[j];
+      for (int p = 1; p < n_cuts[j]; ++p)  // insertion sort (n_cuts <= kMaxCuts)
+        for (int q = p; q > 0 && c[q] < c[q - 1]; --q) std::swap(c[q], c[q - 1]);
+      double a = t0;
+      int m = 0;
+      for (int p = 0; p < n_cuts[j]; ++p) {
+        const double cl = c[p] - delta, cr = c[p] + delta;
+        if (cl <= a + delta || cr >= t1 - delta) continue;  // at an end or on the previous cut
+        kept_[j][m++][l] = c[p];
+        a = cr;
+      }
+      n_kept_[j][l] = m;
+      if (!m) continue;
+      split_mask_ |= 1u << l;
+      // One cut with at most one jump of a held ΔD: split_lanes takes it lane-wide.
+      if (m > 1 || !held_lane_[l] || n_jumps_[j][l] > 1 || jump_overflow_[j][l]) simple_[j] = false;
+    }
+  }
+
+  // Step k = [t0, t1] for the lanes of split_mask_ (collect_cuts), as ContinuousLoop's
   // split_step integrates it: each channel's part v_j = km_j y_j of f on its own, by Simpson on
   // the step from the stage values where the lane's channel j has no cut, by composite Simpson on
-  // its smooth pieces otherwise (same cuts: sorted, those at an end or on the previous cut of the
-  // channel dropped; same δ gaps). Lane-wide: round r takes every lane's r-th cut of channel j,
-  // masked to the lanes that have one, so the evaluations (channel_at) serve all cut lanes at
-  // once and a lane's values never depend on its batch mates. θ̂ at the step's end for the caller
-  // to put in place of plain Simpson: split_theta_ on the lanes of split_mask_.
+  // its smooth pieces otherwise (same cuts, same δ gaps). Lane-wide: round r takes every lane's
+  // r-th cut of channel j, masked to the lanes that have one, so the evaluations (channel_at)
+  // serve all cut lanes at once and a lane's values never depend on its batch mates. θ̂ at the
+  // step's end for the caller to put in place of plain Simpson: split_theta_ on those lanes.
   static constexpr int kMaxCuts = 4 * N;
   ESV_LANES_INLINE static Lanes simpson(Lanes lo, Lanes hi, Lanes flo, Lanes fmid, Lanes fhi) {
     return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
+  }
+  // ΔD of channel j, lane l at time t of the current step (profile time t - D_j^in).
+  double delay_in_step(int j, int l, double t) {
+    return held_lane_[l] ? held_at(j, l, t - d_in_[j]) : out_profile_[l](t - d_in_[j]);
   }
   ESV_LANES_INLINE void split_lanes(std::int64_t k, double t1, const Lanes* y_start,
                                     const Lanes* y_mid, const Lanes* y_end, const double* km_start,
                                     const double* km_mid, const double* km_end,
                                     const Lanes* theta) {
-    split_mask_ = 0;
     const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
     const double delta = 1e-9 * dt_;
-    alignas(64) double kept[N][kMaxCuts][W];  // the r-th kept cut of lane l's channel j
-    alignas(64) std::int64_t n_kept[N][W] = {};
-    for (int l = 0; l < count_; ++l) {
-      double cuts[N][kMaxCuts];
-      int n_cuts[N] = {};
-      bool any_cut = false;
-      while (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) {
-        const Breakpoint& b = breaks_[l][next_break_[l]];
-        if (n_cuts[b.j] < kMaxCuts) cuts[b.j][n_cuts[b.j]++] = b.t, any_cut = true;
-        ++next_break_[l];
-      }
-      for (int j = 0; j < N; ++j)
-        while (jump_at_[j][l] + d_in_[j] < t1) {
-          if (n_cuts[j] < kMaxCuts)
-            cuts[j][n_cuts[j]++] = jump_at_[j][l] + d_in_[j], any_cut = true;
-          jump_at_[j][l] = out_profile_[l].next_jump_after(jump_at_[j][l]);
-        }
-      if (!any_cut || !((live_ >> l) & 1u)) continue;
-      for (int j = 0; j < N; ++j) {
-        double* c = cuts[j];
-        for (int p = 1; p < n_cuts[j]; ++p)  // insertion sort (n_cuts <= kMaxCuts)
-          for (int q = p; q > 0 && c[q] < c[q - 1]; --q) std::swap(c[q], c[q - 1]);
-        double a = t0;
-        int m = 0;
-        for (int p = 0; p < n_cuts[j]; ++p) {
-          const double cl = c[p] - delta, cr = c[p] + delta;
-          if (cl <= a + delta || cr >= t1 - delta) continue;  // at an end or on the previous cut
-          kept[j][m++][l] = c[p];
-          a = cr;
-        }
-        n_kept[j][l] = m;
-      }
-      split_mask_ |= 1u << l;
-    }
-    update_next_split();
-    update_next_jump();
-    if (!split_mask_) return;
-
     const Lanes a0 = Lanes{} + t0, b1 = Lanes{} + t1;
     const double t_mid = 0.5 * (t0 + t1);  // where masked-out lanes evaluate, unseen
     Lanes integral[N];
     for (int j = 0; j < N; ++j) {
       const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
       const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
-      int rounds = 0;
-      for (int l = 0; l < W; ++l) rounds = std::max(rounds, static_cast<int>(n_kept[j][l]));
-      if (rounds == 0) {
+      const LaneInts n = batch::load(n_kept_[j]);
+      if (!batch::any(n > 0)) {
         integral[j] = plain;
         continue;
       }
+      if (simple_[j]) {
+        // At most one cut per lane and ΔD = B before the lane's jump J (if any), A after it.
+        const Lanes J = batch::load(jump_t_[j][0]), A = batch::load(jump_after_[j][0]);
+        const Lanes B = batch::load(before_[j]);
+        const auto held = [&](Lanes t) { return batch::select(t - d_in_[j] >= J, A, B); };
+        const Lanes c = batch::load(kept_[j][0]);
+        const Lanes cl = c - delta, cr = c + delta, ml = 0.5 * (a0 + cl), mt = 0.5 * (cr + b1);
+        const Lanes vl = channel_at(j, cl, held(cl), k, t1);
+        const Lanes vm = channel_at(j, ml, held(ml), k, t1);
+        const Lanes vr = channel_at(j, cr, held(cr), k, t1);
+        const Lanes vt = channel_at(j, mt, held(mt), k, t1);
+        const Lanes sum = simpson(a0, cl, v_start, vm, vl) + delta * (vl + vr);
+        integral[j] = batch::select(n > 0, sum + simpson(cr, b1, vr, vt, v_end), plain);
+        continue;
+      }
+      int rounds = 0;
+      for (int l = 0; l < W; ++l) rounds = std::max(rounds, static_cast<int>(n_kept_[j][l]));
       // Per lane and round r: the piece start a, the cut's sides cl, cr, the piece's midpoint
       // ml; at [rounds]: the last piece's start and midpoint. ΔD of channel j at each evaluation
       // time, taken here, outside the vector code (a call there makes every lane value spill).
       alignas(64) double pa[kMaxCuts + 1][W], pl[kMaxCuts][W], pm[kMaxCuts + 1][W], pr[kMaxCuts][W];
       alignas(64) double dl[kMaxCuts][W], dm[kMaxCuts + 1][W], dr[kMaxCuts][W];
       for (int l = 0; l < W; ++l) {
-        const int m = static_cast<int>(n_kept[j][l]);
-        DelayProfile& profile = out_profile_[l];
+        const int m = static_cast<int>(n_kept_[j][l]);
         double a = t0;
         for (int r = 0; r < rounds; ++r) {
           if (r < m) {
-            const double cl = kept[j][r][l] - delta, cr = kept[j][r][l] + delta;
+            const double cl = kept_[j][r][l] - delta, cr = kept_[j][r][l] + delta;
             const double ml = 0.5 * (a + cl);
             pa[r][l] = a, pl[r][l] = cl, pm[r][l] = ml, pr[r][l] = cr;
-            dl[r][l] = profile(cl - d_in_[j]);
-            dm[r][l] = profile(ml - d_in_[j]);
-            dr[r][l] = profile(cr - d_in_[j]);
+            dl[r][l] = delay_in_step(j, l, cl);
+            dm[r][l] = delay_in_step(j, l, ml);
+            dr[r][l] = delay_in_step(j, l, cr);
             a = cr;
           } else {
             pa[r][l] = t0, pl[r][l] = pm[r][l] = pr[r][l] = t_mid;
@@ -621,22 +739,21 @@ class BatchedContinuousLoop {
         }
         pa[rounds][l] = a;
         pm[rounds][l] = m > 0 ? 0.5 * (a + t1) : t_mid;
-        dm[rounds][l] = m > 0 ? profile(pm[rounds][l] - d_in_[j]) : 0.0;
+        dm[rounds][l] = m > 0 ? delay_in_step(j, l, pm[rounds][l]) : 0.0;
       }
-      const LaneInts n = batch::load(n_kept[j]);
       Lanes va = v_start, sum = {};
       for (int r = 0; r < rounds; ++r) {
         const LaneInts on = static_cast<std::int64_t>(r) < n;
         const Lanes a = batch::load(pa[r]), cl = batch::load(pl[r]), cr = batch::load(pr[r]);
-        const Lanes vl = channel_at(j, cl, batch::load(dl[r]), k);
-        const Lanes vm = channel_at(j, batch::load(pm[r]), batch::load(dm[r]), k);
+        const Lanes vl = channel_at(j, cl, batch::load(dl[r]), k, t1);
+        const Lanes vm = channel_at(j, batch::load(pm[r]), batch::load(dm[r]), k, t1);
         Lanes next = sum + simpson(a, cl, va, vm, vl);
-        const Lanes vr = channel_at(j, cr, batch::load(dr[r]), k);
+        const Lanes vr = channel_at(j, cr, batch::load(dr[r]), k, t1);
         next += delta * (vl + vr);  // the gap [cl, cr], by the trapezoid rule
         sum = batch::select(on, next, sum);
         va = batch::select(on, vr, va);
       }
-      const Lanes vm = channel_at(j, batch::load(pm[rounds]), batch::load(dm[rounds]), k);
+      const Lanes vm = channel_at(j, batch::load(pm[rounds]), batch::load(dm[rounds]), k, t1);
       const Lanes tail = simpson(batch::load(pa[rounds]), b1, va, vm, v_end);
       integral[j] = batch::select(n > 0, sum + tail, plain);
     }
@@ -647,40 +764,45 @@ class BatchedContinuousLoop {
     }
   }
 
-  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, ΔD = dD,
-  // plainly (full sines, no rotations), as ContinuousLoop::channel_direct computes it for one case.
-  ESV_LANES_INLINE Lanes channel_at(int j, Lanes t, Lanes dD, std::int64_t k) const {
-    Lanes sw, cw, dm[N];
-    batch::sincos_turns(t * inv_eps_, sw, cw);
-    esv::harmonics_sin<N>(sw, cw, dm);
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, ΔD = dD, as
+  // ContinuousLoop::channel_direct computes it for one case. The demodulation at t and the dither
+  // at τ = t - D̄_j - ΔD are the shared phases at t1 (rhs left them there) rotated back by the
+  // small angles ω_1 (t1 - t) and ω_1 (t1 - t + ΔD), |angle| <= 2π (dt + ρ)/ε <= kCutRotation
+  // (Taylor to degree 9 and 10: the first omitted terms are below 3e-19); else full sines.
+  ESV_LANES_INLINE Lanes channel_at(int j, Lanes t, Lanes dD, std::int64_t k, double t1) const {
+    constexpr double kTwoPi = 6.283185307179586476925;
     const Lanes x = (t - origin_) * inv_dt_;
     const Lanes delay = d_bar_[j] + dD;
     double lo, hi, unused;  // every lane's x lies in [k, k + 1]
     bounds(static_cast<double>(k), d_bar_[j], lo, unused);
     bounds(static_cast<double>(k + 1), d_bar_[j], unused, hi);
-    return k_M_[j] * dm[j] * output_direct(t - delay, x - delay * inv_dt_, lo, hi);
+    Lanes th[N], dm[N];
+    read(x - delay * inv_dt_, lo, hi, th);  // θ̂ - θ*
+    Lanes s1, c1;
+    if (cut_rotation_) {
+      const Lanes u = t1 - t, scale = Lanes{} - kTwoPi * inv_eps_;
+      Lanes sp, cp;
+      small_rotation(u * scale, sp, cp);
+      const double s0 = phase_s_[N], c0 = phase_c_[N];
+      esv::harmonics_sin<N>(s0 * cp + c0 * sp, c0 * cp - s0 * sp, dm);
+      small_rotation((u + dD) * scale, sp, cp);
+      s1 = phase_s_[j] * cp + phase_c_[j] * sp;
+      c1 = phase_c_[j] * cp - phase_s_[j] * sp;
+    } else {
+      Lanes sw, cw;
+      batch::sincos_turns(t * inv_eps_, sw, cw);
+      esv::harmonics_sin<N>(sw, cw, dm);
+      batch::sincos_turns((t - delay) * inv_eps_ + shift_turns_, s1, c1);
+    }
+    return k_M_[j] * dm[j] * output_of(th, s1, c1);
   }
 
-  // y at per-lane times τ (history coordinate x_tau in [lo, hi]) with a full sine for the dither:
-  // ContinuousLoop::output_at, per lane.
-  ESV_LANES_INLINE Lanes output_direct(Lanes tau, Lanes x_tau, double lo, double hi) const {
-    Lanes th[N], s[N], e[N];
-    read(x_tau, lo, hi, th);  // θ̂ - θ*
-    Lanes s1, c1;
-    batch::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
-    esv::harmonics_sin<N>(s1, c1, s);
-    for (int i = 0; i < N; ++i) {
-      Lanes v = th[i];
-      for (int j = 0; j < N; ++j) v += Ua_[j][i] * s[j];
-      e[i] = v;
-    }
-    Lanes q = {};
-    for (int i = 0; i < N; ++i) {
-      Lanes row = H_half_[i] * e[i];
-      for (int j = i + 1; j < N; ++j) row += H_[i][j] * e[j];
-      q += e[i] * row;
-    }
-    return Q_star_ + q;
+  // sin, cos of a small angle φ (|φ| <= kCutRotation), Taylor to degree 9 and 10.
+  ESV_LANES_INLINE static void small_rotation(Lanes phi, Lanes& s, Lanes& c) {
+    const Lanes z = phi * phi;
+    s = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880))));
+    c = 1.0 +
+        z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800)))));
   }
 
   template <bool WantY, class... Obs>
@@ -734,10 +856,11 @@ class BatchedContinuousLoop {
   // Per lane.
   Lanes Q_star_, theta_star_[N], theta_hat0_[N], theta_err0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
-  bool short_cos_ = false;  // see lagged_dither
-  bool has_jumps_ = false;  // some lane has a square or switching ΔD
-  bool any_sine_ = false;   // some lane has a sine ΔD
-  bool piecewise_ = false;  // square/switching/constant/none lanes only: ΔD held between jumps
+  bool cut_rotation_ = false;  // see channel_at
+  bool short_cos_ = false;     // see lagged_dither
+  bool has_jumps_ = false;     // some lane has a square or switching ΔD
+  bool any_sine_ = false;      // some lane has a sine ΔD
+  bool piecewise_ = false;     // square/switching/constant/none lanes only: ΔD held between jumps
   Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
@@ -755,13 +878,26 @@ class BatchedContinuousLoop {
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
   Lanes split_theta_[N];            // their θ̂ at its end
-  // Square and switching ΔD (see next_pieces, first_jumps).
-  Lanes piece_value_[N] = {};
-  Lanes piece_rot_[N][2] = {};  // lag_rotation(piece_value_[j]): its sin and cos
-  double piece_end_[N][W];
-  double piece_end_min_[N];
-  double jump_at_[N][W];
-  double next_jump_ = std::numeric_limits<double>::infinity();
+  // Held ΔD: square, switching, constant and none (see first_jumps, collect_cuts).
+  bool held_lane_[W] = {};              // lane l's ΔD is held between jumps (not a sine)
+  Lanes piece_value_[N] = {};           // piecewise batches: channel j's ΔD at the current stage
+  Lanes piece_rot_[N][2] = {};          // lag_rotation(piece_value_[j]): its sin and cos
+  alignas(64) double held_[N][W] = {};  // after the last jump taken
+  alignas(64) double jump_at_[N][W] = {};  // the next jump not yet taken (profile time)
+  double next_jump_[N];                    // min over live lanes of jump_at_[j]
+  // The step collect_cuts took: per channel and lane, the held ΔD before it, its jumps and the
+  // values after them; the stage values for rhs; the kept cuts.
+  static constexpr int kMaxJumps = 4 * N;
+  alignas(64) double before_[N][W] = {};
+  alignas(64) double jump_t_[N][kMaxJumps][W] = {}, jump_after_[N][kMaxJumps][W] = {};
+  int n_jumps_[N][W] = {};
+  bool jump_overflow_[N][W] = {};
+  bool simple_[N] = {};  // channel j's cuts of the step: one per lane, at most one jump
+  alignas(64) double stage_value_[2][N][W];
+  bool stage_moved_[N] = {};
+  bool jumped_ = false;                        // some lane of a piecewise batch jumped in the step
+  alignas(64) double kept_[N][4 * N][W] = {};  // the r-th kept cut of lane l's channel j
+  alignas(64) std::int64_t n_kept_[N][W] = {};
 };
 
 }  // namespace esv
