@@ -233,7 +233,13 @@ TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend
   const auto full = run(all);
   const auto alone = run({all[3]});
   const auto pair = run({all[6], all[3]});
-  for (const auto* other : {&alone[0], &pair[1]}) {
+  // A mate with several jumps per step (its cuts take the per-lane pieces of split_lanes).
+  esv::Case fast = all[2];
+  fast.delay.kind = esv::DelayProfileKind::Square;
+  fast.delay.nu = 3.14159265358979323846 / (loop.dt / 2.6);
+  REQUIRE(esv::batched_kernel_class(loop, fast) == esv::batched_kernel_class(loop, all[3]));
+  const auto beside_fast = run({fast, all[3]});
+  for (const auto* other : {&alone[0], &pair[1], &beside_fast[1]}) {
     CHECK(other->t == full[3].t);
     CHECK(other->theta_hat == full[3].theta_hat);
     CHECK(other->y == full[3].y);

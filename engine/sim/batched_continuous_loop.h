@@ -160,7 +160,8 @@ class BatchedContinuousLoop {
     }
     piecewise_ = !sine_like_ && !any_sine_;
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
-    cut_rotation_ = kTwoPi * (loop.dt + rho_max_) * inv_eps_ <= kCutRotation;
+    // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
+    cut_rotation_ = kTwoPi * (loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
     short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
@@ -584,7 +585,7 @@ class BatchedContinuousLoop {
       due[j] = batch::bits(batch::load(jump_at_[j]) <= stage_s[1][j]);
       any_due |= due[j];
       stage_moved_[j] = false;
-      simple_[j] = true;
+      std::memset(complex_[j], 0, sizeof complex_[j]);
       std::memcpy(before_[j], held_[j], sizeof before_[j]);
       std::memset(n_kept_[j], 0, sizeof n_kept_[j]);
       std::memset(n_jumps_[j], 0, sizeof n_jumps_[j]);
@@ -661,8 +662,8 @@ class BatchedContinuousLoop {
       n_kept_[j][l] = m;
       if (!m) continue;
       split_mask_ |= 1u << l;
-      // One cut with at most one jump of a held ΔD: split_lanes takes it lane-wide.
-      if (m > 1 || !held_lane_[l] || n_jumps_[j][l] > 1 || jump_overflow_[j][l]) simple_[j] = false;
+      // Not one cut with at most one jump of a held ΔD: split_lanes takes the lane on its own.
+      if (m > 1 || !held_lane_[l] || n_jumps_[j][l] > 1 || jump_overflow_[j][l]) complex_[j][l] = 1;
     }
   }
 
@@ -693,13 +694,12 @@ class BatchedContinuousLoop {
     for (int j = 0; j < N; ++j) {
       const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
       const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
-      const LaneInts n = batch::load(n_kept_[j]);
-      if (!batch::any(n > 0)) {
-        integral[j] = plain;
-        continue;
-      }
-      if (simple_[j]) {
-        // At most one cut per lane and ΔD = B before the lane's jump J (if any), A after it.
+      const LaneInts n = batch::load(n_kept_[j]), complex = batch::load(complex_[j]) != 0;
+      const LaneInts one = n == 1 && !complex;
+      integral[j] = plain;
+      if (batch::any(one)) {
+        // One cut c; ΔD = B before the lane's jump J (if any, else J = +inf), A after it. The
+        // same operations, in the same order, as the per-lane pieces below with one cut.
         const Lanes J = batch::load(jump_t_[j][0]), A = batch::load(jump_after_[j][0]);
         const Lanes B = batch::load(before_[j]);
         const auto held = [&](Lanes t) { return batch::select(t - d_in_[j] >= J, A, B); };
@@ -709,19 +709,21 @@ class BatchedContinuousLoop {
         const Lanes vm = channel_at(j, ml, held(ml), k, t1);
         const Lanes vr = channel_at(j, cr, held(cr), k, t1);
         const Lanes vt = channel_at(j, mt, held(mt), k, t1);
-        const Lanes sum = simpson(a0, cl, v_start, vm, vl) + delta * (vl + vr);
-        integral[j] = batch::select(n > 0, sum + simpson(cr, b1, vr, vt, v_end), plain);
-        continue;
+        Lanes sum = Lanes{} + simpson(a0, cl, v_start, vm, vl);
+        sum += delta * (vl + vr);
+        integral[j] = batch::select(one, sum + simpson(cr, b1, vr, vt, v_end), integral[j]);
       }
-      int rounds = 0;
-      for (int l = 0; l < W; ++l) rounds = std::max(rounds, static_cast<int>(n_kept_[j][l]));
+      if (!batch::any(complex)) continue;
       // Per lane and round r: the piece start a, the cut's sides cl, cr, the piece's midpoint
       // ml; at [rounds]: the last piece's start and midpoint. ΔD of channel j at each evaluation
       // time, taken here, outside the vector code (a call there makes every lane value spill).
+      int rounds = 0;
+      for (int l = 0; l < W; ++l)
+        if (complex_[j][l]) rounds = std::max(rounds, static_cast<int>(n_kept_[j][l]));
       alignas(64) double pa[kMaxCuts + 1][W], pl[kMaxCuts][W], pm[kMaxCuts + 1][W], pr[kMaxCuts][W];
       alignas(64) double dl[kMaxCuts][W], dm[kMaxCuts + 1][W], dr[kMaxCuts][W];
       for (int l = 0; l < W; ++l) {
-        const int m = static_cast<int>(n_kept_[j][l]);
+        const int m = complex_[j][l] ? static_cast<int>(n_kept_[j][l]) : 0;
         double a = t0;
         for (int r = 0; r < rounds; ++r) {
           if (r < m) {
@@ -755,7 +757,7 @@ class BatchedContinuousLoop {
       }
       const Lanes vm = channel_at(j, batch::load(pm[rounds]), batch::load(dm[rounds]), k, t1);
       const Lanes tail = simpson(batch::load(pa[rounds]), b1, va, vm, v_end);
-      integral[j] = batch::select(n > 0, sum + tail, plain);
+      integral[j] = batch::select(complex, sum + tail, integral[j]);
     }
     for (int i = 0; i < N; ++i) {
       Lanes acc = {};
@@ -892,7 +894,9 @@ class BatchedContinuousLoop {
   alignas(64) double jump_t_[N][kMaxJumps][W] = {}, jump_after_[N][kMaxJumps][W] = {};
   int n_jumps_[N][W] = {};
   bool jump_overflow_[N][W] = {};
-  bool simple_[N] = {};  // channel j's cuts of the step: one per lane, at most one jump
+  // Lanes whose channel-j cuts in the step are more than one cut, or one with several jumps, a
+  // sine ΔD or more jumps than kept (split_lanes: per-lane pieces); the others at most one cut.
+  alignas(64) std::int64_t complex_[N][W] = {};
   alignas(64) double stage_value_[2][N][W];
   bool stage_moved_[N] = {};
   bool jumped_ = false;                        // some lane of a piecewise batch jumped in the step
