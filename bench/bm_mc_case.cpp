@@ -61,12 +61,14 @@ void BM_Ex32BatchWithChecks(benchmark::State& state) {
 }
 BENCHMARK(BM_Ex32BatchWithChecks)->Unit(benchmark::kMillisecond);
 
-// The checks' overhead on the lanes: eight sine-ΔD cases (one kernel class, one full batch)
-// through the bare kernel, through the kernel emitting views to an empty observer, and through
-// evaluate_batch (lane-wide checks, judged). Time per batch; rate per case.
-esv::CampaignSpec ex3_2_sine() {
+// The checks' overhead on the lanes: eight cases of one ΔD kind (one kernel class, one full
+// batch) through the bare kernel, through the kernel emitting views to an empty observer, and
+// through evaluate_batch (lane-wide checks, judged). Time per batch; rate per case. Sine: the
+// smooth kernel; square, as the campaign draws it (ν at or near a dither resonance or
+// log-uniform): the cost of the jump cuts.
+esv::CampaignSpec ex3_2_only(esv::DelayProfileKind kind) {
   auto spec = ex3_2();
-  spec.sampling.profiles = {esv::DelayProfileKind::Sine};
+  spec.sampling.profiles = {kind};
   return spec;
 }
 std::vector<esv::Case> eight(const esv::CampaignSpec& spec, double eps, std::int64_t& id) {
@@ -79,8 +81,8 @@ struct EmptyView {
   void operator()(const esv::BatchedStepView& b) { sink += b.vartheta_err[0]; }
 };
 
-void BM_Ex32SineBatchBare(benchmark::State& state) {
-  const auto spec = ex3_2_sine();
+void batch_bare(benchmark::State& state, esv::DelayProfileKind kind) {
+  const auto spec = ex3_2_only(kind);
   const auto ctx = esv::prepare_campaign(spec);
   std::int64_t id = 10;
   for (auto _ : state)
@@ -88,10 +90,22 @@ void BM_Ex32SineBatchBare(benchmark::State& state) {
         esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
   state.SetItemsProcessed(state.iterations() * 8);
 }
+void batch_with_checks(benchmark::State& state, esv::DelayProfileKind kind) {
+  const auto spec = ex3_2_only(kind);
+  const auto ctx = esv::prepare_campaign(spec);
+  std::int64_t id = 10;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, eight(spec, ctx.guarantee.epsilon, id)));
+  state.SetItemsProcessed(state.iterations() * 8);
+}
+
+void BM_Ex32SineBatchBare(benchmark::State& state) {
+  batch_bare(state, esv::DelayProfileKind::Sine);
+}
 BENCHMARK(BM_Ex32SineBatchBare)->Unit(benchmark::kMillisecond);
 
 void BM_Ex32SineBatchViews(benchmark::State& state) {
-  const auto spec = ex3_2_sine();
+  const auto spec = ex3_2_only(esv::DelayProfileKind::Sine);
   const auto ctx = esv::prepare_campaign(spec);
   std::int64_t id = 10;
   EmptyView obs;
@@ -106,39 +120,17 @@ void BM_Ex32SineBatchViews(benchmark::State& state) {
 BENCHMARK(BM_Ex32SineBatchViews)->Unit(benchmark::kMillisecond);
 
 void BM_Ex32SineBatchWithChecks(benchmark::State& state) {
-  const auto spec = ex3_2_sine();
-  const auto ctx = esv::prepare_campaign(spec);
-  std::int64_t id = 10;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, eight(spec, ctx.guarantee.epsilon, id)));
-  state.SetItemsProcessed(state.iterations() * 8);
+  batch_with_checks(state, esv::DelayProfileKind::Sine);
 }
 BENCHMARK(BM_Ex32SineBatchWithChecks)->Unit(benchmark::kMillisecond);
 
-// The same for eight square-ΔD cases as the campaign draws them (ν at or near a dither resonance
-// or log-uniform): the cost of the jump cuts, bare and with the checks.
-esv::CampaignSpec ex3_2_square() {
-  auto spec = ex3_2();
-  spec.sampling.profiles = {esv::DelayProfileKind::Square};
-  return spec;
-}
 void BM_Ex32SquareBatchBare(benchmark::State& state) {
-  const auto spec = ex3_2_square();
-  const auto ctx = esv::prepare_campaign(spec);
-  std::int64_t id = 10;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(
-        esv::simulate_batched(ctx.loop, eight(spec, ctx.guarantee.epsilon, id)));
-  state.SetItemsProcessed(state.iterations() * 8);
+  batch_bare(state, esv::DelayProfileKind::Square);
 }
 BENCHMARK(BM_Ex32SquareBatchBare)->Unit(benchmark::kMillisecond);
+
 void BM_Ex32SquareBatchWithChecks(benchmark::State& state) {
-  const auto spec = ex3_2_square();
-  const auto ctx = esv::prepare_campaign(spec);
-  std::int64_t id = 10;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(esv::evaluate_batch(ctx, eight(spec, ctx.guarantee.epsilon, id)));
-  state.SetItemsProcessed(state.iterations() * 8);
+  batch_with_checks(state, esv::DelayProfileKind::Square);
 }
 BENCHMARK(BM_Ex32SquareBatchWithChecks)->Unit(benchmark::kMillisecond);
 
