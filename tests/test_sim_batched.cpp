@@ -234,6 +234,10 @@ TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend
   const auto alone = run({all[3]});
   const auto pair = run({all[6], all[3]});
   // A mate with several jumps per step (its cuts take the per-lane pieces of split_lanes).
+  // Checked by mutation: with the cut path chosen per batch (all[3]'s 67 one-cut channel-steps go
+  // through the per-lane pieces) and the lane-wide path scaled by 1 + 1e-13, this fails (3696
+  // values differ). At 1 + 1e-14, and at rounding level, every bit of θ̂ stays the same, since a
+  // step's integral is ~1e-5 of θ̂. So the check catches path differences of 1e-13 and more.
   esv::Case fast = all[2];
   fast.delay.kind = esv::DelayProfileKind::Square;
   fast.delay.nu = 3.14159265358979323846 / (loop.dt / 2.6);
