@@ -524,16 +524,7 @@ class BatchedContinuousLoop {
   }
   // Dead lanes and the unseen ones hold jump_at_ = +inf, so the minimum needs no mask.
   ESV_LANES_INLINE void update_next_jump() {
-    for (int j = 0; j < N; ++j) {
-      Lanes m = batch::load(jump_at_[j]);
-      m = m < __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3)
-              ? m
-              : __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
-      m = m < __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5)
-              ? m
-              : __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
-      next_jump_[j] = std::min(m[0], m[1]);
-    }
+    for (int j = 0; j < N; ++j) next_jump_[j] = batch::min_lane(batch::load(jump_at_[j]));
   }
   void drop_jumps(std::uint32_t dead) {  // diverged lanes: their jumps no longer matter
     for (int l = 0; l < W; ++l)
@@ -899,8 +890,8 @@ class BatchedContinuousLoop {
   alignas(64) std::int64_t complex_[N][W] = {};
   alignas(64) double stage_value_[2][N][W];
   bool stage_moved_[N] = {};
-  bool jumped_ = false;                        // some lane of a piecewise batch jumped in the step
-  alignas(64) double kept_[N][4 * N][W] = {};  // the r-th kept cut of lane l's channel j
+  bool jumped_ = false;  // some lane of a piecewise batch jumped in the step
+  alignas(64) double kept_[N][kMaxCuts][W] = {};  // the r-th kept cut of lane l's channel j
   alignas(64) std::int64_t n_kept_[N][W] = {};
 };
 

@@ -6,6 +6,7 @@
 // never cross a call between code built for different targets.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -58,6 +59,15 @@ ESV_LANES_INLINE bool any(LaneInts m) {
   a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
   a |= __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6);
   return a[0] != 0;
+}
+
+// The smallest lane of x (x not NaN), by a shuffle-min reduction.
+ESV_LANES_INLINE double min_lane(Lanes x) {
+  Lanes m = x, h = __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  m = m < h ? m : h;
+  h = __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+  m = m < h ? m : h;
+  return std::min(m[0], m[1]);
 }
 
 // Bit l set iff lane l of mask is true.
