@@ -53,7 +53,11 @@ target_include_directories(esv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_link_libraries(esv_engine
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Random123::Random123 OpenMP::OpenMP_CXX
   PRIVATE tomlplusplus::tomlplusplus esv_warnings)
-target_compile_definitions(esv_engine PUBLIC ESV_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The source folder (for campaigns/ and scripts/) comes from one generated header that only the files
+# using it include, so that every other object is the same whatever folder the tree is checked out
+# in (a compiler cache then serves one build of each file to every checkout).
+configure_file(cmake/source_dir.h.in ${CMAKE_BINARY_DIR}/generated/esv_source_dir.h @ONLY)
+target_include_directories(esv_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)
 if(NOT ESV_WITH_MPI)

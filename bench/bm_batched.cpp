@@ -30,6 +30,7 @@
 #include "io/campaign_file.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
+#include "esv_source_dir.h"
 
 namespace {
 

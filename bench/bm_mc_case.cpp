@@ -9,6 +9,7 @@
 #include "mc/sampler.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
+#include "esv_source_dir.h"
 
 namespace {
 

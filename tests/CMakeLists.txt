@@ -2,7 +2,6 @@ find_package(Catch2 2 REQUIRED)
 file(GLOB ESV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(esv_tests main.cpp ${ESV_TEST_SOURCES})
 target_link_libraries(esv_tests PRIVATE esv_engine Catch2::Catch2 esv_warnings)
-target_compile_definitions(esv_tests PRIVATE ESV_BINARY="$<TARGET_FILE:esv>")
 add_dependencies(esv_tests esv)
 # One ctest test per test file, selected by Catch's file-name tag. (catch_discover_tests breaks on
 # test names with '[' or ';', silently running nothing; "-w NoTests" makes an empty match fail.)

@@ -4,6 +4,7 @@
 #include "bounds/guarantee.h"
 #include "bounds/paper_examples.h"
 #include "io/campaign_file.h"
+#include "esv_source_dir.h"
 
 using namespace esv;
 

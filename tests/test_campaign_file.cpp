@@ -6,6 +6,7 @@
 
 #include "core/input_error.h"
 #include "io/campaign_file.h"
+#include "esv_source_dir.h"
 
 namespace {
 

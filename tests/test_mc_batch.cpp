@@ -17,6 +17,7 @@
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "mc/sampler.h"
+#include "esv_source_dir.h"
 
 using namespace esv;
 namespace fs = std::filesystem;

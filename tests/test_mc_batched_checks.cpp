@@ -16,6 +16,7 @@
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
 #include "sim/batched_simulate.h"
+#include "esv_source_dir.h"
 
 using namespace esv;
 

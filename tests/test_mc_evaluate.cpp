@@ -6,6 +6,7 @@
 #include "io/campaign_file.h"
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
+#include "esv_source_dir.h"
 
 using namespace esv;
 

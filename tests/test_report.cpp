@@ -13,6 +13,7 @@
 #include "report/case_trajectory.h"
 #include "report/report_data.h"
 #include "report/report_inputs.h"
+#include "esv_source_dir.h"
 
 using namespace esv;
 namespace fs = std::filesystem;

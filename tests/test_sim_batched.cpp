@@ -12,6 +12,7 @@
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim_test_cases.h"
+#include "esv_source_dir.h"
 
 namespace {
 

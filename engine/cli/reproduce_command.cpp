@@ -12,6 +12,7 @@
 #include "cli/commands.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
+#include "esv_source_dir.h"
 
 namespace esv::cli {
 

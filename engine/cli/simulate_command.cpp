@@ -24,6 +24,7 @@
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/trajectory_recorder.h"
+#include "esv_source_dir.h"
 
 namespace esv::cli {
 
