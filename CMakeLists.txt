@@ -33,6 +33,34 @@ if(ESV_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+# Fuzzing (tests/fuzz/README.md): a clang build of the campaign reader and what resolves a
+# campaign (core, io, bounds, the loop spec) with libFuzzer; nothing else is built then.
+option(ESV_FUZZ "Build only the libFuzzer target of the campaign reader (needs clang)" OFF)
+if(ESV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ESV_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  file(GLOB ESV_FUZZ_SOURCES CONFIGURE_DEPENDS engine/core/*.cpp engine/io/*.cpp engine/bounds/*.cpp
+       engine/results/row_set_identity.cpp)
+  list(APPEND ESV_FUZZ_SOURCES engine/sim/loop_spec.cpp tests/fuzz/fuzz_campaign_reader.cpp)
+  add_executable(esv_fuzz_campaign_reader ${ESV_FUZZ_SOURCES})
+  target_include_directories(esv_fuzz_campaign_reader PRIVATE engine ${CMAKE_BINARY_DIR}/generated)
+  configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/esv_version.h @ONLY)
+  target_compile_options(esv_fuzz_campaign_reader PRIVATE -fsanitize=fuzzer,address,undefined
+                         -fno-sanitize-recover=undefined)
+  target_link_options(esv_fuzz_campaign_reader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(esv_fuzz_campaign_reader PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                        tomlplusplus::tomlplusplus)
+  enable_testing()
+  add_test(NAME fuzz.campaign_reader
+           COMMAND bash -c "mkdir -p corpus && cp -n ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/* corpus/ && \
+                   $<TARGET_FILE:esv_fuzz_campaign_reader> -max_total_time=$\{FUZZ_SECONDS:-120\} -timeout=10 \
+                   -rss_limit_mb=2048 -print_final_stats=1 corpus"
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(fuzz.campaign_reader PROPERTIES LABELS fuzz TIMEOUT 7200)
+  return()
+endif()
+
 add_library(esv_warnings INTERFACE)
 # -Wno-psabi: GCC notes an ABI change for 64-byte vector arguments of the inline lane helpers
 # (engine/sim/batched_lanes.h); they never cross a library boundary.
@@ -57,6 +85,7 @@ target_link_libraries(esv_engine
 # using it include, so that every other object is the same whatever folder the tree is checked out
 # in (a compiler cache then serves one build of each file to every checkout).
 configure_file(cmake/source_dir.h.in ${CMAKE_BINARY_DIR}/generated/esv_source_dir.h @ONLY)
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/esv_version.h @ONLY)
 target_include_directories(esv_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "dist/work_blocks.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
+#include "results/folder_lock.h"
 #include "sim/batched_lanes.h"
 
 namespace esv::cli {
@@ -201,12 +203,14 @@ int run_distributed(const RunCommandOptions& opt) {
     PreparedRun p;
     agreed(mpi, [&] { p = prepare_run(opt); });
     const std::string dir = p.options.out_dir;
+    std::optional<FolderLock> lock;  // rank 0 holds the folder; every rank writes its own part
     agreed(mpi, [&] {
       if (!mpi.root()) return;
+      lock.emplace(FolderLock::acquire(dir, opt.out.empty() ? "output.dir" : "--out"));
       prepare_parts_folder(dir, opt.resume, opt.force);
       RunOptions snap = p.options;
       snap.force = true;  // prepare_parts_folder already refused or cleared existing results
-      snapshot_campaign(opt.file, snap);
+      snapshot_campaign(p.spec, opt.file, snap);
     });
 
     RunOptions part = p.options;

@@ -15,11 +15,13 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "regress/baseline.h"
+#include "results/folder_lock.h"
 
 namespace esv::cli {
 
@@ -78,7 +80,8 @@ void add_regress_command(CLI::App& app, int& exit_status) {
   cmd->add_flag(
       "--update-baselines", opt->update,
       "rewrite the baselines from this run (refused for a campaign that fails its checks)");
-  cmd->add_option("--out", opt->out, "results folders go to OUT/<name> (default results/regress)");
+  cmd->add_option("--out", opt->out, "results folders go to OUT/<name> (default results/regress)")
+      ->check(results_path_check());
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--statistic-tolerance", opt->statistic_tolerance,
@@ -108,7 +111,12 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       const CampaignSpec& spec = ctx.spec;
       RunOptions o;
       o.out_dir = (fs::path(opt->out) / spec.name).string();
-      fs::remove_all(o.out_dir);  // a fresh results folder every time
+      const FolderLock lock = FolderLock::acquire(o.out_dir, "--out");
+      // A fresh results folder every time (all but the lock file, which this process holds).
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(o.out_dir, ec))
+        if (e.path().filename() != FolderLock::kFileName) fs::remove_all(e.path(), ec);
+      if (ec) throw InputError(o.out_dir, "--out", "cannot clear the folder: " + ec.message());
       o.epsilon = ctx.guarantee.epsilon;
       o.threads = opt->threads;
       o.force = true;

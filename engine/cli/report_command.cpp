@@ -5,24 +5,26 @@
 // the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
 // Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
 #include <fmt/core.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "cli/child_process.h"
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
 #include "mc/evaluate_case.h"
 #include "report/case_trajectory.h"
 #include "report/report_data.h"
 #include "report/report_inputs.h"
+#include "results/folder_lock.h"
 
 namespace esv::cli {
 
@@ -54,25 +56,6 @@ std::string find_report_script() {
   throw InputError("scripts/report.py", "", "plotting script not found; set ESV_REPORT_SCRIPT");
 }
 
-// Runs argv[0] with argv (no shell); returns its exit status, 127 when it could not start.
-int run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) return 127;
-  if (pid == 0) {
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 void write_json(const fs::path& path, const nlohmann::json& j) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
@@ -86,7 +69,9 @@ void add_report_command(CLI::App& app, int& exit_status) {
   auto* cmd = app.add_subcommand("report",
                                  "Report (Markdown or HTML, with plots) of a results "
                                  "folder written by `esv run`");
-  cmd->add_option("dir", opt->dir, "results folder (summary.json, cases.csv)")->required();
+  cmd->add_option("dir", opt->dir, "results folder (summary.json, cases.csv)")
+      ->required()
+      ->check(results_path_check());
   cmd->add_option("--format", opt->format, "md or html")->check(CLI::IsMember({"md", "html"}));
   cmd->add_option("--campaign", opt->campaign,
                   "campaign file of the run (default: DIR/campaign.toml, summary.json's "
@@ -98,6 +83,10 @@ void add_report_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--buckets", opt->buckets, "time buckets of the trajectory plot")
       ->check(CLI::Range(10, 1000000));
   cmd->callback([opt, &exit_status] {
+    // The report reads the rows and writes DIR/report/: not while a run still writes them.
+    std::optional<FolderLock> lock;
+    std::error_code query;
+    if (fs::is_directory(opt->dir, query)) lock.emplace(FolderLock::acquire(opt->dir, "dir"));
     const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
     const CampaignContext ctx = prepare_campaign(in.spec);
     const CaseResult& traced = case_to_trace(in, opt->case_id);
@@ -125,11 +114,13 @@ void add_report_command(CLI::App& app, int& exit_status) {
     const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
     write_json(out_dir / "report_data.json", report_data_json(in, ctx, traced, tr, stem, reruns));
 
-    const int rc = run_program({python, script, opt->dir, "--format", opt->format});
+    std::string why;
+    const int rc = run_child_process({python, script, opt->dir, "--format", opt->format}, why);
     const fs::path written = fs::path(opt->dir) / ("report." + opt->format);
     if (rc != 0 || !fs::exists(written)) {
-      fmt::print(stderr, "esv: error: {}: plotting failed ({} {} exited with status {})\n",
-                 written.string(), python, script, rc);
+      fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
+                 script,
+                 rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
       exit_status = 2;
       return;
     }

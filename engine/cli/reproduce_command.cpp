@@ -10,9 +10,10 @@
 
 #include "bounds/reproduction.h"
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
-#include "io/campaign_file.h"
 #include "esv_source_dir.h"
+#include "io/campaign_file.h"
 
 namespace esv::cli {
 
@@ -27,7 +28,8 @@ void add_reproduce_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<ReproduceOptions>();
   auto* cmd = app.add_subcommand(
       "reproduce", "Reproduce the paper's Tables 1-6 and (eq16) into REPRODUCTION.md");
-  cmd->add_option("--out", opt->out, "output folder (default results/paper)");
+  cmd->add_option("--out", opt->out, "output folder (default results/paper)")
+      ->check(results_path_check());
   cmd->add_option(
       "--campaigns", opt->campaigns,
       "folder of the paper's campaign files (default campaigns/paper, else the source tree's)");
@@ -41,7 +43,9 @@ void add_reproduce_command(CLI::App& app, int& exit_status) {
     const auto rows = reproduce_paper([&](const std::string& name) {
       return load_campaign((fs::path(dir) / (name + ".toml")).string());
     });
-    fs::create_directories(opt->out);
+    std::error_code ec;
+    fs::create_directories(opt->out, ec);
+    if (ec) throw InputError(opt->out, "--out", "cannot create the folder: " + ec.message());
     const fs::path path = fs::path(opt->out) / "REPRODUCTION.md";
     std::ofstream f(path);
     if (!f) throw InputError("", "--out", "cannot write " + path.string());

@@ -9,9 +9,11 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "cli/run_setup.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
+#include "results/folder_lock.h"
 #ifdef ESV_WITH_MPI
 #include "cli/mpi_run.h"
 #endif
@@ -31,7 +33,10 @@ constexpr const char* kMpiFooter = "MPI: not built (configure with -DESV_WITH_MP
 
 void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
   const PreparedRun p = prepare_run(opt);
-  snapshot_campaign(opt.file, p.options);
+  // One writer per folder, from the snapshot of the campaign to the summary.
+  const FolderLock lock =
+      FolderLock::acquire(p.options.out_dir, opt.out.empty() ? "output.dir" : "--out");
+  snapshot_campaign(p.spec, opt.file, p.options);
   const RunReport rep = run_prepared(p, p.range, p.options);
   exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,
                            rep.wall_seconds, rep.interrupted, p.options.out_dir);
@@ -44,7 +49,8 @@ void add_run_command(CLI::App& app, int& exit_status) {
   auto* cmd = app.add_subcommand("run", "Monte Carlo campaign: sample, simulate, check, summarise");
   cmd->add_option("file", opt->file, "campaign file (TOML)")->required();
   cmd->add_option("--cases", opt->cases, "case range A:B (default: all of sampling.cases)");
-  cmd->add_option("--out", opt->out, "results folder (default: output.dir or results/<name>)");
+  cmd->add_option("--out", opt->out, "results folder (default: output.dir or results/<name>)")
+      ->check(results_path_check());
   cmd->add_option("--threads", opt->threads,
                   "worker threads (default: all cores; per rank under MPI)")
       ->check(CLI::Range(0, 1024));
@@ -61,6 +67,9 @@ void add_run_command(CLI::App& app, int& exit_status) {
                   "1e-12 relative, not bitwise; either is bitwise reproducible for any thread "
                   "count and split)")
       ->check(CLI::IsMember({"auto", "scalar", "batched"}));
+  cmd->add_flag("--allow-large", opt->allow_large,
+                "run even when the estimated work, memory or disk use is above the documented "
+                "limits (README: Limits)");
   cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
 #ifdef ESV_WITH_MPI

@@ -1,7 +1,5 @@
 #include "cli/run_setup.h"
 
-#include "sim/batched_simulate.h"
-
 #include <fmt/core.h>
 
 #include <charconv>
@@ -10,9 +8,13 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "dist/result_parts.h"
 #include "io/campaign_file.h"
 #include "mc/batch_evaluate.h"
+#include "mc/cases_csv.h"
+#include "mc/work_limits.h"
 #include "sim/batched_lanes.h"
+#include "sim/batched_simulate.h"
 
 namespace esv::cli {
 
@@ -73,6 +75,7 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
                : opt.progress == "never" ? ProgressMode::Never
                                          : ProgressMode::Auto;
   p.range = parse_range(opt.cases, p.spec.sampling.cases);
+  enforce_run_limits(p.spec, p.ctx.loop, p.range.end - p.range.begin, opt.allow_large);
   if (opt.kernel != "auto" && opt.kernel != "scalar" && opt.kernel != "batched")
     throw InputError(opt.file, "--kernel", "must be auto, scalar or batched, not " + opt.kernel);
   p.batched = opt.kernel == "batched" || (opt.kernel == "auto" && cpu_has_avx512());
@@ -83,19 +86,29 @@ RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& 
   const CampaignContext& ctx = p.ctx;
   if (p.batched)
     return run_campaign_batched(
-        p.spec, range,
-        [&ctx](std::span<const Case> cases) { return evaluate_batch(ctx, cases); }, options,
+        p.spec, range, [&ctx](std::span<const Case> cases) { return evaluate_batch(ctx, cases); },
+        options,
         2 * batch::kLanes,  // 16 ids, of one kernel class each: whole SIMD batches
         [&ctx](const Case& c) { return batch_group(ctx, c); });
   return run_campaign(
       p.spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, options);
 }
 
-void snapshot_campaign(const std::string& file, const RunOptions& o) {
+void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const RunOptions& o) {
   namespace fs = std::filesystem;
   const fs::path dir(o.out_dir), copy = dir / "campaign.toml";
   const std::string text = read_text(file);
   if (fs::exists(dir / "cases.csv") && !o.resume && !o.force) return;  // run_campaign refuses
+  // Rows of another campaign are refused before this folder's campaign.toml is touched (also
+  // when it is gone: the rows carry their identity).
+  if (o.resume) {
+    const RowSetIdentity id = identity_of(spec);
+    for (const std::string& part : result_parts(o.out_dir)) {
+      const std::string csv = (fs::path(part) / "cases.csv").string();
+      const CasesFile f = read_cases_csv(csv, campaign_dimension(spec));
+      if (f.valid_bytes > 0) require_identity(f, id, csv, "--resume");
+    }
+  }
   if (o.resume && fs::exists(copy) && read_text(copy) != text)
     throw InputError(copy.string(), "--resume",
                      fmt::format("the results in {} come from a different campaign file than {}",
@@ -111,12 +124,17 @@ int report_run(const std::string& name, CaseRange range, const nlohmann::json& s
                std::int64_t evaluated, std::int64_t resumed, double wall_seconds, bool interrupted,
                const std::string& out_dir) {
   const std::int64_t bad = count(summary, "violation") + count(summary, "diverged");
+  const std::int64_t in_folder = summary.at("statistics").at("cases").get<std::int64_t>();
+  const std::int64_t missing = (range.end - range.begin) - evaluated - resumed;
+  // The counts are those of every row in the folder (summary.json's), which can hold more than
+  // this range (an earlier --cases range, a merge): say which is which.
   fmt::print(
-      "{}: {} cases ({} run now, {} resumed) in {:.1f} s: {} pass, {} violation, "
-      "{} diverged, {} inconclusive, {} outside assumptions\n",
-      name, range.end - range.begin, evaluated, resumed, wall_seconds, count(summary, "pass"),
-      count(summary, "violation"), count(summary, "diverged"), count(summary, "inconclusive"),
-      count(summary, "outside-assumptions"));
+      "{}: cases [{}, {}): {} run now, {} resumed{} in {:.1f} s; the folder's {} cases: {} pass, "
+      "{} violation, {} diverged, {} inconclusive, {} outside assumptions\n",
+      name, range.begin, range.end, evaluated, resumed,
+      missing > 0 ? fmt::format(", {} not run", missing) : std::string(), wall_seconds, in_folder,
+      count(summary, "pass"), count(summary, "violation"), count(summary, "diverged"),
+      count(summary, "inconclusive"), count(summary, "outside-assumptions"));
   fmt::print("results: {}/summary.json, {}/cases.csv\n", out_dir, out_dir);
   if (interrupted) {
     fmt::print("interrupted: run again with --resume to complete the range\n");

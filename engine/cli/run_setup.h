@@ -23,6 +23,7 @@ struct RunCommandOptions {
   // "auto": batched when the CPU has AVX-512 (the lanes' fast path), else scalar;
   // "scalar": evaluate_case per id; "batched": evaluate_batch (portable lanes without AVX-512).
   std::string kernel = "auto";
+  bool allow_large = false;  // lift the work, memory and disk limits (mc/work_limits.h)
 };
 
 struct PreparedRun {
@@ -43,7 +44,9 @@ PreparedRun prepare_run(const RunCommandOptions& opt);
 
 // DIR/campaign.toml: the exact file the results came from, so that report, replay and --resume
 // work from the folder alone. A resume against a different campaign file is refused.
-void snapshot_campaign(const std::string& file, const RunOptions& o);
+// With --resume, first refuses rows (DIR/cases.csv, DIR/rank-<k>/cases.csv) that another campaign
+// made (results/row_set_identity.h).
+void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const RunOptions& o);
 
 // Prints the one-line outcome and the results paths; returns the exit status (0 all passed,
 // 1 a violation or divergence, 130 interrupted).

@@ -6,7 +6,6 @@
 #include <fmt/ostream.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -15,16 +14,21 @@
 #include <optional>
 
 #include "bounds/guarantee.h"
+#include "cli/child_process.h"
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "cli/simulate_timing.h"
 #include "core/input_error.h"
+#include "core/safe_name.h"
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
+#include "mc/work_limits.h"
+#include "results/folder_lock.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/trajectory_recorder.h"
-#include "esv_source_dir.h"
 
 namespace esv::cli {
 
@@ -44,6 +48,7 @@ struct SimulateOptions {
   std::string replay;  // counterexample JSON of `esv run`
   bool audit = false;
   bool plot = false;
+  bool allow_large = false;
 };
 
 // Largest |ϑ̃_i(t)| / B_i(t) over t >= D_M (B_i: the theorem's envelope), and the final |ϑ̃_i|.
@@ -122,12 +127,16 @@ int run_simulate(const SimulateOptions& opts) {
   }
   if (o.horizon) spec.simulation.horizon = *o.horizon;
   if (o.stride) {
-    if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
+    if (*o.stride < 1 || *o.stride > 1000000000)
+      throw InputError("<command line>", "--stride",
+                       fmt::format("must be in [1, 1e9], got {}", *o.stride));
     spec.simulation.stride = static_cast<int>(*o.stride);
   }
   if (o.steps_per_period) {
-    if (*o.steps_per_period < 1 || *o.steps_per_period > 1000000)
-      throw InputError("<command line>", "--steps-per-period", "must be in [1, 1e6]");
+    // The same range as the file key [simulation].steps_per_period.
+    if (*o.steps_per_period < 4 || *o.steps_per_period > 1000000)
+      throw InputError("<command line>", "--steps-per-period",
+                       fmt::format("must be in [4, 1e6], got {}", *o.steps_per_period));
     spec.simulation.steps_per_period = static_cast<int>(*o.steps_per_period);
     spec.simulation.dt.reset();  // the step follows from steps_per_period, not the file's dt
   }
@@ -148,12 +157,23 @@ int run_simulate(const SimulateOptions& opts) {
   const LoopSpec loop = make_loop_spec(spec, epsilon);
   const Case nominal = cx ? cx->drawn : nominal_case(spec);
   validate(loop, nominal);
+  // `run` refuses such a campaign (eq65a needs |ϑ̃_i(D_M)| <= σ̄0_i); exploring is allowed here.
+  if (g.feasible) {
+    const Eigen::VectorXd start = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
+    for (int i = 0; i < g.n; ++i)
+      if (start(i) > g.sigma0(i))
+        fmt::print(stderr,
+                   "esv simulate: warning: {}: simulation.theta_hat0: |vartheta_err_{}(D_M)| = "
+                   "{:.6g} is above sigma0 = {:.6g}: the theorem's hypothesis (eq65a) does not "
+                   "hold, so its envelope is not a guarantee here\n",
+                   spec.source_file, i + 1, start(i), g.sigma0(i));
+  }
   if (o.grid) {
     // Rows at D_M + m·grid: the recorder starts at D_M (a grid point: t_k = D_M + k dt), and
     // keeps every (grid/dt)-th step. Output times shared by runs at different steps.
     const double steps = *o.grid / loop.dt;
     if (!(*o.grid > 0) || !std::isfinite(steps) || std::round(steps) < 1 ||
-        std::abs(std::round(steps) - steps) > 1e-9 * steps)
+        std::round(steps) > 1e9 || std::abs(std::round(steps) - steps) > 1e-9 * steps)
       throw InputError(
           "<command line>", "--grid",
           *o.grid > 0
@@ -161,6 +181,7 @@ int run_simulate(const SimulateOptions& opts) {
               : fmt::format("must be > 0 s, got {:g}", *o.grid));
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
+  enforce_simulate_limits(loop, spec.simulation.stride, o.audit, o.allow_large);
   bool replay_failed = false;
   if (cx) {
     // Judge the replayed case exactly as `esv run` did (same checks, bound_scale, audit).
@@ -182,9 +203,9 @@ int run_simulate(const SimulateOptions& opts) {
   const fs::path dir = !o.out.empty()             ? fs::path(o.out)
                        : !spec.output.dir.empty() ? fs::path(spec.output.dir)
                                                   : fs::path("results") / spec.name;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("<command line>", "--out", "cannot create " + dir.string());
+  if (const auto why = unsafe_path_reason(dir.string()))
+    throw InputError("<command line>", "--out", *why);
+  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "output.dir" : "--out");
   const fs::path csv = dir / "trajectory.csv", meta = dir / "trajectory.json";
   std::ofstream out(csv);
   if (!out) throw InputError("<command line>", "--out", "cannot write " + csv.string());
@@ -221,7 +242,7 @@ int run_simulate(const SimulateOptions& opts) {
         env.worst, env.worst_t, env.worst < 1.0 ? "" : "  ** ABOVE THE ENVELOPE **");
     for (int i = 0; i < g.n; ++i)
       fmt::print("channel {}: final |vartheta_err| = {:.4g}, ultimate bound Omega = {:.4g}{}\n",
-                 i + 1, env.last(i), g.Omega(i),
+                 i + 1, env.last.size() == g.n ? env.last(i) : NAN, g.Omega(i),
                  g.refined_B ? fmt::format(", refined B = {:.4g}", (*g.refined_B)(i)) : "");
   } else {
     fmt::print("envelope: no guarantee at epsilon = {:g} ({})\n", epsilon, g.reason);
@@ -311,11 +332,12 @@ int run_simulate(const SimulateOptions& opts) {
   if (o.plot) {
     const fs::path png = dir / "trajectory.png";
     const fs::path script = fs::path(ESV_SOURCE_DIR) / "scripts" / "plot_trajectory.py";
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}' '{}'", script.string(),
-                                        csv.string(), meta.string(), png.string());
-    const int rc = std::system(cmd.c_str());
+    std::string why;
+    const int rc = run_child_process(
+        {"/usr/bin/python3", script.string(), csv.string(), meta.string(), png.string()}, why);
     if (rc != 0) {
-      fmt::print(stderr, "esv simulate: plotting failed (status {})\n", rc);
+      fmt::print(stderr, "esv simulate: plotting failed ({})\n",
+                 rc < 0 ? "cannot start /usr/bin/python3: " + why : fmt::format("status {}", rc));
       return 3;
     }
     fmt::print("plot: {}\n", png.string());
@@ -332,7 +354,8 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("file", o->file,
                   "campaign file (TOML); with --replay, default: the results folder's "
                   "campaign.toml");
-  cmd->add_option("--out", o->out, "output folder (default: [output].dir or results/<name>)");
+  cmd->add_option("--out", o->out, "output folder (default: [output].dir or results/<name>)")
+      ->check(results_path_check());
   cmd->add_option("--horizon", o->horizon, "simulated time T_end (s)");
   cmd->add_option("--stride", o->stride, "keep every N-th step in the trajectory");
   cmd->add_option("--epsilon", o->epsilon, "dither period (overrides the file)");
@@ -355,6 +378,9 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
                   "timed calls per kernel with --time-kernel (median; default 5)");
   cmd->add_flag("--audit", o->audit, "rerun at half the step and print the largest change");
   cmd->add_flag("--plot", o->plot, "draw trajectory.png (matplotlib)");
+  cmd->add_flag("--allow-large", o->allow_large,
+                "simulate even when the estimated steps, memory or trajectory size is above the "
+                "documented limits (README: Limits)");
   cmd->callback([o, &exit_status] { exit_status = run_simulate(*o); });
 }
 

@@ -26,21 +26,21 @@ inline bool is_one_dimensional(Theorem t) {
 
 // [plant]: what is assumed about the map and the delays (A1-A4).
 struct PlantBounds {
-  int n = 0;                  // dimension
-  Eigen::VectorXd theta_lo;   // A2: θ*_i ∈ [theta_lo_i, theta_hi_i]
+  int n = 0;                 // dimension
+  Eigen::VectorXd theta_lo;  // A2: θ*_i ∈ [theta_lo_i, theta_hi_i]
   Eigen::VectorXd theta_hi;
-  double Q_M = 0.0;           // A3: |Q*| <= Q_M
-  Eigen::MatrixXd H_bar;      // A4: known nominal Hessian (n x n, definite). 1-D: [[±h]]
-  double kappa = 0.0;         // A4: ||ΔH||_2 <= κ (Theorems 1, 2)
+  double Q_M = 0.0;       // A3: |Q*| <= Q_M
+  Eigen::MatrixXd H_bar;  // A4: known nominal Hessian (n x n, definite). 1-D: [[±h]]
+  double kappa = 0.0;     // A4: ||ΔH||_2 <= κ (Theorems 1, 2)
   // Corollaries 2/3 (1-D): h_m <= |h| <= h_M; sign from `extremum`. Unused by the theorems.
   double h_m = 0.0;
   double h_M = 0.0;
   Extremum extremum = Extremum::Minimum;
   // Continuous (Section 3): output delay D + ΔD(t), |ΔD| <= ρ = μ ε, and input delays D_i^in.
   // Sampled (Section 4): input_delays are the D_i; output_delay is 0 and mu is 0.
-  double output_delay = 0.0;  // D
+  double output_delay = 0.0;     // D
   Eigen::VectorXd input_delays;  // D_i^in (continuous) or D_i (sampled)
-  double mu = 0.0;            // ρ = μ ε (eq21a)
+  double mu = 0.0;               // ρ = μ ε (eq21a)
 };
 
 // [algorithm]: the ES loop being verified.
@@ -59,8 +59,8 @@ struct GuaranteeSpec {
   Eigen::VectorXd sigma0;  // σ̄0_i: initial box in ϑ-coordinates (1-D: σ0)
   Eigen::VectorXd sigma;   // σ̄_i > σ̄0_i: a priori box (1-D: σ)
   FormulaVariant variant = FormulaVariant::Proof;
-  double beta = 1e-3;      // Remark 3 refinement margin
-  double gamma = 1e-3;     // Remark 3 stopping tolerance
+  double beta = 1e-3;                  // Remark 3 refinement margin
+  double gamma = 1e-3;                 // Remark 3 stopping tolerance
   double commensurability_tol = 1e-9;  // A1: relative tolerance when finding m_i
   int max_multiplier = 1000;           // A1: largest m_i searched
   double finite_time_margin = 0.0;     // ΔΩ_i of Remark 2 as a fraction of Ω_i; 0 = default 0.1
@@ -83,16 +83,16 @@ struct DelayProfileSpec {
 
 // [simulation]: the nominal case (the paper's figure settings) and numerics.
 struct SimulationSpec {
-  double horizon = 0.0;               // T_end (s); 0 = not given
-  std::optional<double> dt;           // step (s); default: fastest dither period / steps_per_period
+  double horizon = 0.0;      // T_end (s); 0 = not given
+  std::optional<double> dt;  // step (s); default: fastest dither period / steps_per_period
   int steps_per_period = 64;
-  Eigen::VectorXd theta_star;         // true θ* of the nominal case
-  double Q_star = 0.0;                // true Q*
-  std::optional<Eigen::MatrixXd> H;   // true H of the nominal case; default H_bar
-  Eigen::VectorXd theta_hat0;         // θ̂(s) = θ̂0 for s <= D_M
-  DelayProfileSpec delay;             // nominal ΔD(t)
-  int stride = 1;                     // trajectory recorder decimation
-  double blowup = 1e6;                // |θ̂| beyond this ends the case as `diverged`
+  Eigen::VectorXd theta_star;        // true θ* of the nominal case
+  double Q_star = 0.0;               // true Q*
+  std::optional<Eigen::MatrixXd> H;  // true H of the nominal case; default H_bar
+  Eigen::VectorXd theta_hat0;        // θ̂(s) = θ̂0 for s <= D_M
+  DelayProfileSpec delay;            // nominal ΔD(t)
+  int stride = 1;                    // trajectory recorder decimation
+  double blowup = 1e6;               // |θ̂| beyond this ends the case as `diverged`
 };
 
 enum class SamplingDesign { MonteCarlo, LatinHypercube };
@@ -102,7 +102,7 @@ struct SamplingSpec {
   std::int64_t cases = 0;
   std::uint64_t seed = 1;
   SamplingDesign design = SamplingDesign::MonteCarlo;
-  bool include_extremes = true;  // box corners, Q* = ±Q_M, ΔH eigenvalues at ±κ
+  bool include_extremes = true;            // box corners, Q* = ±Q_M, ΔH eigenvalues at ±κ
   std::vector<DelayProfileKind> profiles;  // families drawn from; empty = nominal only
 };
 
@@ -122,9 +122,11 @@ struct OutputSpec {
 
 struct CampaignSpec {
   int version = 1;
-  std::string name;         // default: file stem
+  std::string name;  // default: file stem
   std::string description;
   std::string source_file;  // path it was read from (for messages)
+  std::string
+      content_hash;  // of the file's bytes (results/row_set_identity.h); "" if built in code
   PlantBounds plant;
   AlgorithmSpec algorithm;
   GuaranteeSpec guarantee;

@@ -67,20 +67,34 @@ void prepare_parts_folder(const std::string& dir, bool resume, bool force) {
                        "results already exist; use --resume to continue or --force to replace");
     return;
   }
-  std::error_code ec;
-  for (const auto& p : parts) fs::remove_all(p, ec);
-  for (const char* f : {"cases.csv", "summary.json"}) fs::remove(d / f, ec);
-  if (fs::is_directory(d / "counterexamples", ec))
-    for (const auto& e : fs::directory_iterator(d / "counterexamples")) fs::remove(e.path(), ec);
-  if (ec) throw InputError(dir, "--force", "cannot remove the old results: " + ec.message());
+  // Each removal checked on its own: a query's error code (is_directory on a folder that does not
+  // exist yet sets ENOENT) is no failure to remove anything.
+  auto remove = [&](const fs::path& p, bool all) {
+    std::error_code ec;
+    if (all)
+      fs::remove_all(p, ec);
+    else
+      fs::remove(p, ec);
+    if (ec)
+      throw InputError(p.string(), "--force", "cannot remove the old results: " + ec.message());
+  };
+  for (const auto& p : parts) remove(p, true);
+  for (const char* f : {"cases.csv", "summary.json"}) remove(d / f, false);
+  std::error_code query;
+  if (fs::is_directory(d / "counterexamples", query))
+    for (const auto& e : fs::directory_iterator(d / "counterexamples")) remove(e.path(), false);
 }
 
 std::set<std::int64_t> done_ids(const CampaignSpec& spec, const std::vector<std::string>& parts) {
   const int n = campaign_dimension(spec);
+  const RowSetIdentity identity = identity_of(spec);
   std::set<std::int64_t> ids;
-  for (const auto& p : parts)
-    for (const auto& r : read_cases_csv((fs::path(p) / "cases.csv").string(), n).rows)
-      ids.insert(r.id);
+  for (const auto& p : parts) {
+    const std::string csv = (fs::path(p) / "cases.csv").string();
+    const CasesFile f = read_cases_csv(csv, n);
+    if (f.valid_bytes > 0) require_identity(f, identity, csv, "--resume");
+    for (const auto& r : f.rows) ids.insert(r.id);
+  }
   return ids;
 }
 
@@ -88,15 +102,19 @@ nlohmann::json merge_parts(const CampaignSpec& spec, const std::string& dir, Cas
                            const nlohmann::json& run, const SummaryOptions& options) {
   const int n = campaign_dimension(spec);
   const fs::path d(dir);
+  const RowSetIdentity identity = identity_of(spec);
   std::vector<CaseResult> rows;
-  for (const auto& p : result_parts(dir))
-    for (auto& r : read_cases_csv((fs::path(p) / "cases.csv").string(), n).rows)
-      rows.push_back(std::move(r));
+  for (const auto& p : result_parts(dir)) {
+    const std::string part = (fs::path(p) / "cases.csv").string();
+    CasesFile f = read_cases_csv(part, n);
+    if (f.valid_bytes > 0) require_identity(f, identity, part, "--resume");
+    for (auto& r : f.rows) rows.push_back(std::move(r));
+  }
   rows = canonical_rows(std::move(rows), n);  // throws if one id has two different rows
 
   const fs::path csv = d / "cases.csv", tmp = d / "cases.csv.tmp";
   {
-    auto writer = CasesCsvWriter::open_new(tmp.string(), n);
+    auto writer = CasesCsvWriter::open_new(tmp.string(), n, identity);
     for (const auto& r : rows) writer.write(r);
   }
   fs::rename(tmp, csv);
@@ -116,6 +134,9 @@ nlohmann::json merge_parts(const CampaignSpec& spec, const std::string& dir, Cas
   summary["statistics"] = summarise_cases(spec, std::move(rows), n, options);
   summary["complete"] = in_range == range.end - range.begin;
   summary["range"] = {range.begin, range.end};
+  summary["identity"] = {{"campaign_hash", identity.campaign},
+                         {"seed", identity.seed},
+                         {"esv_version", identity.version}};
   summary["run"] = run;
   write_text_atomically(d / "summary.json", summary.dump(2) + "\n");
   return summary;

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/safe_name.h"
 #include "io/toml_table_reader.h"
+#include "results/row_set_identity.h"
 
 namespace esv {
 
@@ -54,7 +56,8 @@ void read_algorithm(TomlTableReader r, CampaignSpec& s, int& n) {
   s.algorithm.amplitudes = sized(r, "amplitudes", n, true);
   for (int i = 0; i < n; ++i)
     if (s.algorithm.amplitudes(i) == 0)
-      r.fail("amplitudes", fmt::format("entry {} is 0: a dither amplitude a_i must be non-zero", i + 1));
+      r.fail("amplitudes",
+             fmt::format("entry {} is 0: a dither amplitude a_i must be non-zero", i + 1));
   auto dither = r.choice("dither", {"sine", "square"});
   if (!dither) r.fail("dither", "missing (required): \"sine\" or \"square\"");
   s.algorithm.dither = static_cast<Dither>(*dither);
@@ -82,9 +85,10 @@ void read_guarantee(TomlTableReader r, CampaignSpec& s, int n) {
   require_positive(r, "sigma0", g.sigma0);
   for (int i = 0; i < n; ++i)
     if (!(g.sigma(i) > g.sigma0(i)))
-      r.fail("sigma", fmt::format("entry {} must exceed sigma0 ({} <= {})", i + 1, g.sigma(i),
-                                  g.sigma0(i)));
-  if (auto v = r.choice("variant", {"proof", "printed"})) g.variant = static_cast<FormulaVariant>(*v);
+      r.fail("sigma",
+             fmt::format("entry {} must exceed sigma0 ({} <= {})", i + 1, g.sigma(i), g.sigma0(i)));
+  if (auto v = r.choice("variant", {"proof", "printed"}))
+    g.variant = static_cast<FormulaVariant>(*v);
   g.beta = r.number("beta", g.beta);
   g.gamma = r.number("gamma", g.gamma);
   if (!(g.beta > 0)) r.fail("beta", "must be > 0");
@@ -154,7 +158,8 @@ void read_delay(TomlTableReader r, DelayProfileSpec& d) {
     d.kind = static_cast<DelayProfileKind>(*k);
   d.amplitude = r.number("amplitude", d.amplitude);
   if (d.amplitude < -1 || d.amplitude > 1)
-    r.fail("amplitude", fmt::format("is a fraction of rho and must be in [-1, 1], got {}", d.amplitude));
+    r.fail("amplitude",
+           fmt::format("is a fraction of rho and must be in [-1, 1], got {}", d.amplitude));
   d.nu = r.number("nu", d.nu);
   if (d.nu < 0) r.fail("nu", "must be >= 0");
   d.phi = r.number("phi", d.phi);
@@ -163,7 +168,8 @@ void read_delay(TomlTableReader r, DelayProfileSpec& d) {
   if (d.min_dwell < 0) r.fail("min_dwell", "must be >= 0");
   if (!(d.max_dwell > 0) || d.max_dwell < d.min_dwell)
     r.fail("max_dwell", "must be > 0 and >= min_dwell");
-  if (auto l = r.choice("levels", {"interval", "extremes"})) d.levels = static_cast<SwitchingLevels>(*l);
+  if (auto l = r.choice("levels", {"interval", "extremes"}))
+    d.levels = static_cast<SwitchingLevels>(*l);
   if (auto seed = r.integer("seed")) {
     if (*seed < 0) r.fail("seed", "must be >= 0");
     d.seed = static_cast<std::uint64_t>(*seed);
@@ -188,19 +194,21 @@ void read_simulation(TomlTableReader r, CampaignSpec& s, int n) {
   if (sim.theta_star.size() == 0) sim.theta_star = 0.5 * (s.plant.theta_lo + s.plant.theta_hi);
   for (int i = 0; i < n; ++i)
     if (sim.theta_star(i) < s.plant.theta_lo(i) || sim.theta_star(i) > s.plant.theta_hi(i))
-      r.fail("theta_star", fmt::format("entry {} = {} is outside the assumed box [{}, {}] (A2)",
-                                       i + 1, sim.theta_star(i), s.plant.theta_lo(i),
-                                       s.plant.theta_hi(i)));
+      r.fail("theta_star",
+             fmt::format("entry {} = {} is outside the assumed box [{}, {}] (A2)", i + 1,
+                         sim.theta_star(i), s.plant.theta_lo(i), s.plant.theta_hi(i)));
   sim.Q_star = r.number("Q_star", 0.0);
   if (std::abs(sim.Q_star) > s.plant.Q_M)
-    r.fail("Q_star", fmt::format("|Q_star| = {} exceeds Q_M = {} (A3)", std::abs(sim.Q_star),
-                                 s.plant.Q_M));
-  if (r.has("H")) sim.H = square_symmetric(r, "H", n);
-  else r.matrix("H");  // mark as known
+    r.fail("Q_star",
+           fmt::format("|Q_star| = {} exceeds Q_M = {} (A3)", std::abs(sim.Q_star), s.plant.Q_M));
+  if (r.has("H"))
+    sim.H = square_symmetric(r, "H", n);
+  else
+    r.matrix("H");  // mark as known
   sim.theta_hat0 = sized(r, "theta_hat0", n, false);
   if (sim.theta_hat0.size() == 0) sim.theta_hat0 = sim.theta_star;
   if (auto k = r.integer("stride")) {
-    if (*k < 1) r.fail("stride", "must be >= 1");
+    if (*k < 1 || *k > 1000000000) r.fail("stride", fmt::format("must be in [1, 1e9], got {}", *k));
     sim.stride = static_cast<int>(*k);
   }
   sim.blowup = r.number("blowup", sim.blowup);
@@ -229,7 +237,8 @@ void read_sampling(TomlTableReader r, CampaignSpec& s) {
       auto it = std::find(known.begin(), known.end(), name);
       if (it == known.end())
         r.fail("profiles", fmt::format("unknown profile \"{}\" (expected none, constant, sine, "
-                                       "square or switching)", name));
+                                       "square or switching)",
+                                       name));
       m.profiles.push_back(static_cast<DelayProfileKind>(it - known.begin()));
     }
     if (is_sampled(s.guarantee.theorem))
@@ -264,15 +273,18 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file_nam
   }
   CampaignSpec s;
   s.source_file = file_name;
+  s.content_hash = content_hash(text);
   TomlTableReader r(root, file_name, "");
   r.expect_only({"version", "name", "description", "algorithm", "guarantee", "plant", "simulation",
                  "sampling", "checks", "output"});
   auto version = r.integer("version");
   if (!version) r.fail("version", "missing (required): this reader knows version = 1");
-  if (*version != 1) r.fail("version", fmt::format("unsupported version {} (this reader knows 1)", *version));
+  if (*version != 1)
+    r.fail("version", fmt::format("unsupported version {} (this reader knows 1)", *version));
   s.name = r.string("name").value_or(std::filesystem::path(file_name).stem().string());
-  if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
-    r.fail("name", "must be non-empty and contain no slash or blank (it names the results folder)");
+  if (const auto why = unsafe_name_reason(s.name))
+    r.fail("name", fmt::format("\"{}\" {}{}", printable(s.name), *why,
+                               r.has("name") ? "" : " (the name defaults to the file's stem)"));
   s.description = r.string("description").value_or("");
 
   // Order matters: n comes from algorithm.gains, the theorem decides which plant keys apply.
@@ -291,7 +303,8 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file_nam
   auto plant = r.table("plant");
   if (!plant) r.fail("plant", "missing section [plant]");
   read_plant(*plant, s, n);
-  if (auto sim = r.table("simulation")) read_simulation(*sim, s, n);
+  if (auto sim = r.table("simulation"))
+    read_simulation(*sim, s, n);
   else {
     s.simulation.theta_star = 0.5 * (s.plant.theta_lo + s.plant.theta_hi);
     s.simulation.theta_hat0 = s.simulation.theta_star;
@@ -301,6 +314,8 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file_nam
   if (auto checks = r.table("checks")) read_checks(*checks, s);
   if (auto output = r.table("output")) {
     s.output.dir = output->string("dir").value_or("");
+    if (output->has("dir"))
+      if (const auto why = unsafe_path_reason(s.output.dir)) output->fail("dir", *why);
     output->finish();
   }
   r.finish();
@@ -310,8 +325,8 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file_nam
 CampaignSpec load_campaign(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "", std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                   : "no such file");
+    throw InputError(path, "",
+                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot be read");
   std::stringstream buffer;

@@ -13,14 +13,15 @@
 #include "mc/case_result.h"
 #include "mc/checks.h"
 #include "mc/evaluate_case.h"
+#include "mc/interruption.h"
 #include "sim/step_view.h"
 
 namespace esv {
 
 // B_i(t) of one case: the guarantee's three-window envelope from |ϑ̃_i(D_M)| (eq65a), as
 // Guarantee::envelope() gives it, except that on the third window the factor
-// e^(-δ_i (t - t3_i) + growth_i D_iM) is advanced by the constant e^(-δ_i dt) when t moved on by one
-// step dt since the last call (the simulator's grid), and recomputed with exp() every kReanchor
+// e^(-δ_i (t - t3_i) + growth_i D_iM) is advanced by the constant e^(-δ_i dt) when t moved on by
+// one step dt since the last call (the simulator's grid), and recomputed with exp() every kReanchor
 // steps or after any other move. Why it may differ from exp() in the last bits: each product
 // adds <= 1/2 ulp and e^(-δ dt) carries <= 1 ulp, so after <= kReanchor steps the factor is within
 // ~2 kReanchor ulp (5e-13 relative at kReanchor = 1024), far below the checks' tolerances and
@@ -47,7 +48,8 @@ class CaseEnvelope {
  private:
   struct Third {
     bool stepwise = false;  // false: always Guarantee::envelope (infeasible, outside σ̄0)
-    double start = 0, d_m = 0, d_im = 0, eps = 0, delta = 0, growth = 0, xi = 0, omega = 0, step_factor = 1;
+    double start = 0, d_m = 0, d_im = 0, eps = 0, delta = 0, growth = 0, xi = 0, omega = 0,
+           step_factor = 1;
     double last_t = std::numeric_limits<double>::quiet_NaN(), factor = 0;
     int since = 0;
   };
@@ -72,6 +74,7 @@ struct TrajectoryComparer {
   std::size_t k = 0;
   double max_diff = 0.0;
   void operator()(const StepView& s) {
+    throw_if_cases_aborted();  // the dt/2 rerun is as long as the case
     while (k < coarse.t.size() && coarse.t[k] < s.t - tol) ++k;
     if (k < coarse.t.size() && std::abs(coarse.t[k] - s.t) <= tol)
       for (int i = 0; i < coarse.n; ++i)
@@ -88,6 +91,7 @@ struct CaseChecks {
   std::optional<TrajectoryRecorder> coarse;  // set when audited
 
   void operator()(const StepView& s) {
+    throw_if_cases_aborted();  // a second SIGINT (interruption.h)
     const double* th = s.theta_hat.data();
     const double* te = s.theta_err.data();
     const double* ve = s.vartheta_err.data();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mc/interruption.h"
 #include "sim/batched_simulate.h"
 
 namespace esv {
@@ -87,6 +88,7 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
 #undef ESV_STEP
 
 void BatchedCaseChecks::flush() {
+  throw_if_cases_aborted();  // a second SIGINT (interruption.h): once per buffered block
   if (buffered_ == 0) return;
   if (avx512_)
     BatchedChecksStepAvx512::run(*this);
@@ -225,6 +227,7 @@ void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n) {
 }
 
 void BatchedTrajectoryComparer::flush() const {
+  throw_if_cases_aborted();
   if (buffered_ == 0) return;
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
   std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / W)];

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/input_error.h"
 
@@ -202,21 +203,38 @@ CasesFile read_cases_csv(const std::string& path, int n) {
   if (!in) throw InputError(path, "", "cannot read cases file");
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CasesFile out;
+  std::size_t start = 0;  // of the header line
+  if (content.rfind(kIdentityPrefix, 0) == 0 ||
+      (!content.empty() && kIdentityPrefix.rfind(content, 0) == 0)) {
+    const auto nl = content.find('\n');
+    if (nl == std::string::npos) {  // killed while writing the identity: nothing was done yet
+      out.torn_tail = true;
+      return out;
+    }
+    out.identity = parse_identity_line(std::string_view(content).substr(0, nl));
+    if (!out.identity)
+      throw InputError(path, "line 1", "unreadable identity line (\"# esv rows: ...\")");
+    start = nl + 1;
+  }
   const std::string header = cases_csv_header(n);
-  const auto first_nl = content.find('\n');
+  const auto first_nl = content.find('\n', start);
   if (first_nl == std::string::npos) {
     // Killed while writing the header: nothing was done yet.
-    out.torn_tail = !content.empty();
-    if (!content.empty() && header.rfind(content, 0) != 0)
+    const std::string part = content.substr(start);
+    out.torn_tail = !part.empty();
+    if (!part.empty() && header.rfind(part, 0) != 0)
       throw InputError(path, "header", "not a cases.csv of this campaign");
-    return out;
+    return out;  // valid_bytes 0: a resume begins the file anew
   }
-  if (content.substr(0, first_nl) != header)
+  if (content.substr(start, first_nl - start) != header)
     throw InputError(path, "header",
                      "columns do not match this campaign (dimension " + std::to_string(n) + ")");
   out.valid_bytes = first_nl + 1;
+  std::unordered_map<std::int64_t, std::size_t> seen;  // id -> index in out.rows
   std::size_t pos = first_nl + 1;
+  std::int64_t line_no = 1 + (start > 0 ? 1 : 0);
   while (pos < content.size()) {
+    ++line_no;
     const auto nl = content.find('\n', pos);
     const bool complete = nl != std::string::npos;
     const std::string line = content.substr(pos, complete ? nl - pos : std::string::npos);
@@ -225,23 +243,46 @@ CasesFile read_cases_csv(const std::string& path, int n) {
     if (!ok) {
       const bool last = !complete || nl + 1 == content.size();
       if (!last)
-        throw InputError(path, "row " + std::to_string(out.rows.size() + 1),
+        throw InputError(path, "line " + std::to_string(line_no),
                          "unreadable row before the end of the file");
       out.torn_tail = true;
       break;
     }
-    out.rows.push_back(std::move(r));
+    const auto [it, fresh] = seen.emplace(r.id, out.rows.size());
+    if (fresh) {
+      out.rows.push_back(std::move(r));
+    } else if (format_case_row(out.rows[it->second], n) == format_case_row(r, n)) {
+      ++out.duplicate_rows;
+    } else {
+      throw InputError(
+          path, "line " + std::to_string(line_no),
+          "case " + std::to_string(r.id) + " appears twice with different results (two writers?)");
+    }
     pos = nl + 1;
     out.valid_bytes = pos;
   }
   return out;
 }
 
-CasesCsvWriter CasesCsvWriter::open_new(const std::string& path, int n) {
+void require_identity(const CasesFile& file, const RowSetIdentity& expected,
+                      const std::string& path, const std::string& key) {
+  if (!file.identity)
+    throw InputError(path, key,
+                     "its rows carry no identity (\"# esv rows:\" line): they may come from "
+                     "another campaign; use --force or another folder");
+  if (!(*file.identity == expected))
+    throw InputError(path, key,
+                     "its rows were made by " + describe(*file.identity) + ", not by " +
+                         describe(expected) + "; use --force or another folder");
+}
+
+CasesCsvWriter CasesCsvWriter::open_new(const std::string& path, int n,
+                                        const std::optional<RowSetIdentity>& identity) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f)
     throw InputError(path, "output.dir", std::string("cannot write: ") + std::strerror(errno));
-  const std::string h = cases_csv_header(n) + '\n';
+  const std::string h =
+      (identity ? identity_line(*identity) + '\n' : std::string()) + cases_csv_header(n) + '\n';
   if (std::fputs(h.c_str(), f) < 0 || std::fflush(f) != 0) {
     std::fclose(f);
     throw InputError(path, "output.dir", "cannot write the header");
@@ -250,8 +291,9 @@ CasesCsvWriter CasesCsvWriter::open_new(const std::string& path, int n) {
 }
 
 CasesCsvWriter CasesCsvWriter::open_resume(const std::string& path, int n,
-                                           std::uintmax_t valid_bytes) {
-  if (valid_bytes == 0) return open_new(path, n);
+                                           std::uintmax_t valid_bytes,
+                                           const std::optional<RowSetIdentity>& identity) {
+  if (valid_bytes == 0) return open_new(path, n, identity);
   std::filesystem::resize_file(path, valid_bytes);
   std::FILE* f = std::fopen(path.c_str(), "ab");
   if (!f)

@@ -14,10 +14,12 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mc/case_result.h"
+#include "results/row_set_identity.h"
 
 namespace esv {
 
@@ -25,21 +27,31 @@ std::string cases_csv_header(int n);
 std::string format_case_row(const CaseResult& r, int n);  // one line, with its '\n'
 
 struct CasesFile {
-  std::vector<CaseResult> rows;    // in file order
-  std::uintmax_t valid_bytes = 0;  // length of the header and the complete rows
+  std::vector<CaseResult> rows;    // in file order, each id once
+  std::uintmax_t valid_bytes = 0;  // length of the identity, the header and the complete rows
   bool torn_tail = false;          // a last line without '\n' or unparsable (cut by a kill)
+  std::optional<RowSetIdentity> identity;  // its first line; none in files of esv before 0.1.0
+  std::int64_t duplicate_rows = 0;         // identical repeats of a row, dropped
 };
 
 // Reads a cases.csv of dimension n. A torn last line is dropped and reported; a bad line before
-// the last, or a header of another shape, throws InputError(path, ...).
+// the last, a header of another shape, or an id with two different rows throws
+// InputError(path, ...). An identical repeat of a row is dropped (and counted).
 CasesFile read_cases_csv(const std::string& path, int n);
 
-// Appends rows to cases.csv. open_new writes the header (replacing any file); open_resume cuts the
-// file to `valid_bytes` (dropping a torn line) and appends after it.
+// InputError(path, key, ...) unless `file` carries exactly `expected` (what made its rows).
+void require_identity(const CasesFile& file, const RowSetIdentity& expected,
+                      const std::string& path, const std::string& key);
+
+// Appends rows to cases.csv. open_new writes the identity line (when given) and the header,
+// replacing any file; open_resume cuts the file to `valid_bytes` (dropping a torn line) and
+// appends after it (a file cut to nothing is begun anew, with `identity`).
 class CasesCsvWriter {
  public:
-  static CasesCsvWriter open_new(const std::string& path, int n);
-  static CasesCsvWriter open_resume(const std::string& path, int n, std::uintmax_t valid_bytes);
+  static CasesCsvWriter open_new(const std::string& path, int n,
+                                 const std::optional<RowSetIdentity>& identity = {});
+  static CasesCsvWriter open_resume(const std::string& path, int n, std::uintmax_t valid_bytes,
+                                    const std::optional<RowSetIdentity>& identity = {});
   CasesCsvWriter(CasesCsvWriter&& other) noexcept;
   CasesCsvWriter& operator=(CasesCsvWriter&&) = delete;
   ~CasesCsvWriter();

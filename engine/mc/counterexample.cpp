@@ -1,6 +1,7 @@
 #include "mc/counterexample.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -61,10 +62,16 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
               {"worst_time", number(r.worst_time)},
               {"note", r.note}}}};
   const std::string path = dir + "/case_" + std::to_string(r.id) + ".json";
-  std::ofstream out(path, std::ios::trunc);
-  out << j.dump(2) << '\n';
-  out.flush();
-  if (!out) throw InputError(path, "output.dir", "cannot write counterexample");
+  const std::string tmp = path + ".tmp";  // renamed into place whole: never a torn file
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.dump(2) << '\n';
+    out.flush();
+    if (!out) throw InputError(path, "output.dir", "cannot write counterexample");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path, "output.dir", "cannot write counterexample: " + ec.message());
   return path;
 }
 

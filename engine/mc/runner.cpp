@@ -19,6 +19,7 @@
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
 #include "mc/counterexample.h"
+#include "mc/interruption.h"
 #include "mc/sampler.h"
 
 namespace esv {
@@ -29,19 +30,26 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "flag must be safe in a signal handler");
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
+// First SIGINT: no new cases. Second: the in-flight cases stop too (interruption.h).
+extern "C" void on_sigint(int) {
+  if (g_interrupted.exchange(true)) g_abort_cases.store(true);
+}
 
 // Installs the SIGINT handler for the lifetime of a run and restores the previous one.
 class SigintGuard {
  public:
   SigintGuard() {
     g_interrupted.store(false);
+    g_abort_cases.store(false);
     struct sigaction sa {};
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &previous_);
   }
-  ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
+  ~SigintGuard() {
+    sigaction(SIGINT, &previous_, nullptr);
+    g_abort_cases.store(false);
+  }
   SigintGuard(const SigintGuard&) = delete;
   SigintGuard& operator=(const SigintGuard&) = delete;
 
@@ -173,14 +181,16 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
   if (exists && !options.resume && !options.force)
     throw InputError(csv.string(), "output.dir",
                      "results already exist; use --resume to continue or --force to replace");
+  const RowSetIdentity identity = identity_of(spec);
   if (exists && options.resume) {
     const CasesFile f = read_cases_csv(csv.string(), n);
+    if (f.valid_bytes > 0) require_identity(f, identity, csv.string(), "--resume");
     for (const auto& r : f.rows) done.insert(r.id);
-    writer.emplace(CasesCsvWriter::open_resume(csv.string(), n, f.valid_bytes));
+    writer.emplace(CasesCsvWriter::open_resume(csv.string(), n, f.valid_bytes, identity));
   } else {
     if (exists)  // --force: old counterexamples would belong to the old run
       for (const auto& e : fs::directory_iterator(cx_dir)) fs::remove(e.path());
-    writer.emplace(CasesCsvWriter::open_new(csv.string(), n));
+    writer.emplace(CasesCsvWriter::open_new(csv.string(), n, identity));
   }
 
   std::vector<std::int64_t> todo;
@@ -243,11 +253,13 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
         }
         const std::lock_guard lock(io);
         for (const CaseResult& r : rows) {
-          writer->write(r);
+          // The counterexample before its row: a kill between the two leaves a file that the
+          // resumed run rewrites, never a violation row without its replayable case.
           if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
             ++violations;
             write_counterexample(cx_dir.string(), spec, options.epsilon, r);
           }
+          writer->write(r);
           ++finished;
         }
         const auto now = std::chrono::steady_clock::now();
@@ -260,6 +272,8 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
                            .c_str());
           std::fflush(stderr);
         }
+      } catch (const CaseAborted&) {
+        // A second SIGINT: the chunk's cases are not written; --resume redoes them.
       } catch (...) {
         const std::lock_guard lock(io);
         if (!failure) failure = std::current_exception();
@@ -282,6 +296,9 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
   for (const auto& r : back.rows) in_range += r.id >= range.begin && r.id < range.end;
   summary["complete"] = in_range == range.end - range.begin;
   summary["range"] = {range.begin, range.end};
+  summary["identity"] = {{"campaign_hash", identity.campaign},
+                         {"seed", identity.seed},
+                         {"esv_version", identity.version}};
   // Not reproducible by nature (clock, machine): kept apart from "statistics".
   summary["run"] = {
       {"evaluated_now", report.evaluated},
@@ -298,9 +315,12 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
 nlohmann::json merge_results(const CampaignSpec& spec, const std::vector<std::string>& dirs,
                              const SummaryOptions& options) {
   const int n = campaign_dimension(spec);
+  const RowSetIdentity identity = identity_of(spec);
   std::vector<CaseResult> rows;
   for (const auto& d : dirs) {
-    auto f = read_cases_csv((fs::path(d) / "cases.csv").string(), n);
+    const std::string csv = (fs::path(d) / "cases.csv").string();
+    auto f = read_cases_csv(csv, n);
+    if (f.valid_bytes > 0) require_identity(f, identity, csv, "merge");
     for (auto& r : f.rows) rows.push_back(std::move(r));
   }
   return summarise_cases(spec, std::move(rows), n, options);

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/input_error.h"
 #include "io/json_number.h"
 #include "mc/cases_csv.h"
 #include "mc/stats.h"
@@ -61,8 +62,8 @@ std::vector<CaseResult> canonical_rows(std::vector<CaseResult> rows, int n) {
   for (auto& r : rows) {
     if (!out.empty() && out.back().id == r.id) {
       if (format_case_row(out.back(), n) != format_case_row(r, n))
-        throw std::runtime_error("case " + std::to_string(r.id) +
-                                 " appears twice with different results");
+        throw InputError("cases.csv", "case " + std::to_string(r.id),
+                         "appears twice with different results (in two parts of the results)");
       continue;
     }
     out.push_back(std::move(r));

@@ -133,7 +133,24 @@ void validate(const LoopSpec& loop, const Case& c) {
                                    "{}: the explicit scheme needs every delay longer than a step",
                                    loop.dt, dmin));
     if (loop.horizon / loop.dt > 9e15) throw InputError(f, "simulation.horizon", "too many steps");
+    // At least 4 steps per period of the fastest dither (ω_n = 2π n/ε, eq34a), the least that
+    // [simulation].steps_per_period accepts: a coarser step aliases the dither it must average.
+    const double fastest_period = loop.epsilon / n;
+    if (loop.dt > fastest_period / 4 * (1 + 1e-12))
+      throw InputError(
+          f, "simulation.dt",
+          fmt::format("step {:g} s is more than a quarter of the fastest dither period "
+                      "epsilon/n = {:g} s (at least 4 steps per period)",
+                      loop.dt, fastest_period));
   }
+  // The estimator starts at D_M (eq67): a horizon that ends before one step past it simulates
+  // nothing the theorem speaks of.
+  const double step = loop.kind == LoopKind::SampledSquare ? sample_period(loop) : loop.dt;
+  if (!(loop.horizon >= estimator_start(loop) + step))
+    throw InputError(f, "simulation.horizon",
+                     fmt::format("{:g} s ends before D_M + one step = {:g} s (the estimator starts "
+                                 "at D_M)",
+                                 loop.horizon, estimator_start(loop) + step));
   need_len(c.theta_star, "simulation.theta_star");
   need_len(c.theta_hat0, "simulation.theta_hat0");
   if (c.H.rows() != n || c.H.cols() != n || !all_finite(c.H))

@@ -31,12 +31,12 @@ a, b = sys.argv[1], sys.argv[2]
 sa, sb = (json.load(open(f"{d}/summary.json")) for d in (a, b))
 assert sa["complete"] and sb["complete"], (sa["complete"], sb["complete"])
 assert sa["statistics"] == sb["statistics"], "statistics differ"
-ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[1:]) for d in (a, b))
+ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[2:]) for d in (a, b))
 assert len(ra) == 8 and ra == rb, (len(ra), len(rb))
 PY
 }
 evaluated_now() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"]["evaluated_now"])' "$1/summary.json"; }
-data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 1 )) || echo 0; }
+data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 2 )) || echo 0; }  # identity + header
 # Sections 1-3 use the scalar kernel: its cases are slow enough for the kill below to land mid-run.
 
 "$esv" run camp.toml --out single --kernel scalar --threads 1 --progress never > single.log
@@ -75,7 +75,7 @@ same_results single killed
 
 # 3. A lost node, simulated: rank 0's part cut to 1 row and half a row, no merge; resumed on 3 ranks.
 rm dist/cases.csv dist/summary.json
-{ head -n 2 dist/rank-0/cases.csv; printf '2,torn'; } > cut.csv && mv cut.csv dist/rank-0/cases.csv
+{ head -n 3 dist/rank-0/cases.csv; printf '2,torn'; } > cut.csv && mv cut.csv dist/rank-0/cases.csv
 mpi -np 3 "$esv" run camp.toml --out dist --kernel scalar --resume --progress never
 [ "$(evaluated_now dist)" = 3 ] || { echo "FAIL: resume on 3 ranks must run the 3 lost cases"; exit 1; }
 same_results single dist
@@ -97,10 +97,10 @@ import csv, json, sys
 a, b = sys.argv[1], sys.argv[2]
 sa, sb = (json.load(open(f"{d}/summary.json")) for d in (a, b))
 assert sa["complete"] and sb["complete"] and sa["statistics"] == sb["statistics"], "statistics differ"
-ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[1:]) for d in (a, b))
+ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[2:]) for d in (a, b))
 assert len(ra) == 40 and ra == rb, (len(ra), len(rb))
 blocks = [set(range(0, 16)), set(range(16, 32)), set(range(32, 40))]
-parts = [{int(r["id"]) for r in csv.DictReader(open(f"{b}/rank-{k}/cases.csv"))} for k in (0, 1)]
+parts = [{int(r["id"]) for r in csv.DictReader(l for l in open(f"{b}/rank-{k}/cases.csv") if not l.startswith("#"))} for k in (0, 1)]
 assert blocks[0] <= parts[0] and blocks[1] <= parts[1], "rank k must start with block k"
 assert parts[0] | parts[1] == set(range(40)) and not parts[0] & parts[1], parts
 assert all(blk <= p or not blk & p for blk in blocks for p in parts), "a block was split"
@@ -120,4 +120,22 @@ set -e
 [ "$rc" = 2 ] && grep -q "already exist" again.log || { cat again.log; echo "FAIL: rc $rc"; exit 1; }
 [ "$rc_bad" = 2 ] || { cat bad.log; echo "FAIL: bad campaign rc $rc_bad"; exit 1; }
 [ "$(grep -c "esv: error" bad.log)" = 1 ] || { cat bad.log; echo "FAIL: one message expected"; exit 1; }
+
+# 5. --force into a folder that does not exist yet (issue 12: failed every time, both ranks
+#    clearing it), and a second writer while the first holds the folder (rank 0's lock).
+for k in 1 2 3; do
+  mpi -np 2 "$esv" run camp.toml --out "fresh$k/sub" --force --progress never > "fresh$k.log" 2>&1 ||
+    { cat "fresh$k.log"; echo "FAIL: --force into a new folder (try $k)"; exit 1; }
+  same_results single_auto "fresh$k/sub"
+done
+mpi -np 2 "$esv" run camp40.toml --out held --threads 1 --progress never > held.log 2>&1 &
+first=$!
+for _ in $(seq 1 2000); do [ -f held/.esv.lock ] && [ -d held/rank-0 ] && break; sleep 0.005; done
+set +e
+"$esv" run camp40.toml --out held --resume --progress never > second.log 2>&1; rc_second=$?
+set -e
+wait "$first" || { cat held.log; echo "FAIL: the first writer failed"; exit 1; }
+[ "$rc_second" = 2 ] && grep -q "another esv process" second.log ||
+  { cat second.log; echo "FAIL: a second writer was not refused (rc $rc_second)"; exit 1; }
+same_results single40 held
 echo ok

@@ -25,7 +25,7 @@ sed 's/^sigma0 = .*/sigma0 = [0.5, 0.4]/' "$base" > "$tmp/sigma0.toml"  # box ne
 expect_error sigma0 "guarantee.sigma0" "$tmp/sigma0.toml" --out "$tmp/r2"
 
 touch "$tmp/a_file"
-expect_error unwritable "output.dir" "$base" --out "$tmp/a_file/results"
+expect_error unwritable "\-\-out: cannot create" "$base" --out "$tmp/a_file/results"
 
 sed 's/^cases = .*/cases = 0/' "$base" > "$tmp/none.toml"
 expect_error nocases "sampling.cases" "$tmp/none.toml" --out "$tmp/r3"

@@ -8,7 +8,7 @@ sed -e 's/^cases = .*/cases = 60/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^
   -e 's/^audit_fraction = .*/audit_fraction = 0.0/' "$root"/campaigns/ci/ci_thm1_known_ex32.toml > "$tmp/c.toml"
 "$esv" run "$tmp/c.toml" --out "$tmp/ref" --threads 2 --progress never > /dev/null
 
-rows() { [ -f "$1/cases.csv" ] && echo $(( $(wc -l < "$1/cases.csv") - 1 )) || echo 0; }
+rows() { [ -f "$1/cases.csv" ] && echo $(( $(wc -l < "$1/cases.csv") - 2 )) || echo 0; }  # identity + header
 
 for sig in INT KILL; do
   out="$tmp/$sig"

@@ -13,7 +13,7 @@ sed -e 's/^cases = .*/cases = 12/' -e 's/^horizon = .*/horizon = 1000.0/' -e 's/
 # (b) 0:7 and 7:12 in two folders, rows put together, then --resume over the whole range runs none
 "$esv" run "$tmp/c.toml" --out "$tmp/a" --cases 0:7 --progress never > /dev/null
 "$esv" run "$tmp/c.toml" --out "$tmp/b" --cases 7: --progress never > /dev/null
-mkdir "$tmp/m"; { cat "$tmp/b/cases.csv"; tail -n +2 "$tmp/a/cases.csv"; } > "$tmp/m/cases.csv"
+mkdir "$tmp/m"; { cat "$tmp/b/cases.csv"; tail -n +3 "$tmp/a/cases.csv"; } > "$tmp/m/cases.csv"
 "$esv" run "$tmp/c.toml" --out "$tmp/m" --resume --progress never | grep -q "0 run now, 12 resumed"
 /usr/bin/python3 - "$tmp" <<'PY'
 import json, sys

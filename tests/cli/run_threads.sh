@@ -8,7 +8,7 @@ sed -e 's/^cases = .*/cases = 10/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^
   "$root"/campaigns/ci/ci_thm1_known_ex32.toml > "$tmp/c.toml"
 "$esv" run "$tmp/c.toml" --out "$tmp/t1" --threads 1 --progress never > /dev/null
 "$esv" run "$tmp/c.toml" --out "$tmp/t2" --threads 2 --progress never > /dev/null
-[ "$(wc -l < "$tmp/t1/cases.csv")" -eq 11 ] || { echo "expected 10 rows"; exit 1; }
+[ "$(wc -l < "$tmp/t1/cases.csv")" -eq 12 ] || { echo "expected 10 rows"; exit 1; }  # + identity, header
 diff <(sort "$tmp/t1/cases.csv") <(sort "$tmp/t2/cases.csv") > /dev/null || { echo "rows differ between 1 and 2 threads"; exit 1; }
 /usr/bin/python3 - "$tmp" <<'PY'
 import json, sys

@@ -1,0 +1,106 @@
+#include "mc/work_limits.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/input_error.h"
+#include "mc/cases_csv.h"
+#include "sim/work_estimate.h"
+
+namespace esv {
+
+namespace {
+
+std::string bytes_text(double b) {
+  if (!std::isfinite(b)) return "unbounded";
+  if (b >= 1024.0 * 1024 * 1024) return fmt::format("{:.3g} GiB", b / (1024.0 * 1024 * 1024));
+  if (b >= 1024.0 * 1024) return fmt::format("{:.3g} MiB", b / (1024.0 * 1024));
+  return fmt::format("{:.3g} KiB", b / 1024.0);
+}
+
+constexpr const char* kLift = "; change it or pass --allow-large (README: Limits)";
+
+// The key whose value sets the step: the file's dt or steps_per_period, or ε itself.
+const char* step_key(const LoopSpec& loop) {
+  return loop.kind == LoopKind::SampledSquare ? "algorithm.epsilon" : "simulation.dt";
+}
+
+void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w) {
+  if (!(w.steps <= kWorkLimits.steps_per_case))
+    throw InputError(
+        loop.file, "simulation.horizon",
+        fmt::format("{:.3g} s at a step of {:.3g} s is {:.3g} steps per case, above "
+                    "the limit of {:.3g} (horizon or {}){}",
+                    loop.horizon,
+                    loop.kind == LoopKind::SampledSquare ? sample_period(loop) : loop.dt, w.steps,
+                    kWorkLimits.steps_per_case, step_key(loop), kLift));
+  if (!(w.history_bytes <= kWorkLimits.history_bytes))
+    throw InputError(
+        loop.file, step_key(loop),
+        fmt::format("the delay history at this step needs {} per case, above the "
+                    "limit of {}{}",
+                    bytes_text(w.history_bytes), bytes_text(kWorkLimits.history_bytes), kLift));
+}
+
+}  // namespace
+
+void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
+                             bool allow_large) {
+  if (allow_large) return;
+  const CaseWorkEstimate w = estimate_case_work(loop);
+  enforce_case(loop, w);
+  if (audit && !(2 * w.steps <= kWorkLimits.steps_per_case))
+    throw InputError(loop.file, "--audit",
+                     fmt::format("the dt/2 rerun takes {:.3g} steps, above the limit of {:.3g}{}",
+                                 2 * w.steps, kWorkLimits.steps_per_case, kLift));
+  const double rows = std::ceil(w.steps / static_cast<double>(std::max<std::int64_t>(1, stride)));
+  const double bytes = rows * w.csv_row_bytes;
+  if (!(bytes <= kWorkLimits.trajectory_bytes)) {
+    const double fit = std::ceil(w.steps * w.csv_row_bytes / kWorkLimits.trajectory_bytes);
+    throw InputError(loop.file, "simulation.stride",
+                     fmt::format("trajectory.csv would take about {} at stride {}, above the limit "
+                                 "of {}: a stride of {:.0f} or more fits (--stride){}",
+                                 bytes_text(bytes), stride,
+                                 bytes_text(kWorkLimits.trajectory_bytes), fit, kLift));
+  }
+}
+
+void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int64_t cases,
+                        bool allow_large) {
+  if (allow_large) return;
+  const CaseWorkEstimate w = estimate_case_work(loop);
+  enforce_case(loop, w);
+  const double ids = static_cast<double>(cases);
+  if (ids > kWorkLimits.cases_per_run)
+    throw InputError(spec.source_file, "sampling.cases",
+                     fmt::format("{} cases in one run, above the limit of {:.3g} (split the range "
+                                 "with --cases A:B){}",
+                                 cases, kWorkLimits.cases_per_run, kLift));
+  if (spec.checks.audit_fraction > 0 && loop.kind == LoopKind::ContinuousSine &&
+      !(w.recording_bytes <= kWorkLimits.recording_bytes))
+    throw InputError(
+        spec.source_file, "checks.audit_fraction",
+        fmt::format("an audited case records its whole trajectory: {} per case, above "
+                    "the limit of {} (audit_fraction = 0, or a shorter horizon){}",
+                    bytes_text(w.recording_bytes), bytes_text(kWorkLimits.recording_bytes), kLift));
+  const double audit_share = loop.kind == LoopKind::ContinuousSine ? spec.checks.audit_fraction : 0;
+  const double total = ids * w.steps * (1.0 + 2.0 * audit_share);  // a dt/2 rerun: twice the steps
+  if (!(total <= kWorkLimits.case_steps_per_run))
+    throw InputError(spec.source_file, "sampling.cases",
+                     fmt::format("{} cases of {:.3g} steps are {:.3g} case-steps, above the limit "
+                                 "of {:.3g} (fewer cases, --cases A:B, a shorter horizon or a "
+                                 "coarser step){}",
+                                 cases, w.steps, total, kWorkLimits.case_steps_per_run, kLift));
+  const int n = loop.n;
+  const std::string header = cases_csv_header(n);
+  const double columns = 1.0 + static_cast<double>(std::count(header.begin(), header.end(), ','));
+  const double csv = ids * columns * 24.0;
+  if (!(csv <= kWorkLimits.results_bytes))
+    throw InputError(spec.source_file, "sampling.cases",
+                     fmt::format("cases.csv would take about {}, above the limit of {}{}",
+                                 bytes_text(csv), bytes_text(kWorkLimits.results_bytes), kLift));
+}
+
+}  // namespace esv

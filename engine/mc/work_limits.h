@@ -1,0 +1,34 @@
+// Limits on the work, memory and disk one command may take, checked from estimates before any
+// simulation starts (README "Limits"). Each refusal is an InputError naming the key that sets the
+// cost, the estimate and the limit; `--allow-large` lifts them all.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/campaign_spec.h"
+#include "sim/loop_spec.h"
+
+namespace esv {
+
+struct WorkLimits {
+  double steps_per_case = 1e9;                         // ~1 min per case at 60 ns per step
+  double history_bytes = 1024.0 * 1024 * 1024;         // one case's delay history ring
+  double recording_bytes = 4.0 * 1024 * 1024 * 1024;   // an audited case's coarse trajectory
+  double trajectory_bytes = 4.0 * 1024 * 1024 * 1024;  // `esv simulate`'s trajectory.csv
+  double cases_per_run = 1e8;                          // ids one run plans and tracks
+  double case_steps_per_run = 2e12;                    // ~17 h on 2 cores at 60 ns per step
+  double results_bytes = 16.0 * 1024 * 1024 * 1024;    // cases.csv of one run
+};
+
+inline constexpr WorkLimits kWorkLimits{};
+
+// `esv simulate`: one case (and its dt/2 rerun with `audit`), its trajectory at `stride`.
+void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
+                             bool allow_large);
+
+// `esv run` (one process or all MPI ranks together): `cases` ids of `spec` at `loop`.
+void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int64_t cases,
+                        bool allow_large);
+
+}  // namespace esv
