@@ -65,6 +65,12 @@ if(NOT ESV_WITH_MPI)
 endif()
 add_executable(esv ${ESV_CLI_SOURCES})
 target_link_libraries(esv PRIVATE esv_engine CLI11::CLI11 esv_warnings)
+# CLI11 (header only) is most of each command file's compile time: precompiled once for them. Not
+# under a compiler launcher such as ccache, which cannot cache a file built with a precompiled
+# header by default.
+if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  target_precompile_headers(esv PRIVATE <CLI/CLI.hpp>)
+endif()
 if(ESV_WITH_MPI)
   target_link_libraries(esv PRIVATE MPI::MPI_CXX)
   target_compile_definitions(esv PRIVATE ESV_WITH_MPI)

@@ -27,10 +27,10 @@
 #include <string>
 #include <vector>
 
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
-#include "esv_source_dir.h"
 
 namespace {
 
@@ -60,14 +60,14 @@ Problem problem(const char* file, double horizon, int count) {
 }
 
 const Problem& ex3_2() {
-  static const Problem p = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
+  static const Problem p = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kMaxLanes);
   return p;
 }
 // Example 3.2 with the piecewise-constant ΔD kinds of its campaign (ex3_2_theorem1.toml: square
 // and switching, 40% of its cases), alternating per lane, each with its own jump times.
 const Problem& ex3_2_jumps() {
   static const Problem p = [] {
-    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
+    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kMaxLanes);
     for (std::size_t c = 0; c < q.cases.size(); ++c) {
       esv::DelayProfileSpec& d = q.cases[c].delay;
       d.kind = c % 2 ? esv::DelayProfileKind::Switching : esv::DelayProfileKind::Square;
@@ -84,7 +84,7 @@ const Problem& ex3_2_jumps() {
 // period), switching dwell in [ε/10, ε]. Most steps of some lane are cut: the cost of the splits.
 const Problem& ex3_2_fast_jumps() {
   static const Problem p = [] {
-    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kLanes);
+    Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kMaxLanes);
     const double eps = 0.25;  // the file's ε
     for (std::size_t c = 0; c < q.cases.size(); ++c) {
       esv::DelayProfileSpec& d = q.cases[c].delay;
@@ -101,7 +101,7 @@ const Problem& ex3_2_fast_jumps() {
   return p;
 }
 const Problem& ex4_2() {
-  static const Problem p = problem("ex4_2_theorem2.toml", 2000.0, esv::batch::kLanes);
+  static const Problem p = problem("ex4_2_theorem2.toml", 2000.0, esv::batch::kMaxLanes);
   return p;
 }
 
@@ -113,16 +113,16 @@ void report(benchmark::State& state, std::int64_t case_steps, double flop_per_st
         1e-9 * flop_per_step * static_cast<double>(case_steps), benchmark::Counter::kIsRate);
 }
 
-// range(0): 0 = portable build of the kernel, 1 = AVX-512 (when the CPU has it).
-void batched(benchmark::State& state, const Problem& p, double flop_per_step = 0.0) {
-  const auto isa = state.range(0) ? esv::BatchIsa::Avx512 : esv::BatchIsa::Portable;
-  if (isa == esv::BatchIsa::Avx512 && !esv::cpu_has_avx512()) {
-    state.SkipWithError("no AVX-512 on this CPU");
+// One batched implementation (sim/batched_kernel.h); skipped where the CPU cannot run it.
+void batched(benchmark::State& state, const Problem& p, const esv::BatchedKernel* kernel,
+             double flop_per_step = 0.0) {
+  if (!kernel->supported()) {
+    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
     return;
   }
   std::int64_t steps = 0;
   for (auto _ : state) {
-    const auto r = esv::simulate_batched(p.loop, std::span<const esv::Case>(p.cases), isa);
+    const auto r = esv::simulate_batched(p.loop, std::span<const esv::Case>(p.cases), kernel);
     benchmark::DoNotOptimize(r.data());
     for (const auto& x : r) steps += x.steps;
   }
@@ -143,22 +143,29 @@ void scalar(benchmark::State& state, const Problem& p) {
 
 constexpr double kContinuousFlopPerStep = 282.0;  // n = 2, see above
 
-void BM_BatchedContinuousEx32(benchmark::State& s) {
-  batched(s, ex3_2(), s.range(0) ? kContinuousFlopPerStep : 0.0);
-}
 void BM_ScalarContinuousEx32(benchmark::State& s) { scalar(s, ex3_2()); }
-void BM_BatchedContinuousEx32Jumps(benchmark::State& s) { batched(s, ex3_2_jumps()); }
 void BM_ScalarContinuousEx32Jumps(benchmark::State& s) { scalar(s, ex3_2_jumps()); }
-void BM_BatchedContinuousEx32FastJumps(benchmark::State& s) { batched(s, ex3_2_fast_jumps()); }
-void BM_BatchedSampledEx42(benchmark::State& s) { batched(s, ex4_2()); }
 void BM_ScalarSampledEx42(benchmark::State& s) { scalar(s, ex4_2()); }
-
-BENCHMARK(BM_BatchedContinuousEx32)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarContinuousEx32)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BatchedContinuousEx32Jumps)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarContinuousEx32Jumps)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BatchedContinuousEx32FastJumps)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BatchedSampledEx42)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ScalarSampledEx42)->Unit(benchmark::kMillisecond);
+
+// BM_Batched<Problem>/<kernel> for every implementation built in (avx512, avx2, sse2).
+const int kRegistered = [] {
+  for (const esv::BatchedKernel* k : esv::batched_kernels()) {
+    const std::string suffix = std::string("/") + k->name;
+    const auto add = [&](const char* name, const Problem& (*problem)(), double flop) {
+      benchmark::RegisterBenchmark((name + suffix).c_str(), [k, problem,
+                                                             flop](benchmark::State& s) {
+        batched(s, problem(), k, flop);
+      })->Unit(benchmark::kMillisecond);
+    };
+    add("BM_BatchedContinuousEx32", ex3_2, kContinuousFlopPerStep);
+    add("BM_BatchedContinuousEx32Jumps", ex3_2_jumps, 0.0);
+    add("BM_BatchedContinuousEx32FastJumps", ex3_2_fast_jumps, 0.0);
+    add("BM_BatchedSampledEx42", ex4_2, 0.0);
+  }
+  return 0;
+}();
 
 }  // namespace

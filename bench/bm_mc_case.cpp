@@ -2,6 +2,7 @@
 // checks may cost at most 10% over bare simulation).
 #include <benchmark/benchmark.h>
 
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/batch_evaluate.h"
 #include "mc/checks.h"
@@ -9,7 +10,6 @@
 #include "mc/sampler.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
-#include "esv_source_dir.h"
 
 namespace {
 
@@ -77,9 +77,11 @@ std::vector<esv::Case> eight(const esv::CampaignSpec& spec, double eps, std::int
   for (int k = 0; k < 8; ++k) cases.push_back(esv::draw_case(spec, id++ % 1000, eps));
   return cases;
 }
-struct EmptyView {
+struct EmptyView final : esv::BatchObserver {
   double sink = 0;
-  void operator()(const esv::BatchedStepView& b) { sink += b.vartheta_err[0]; }
+  void observe(std::span<const esv::BatchedStepView> steps) override {
+    for (const auto& b : steps) sink += b.vartheta_err[0];
+  }
 };
 
 void batch_bare(benchmark::State& state, esv::DelayProfileKind kind) {

@@ -37,6 +37,8 @@ read -r w2 r2 c2 < <(rate 2)
 cmp <(sort "$tmp/t1/cases.csv") <(sort "$tmp/t2/cases.csv") > /dev/null || echo "WARNING: rows differ between 1 and 2 threads"
 eff=$(/usr/bin/python3 -c "print(f'{$r2 / (2 * $r1) * 100:.1f}')")
 echo "Example 3.2 Monte Carlo (campaigns/paper/ex3_2_theorem1.toml), horizon 1500 s, $N cases, steps_per_period $spp, audit_fraction $audit ($(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
+kernel=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"].get("kernel", "?"))' "$tmp/t2/summary.json")
+echo "  kernel: $kernel ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'); ESV_KERNEL=${ESV_KERNEL:-unset})"
 echo "  1 thread : $w1 s, $r1 cases/s (CPU $c1 s: $(/usr/bin/python3 -c "print(f'{$N / $c1:.1f}')") cases per CPU-second)"
 echo "  2 threads: $w2 s, $r2 cases/s (CPU $c2 s), parallel efficiency $eff %"
 echo "  (on a loaded machine wall-clock figures measure the contention; cases per CPU-second do not)"
@@ -48,7 +50,7 @@ import json, sys
 b = {r["run_name"]: r["cpu_time"] for r in json.load(open(sys.argv[1]))["benchmarks"]
      if r.get("aggregate_name") == "median"}
 bare, checks = b["BM_Ex32SineBatchBare"], b["BM_Ex32SineBatchWithChecks"]
-print(f"  one SIMD batch of 8 cases (esv_bench BM_Ex32SineBatch*, median of 3, CPU time): bare kernel {bare:.1f} ms,"
+print(f"  eight cases (8/W SIMD batches) (esv_bench BM_Ex32SineBatch*, median of 3, CPU time): bare kernel {bare:.1f} ms,"
       f" with checks (evaluate_batch) {checks:.1f} ms,"
       f" checks overhead {100 * (checks / bare - 1):.1f} %")
 PY

@@ -3,12 +3,47 @@ file(GLOB ESV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 add_executable(esv_tests main.cpp ${ESV_TEST_SOURCES})
 target_link_libraries(esv_tests PRIVATE esv_engine Catch2::Catch2 esv_warnings)
 add_dependencies(esv_tests esv)
+# Catch2's single header is most of a test file's compile time: precompiled once for all of them
+# (main.cpp, which instantiates Catch's main, excepted). Not under a compiler launcher such as
+# ccache, which cannot cache a file built with a precompiled header by default.
+if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  target_precompile_headers(esv_tests PRIVATE <catch2/catch.hpp>)
+  set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # One ctest test per test file, selected by Catch's file-name tag. (catch_discover_tests breaks on
 # test names with '[' or ';', silently running nothing; "-w NoTests" makes an empty match fail.)
 foreach(source ${ESV_TEST_SOURCES})
   get_filename_component(stem ${source} NAME_WE)
   add_test(NAME unit.${stem} COMMAND esv_tests "-#" "[#${stem}]" -w NoTests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+# Every batched implementation built in, forced by ESV_KERNEL (tests/kernel_forced.sh; skipped
+# where the CPU cannot run it): the lane-vs-scalar tests, the batched evaluator, and
+# `esv run`'s bitwise reproducibility over thread counts. (The plain unit.test_sim_batched and
+# unit.test_mc_batched_checks already loop over every implementation the CPU runs.)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set(ESV_KERNELS avx512 avx2 sse2)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  set(ESV_KERNELS neon)
+else()
+  set(ESV_KERNELS)
+endif()
+foreach(kernel ${ESV_KERNELS})
+  foreach(stem test_sim_batched test_mc_batch)
+    add_test(NAME kernel.${kernel}.${stem}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel_forced.sh ${kernel} $<TARGET_FILE:esv>
+                     $<TARGET_FILE:esv_tests> "-#" "[#${stem}]" -w NoTests
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(kernel.${kernel}.${stem} PROPERTIES
+                         SKIP_REGULAR_EXPRESSION "not supported by this CPU")
+  endforeach()
+  add_test(NAME kernel.${kernel}.run_threads
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel_forced.sh ${kernel} $<TARGET_FILE:esv>
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_threads.sh $<TARGET_FILE:esv>
+                   ${PROJECT_SOURCE_DIR}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(kernel.${kernel}.run_threads PROPERTIES
+                       SKIP_REGULAR_EXPRESSION "not supported by this CPU")
 endforeach()
 # Script-level tests (CLI end to end) live in tests/cli/*.sh; each is one ctest test.
 file(GLOB ESV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/batch_case_checks.h"
 #include "mc/batch_evaluate.h"
@@ -16,7 +17,7 @@
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
 #include "sim/batched_simulate.h"
-#include "esv_source_dir.h"
+#include "test_kernels.h"
 
 using namespace esv;
 
@@ -60,12 +61,37 @@ void require_same(const CaseChecks& got, const CaseChecks& want, int n) {
 }
 
 // Feeds each view to the lane-wide checks and, lane by lane, to the scalar CaseChecks.
-struct Both {
+struct Both final : BatchObserver {
+  Both(BatchedCaseChecks& l, std::span<CaseChecks> s) : lanes(l), scalar(s) {}
   BatchedCaseChecks& lanes;
   PerCaseObservers<2, CaseChecks> scalar;
-  void operator()(const BatchedStepView& b) {
-    lanes(b);
-    scalar(b);
+  void observe(std::span<const BatchedStepView> steps) override {
+    lanes.observe(steps);
+    scalar.observe(steps);
+  }
+  // A synthetic step of kL = 8 lanes (arrays [i * kL + l]) starting at case first8, as the views
+  // of the kernels of w lanes show it: kL / w batches, fed in turn (the checks keep each batch's
+  // state apart), those past the last case left out.
+  static constexpr int kL = 8;
+  void step8(double t, int n, std::uint32_t live, std::int64_t first8, const double* th,
+             const double* err, const double* verr, const double* y, int w, std::size_t cases) {
+    double bth[kMaxBatchedDimension * kL], berr[kMaxBatchedDimension * kL];
+    double bverr[kMaxBatchedDimension * kL], by[kL];
+    for (int b = 0; b < kL / w; ++b) {
+      const std::int64_t first = first8 + b * w;
+      if (first >= static_cast<std::int64_t>(cases)) break;
+      for (int l = 0; l < w; ++l) {
+        by[l] = y[b * w + l];
+        for (int i = 0; i < n; ++i) {
+          bth[i * w + l] = th[i * kL + b * w + l];
+          berr[i * w + l] = err[i * kL + b * w + l];
+          bverr[i * w + l] = verr[i * kL + b * w + l];
+        }
+      }
+      const std::uint32_t bl = (live >> (b * w)) & ((1u << w) - 1u);
+      const BatchedStepView v{t, n, bl, first, bth, berr, bverr, by, w};
+      observe(std::span<const BatchedStepView>(&v, 1));
+    }
   }
 };
 
@@ -75,40 +101,43 @@ TEST_CASE("batched checks: the kernel's views give the scalar CaseChecks' record
           "[mc][batchchecks]") {
   const auto spec = ex3_2_lanes();
   const auto ctx = prepare_campaign(spec);
-  std::vector<Case> cases;
-  for (std::int64_t id = 0; cases.size() < 11; ++id) {
-    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
-    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
-  }
-  std::vector<CaseChecks> lane_checks, scalar_checks;
-  for (const Case& c : cases) {
-    lane_checks.push_back(make_case_checks(ctx, c));
-    scalar_checks.push_back(make_case_checks(ctx, c));
-  }
-  BatchedCaseChecks lanes(lane_checks, 1000);
-  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
-  const auto sims = simulate_batched_view(ctx.loop, std::span<const Case>(cases), both);
-  lanes.finish();
-  std::int64_t samples = 0;
-  int audited = 0;
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    INFO("case " << c);
-    require_same(lane_checks[c], scalar_checks[c], 2);
-    samples += scalar_checks[c].env.record().samples;
-    CHECK(judge_checks(ctx, cases[c], lane_checks[c], sims[c], NAN).status ==
-          judge_checks(ctx, cases[c], scalar_checks[c], sims[c], NAN).status);
-    if (scalar_checks[c].audited) {  // the recorded coarse trajectory, as TrajectoryRecorder
-      ++audited;
-      const TrajectoryRecorder& r = *scalar_checks[c].coarse;
-      const auto t = lanes.recorded_times(c);
-      CHECK(same_bits(std::vector<double>(t.begin(), t.end()), r.t));
-      CHECK(same_bits(lanes.recorded_values(c), r.v));
+  for (const BatchedKernel* kernel : test::test_kernels()) {
+    INFO("kernel " << kernel->name);
+    std::vector<Case> cases;
+    for (std::int64_t id = 0; cases.size() < 11; ++id) {
+      const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+      if (!outside_hypothesis(ctx, c)) cases.push_back(c);
     }
+    std::vector<CaseChecks> lane_checks, scalar_checks;
+    for (const Case& c : cases) {
+      lane_checks.push_back(make_case_checks(ctx, c));
+      scalar_checks.push_back(make_case_checks(ctx, c));
+    }
+    BatchedCaseChecks lanes(lane_checks, kernel->lanes, 1000);
+    Both both(lanes, std::span<CaseChecks>(scalar_checks));
+    const auto sims = simulate_batched_view(ctx.loop, std::span<const Case>(cases), both, kernel);
+    lanes.finish();
+    std::int64_t samples = 0;
+    int audited = 0;
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      INFO("case " << c);
+      require_same(lane_checks[c], scalar_checks[c], 2);
+      samples += scalar_checks[c].env.record().samples;
+      CHECK(judge_checks(ctx, cases[c], lane_checks[c], sims[c], NAN).status ==
+            judge_checks(ctx, cases[c], scalar_checks[c], sims[c], NAN).status);
+      if (scalar_checks[c].audited) {  // the recorded coarse trajectory, as AuditRecorder
+        ++audited;
+        const AuditRecorder& r = *scalar_checks[c].coarse;
+        const auto t = lanes.recorded_times(c);
+        CHECK(same_bits(std::vector<double>(t.begin(), t.end()), r.t));
+        CHECK(same_bits(lanes.recorded_values(c), r.v));
+      }
+    }
+    CHECK(audited > 0);
+    // The quick path did the work: far fewer exact lane-steps than steps checked, but some.
+    CHECK(lanes.exact_steps() > 0);
+    CHECK(lanes.exact_steps() < samples / 20);  // about 1.3% here
   }
-  CHECK(audited > 0);
-  // The quick path did the work: far fewer exact lane-steps than steps checked, but some.
-  CHECK(lanes.exact_steps() > 0);
-  CHECK(lanes.exact_steps() < samples / 20);  // about 1.3% here
 }
 
 TEST_CASE("batched checks: NaN, inf, dying lanes and steps before D_M, bit for bit",
@@ -117,61 +146,64 @@ TEST_CASE("batched checks: NaN, inf, dying lanes and steps before D_M, bit for b
   // dies mid-run (its values garbage afterwards), jumps of the time step, and a partial batch.
   const auto spec = ex3_2_lanes();
   const auto ctx = prepare_campaign(spec);
-  constexpr int W = batch::kLanes, n = 2;
-  std::vector<Case> cases;
-  for (std::int64_t id = 0; cases.size() < 13; ++id) {
-    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
-    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
-  }
-  std::vector<CaseChecks> lane_checks, scalar_checks;
-  for (const Case& c : cases) {
-    lane_checks.push_back(make_case_checks(ctx, c));
-    scalar_checks.push_back(make_case_checks(ctx, c));
-  }
-  BatchedCaseChecks lanes(lane_checks);
-  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double horizon = ctx.loop.horizon, dt = ctx.loop.dt;
-  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
-  for (double& v : y) v = NAN;
-  for (std::int64_t first = 0; first < static_cast<std::int64_t>(cases.size()); first += W) {
-    const int count = std::min<int>(W, static_cast<int>(cases.size() - first));
-    std::uint32_t live = (1u << count) - 1u;
-    double t = 0.0;
-    // Events at given times (the tail starts near 430 s; D_M near 2 s).
-    const auto crossed = [&](double at, double last) { return t >= at && t - last < at; };
-    double step = 0.5;
-    for (int k = 0; t <= horizon; ++k) {
-      if (crossed(300.0, step)) live &= ~(1u << 3);  // lane 3 diverged: garbage afterwards
-      if (crossed(900.0, step)) live &= ~(1u << 0);
-      const double scale = 0.6 * std::exp(-t / 300.0) + 0.02;  // a decaying error, then ripple
-      for (int j = 0; j < n * W; ++j) {
-        err[j] = scale * u(rng);
-        th[j] = err[j];
-      }
-      for (int j = 0; j < n * W; ++j)
-        verr[j] = (j % W == 3 && !((live >> 3) & 1u)) ? NAN : scale * u(rng);
-      if (crossed(200.0, step)) verr[0 * W + 4] = NAN;  // before the tail: envelope, decay
-      if (crossed(600.0, step)) verr[1 * W + 5] = NAN;  // in the tail
-      if (crossed(700.0, step)) verr[0 * W + 6] = INFINITY;
-      if (crossed(800.0, step)) err[1 * W + 2] = NAN;  // a NaN θ̃ only
-      both(BatchedStepView{t, n, live, first, th, err, verr, y});
-      step = (k % 997 == 0) ? 7.3 * dt : (k < 20 ? 0.5 : 20 * dt);  // uneven: reanchors
-      t += step;
+  constexpr int W = Both::kL, n = 2;
+  for (const BatchedKernel* kernel : test::test_kernels()) {
+    INFO("kernel " << kernel->name);
+    std::vector<Case> cases;
+    for (std::int64_t id = 0; cases.size() < 13; ++id) {
+      const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+      if (!outside_hypothesis(ctx, c)) cases.push_back(c);
     }
+    std::vector<CaseChecks> lane_checks, scalar_checks;
+    for (const Case& c : cases) {
+      lane_checks.push_back(make_case_checks(ctx, c));
+      scalar_checks.push_back(make_case_checks(ctx, c));
+    }
+    BatchedCaseChecks lanes(lane_checks, kernel->lanes);
+    Both both(lanes, std::span<CaseChecks>(scalar_checks));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double horizon = ctx.loop.horizon, dt = ctx.loop.dt;
+    alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+    for (double& v : y) v = NAN;
+    for (std::int64_t first = 0; first < static_cast<std::int64_t>(cases.size()); first += W) {
+      const int count = std::min<int>(W, static_cast<int>(cases.size() - first));
+      std::uint32_t live = (1u << count) - 1u;
+      double t = 0.0;
+      // Events at given times (the tail starts near 430 s; D_M near 2 s).
+      const auto crossed = [&](double at, double last) { return t >= at && t - last < at; };
+      double step = 0.5;
+      for (int k = 0; t <= horizon; ++k) {
+        if (crossed(300.0, step)) live &= ~(1u << 3);  // lane 3 diverged: garbage afterwards
+        if (crossed(900.0, step)) live &= ~(1u << 0);
+        const double scale = 0.6 * std::exp(-t / 300.0) + 0.02;  // a decaying error, then ripple
+        for (int j = 0; j < n * W; ++j) {
+          err[j] = scale * u(rng);
+          th[j] = err[j];
+        }
+        for (int j = 0; j < n * W; ++j)
+          verr[j] = (j % W == 3 && !((live >> 3) & 1u)) ? NAN : scale * u(rng);
+        if (crossed(200.0, step)) verr[0 * W + 4] = NAN;  // before the tail: envelope, decay
+        if (crossed(600.0, step)) verr[1 * W + 5] = NAN;  // in the tail
+        if (crossed(700.0, step)) verr[0 * W + 6] = INFINITY;
+        if (crossed(800.0, step)) err[1 * W + 2] = NAN;  // a NaN θ̃ only
+        both.step8(t, n, live, first, th, err, verr, y, kernel->lanes, cases.size());
+        step = (k % 997 == 0) ? 7.3 * dt : (k < 20 ? 0.5 : 20 * dt);  // uneven: reanchors
+        t += step;
+      }
+    }
+    lanes.finish();
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      INFO("case " << c);
+      require_same(lane_checks[c], scalar_checks[c], n);
+    }
+    // The odd values were seen where they were put.
+    CHECK(scalar_checks[4].env.record().saw_nonfinite);
+    CHECK(std::isinf(scalar_checks[5].tail.max(1)));
+    CHECK(std::isinf(scalar_checks[6].tail.max(0)));
+    CHECK(std::isinf(scalar_checks[2].tail.theta_max(1)));
+    CHECK(scalar_checks[0].tail.samples(0) < scalar_checks[1].tail.samples(0));  // died at 900 s
   }
-  lanes.finish();
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    INFO("case " << c);
-    require_same(lane_checks[c], scalar_checks[c], n);
-  }
-  // The odd values were seen where they were put.
-  CHECK(scalar_checks[4].env.record().saw_nonfinite);
-  CHECK(std::isinf(scalar_checks[5].tail.max(1)));
-  CHECK(std::isinf(scalar_checks[6].tail.max(0)));
-  CHECK(std::isinf(scalar_checks[2].tail.theta_max(1)));
-  CHECK(scalar_checks[0].tail.samples(0) < scalar_checks[1].tail.samples(0));  // died at 900 s
 }
 
 TEST_CASE("batched checks: a bound 0.1% too small is caught through the quick path",
@@ -210,60 +242,63 @@ TEST_CASE("batched checks: a late margin and a late 0.1% crossing are found amid
   const auto spec = ex3_2_lanes();
   const auto ctx = prepare_campaign(spec);
   const Guarantee& g = ctx.guarantee;
-  constexpr int W = batch::kLanes, n = 2;
-  std::vector<Case> cases;
-  for (std::int64_t id = 0; cases.size() < W; ++id) {
-    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
-    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  constexpr int W = Both::kL, n = 2;
+  for (const BatchedKernel* kernel : test::test_kernels()) {
+    INFO("kernel " << kernel->name);
+    std::vector<Case> cases;
+    for (std::int64_t id = 0; cases.size() < W; ++id) {
+      const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+      if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+    }
+    std::vector<CaseChecks> lane_checks, scalar_checks;
+    std::vector<CaseEnvelope> bound;
+    for (const Case& c : cases) {
+      lane_checks.push_back(make_case_checks(ctx, c));
+      scalar_checks.push_back(make_case_checks(ctx, c));
+      bound.emplace_back(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), 0.0);  // exp() always
+    }
+    BatchedCaseChecks lanes(lane_checks, kernel->lanes);
+    Both both(lanes, std::span<CaseChecks>(scalar_checks));
+    const double dt = ctx.loop.dt, t_early = g.D_M + 0.5 * g.epsilon;
+    const double t_margin = 1000.0, t_cross = 1100.0;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+    double b_early = 0, b_margin = 0, b_cross = 0;
+    for (double& v : y) v = NAN;
+    for (std::int64_t k = 0;; ++k) {
+      const double t = g.D_M + static_cast<double>(k) * dt;
+      if (t > ctx.loop.horizon) break;
+      for (int l = 0; l < W; ++l)
+        for (int i = 0; i < n; ++i) {
+          // θ̃ = ϑ̃ (U = I here): far inside both the ϑ box and the θ box (B_i >= Ω_i ~ 0.4).
+          verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
+        }
+      const auto put = [&](int l, double fraction, double& b) {
+        b = bound[l](0, t);
+        verr[l] = err[l] = fraction * b;
+      };
+      if (std::abs(t - t_early) < 0.5 * dt) put(2, 0.95, b_early);
+      if (std::abs(t - t_margin) < 0.5 * dt) put(2, 0.945, b_margin);
+      if (std::abs(t - t_cross) < 0.5 * dt) put(5, 1.001, b_cross);
+      both.step8(t, n, (1u << W) - 1u, 0, th, err, verr, y, kernel->lanes, cases.size());
+    }
+    lanes.finish();
+    REQUIRE(g.U.isIdentity());
+    REQUIRE(0.055 * b_margin < 0.05 * b_early);  // the late margin is the least one
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      INFO("case " << c);
+      require_same(lane_checks[c], scalar_checks[c], n);
+    }
+    const EnvelopeRecord &r2 = lane_checks[2].env.record(), &r5 = lane_checks[5].env.record();
+    CHECK(r2.worst_ratio == Approx(0.95).epsilon(1e-9));
+    CHECK(r2.min_margin == Approx(0.055 * b_margin).epsilon(1e-6));
+    CHECK(r5.worst_ratio == Approx(1.001).epsilon(1e-9));
+    CHECK(std::abs(r5.worst_time - t_cross) < dt);
+    CHECK(judge_checks(ctx, cases[5], lane_checks[5], SimResult{}, NAN).status ==
+          CaseStatus::Violation);
+    CHECK(lanes.exact_steps() > 0);
   }
-  std::vector<CaseChecks> lane_checks, scalar_checks;
-  std::vector<CaseEnvelope> bound;
-  for (const Case& c : cases) {
-    lane_checks.push_back(make_case_checks(ctx, c));
-    scalar_checks.push_back(make_case_checks(ctx, c));
-    bound.emplace_back(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), 0.0);  // exp() always
-  }
-  BatchedCaseChecks lanes(lane_checks);
-  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
-  const double dt = ctx.loop.dt, t_early = g.D_M + 0.5 * g.epsilon;
-  const double t_margin = 1000.0, t_cross = 1100.0;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
-  double b_early = 0, b_margin = 0, b_cross = 0;
-  for (double& v : y) v = NAN;
-  for (std::int64_t k = 0;; ++k) {
-    const double t = g.D_M + static_cast<double>(k) * dt;
-    if (t > ctx.loop.horizon) break;
-    for (int l = 0; l < W; ++l)
-      for (int i = 0; i < n; ++i) {
-        // θ̃ = ϑ̃ (U = I here): far inside both the ϑ box and the θ box (B_i >= Ω_i ~ 0.4).
-        verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
-      }
-    const auto put = [&](int l, double fraction, double& b) {
-      b = bound[l](0, t);
-      verr[l] = err[l] = fraction * b;
-    };
-    if (std::abs(t - t_early) < 0.5 * dt) put(2, 0.95, b_early);
-    if (std::abs(t - t_margin) < 0.5 * dt) put(2, 0.945, b_margin);
-    if (std::abs(t - t_cross) < 0.5 * dt) put(5, 1.001, b_cross);
-    both(BatchedStepView{t, n, (1u << W) - 1u, 0, th, err, verr, y});
-  }
-  lanes.finish();
-  REQUIRE(g.U.isIdentity());
-  REQUIRE(0.055 * b_margin < 0.05 * b_early);  // the late margin is the least one
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    INFO("case " << c);
-    require_same(lane_checks[c], scalar_checks[c], n);
-  }
-  const EnvelopeRecord &r2 = lane_checks[2].env.record(), &r5 = lane_checks[5].env.record();
-  CHECK(r2.worst_ratio == Approx(0.95).epsilon(1e-9));
-  CHECK(r2.min_margin == Approx(0.055 * b_margin).epsilon(1e-6));
-  CHECK(r5.worst_ratio == Approx(1.001).epsilon(1e-9));
-  CHECK(std::abs(r5.worst_time - t_cross) < dt);
-  CHECK(judge_checks(ctx, cases[5], lane_checks[5], SimResult{}, NAN).status ==
-        CaseStatus::Violation);
-  CHECK(lanes.exact_steps() > 0);
 }
 
 TEST_CASE("batched audit: the dt/2 reruns in lanes give bits independent of the mates",
@@ -309,56 +344,60 @@ TEST_CASE("batched checks: a new least margin at a small ratio near the floor ta
   const auto ctx = prepare_campaign(spec);
   const Guarantee& g = ctx.guarantee;
   REQUIRE(g.U.isIdentity());  // θ̃ = ϑ̃ below
-  constexpr int W = batch::kLanes, n = 2, lane = 3;
-  const double dt = ctx.loop.dt;
-  const auto last = static_cast<std::int64_t>(std::floor((ctx.loop.horizon - g.D_M) / dt));
-  const double t_last = g.D_M + static_cast<double>(last) * dt;
-  std::vector<Case> cases;
-  for (std::int64_t id = 0; cases.size() < W; ++id) {
-    const Case c = draw_case(spec, id, g.epsilon);
-    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
-  }
-  std::vector<CaseChecks> lane_checks, scalar_checks;
-  std::vector<CaseEnvelope> bound;
-  for (const Case& c : cases) {
-    const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
-    bound.emplace_back(g, initial, 0.0);  // exp() always
-    std::vector<double> floor(n);
-    for (int i = 0; i < n; ++i) floor[i] = (1 - 1e-9) * bound.back()(i, t_last);
-    for (auto* into : {&lane_checks, &scalar_checks})
-      into->push_back(CaseChecks{
-          EnvelopeCheck<CaseEnvelope>(n, CaseEnvelope(g, initial, dt), g.U, g.D_M, 1.0, floor),
-          TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
-          std::nullopt});
-  }
-  BatchedCaseChecks lanes(lane_checks);
-  Both both{lanes, {std::span<CaseChecks>(scalar_checks)}};
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
-  for (double& v : y) v = NAN;
-  const double t_early = g.D_M + 0.5 * g.epsilon;
-  double margin_before = NAN, late_value = NAN;
-  for (std::int64_t k = 0; k <= last; ++k) {
-    const double t = g.D_M + static_cast<double>(k) * dt;
-    for (int l = 0; l < W; ++l)
-      for (int i = 0; i < n; ++i) verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
-    if (std::abs(t - t_early) < 0.5 * dt) verr[lane] = err[lane] = 0.5 * bound[lane](0, t);
-    if (k == last) {  // half the worst ratio's limit, but a margin below the least one
-      margin_before = scalar_checks[lane].env.record().min_margin;
-      late_value = 0.99 * 0.5 * lane_checks[lane].env.floor()[0];
-      verr[lane] = err[lane] = late_value;
-      verr[W + lane] = err[W + lane] = 0.0;
+  constexpr int W = Both::kL, n = 2, lane = 3;
+  for (const BatchedKernel* kernel : test::test_kernels()) {
+    INFO("kernel " << kernel->name);
+    const double dt = ctx.loop.dt;
+    const auto last = static_cast<std::int64_t>(std::floor((ctx.loop.horizon - g.D_M) / dt));
+    const double t_last = g.D_M + static_cast<double>(last) * dt;
+    std::vector<Case> cases;
+    for (std::int64_t id = 0; cases.size() < W; ++id) {
+      const Case c = draw_case(spec, id, g.epsilon);
+      if (!outside_hypothesis(ctx, c)) cases.push_back(c);
     }
-    both(BatchedStepView{t, n, (1u << W) - 1u, 0, th, err, verr, y});
+    std::vector<CaseChecks> lane_checks, scalar_checks;
+    std::vector<CaseEnvelope> bound;
+    for (const Case& c : cases) {
+      const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
+      bound.emplace_back(g, initial, 0.0);  // exp() always
+      std::vector<double> floor(n);
+      for (int i = 0; i < n; ++i) floor[i] = (1 - 1e-9) * bound.back()(i, t_last);
+      for (auto* into : {&lane_checks, &scalar_checks})
+        into->push_back(CaseChecks{
+            EnvelopeCheck<CaseEnvelope>(n, CaseEnvelope(g, initial, dt), g.U, g.D_M, 1.0, floor),
+            TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
+            std::nullopt});
+    }
+    BatchedCaseChecks lanes(lane_checks, kernel->lanes);
+    Both both(lanes, std::span<CaseChecks>(scalar_checks));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    alignas(64) double th[n * W], err[n * W], verr[n * W], y[W];
+    for (double& v : y) v = NAN;
+    const double t_early = g.D_M + 0.5 * g.epsilon;
+    double margin_before = NAN, late_value = NAN;
+    for (std::int64_t k = 0; k <= last; ++k) {
+      const double t = g.D_M + static_cast<double>(k) * dt;
+      for (int l = 0; l < W; ++l)
+        for (int i = 0; i < n; ++i)
+          verr[i * W + l] = err[i * W + l] = th[i * W + l] = 0.02 * u(rng);
+      if (std::abs(t - t_early) < 0.5 * dt) verr[lane] = err[lane] = 0.5 * bound[lane](0, t);
+      if (k == last) {  // half the worst ratio's limit, but a margin below the least one
+        margin_before = scalar_checks[lane].env.record().min_margin;
+        late_value = 0.99 * 0.5 * lane_checks[lane].env.floor()[0];
+        verr[lane] = err[lane] = late_value;
+        verr[W + lane] = err[W + lane] = 0.0;
+      }
+      both.step8(t, n, (1u << W) - 1u, 0, th, err, verr, y, kernel->lanes, cases.size());
+    }
+    lanes.finish();
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      INFO("case " << c);
+      require_same(lane_checks[c], scalar_checks[c], n);
+    }
+    const EnvelopeRecord& r = lane_checks[lane].env.record();
+    REQUIRE(r.worst_ratio == Approx(0.5).epsilon(1e-12));  // the early step's
+    CHECK(bound[lane](0, t_last) - late_value < margin_before);
+    CHECK(r.min_margin == Approx(bound[lane](0, t_last) - late_value).epsilon(1e-9));
   }
-  lanes.finish();
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    INFO("case " << c);
-    require_same(lane_checks[c], scalar_checks[c], n);
-  }
-  const EnvelopeRecord& r = lane_checks[lane].env.record();
-  REQUIRE(r.worst_ratio == Approx(0.5).epsilon(1e-12));  // the early step's
-  CHECK(bound[lane](0, t_last) - late_value < margin_before);
-  CHECK(r.min_margin == Approx(bound[lane](0, t_last) - late_value).epsilon(1e-9));
 }

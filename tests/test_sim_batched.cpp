@@ -8,11 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim_test_cases.h"
-#include "esv_source_dir.h"
+#include "test_kernels.h"
 
 namespace {
 
@@ -96,7 +97,8 @@ Mismatch compare(const Recorder& a, const Recorder& b, int n, double amplitude) 
 // Runs the cases through simulate() one by one and through simulate_batched(); returns the
 // worst lane's mismatch and checks the results match.
 double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases,
-                  esv::BatchIsa isa) {
+                  const esv::BatchedKernel* isa) {
+  INFO("kernel " << isa->name);
   std::vector<Recorder> scalar(cases.size()), batched(cases.size());
   std::vector<esv::SimResult> ref;
   for (std::size_t c = 0; c < cases.size(); ++c)
@@ -119,11 +121,7 @@ double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases
   return worst;
 }
 
-std::vector<esv::BatchIsa> isas() {
-  std::vector<esv::BatchIsa> v{esv::BatchIsa::Portable};
-  if (esv::cpu_has_avx512()) v.push_back(esv::BatchIsa::Avx512);
-  return v;
-}
+std::vector<const esv::BatchedKernel*> isas() { return esv::test::test_kernels(); }
 
 }  // namespace
 
@@ -226,28 +224,32 @@ TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend
   const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
   const auto all = jump_cases(spec, 8);
   REQUIRE(esv::batched_kernel_class(loop, all[3]) == esv::batched_kernel_class(loop, all[4]));
-  auto run = [&](const std::vector<esv::Case>& cases) {
-    std::vector<Recorder> rec(cases.size());
-    esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec));
-    return rec;
-  };
-  const auto full = run(all);
-  const auto alone = run({all[3]});
-  const auto pair = run({all[6], all[3]});
-  // A mate with several jumps per step (its cuts take the per-lane pieces of split_lanes).
-  // Checked by mutation: with the cut path chosen per batch (all[3]'s 67 one-cut channel-steps go
-  // through the per-lane pieces) and the lane-wide path scaled by 1 + 1e-13, this fails (3696
-  // values differ). At 1 + 1e-14, and at rounding level, every bit of θ̂ stays the same, since a
-  // step's integral is ~1e-5 of θ̂. So the check catches path differences of 1e-13 and more.
-  esv::Case fast = all[2];
-  fast.delay.kind = esv::DelayProfileKind::Square;
-  fast.delay.nu = 3.14159265358979323846 / (loop.dt / 2.6);
-  REQUIRE(esv::batched_kernel_class(loop, fast) == esv::batched_kernel_class(loop, all[3]));
-  const auto beside_fast = run({fast, all[3]});
-  for (const auto* other : {&alone[0], &pair[1], &beside_fast[1]}) {
-    CHECK(other->t == full[3].t);
-    CHECK(other->theta_hat == full[3].theta_hat);
-    CHECK(other->y == full[3].y);
+  for (const esv::BatchedKernel* kernel : isas()) {
+    INFO("kernel " << kernel->name);
+    auto run = [&](const std::vector<esv::Case>& cases) {
+      std::vector<Recorder> rec(cases.size());
+      esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec),
+                            kernel);
+      return rec;
+    };
+    const auto full = run(all);
+    const auto alone = run({all[3]});
+    const auto pair = run({all[6], all[3]});
+    // A mate with several jumps per step (its cuts take the per-lane pieces of split_lanes).
+    // Checked by mutation: with the cut path chosen per batch (all[3]'s 67 one-cut channel-steps go
+    // through the per-lane pieces) and the lane-wide path scaled by 1 + 1e-13, this fails (3696
+    // values differ). At 1 + 1e-14, and at rounding level, every bit of θ̂ stays the same, since a
+    // step's integral is ~1e-5 of θ̂. So the check catches path differences of 1e-13 and more.
+    esv::Case fast = all[2];
+    fast.delay.kind = esv::DelayProfileKind::Square;
+    fast.delay.nu = 3.14159265358979323846 / (loop.dt / 2.6);
+    REQUIRE(esv::batched_kernel_class(loop, fast) == esv::batched_kernel_class(loop, all[3]));
+    const auto beside_fast = run({fast, all[3]});
+    for (const auto* other : {&alone[0], &pair[1], &beside_fast[1]}) {
+      CHECK(other->t == full[3].t);
+      CHECK(other->theta_hat == full[3].theta_hat);
+      CHECK(other->y == full[3].y);
+    }
   }
 }
 

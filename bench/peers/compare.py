@@ -191,7 +191,9 @@ def read_esv_runs(path, ref, t_from):
         kt = meta.get("kernel_timing")
         if kt is None:
             fail(f"{d}/trajectory.json: no kernel_timing (run esv simulate with --time-kernel)")
-        if meta.get("kernel") != "batched":
+        # "kernel": the implementation that wrote the trajectory (avx512, avx2, sse2, ...; older
+        # runs wrote "batched"), or "scalar".
+        if meta.get("kernel") in (None, "scalar"):
             fail(f"{d}: the trajectory is not the batched kernel's (--kernel batched)")
         r = {"dir": d, "steps_per_period": meta["steps_per_period"], "dt": meta["dt"],
              "horizon": float(meta["horizon"]), "steps": kt["batched"]["timing"]["steps"],

@@ -21,7 +21,6 @@
 #include "dist/work_blocks.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
-#include "sim/batched_lanes.h"
 
 namespace esv::cli {
 
@@ -226,7 +225,7 @@ int run_distributed(const RunCommandOptions& opt) {
       // The runner's chunk: 2 batches of lanes (run_setup.cpp), so blocks fill batches as a
       // single-process run does.
       const std::int64_t size =
-          work_block_size(case_count(missing), mpi.size(), part.threads, 2 * batch::kLanes);
+          work_block_size(case_count(missing), mpi.size(), part.threads, kRunChunk);
       blocks = work_blocks(missing, size);
     });
 

@@ -56,11 +56,11 @@ void add_run_command(CLI::App& app, int& exit_status) {
                   "always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
   cmd->add_option("--kernel", opt->kernel,
-                  "simulation kernel: auto (batched on AVX-512 CPUs, else scalar), scalar (one "
-                  "case at a time) or batched (8 cases in SIMD lanes; agrees with scalar to "
-                  "1e-12 relative, not bitwise; either is bitwise reproducible for any thread "
-                  "count and split)")
-      ->check(CLI::IsMember({"auto", "scalar", "batched"}));
+                  "simulation kernel: auto (ESV_KERNEL if set, else the fastest for this CPU), "
+                  "scalar (one case at a time), batched (the widest SIMD lanes this CPU runs) or "
+                  "one implementation: avx512 (8 lanes), avx2 (4), sse2 (2); `esv kernels` lists "
+                  "them. Lanes agree with scalar to 1e-12 relative, not bitwise; each is bitwise "
+                  "reproducible for any thread count and split");
   cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
 #ifdef ESV_WITH_MPI

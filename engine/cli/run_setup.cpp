@@ -1,7 +1,5 @@
 #include "cli/run_setup.h"
 
-#include "sim/batched_simulate.h"
-
 #include <fmt/core.h>
 
 #include <charconv>
@@ -12,7 +10,7 @@
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "mc/batch_evaluate.h"
-#include "sim/batched_lanes.h"
+#include "sim/batched_kernel.h"
 
 namespace esv::cli {
 
@@ -73,19 +71,22 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
                : opt.progress == "never" ? ProgressMode::Never
                                          : ProgressMode::Auto;
   p.range = parse_range(opt.cases, p.spec.sampling.cases);
-  if (opt.kernel != "auto" && opt.kernel != "scalar" && opt.kernel != "batched")
-    throw InputError(opt.file, "--kernel", "must be auto, scalar or batched, not " + opt.kernel);
-  p.batched = opt.kernel == "batched" || (opt.kernel == "auto" && cpu_has_avx512());
+  try {
+    p.kernel = choose_kernel(opt.kernel);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(opt.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
+  }
+  o.kernel = p.kernel.name();
   return p;
 }
 
 RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& options) {
   const CampaignContext& ctx = p.ctx;
-  if (p.batched)
+  if (const BatchedKernel* k = p.kernel.batched)
     return run_campaign_batched(
         p.spec, range,
-        [&ctx](std::span<const Case> cases) { return evaluate_batch(ctx, cases); }, options,
-        2 * batch::kLanes,  // 16 ids, of one kernel class each: whole SIMD batches
+        [&ctx, k](std::span<const Case> cases) { return evaluate_batch(ctx, cases, k); }, options,
+        kRunChunk,  // 16 ids, of one kernel class each: whole SIMD batches of any width
         [&ctx](const Case& c) { return batch_group(ctx, c); });
   return run_campaign(
       p.spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, options);
@@ -117,6 +118,8 @@ int report_run(const std::string& name, CaseRange range, const nlohmann::json& s
       name, range.end - range.begin, evaluated, resumed, wall_seconds, count(summary, "pass"),
       count(summary, "violation"), count(summary, "diverged"), count(summary, "inconclusive"),
       count(summary, "outside-assumptions"));
+  if (summary.contains("run") && summary["run"].contains("kernel"))
+    fmt::print("kernel: {}\n", summary["run"]["kernel"].get<std::string>());
   fmt::print("results: {}/summary.json, {}/cases.csv\n", out_dir, out_dir);
   if (interrupted) {
     fmt::print("interrupted: run again with --resume to complete the range\n");

@@ -9,6 +9,7 @@
 #include "core/campaign_spec.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
+#include "sim/batched_kernel.h"
 
 namespace esv::cli {
 
@@ -20,20 +21,25 @@ struct RunCommandOptions {
   bool force = false;
   bool resume = false;
   std::string progress = "auto";
-  // "auto": batched when the CPU has AVX-512 (the lanes' fast path), else scalar;
-  // "scalar": evaluate_case per id; "batched": evaluate_batch (portable lanes without AVX-512).
+  // choose_kernel (sim/batched_kernel.h): "auto" (ESV_KERNEL when set, else the fastest path for
+  // the CPU), "scalar" (evaluate_case per id), "batched" (evaluate_batch on the widest lanes the
+  // CPU runs) or an implementation's name (avx512, avx2, sse2).
   std::string kernel = "auto";
 };
+
+// The runner's chunk of ids for the batched kernels: two batches of the widest (8 lanes), so
+// whole batches of every width (2, 4, 8).
+inline constexpr int kRunChunk = 2 * batch::kMaxLanes;
 
 struct PreparedRun {
   CampaignSpec spec;
   CampaignContext ctx;
   RunOptions options;
   CaseRange range;
-  bool batched = false;  // --kernel batched
+  KernelChoice kernel;  // --kernel (batched: null for the scalar loops)
 };
 
-// run_campaign over `range` with the kernel p.batched picks (chunks of 8 ids through
+// run_campaign over `range` with the kernel p.kernel picks (chunks of 16 ids through
 // evaluate_batch, or one id at a time through evaluate_case); `options` may differ from
 // p.options (an MPI rank's part folder).
 RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& options);

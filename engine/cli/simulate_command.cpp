@@ -18,13 +18,14 @@
 #include "cli/commands.h"
 #include "cli/simulate_timing.h"
 #include "core/input_error.h"
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
+#include "sim/batched_kernel.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/trajectory_recorder.h"
-#include "esv_source_dir.h"
 
 namespace esv::cli {
 
@@ -131,8 +132,13 @@ int run_simulate(const SimulateOptions& opts) {
     spec.simulation.steps_per_period = static_cast<int>(*o.steps_per_period);
     spec.simulation.dt.reset();  // the step follows from steps_per_period, not the file's dt
   }
-  if (o.kernel != "scalar" && o.kernel != "batched")
-    throw InputError("<command line>", "--kernel", "must be scalar or batched, got " + o.kernel);
+  KernelChoice kernel;
+  try {
+    kernel = choose_kernel(o.kernel);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
+  }
+
   if (o.time_kernel && (*o.time_kernel < 1 || *o.time_kernel > 4096))
     throw InputError("<command line>", "--time-kernel", "must be in [1, 4096] copies");
   if (o.time_repeats < 1 || o.time_repeats > 1000)
@@ -146,6 +152,9 @@ int run_simulate(const SimulateOptions& opts) {
                                  "pass --epsilon",
                                  g.reason));
   const LoopSpec loop = make_loop_spec(spec, epsilon);
+  // n above the lanes' limit: simulate_batched runs the scalar loop.
+  const std::string kernel_name =
+      kernel.batched && loop.n > kMaxBatchedDimension ? "scalar" : kernel.name();
   const Case nominal = cx ? cx->drawn : nominal_case(spec);
   validate(loop, nominal);
   if (o.grid) {
@@ -195,12 +204,12 @@ int run_simulate(const SimulateOptions& opts) {
     TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
     TrajectorySink sink{&recorder, g.feasible ? &env : nullptr,
                         o.grid ? estimator_start(loop) : -std::numeric_limits<double>::infinity()};
-    if (o.kernel == "batched") {
+    if (kernel.batched) {
       // The lanes kernel (one case in a batch of one), so that the trajectory compared with a
       // reference is the one the timed kernel computes.
       std::vector<TrajectorySink> sinks{sink};
       result = simulate_batched(loop, std::span<const Case>(&nominal, 1),
-                                std::span<TrajectorySink>(sinks))
+                                std::span<TrajectorySink>(sinks), kernel.batched)
                    .front();
     } else {
       result = simulate(loop, nominal, sink);
@@ -213,7 +222,7 @@ int run_simulate(const SimulateOptions& opts) {
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
   fmt::print("trajectory: {} ({} rows, stride {}, {} kernel)\n", csv.string(), rows,
-             spec.simulation.stride, o.kernel);
+             spec.simulation.stride, kernel_name);
 
   if (g.feasible) {
     fmt::print(
@@ -244,13 +253,13 @@ int run_simulate(const SimulateOptions& opts) {
   j["time"] = result.time;
   j["steps"] = result.steps;
   j["state_bytes"] = result.state_bytes;
-  j["kernel"] = o.kernel;
+  j["kernel"] = kernel_name;
   j["steps_per_period"] = spec.simulation.steps_per_period;
   j["stride"] = spec.simulation.stride;
   if (o.grid) j["grid"] = *o.grid;
   if (o.time_kernel) {
-    const nlohmann::json kt =
-        time_kernels(loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats});
+    const nlohmann::json kt = time_kernels(
+        loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats, kernel.batched});
     const auto& b = kt["batched"]["timing"];
     const auto& s = kt["scalar"]["timing"];
     fmt::print(
@@ -346,8 +355,8 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--grid", o->grid,
                   "write rows at D_M + m*G only (G a whole number of steps; overrides --stride)");
   cmd->add_option("--kernel", o->kernel,
-                  "which path simulates the written trajectory: scalar (default) or batched "
-                  "(the SIMD-lane kernel)");
+                  "which path simulates the written trajectory: scalar (default), auto, batched "
+                  "(the widest SIMD lanes this CPU runs) or avx512, avx2, sse2 (`esv kernels`)");
   cmd->add_option("--time-kernel", o->time_kernel,
                   "also time the bare kernels on the nominal case: simulate_batched on K copies "
                   "and scalar simulate; per-case times into trajectory.json (kernel_timing)");

@@ -73,8 +73,9 @@ nlohmann::json time_kernels(const LoopSpec& loop, const Case& c, const KernelTim
   if (o.copies < 1) throw std::invalid_argument("time_kernels: copies must be >= 1");
   if (o.repeats < 1) throw std::invalid_argument("time_kernels: repeats must be >= 1");
   const std::vector<Case> copies(static_cast<std::size_t>(o.copies), c);
+  const BatchedKernel& kernel = o.kernel ? *o.kernel : default_batched_kernel();
   const Timed batched = time_calls(o.repeats, [&](Timed& t) {
-    const std::vector<SimResult> r = simulate_batched(loop, std::span<const Case>(copies));
+    const std::vector<SimResult> r = simulate_batched(loop, std::span<const Case>(copies), &kernel);
     t.steps = r.front().steps;
     t.status = to_string(r.front().status);
   });
@@ -87,9 +88,9 @@ nlohmann::json time_kernels(const LoopSpec& loop, const Case& c, const KernelTim
   return {
       {"batched",
        {{"kernel", lanes ? "simulate_batched (SIMD lanes)" : "simulate_batched (scalar fallback)"},
-        {"isa",
-         lanes ? (resolve(BatchIsa::Auto) == BatchIsa::Avx512 ? "avx512" : "portable") : "scalar"},
-        {"lanes", batch::kLanes},
+        {"isa", lanes ? kernel.name : "scalar"},
+        {"instruction_set", lanes ? kernel.isa : "any"},
+        {"lanes", lanes ? kernel.lanes : 1},
         {"timing", figures(batched, o.copies)}}},
       {"scalar", {{"kernel", "simulate (scalar)"}, {"timing", figures(scalar, 1)}}},
       {"repeats", o.repeats},

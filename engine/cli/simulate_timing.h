@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/case.h"
+#include "sim/batched_kernel.h"
 #include "sim/loop_spec.h"
 
 namespace esv::cli {
@@ -13,6 +14,7 @@ namespace esv::cli {
 struct KernelTimingOptions {
   int copies = 8;   // lane copies of the case in one simulate_batched() call (8 = one full batch)
   int repeats = 5;  // timed calls of each kernel; the median is reported
+  const BatchedKernel* kernel = nullptr;  // the lanes timed (null: default_batched_kernel())
 };
 
 // Runs simulate_batched(loop, `copies` copies of c) and the scalar simulate(loop, c), both bare

@@ -19,8 +19,8 @@ namespace esv {
 
 // B_i(t) of one case: the guarantee's three-window envelope from |ϑ̃_i(D_M)| (eq65a), as
 // Guarantee::envelope() gives it, except that on the third window the factor
-// e^(-δ_i (t - t3_i) + growth_i D_iM) is advanced by the constant e^(-δ_i dt) when t moved on by one
-// step dt since the last call (the simulator's grid), and recomputed with exp() every kReanchor
+// e^(-δ_i (t - t3_i) + growth_i D_iM) is advanced by the constant e^(-δ_i dt) when t moved on by
+// one step dt since the last call (the simulator's grid), and recomputed with exp() every kReanchor
 // steps or after any other move. Why it may differ from exp() in the last bits: each product
 // adds <= 1/2 ulp and e^(-δ dt) carries <= 1 ulp, so after <= kReanchor steps the factor is within
 // ~2 kReanchor ulp (5e-13 relative at kReanchor = 1024), far below the checks' tolerances and
@@ -47,7 +47,8 @@ class CaseEnvelope {
  private:
   struct Third {
     bool stepwise = false;  // false: always Guarantee::envelope (infeasible, outside σ̄0)
-    double start = 0, d_m = 0, d_im = 0, eps = 0, delta = 0, growth = 0, xi = 0, omega = 0, step_factor = 1;
+    double start = 0, d_m = 0, d_im = 0, eps = 0, delta = 0, growth = 0, xi = 0, omega = 0,
+           step_factor = 1;
     double last_t = std::numeric_limits<double>::quiet_NaN(), factor = 0;
     int since = 0;
   };
@@ -57,8 +58,10 @@ class CaseEnvelope {
   mutable std::vector<Third> third_;
 };
 
-// Records ϑ̃ at every step of the coarse run, then compares the fine run at the shared times.
-struct TrajectoryRecorder {
+// The audit's record of the coarse run: ϑ̃ at every step (TrajectoryComparer then compares the
+// dt/2 run at the shared times). Not sim/trajectory_recorder.h's TrajectoryRecorder, which writes a
+// trajectory CSV.
+struct AuditRecorder {
   int n;
   std::vector<double> t, v;
   void operator()(const StepView& s) {
@@ -67,7 +70,7 @@ struct TrajectoryRecorder {
   }
 };
 struct TrajectoryComparer {
-  const TrajectoryRecorder& coarse;
+  const AuditRecorder& coarse;
   double tol;
   std::size_t k = 0;
   double max_diff = 0.0;
@@ -85,7 +88,7 @@ struct CaseChecks {
   TailMax tail;
   DecayFit decay;
   bool audited = false;
-  std::optional<TrajectoryRecorder> coarse;  // set when audited
+  std::optional<AuditRecorder> coarse;  // set when audited
 
   void operator()(const StepView& s) {
     const double* th = s.theta_hat.data();

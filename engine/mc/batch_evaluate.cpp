@@ -26,7 +26,8 @@ int batch_group(const CampaignContext& ctx, const Case& c) {
   return ctx.loop.n <= kMaxBatchedDimension ? kernel_class(ctx.loop, c) : 0;
 }
 
-std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases) {
+std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases,
+                                       const BatchedKernel* kernel) {
   std::vector<CaseResult> results(cases.size());
   std::vector<Case> inside;
   std::vector<std::size_t> where;  // inside[k] is cases[where[k]]
@@ -40,6 +41,7 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
     }
   }
   if (inside.empty()) return results;
+  const BatchedKernel& lanes_kernel = kernel ? *kernel : default_batched_kernel();
   // Cases the lanes cannot take (n above the lanes' limit) are evaluated alone, as
   // evaluate_case() does: the scalar kernel, checks and audit.
   const bool lanes = ctx.loop.n <= kMaxBatchedDimension;
@@ -71,9 +73,10 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
       g.cases.push_back(inside[k]);
       g.checks.push_back(make_case_checks(ctx, inside[k]));
     }
-    g.observer =
-        std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.checks), expected_steps);
-    g.sims = simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), *g.observer);
+    g.observer = std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.checks),
+                                                     lanes_kernel.lanes, expected_steps);
+    g.sims =
+        simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), *g.observer, &lanes_kernel);
     g.observer->finish();
     g.audit_error.assign(members.size(), NAN);
   }
@@ -99,9 +102,10 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
       coarse.push_back(
           {g.observer->recorded_times(a.member), &g.observer->recorded_values(a.member)});
     }
-    BatchedTrajectoryComparer cmp(ctx.loop.n, std::move(coarse), 1e-9 * ctx.loop.dt);
-    const std::vector<SimResult> fine =
-        simulate_batched_view(ctx.audit_loop, std::span<const Case>(fine_cases), cmp);
+    BatchedTrajectoryComparer cmp(ctx.loop.n, lanes_kernel.lanes, std::move(coarse),
+                                  1e-9 * ctx.loop.dt);
+    const std::vector<SimResult> fine = simulate_batched_view(
+        ctx.audit_loop, std::span<const Case>(fine_cases), cmp, &lanes_kernel);
     for (std::size_t j = 0; j < members.size(); ++j)
       groups[members[j].group].audit_error[members[j].member] =
           fine[j].status == SimStatus::Diverged ? INFINITY : cmp.max_diff(j);

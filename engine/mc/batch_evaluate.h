@@ -1,5 +1,5 @@
 // evaluate_batch(): evaluate_case() for many cases of one campaign, the coarse runs done
-// batch::kLanes at a time in SIMD lanes (sim/batched_simulate.h) with the lane-wide checks of
+// kernel->lanes at a time in SIMD lanes (sim/batched_simulate.h) with the lane-wide checks of
 // mc/batched_case_checks.h (bitwise the records the per-case CaseChecks would hold); cases are
 // batched only with cases that take the same kernel paths (batch_evaluate.cpp), so a batch of
 // ids may run as several partial SIMD batches. Outside-hypothesis cases are judged without
@@ -16,6 +16,7 @@
 #include "core/case.h"
 #include "mc/case_result.h"
 #include "mc/evaluate_case.h"
+#include "sim/batched_kernel.h"
 
 namespace esv {
 
@@ -23,7 +24,9 @@ namespace esv {
 // evaluate_batch cases of one group gets whole SIMD batches (run_campaign_batched's group).
 int batch_group(const CampaignContext& ctx, const Case& c);
 
-// results[k] belongs to cases[k]. Thread-safe (pure in ctx and cases).
-std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases);
+// results[k] belongs to cases[k]. Thread-safe (pure in ctx and cases). kernel: the batched
+// implementation (null: default_batched_kernel(), sim/batched_simulate.h).
+std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases,
+                                       const BatchedKernel* kernel = nullptr);
 
 }  // namespace esv

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sim/batched_simulate.h"
+#include "sim/batched_kernel.h"
 
 namespace esv {
 
@@ -30,8 +30,12 @@ bool same_times(const CaseChecks& a, const CaseChecks& b) {
 
 }  // namespace
 
-BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps)
-    : checks_(checks), avx512_(cpu_has_avx512()), values_(checks.size()) {
+BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
+                                     std::int64_t expected_steps)
+    : checks_(checks), lanes_(lanes), values_(checks.size()) {
+  if (!step_supported(lanes))
+    throw std::invalid_argument("BatchedCaseChecks: no checks for " + std::to_string(lanes) +
+                                " lanes on this CPU");
   if (checks.empty()) return;
   const CaseChecks& first = checks.front();
   n_ = first.tail.size();
@@ -48,12 +52,12 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
   for (int i = 0; i < n_; ++i)
     tail_start_[i] = first.tail.tail_start()[static_cast<std::size_t>(i)];
   const std::size_t count = checks.size();
-  batches_.reserve((count + W - 1) / W);
-  for (std::size_t at = 0; at < count; at += W) {
+  batches_.reserve((count + lanes_ - 1) / lanes_);
+  for (std::size_t at = 0; at < count; at += lanes_) {
     Batch& s = batches_.emplace_back(decay_start_, first.decay.window());
     s.first = at;
-    s.count = static_cast<int>(std::min<std::size_t>(W, count - at));
-    for (int l = 0; l < W; ++l) {
+    s.count = static_cast<int>(std::min<std::size_t>(lanes_, count - at));
+    for (int l = 0; l < lanes_; ++l) {
       if (l < s.count) {
         refresh(s, l);
       } else {  // no case: every comparison false, never live
@@ -73,31 +77,61 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t 
   }
 }
 
+// The step, once per width (see batched_case_checks.h): ESV_STEP_W lanes, built for the
+// instruction set of the kernel of that width.
+#if defined(__x86_64__)
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma")
 #include <immintrin.h>
 #define ESV_STEP BatchedChecksStepAvx512
+#define ESV_STEP_W 8
 #define ESV_STEP_AVX512
 #include "mc/batched_case_checks_step.inc"
 #undef ESV_STEP_AVX512
+#undef ESV_STEP_W
 #undef ESV_STEP
 #pragma GCC pop_options
-#define ESV_STEP BatchedChecksStepPortable
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+#define ESV_STEP BatchedChecksStepAvx2
+#define ESV_STEP_W 4
 #include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP_W
 #undef ESV_STEP
+#pragma GCC pop_options
+#endif
+#define ESV_STEP BatchedChecksStepBaseline
+#define ESV_STEP_W 2
+#include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP_W
+#undef ESV_STEP
+
+bool BatchedCaseChecks::step_supported(int lanes) {
+  for (const BatchedKernel* k : batched_kernels())
+    if (k->lanes == lanes) return k->supported();
+  return false;
+}
 
 void BatchedCaseChecks::flush() {
   if (buffered_ == 0) return;
-  if (avx512_)
-    BatchedChecksStepAvx512::run(*this);
-  else
-    BatchedChecksStepPortable::run(*this);
+  switch (lanes_) {
+#if defined(__x86_64__)
+    case 8:
+      BatchedChecksStepAvx512::run(*this);
+      break;
+    case 4:
+      BatchedChecksStepAvx2::run(*this);
+      break;
+#endif
+    default:
+      BatchedChecksStepBaseline::run(*this);  // 2 (step_supported)
+  }
   buffered_ = 0;
 }
 
-void BatchedCaseChecks::begin_batch(std::int64_t first_case, int n) {
+void BatchedCaseChecks::begin_batch(std::int64_t first_case, int n, int lanes) {
   flush();
-  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+  if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
       static_cast<std::size_t>(first_case) >= checks_.size())
     throw std::logic_error("BatchedCaseChecks: a view of no batch of these checks");
   buffer_first_ = first_case;
@@ -123,16 +157,16 @@ void BatchedCaseChecks::refresh(Batch& s, int l) {
 
 void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {
   s.live_bits = live;
-  for (int l = 0; l < W; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
+  for (int l = 0; l < lanes_; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
 }
 
 void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, double t, const double* slot) {
   double te[kMaxN], ve[kMaxN];
-  for (int l = 0; l < W; ++l) {
+  for (int l = 0; l < lanes_; ++l) {
     if (!((lanes >> l) & 1u)) continue;
     for (int i = 0; i < n_; ++i) {
-      ve[i] = slot[i * W + l];
-      te[i] = slot[(n_ + i) * W + l];
+      ve[i] = slot[i * lanes_ + l];
+      te[i] = slot[(n_ + i) * lanes_ + l];
     }
     checks_[s.first + static_cast<std::size_t>(l)].env.update(t, te, ve);
     ++exact_steps_;
@@ -142,14 +176,14 @@ void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, double t, const dou
 
 void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
   s.windows_open = k + 1;
-  s.decay.resize(s.windows_open * static_cast<std::size_t>(n_ * W), 0.0);
-  for (int l = 0; l < W; ++l)
+  s.decay.resize(s.windows_open * static_cast<std::size_t>(n_ * lanes_), 0.0);
+  for (int l = 0; l < lanes_; ++l)
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
 void BatchedCaseChecks::record(Batch& s, int steps) {
   s.times.insert(s.times.end(), buffer_t_, buffer_t_ + steps);
-  const auto stride = static_cast<std::size_t>(2 * n_ * W);
+  const auto stride = static_cast<std::size_t>(2 * n_ * lanes_);
   for (int l = 0; l < s.count; ++l) {  // the lanes live at each step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
     if (!checks_[c].audited) continue;
@@ -162,7 +196,7 @@ void BatchedCaseChecks::record(Batch& s, int steps) {
     for (int j = 0; j < steps; ++j) {
       if (!((buffer_live_[j] >> l) & 1u)) continue;
       const double* slot = buffer_ + static_cast<std::size_t>(j) * stride + l;
-      for (int i = 0; i < n_; ++i) v[at++] = slot[i * W];
+      for (int i = 0; i < n_; ++i) v[at++] = slot[i * lanes_];
     }
   }
 }
@@ -187,7 +221,7 @@ void BatchedCaseChecks::finish() {
       for (std::size_t k = 0; k < windows; ++k)
         for (int i = 0; i < n_; ++i)
           maxima[i][k] =
-              s.decay[(k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)) * W +
+              s.decay[(k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)) * lanes_ +
                       static_cast<std::size_t>(l)];
       ch.decay.restore(std::vector<double>(mids.begin(), mids.begin() + static_cast<long>(windows)),
                        std::move(maxima));
@@ -196,16 +230,20 @@ void BatchedCaseChecks::finish() {
 }
 
 std::span<const double> BatchedCaseChecks::recorded_times(std::size_t c) const {
-  const Batch& s = batches_[c / W];
-  return std::span<const double>(s.times.data(), static_cast<std::size_t>(s.recorded[c % W]));
+  const Batch& s = batches_[c / lanes_];
+  return std::span<const double>(s.times.data(), static_cast<std::size_t>(s.recorded[c % lanes_]));
 }
 
-BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol)
+BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, int lanes, std::vector<Coarse> coarse,
+                                                     double tol)
     : n_(n),
+      lanes_(lanes),
       coarse_(std::move(coarse)),
       tol_(tol),
-      k_((coarse_.size() + BatchedCaseChecks::W - 1) / BatchedCaseChecks::W, 0),
+      k_((coarse_.size() + lanes - 1) / lanes, 0),
       max_diff_(coarse_.size(), 0.0) {
+  if (lanes < 1 || lanes > kMaxW)
+    throw std::invalid_argument("BatchedTrajectoryComparer: lanes outside [1, 8]");
   for (const Coarse& c : coarse_)
     if (c.t.size() > grid_.size()) grid_ = c.t;
   for (const Coarse& c : coarse_) {
@@ -216,9 +254,9 @@ BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, std::vector<Coarse> 
   }
 }
 
-void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n) {
+void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n, int lanes) {
   flush();
-  if (n != n_ || first_case < 0 || first_case % W != 0 ||
+  if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
       static_cast<std::size_t>(first_case) >= coarse_.size())
     throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
   buffer_first_ = first_case;
@@ -227,12 +265,12 @@ void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n) {
 void BatchedTrajectoryComparer::flush() const {
   if (buffered_ == 0) return;
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
-  std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / W)];
+  std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / lanes_)];
   const auto first = static_cast<std::size_t>(buffer_first_);
-  const int lanes = static_cast<int>(std::min<std::size_t>(W, coarse_.size() - first));
-  std::size_t length[W];
-  const double* values[W];
-  double m[W];
+  const int lanes = static_cast<int>(std::min<std::size_t>(lanes_, coarse_.size() - first));
+  std::size_t length[kMaxW] = {};
+  const double* values[kMaxW];
+  double m[kMaxW];
   for (int l = 0; l < lanes; ++l) {
     const Coarse& c = coarse_[first + static_cast<std::size_t>(l)];
     length[l] = c.t.size();
@@ -244,11 +282,12 @@ void BatchedTrajectoryComparer::flush() const {
     const double t = buffer_t_[j];
     while (k < grid_.size() && grid_[k] < t - tol_) ++k;
     if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
-    const double* fine = buffer_ + static_cast<std::size_t>(j) * n * W;
+    const double* fine = buffer_ + static_cast<std::size_t>(j) * n * lanes_;
     for (int l = 0; l < lanes; ++l) {
       if (!((buffer_live_[j] >> l) & 1u) || !(k < length[l])) continue;
       const double* v = values[l] + k * n;
-      for (std::size_t i = 0; i < n; ++i) m[l] = std::max(m[l], std::abs(fine[i * W + l] - v[i]));
+      for (std::size_t i = 0; i < n; ++i)
+        m[l] = std::max(m[l], std::abs(fine[i * lanes_ + l] - v[i]));
     }
   }
   for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];

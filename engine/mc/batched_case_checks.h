@@ -27,43 +27,46 @@
 
 #include "mc/batch_case_checks.h"
 #include "mc/checks.h"
-#include "sim/batched_lanes.h"
 #include "sim/batched_step_view.h"
 
 namespace esv {
 
-class BatchedCaseChecks {
+class BatchedCaseChecks final : public BatchObserver {
  public:
-  static constexpr int W = batch::kLanes;
-  static constexpr int kMaxN = 4;  // kMaxBatchedDimension (sim/batched_simulate.h)
-  using Lanes = batch::Lanes;
-  using LaneInts = batch::LaneInts;
+  static constexpr int kMaxW = batch::kMaxLanes;
+  static constexpr int kMaxN = 4;  // kMaxBatchedDimension (sim/batched_kernel.h)
 
-  // checks[c] belongs to case c of the span given to simulate_batched_view; none fed yet. An
-  // audited case (checks[c].audited) gets its ϑ̃ recorded for the dt/2 comparison (about
-  // n x expected_steps doubles each; the times are kept once per batch).
-  explicit BatchedCaseChecks(std::span<CaseChecks> checks, std::int64_t expected_steps = 0);
+  // checks[c] belongs to case c of the span given to simulate_batched_view, whose kernel runs
+  // `lanes` cases per batch (BatchedKernel::lanes: 2, 4 or 8); none fed yet. An audited case
+  // (checks[c].audited) gets its ϑ̃ recorded for the dt/2 comparison (about n x expected_steps
+  // doubles each; the times are kept once per batch).
+  BatchedCaseChecks(std::span<CaseChecks> checks, int lanes, std::int64_t expected_steps = 0);
 
-  // Called with every BatchedStepView of the run: inline, it only copies the step's θ̃ and ϑ̃
-  // into a buffer; every kBuffered steps (and at a new batch, and in finish()) the checks run on
-  // the buffered steps out of line, built for AVX-512 when the CPU has it (else portable), with
-  // the batch's running state in registers. One call per step made the kernel spill and reload
-  // its state around it (every vector register is caller-saved), and made the checks reload
-  // theirs; inlining the whole step instead made GCC spill the kernel's state.
+  void observe(std::span<const BatchedStepView> steps) override {
+    for (const BatchedStepView& b : steps) (*this)(b);
+  }
+
+  // Every BatchedStepView of the run, in order: the step's θ̃ and ϑ̃ go into a buffer; every
+  // kBuffered steps (and at a new batch, and in finish()) the checks run on the buffered steps,
+  // built for the instruction set of the kernel's width (AVX-512 for 8 lanes, AVX2 for 4, the
+  // baseline for 2), with the batch's running state in registers.
   void operator()(const BatchedStepView& b) {
     if (b.first_case != buffer_first_) [[unlikely]]
-      begin_batch(b.first_case, b.n);
+      begin_batch(b.first_case, b.n, b.lanes);
     const int k = buffered_;
     buffer_t_[k] = b.t;
     buffer_live_[k] = b.live;
-    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(2 * b.n * W);
-    for (int i = 0; i < b.n; ++i) {  // b.n is the kernel's constant N once inlined
-      std::memcpy(slot + i * W, b.vartheta_err + i * W, sizeof(Lanes));
-      std::memcpy(slot + (b.n + i) * W, b.theta_err + i * W, sizeof(Lanes));
+    const int w = lanes_;
+    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(2 * b.n * w);
+    const auto bytes = static_cast<std::size_t>(w) * sizeof(double);
+    for (int i = 0; i < b.n; ++i) {
+      std::memcpy(slot + i * w, b.vartheta_err + i * w, bytes);
+      std::memcpy(slot + (b.n + i) * w, b.theta_err + i * w, bytes);
     }
     if (++buffered_ == kBuffered) [[unlikely]]
       flush();
   }
+  int lanes() const { return lanes_; }
 
   // After the run: checks the steps still buffered, then writes each lane's TailMax, DecayFit and
   // envelope sample count into its CaseChecks, which then hold what the scalar feeding would have
@@ -78,47 +81,52 @@ class BatchedCaseChecks {
   std::int64_t exact_steps() const { return exact_steps_; }
 
  private:
-  // The checks of the buffered steps, in batched_case_checks_step.inc: compiled twice, once
-  // under #pragma GCC target(avx512...), since GCC lowers vector operations for the ISA of the
-  // function they are written in (an always_inline body inlined into an AVX-512 function came out
-  // as scalar compares).
+  // The checks of the buffered steps, in batched_case_checks_step.inc: compiled once per width,
+  // each under the #pragma GCC target of its instruction set, since GCC lowers vector operations
+  // for the ISA of the function they are written in (an always_inline body inlined into an
+  // AVX-512 function came out as scalar compares).
   friend struct BatchedChecksStepAvx512;
-  friend struct BatchedChecksStepPortable;
+  friend struct BatchedChecksStepAvx2;
+  friend struct BatchedChecksStepBaseline;
   static constexpr int kBuffered = 32;  // steps: 8 KiB at n = 2, 16 KiB at n = kMaxN
   [[gnu::noinline]] void flush();
-  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n);
+  static bool step_supported(int lanes);  // a kernel of that width runs on this CPU
+  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n, int lanes);
 
+  // Per-lane state, lane-minor ([.][l], l < lanes_): loaded into vectors of lanes_ doubles.
   struct Batch {
     explicit Batch(double decay_start, double window) : locator(0, decay_start, window) {}
     // Floor test per lane: |ϑ̃_i| <= worst_ratio_i floor_i, floor_i - |ϑ̃_i| >= min margin,
     // |θ̃_i| <= worst_theta_ratio theta_floor_i (the products as cannot_change forms them).
-    Lanes lim_v[kMaxN] = {}, floor_v[kMaxN] = {}, lim_t[kMaxN] = {}, min_margin = {};
+    alignas(64) double lim_v[kMaxN][kMaxW] = {}, floor_v[kMaxN][kMaxW] = {};
+    alignas(64) double lim_t[kMaxN][kMaxW] = {}, min_margin[kMaxW] = {};
     // quick_v_i <= lim_v_i with floor_v_i - a >= min_margin for every a <= quick_v_i (the
     // subtraction is monotone), so |ϑ̃_i| <= quick_v_i is both ϑ tests in one compare (NaN: none).
-    Lanes quick_v[kMaxN] = {};
-    Lanes tail_max[kMaxN] = {}, theta_max[kMaxN] = {};
-    LaneInts live_mask = {}, env_samples = {}, tail_samples[kMaxN] = {};
+    alignas(64) double quick_v[kMaxN][kMaxW] = {};
+    alignas(64) double tail_max[kMaxN][kMaxW] = {}, theta_max[kMaxN][kMaxW] = {};
+    alignas(64) std::int64_t live_mask[kMaxW] = {}, env_samples[kMaxW] = {};
+    alignas(64) std::int64_t tail_samples[kMaxN][kMaxW] = {};
     std::uint32_t live_bits = 0;
     std::size_t first = 0;  // checks_[first + l] is lane l's
     int count = 0;
     bool records = false;  // some lane is audited
     DecayFit locator;      // n = 0: only the window index, as each lane's DecayFit finds it
     std::size_t windows_open = 0;
-    std::vector<double> decay;  // window maxima, lane-minor: [(k * n + i) * W + l]
-    std::int64_t windows[W] = {};
-    std::vector<double> times;      // step times while some audited lane was live
-    std::int64_t recorded[W] = {};  // steps recorded for lane l (a prefix of times)
+    std::vector<double> decay;  // window maxima, lane-minor: [(k * n + i) * lanes + l]
+    std::int64_t windows[kMaxW] = {};
+    std::vector<double> times;          // step times while some audited lane was live
+    std::int64_t recorded[kMaxW] = {};  // steps recorded for lane l (a prefix of times)
   };
 
   [[gnu::noinline]] void set_live(Batch& s, std::uint32_t live);
-  // Buffered step `slot`: ϑ̃_i of lane l at slot[i * W + l], θ̃_i at slot[(n + i) * W + l].
+  // Buffered step `slot`: ϑ̃_i of lane l at slot[i * lanes + l], θ̃_i at slot[(n + i) * lanes + l].
   [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, double t, const double* slot);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
   [[gnu::noinline]] void record(Batch& s, int steps);  // the buffered steps, for the audit
   void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;
-  bool avx512_ = false;
+  int lanes_ = 0;
   int n_ = 0;
   double env_start_ = 0, theta_start_ = 0, decay_start_ = 0;
   double tail_start_[kMaxN] = {};
@@ -130,7 +138,7 @@ class BatchedCaseChecks {
   int buffered_ = 0;
   double buffer_t_[kBuffered];
   std::uint32_t buffer_live_[kBuffered];
-  alignas(64) double buffer_[kBuffered * 2 * kMaxN * W];  // step k at [k * 2 n W], see exact()
+  alignas(64) double buffer_[kBuffered * 2 * kMaxN * kMaxW];  // step k at [k * 2 n lanes]
 };
 
 // The audit's fine runs (simulate_batched_view at dt/2) compared with the coarse recordings, as
@@ -138,27 +146,32 @@ class BatchedCaseChecks {
 // within tol of a coarse step, max |ϑ̃_fine - ϑ̃_coarse|. All coarse recordings are on the same
 // grid (prefixes of one another, checked), so the matching coarse index is found once per step
 // for the whole batch; each lane's max_diff is what TrajectoryComparer gives it.
-class BatchedTrajectoryComparer {
+class BatchedTrajectoryComparer final : public BatchObserver {
  public:
-  static constexpr int W = batch::kLanes;
+  static constexpr int kMaxW = batch::kMaxLanes;
   struct Coarse {
     std::span<const double> t;
     const std::vector<double>* v;
   };
-  // coarse[c] is the recording of case c of the span given to simulate_batched_view.
-  BatchedTrajectoryComparer(int n, std::vector<Coarse> coarse, double tol);
-  // As BatchedCaseChecks: inline, the step's ϑ̃ goes into a buffer, compared out of line every
-  // kBuffered steps (at a new batch, and before max_diff() answers), so that the kernel makes no
-  // call at most steps.
+  // coarse[c] is the recording of case c of the span given to simulate_batched_view, whose
+  // kernel runs `lanes` cases per batch.
+  BatchedTrajectoryComparer(int n, int lanes, std::vector<Coarse> coarse, double tol);
+  void observe(std::span<const BatchedStepView> steps) override {
+    for (const BatchedStepView& b : steps) (*this)(b);
+  }
+  // As BatchedCaseChecks: the step's ϑ̃ goes into a buffer, compared every kBuffered steps (at a
+  // new batch, and before max_diff() answers).
   void operator()(const BatchedStepView& b) {
     if (b.first_case != buffer_first_) [[unlikely]]
-      begin_batch(b.first_case, b.n);
+      begin_batch(b.first_case, b.n, b.lanes);
     const int k = buffered_;
     buffer_t_[k] = b.t;
     buffer_live_[k] = b.live;
-    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(b.n * W);
+    const int w = lanes_;
+    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(b.n * w);
     for (int i = 0; i < b.n; ++i)
-      std::memcpy(slot + i * W, b.vartheta_err + i * W, sizeof(batch::Lanes));
+      std::memcpy(slot + i * w, b.vartheta_err + i * w,
+                  static_cast<std::size_t>(w) * sizeof(double));
     if (++buffered_ == kBuffered) [[unlikely]]
       flush();
   }
@@ -170,9 +183,10 @@ class BatchedTrajectoryComparer {
  private:
   static constexpr int kBuffered = 32;
   [[gnu::noinline]] void flush() const;
-  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n);
+  [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n, int lanes);
 
   int n_;
+  int lanes_;
   std::vector<Coarse> coarse_;
   double tol_;
   std::span<const double> grid_;        // the longest coarse time series
@@ -183,7 +197,7 @@ class BatchedTrajectoryComparer {
   mutable int buffered_ = 0;
   double buffer_t_[kBuffered];
   std::uint32_t buffer_live_[kBuffered];
-  alignas(64) double buffer_[kBuffered * BatchedCaseChecks::kMaxN * W];  // [(k n + i) W + l]
+  alignas(64) double buffer_[kBuffered * BatchedCaseChecks::kMaxN * kMaxW];  // [(k n + i) w + l]
 };
 
 }  // namespace esv

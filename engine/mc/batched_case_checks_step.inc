@@ -1,12 +1,14 @@
-// The body of BatchedCaseChecks' flush, included twice by batched_case_checks.cpp: under
-// #pragma GCC target(avx512...) with ESV_STEP = BatchedChecksStepAvx512, and portable with
-// ESV_STEP = BatchedChecksStepPortable. Its vector helpers are defined here too, so that each
-// copy is lowered for its own instruction set. Only compares, selects, masks and sign clearing:
-// exact in any instruction set, so both copies give the same bits.
+// The body of BatchedCaseChecks' flush, included once per lane width ESV_STEP_W by
+// batched_case_checks.cpp, each under the #pragma GCC target of the kernel of that width
+// (ESV_STEP = BatchedChecksStepAvx512: 8 lanes, ...Avx2: 4, ...Baseline: 2). Its vector helpers
+// and types are defined here too, so that each copy is lowered for its own instruction set. Only
+// compares, selects, masks and sign clearing: exact in any instruction set, so every copy gives
+// the same bits.
 struct ESV_STEP {
-  using Lanes = BatchedCaseChecks::Lanes;
-  using LaneInts = BatchedCaseChecks::LaneInts;
-  static constexpr int W = BatchedCaseChecks::W;
+  static constexpr int W = ESV_STEP_W;
+  typedef double Lanes __attribute__((vector_size(W * sizeof(double)), aligned(W * 8)));
+  typedef std::int64_t LaneInts
+      __attribute__((vector_size(W * sizeof(std::int64_t)), aligned(W * 8)));
   static constexpr int kMaxN = BatchedCaseChecks::kMaxN;
 
   static Lanes load(const double* p) {
@@ -14,7 +16,13 @@ struct ESV_STEP {
     std::memcpy(&v, p, sizeof v);
     return v;
   }
+  static LaneInts load(const std::int64_t* p) {
+    LaneInts v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
   static void store(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+  static void store(std::int64_t* p, LaneInts v) { std::memcpy(p, &v, sizeof v); }
   static Lanes abs(Lanes x) {  // std::abs bit for bit: clear the sign bit
     return __builtin_bit_cast(Lanes, __builtin_bit_cast(LaneInts, x) & 0x7fffffffffffffffLL);
   }
@@ -22,10 +30,14 @@ struct ESV_STEP {
     return mask ? if_true : if_false;
   }
   static bool any(LaneInts m) {
-    LaneInts a = m | __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+    LaneInts a = m;
+#if ESV_STEP_W == 8
+    a |= __builtin_shufflevector(a, a, 4, 5, 6, 7, 0, 1, 2, 3);
     a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
-    a |= __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6);
-    return a[0] != 0;
+#elif ESV_STEP_W == 4
+    a |= __builtin_shufflevector(a, a, 2, 3, 0, 1);
+#endif
+    return (a[0] | a[1]) != 0;
   }
   // Bit l set iff lane l of m is true; AVX-512 reads it off the sign bits in one instruction
   // (the shuffle reduction of any() was the longest chain of the step).
@@ -96,25 +108,26 @@ struct ESV_STEP {
   template <int N>
   static void run_n(BatchedCaseChecks& c) {
     BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
+    // (c.lanes_ == W: flush() picks this copy by the width)
     const int steps = c.buffered_;
     if (s.records) [[unlikely]]
       c.record(s, steps);
     Lanes lim_v[N], floor_v[N], lim_t[N], quick_v[N], min_margin;
     const auto thresholds = [&] {  // the floor test's, after refresh()
-      for (int i = 0; i < N; ++i) lim_v[i] = s.lim_v[i], floor_v[i] = s.floor_v[i];
-      for (int i = 0; i < N; ++i) lim_t[i] = s.lim_t[i], quick_v[i] = s.quick_v[i];
-      min_margin = s.min_margin;
+      for (int i = 0; i < N; ++i) lim_v[i] = load(s.lim_v[i]), floor_v[i] = load(s.floor_v[i]);
+      for (int i = 0; i < N; ++i) lim_t[i] = load(s.lim_t[i]), quick_v[i] = load(s.quick_v[i]);
+      min_margin = load(s.min_margin);
     };
     thresholds();
     Lanes tail_max[N], theta_max[N];
-    LaneInts tail_samples[N], env_samples = s.env_samples, live = s.live_mask;
+    LaneInts tail_samples[N], env_samples = load(s.env_samples), live = load(s.live_mask);
     // The view's live bits, and those of the lanes holding a case (the bits of `live`).
     const std::uint32_t cases = s.count >= 32 ? ~0u : (1u << s.count) - 1u;
     std::uint32_t view_live = s.live_bits, live_bits = view_live & cases;
     for (int i = 0; i < N; ++i) {
-      tail_max[i] = s.tail_max[i];
-      theta_max[i] = s.theta_max[i];
-      tail_samples[i] = s.tail_samples[i];
+      tail_max[i] = load(s.tail_max[i]);
+      theta_max[i] = load(s.theta_max[i]);
+      tail_samples[i] = load(s.tail_samples[i]);
     }
     // The DecayFit window whose maxima are in `row`: the locator's, once it has located a step.
     bool row_valid = false;
@@ -183,7 +196,7 @@ struct ESV_STEP {
       const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
       if (c.buffer_live_[j] != view_live) {
         c.set_live(s, c.buffer_live_[j]);
-        live = s.live_mask;
+        live = load(s.live_mask);
         view_live = s.live_bits;
         live_bits = view_live & cases;
       }
@@ -212,11 +225,11 @@ struct ESV_STEP {
     }
 
     put_row();
-    s.env_samples = env_samples;
+    store(s.env_samples, env_samples);
     for (int i = 0; i < N; ++i) {
-      s.tail_max[i] = tail_max[i];
-      s.theta_max[i] = theta_max[i];
-      s.tail_samples[i] = tail_samples[i];
+      store(s.tail_max[i], tail_max[i]);
+      store(s.theta_max[i], theta_max[i]);
+      store(s.tail_samples[i], tail_samples[i]);
     }
   }
 

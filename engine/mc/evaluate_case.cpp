@@ -107,7 +107,7 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
       EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M, ctx.spec.checks.bound_scale, floor),
       TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false, std::nullopt};
   checks.audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
-  if (checks.audited) checks.coarse.emplace(TrajectoryRecorder{n, {}, {}});
+  if (checks.audited) checks.coarse.emplace(AuditRecorder{n, {}, {}});
   return checks;
 }
 

@@ -288,6 +288,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
       {"resumed", report.resumed},
       {"interrupted", report.interrupted},
       {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()},
+      {"kernel", options.kernel},
       {"wall_seconds", report.wall_seconds},
       {"cases_per_second", report.wall_seconds > 0 ? report.evaluated / report.wall_seconds : 0.0}};
   write_json_atomically(dir / "summary.json", summary);

@@ -45,6 +45,7 @@ struct RunOptions {
   bool force = false;    // replace an existing results folder's files
   ProgressMode progress = ProgressMode::Auto;
   SummaryOptions summary;
+  std::string kernel;  // the simulation kernel that ran (summary.json run.kernel); "" = unstated
 };
 
 struct RunReport {
@@ -78,7 +79,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
 // thread, and the audited ids (checks.audit_fraction) come first in chunks of their own; with a
 // key (key(id), optional), ids are ordered by key (stably) and no chunk holds two keys. Which ids
 // share a chunk never changes a row: the evaluators are pure per case.
-inline constexpr int kMinBatchChunk = 8;  // batch::kLanes
+inline constexpr int kMinBatchChunk = 8;  // batch::kMaxLanes: the widest kernel's batch
 std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
                                       int chunk, int threads,
                                       const std::function<int(std::int64_t)>& key = {});

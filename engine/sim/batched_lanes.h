@@ -1,9 +1,10 @@
-// Lanes: kLanes doubles processed as one value, one simulated case per lane (structure of
-// arrays). GCC vector extensions, so the same source compiles to AVX-512 (8 doubles per zmm
-// register) inside a function built for that target and to SSE2 pairs in a portable build; the
-// kernels never rely on the auto-vectoriser. Every helper here is always_inline: the kernels
-// are inlined into one entry per instruction set (batched_simulate.h), and a vector value must
-// never cross a call between code built for different targets.
+// Lanes<W>: W doubles processed as one value, one simulated case per lane (structure of arrays),
+// for W = 2 (SSE2, NEON), 4 (AVX2) or 8 (AVX-512): GCC vector extensions of the target's native
+// width, so the kernels never rely on the auto-vectoriser and never split a vector wider than
+// the registers over the stack. Included only by the per-instruction-set kernel translation units
+// (sim/simd/), after their `#pragma GCC target`, so that every helper here is lowered for that
+// target; every helper is always_inline (a vector value never crosses a call), and each width
+// belongs to one target only, so no instantiation is ever built for two instruction sets.
 #pragma once
 
 #include <algorithm>
@@ -12,80 +13,118 @@
 #include <cstring>
 
 #include "core/dither.h"
+#include "sim/batched_step_view.h"
 
-// A 64-byte vector returned by value makes GCC warn (-Wpsabi) that the ABI differs without
-// AVX-512; no such value crosses a non-inlined call (see above). The warning is reported where
-// templates are instantiated, at the end of the including file, so it cannot be pushed/popped
-// around these headers: it stays off in files that include them.
+// A 32- or 64-byte vector returned by value makes GCC warn (-Wpsabi) that the ABI differs
+// without AVX/AVX-512; no such value crosses a non-inlined call (see above). The warning is
+// reported where templates are instantiated, at the end of the including file, so it cannot be
+// pushed/popped around these headers: it stays off in files that include them.
 #pragma GCC diagnostic ignored "-Wpsabi"
 namespace esv::batch {
 
-inline constexpr int kLanes = 8;
+// The alignment is explicit: GCC otherwise aligns a wide vector to 16 bytes in code built
+// without the wide registers, so one class would get two layouts.
+template <int W>
+struct LaneTypes {
+  static_assert(W == 2 || W == 4 || W == 8, "lanes: 2, 4 or 8 doubles");
+  static_assert(W <= kMaxLanes);
+  typedef double Lanes __attribute__((vector_size(W * sizeof(double)), aligned(W * 8)));
+  typedef std::int64_t LaneInts
+      __attribute__((vector_size(W * sizeof(std::int64_t)), aligned(W * 8)));
+};
 
-// The alignment is explicit: GCC otherwise aligns a 64-byte vector to 16 bytes in code built
-// without AVX-512 and to 64 with it, so one class would get two layouts.
-using Lanes = double __attribute__((vector_size(kLanes * sizeof(double)), aligned(64)));
-using LaneInts =
-    std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t)), aligned(64)));
-static_assert(alignof(Lanes) == 64 && sizeof(Lanes) == 64);
+template <class V>
+inline constexpr int lanes_of = static_cast<int>(sizeof(V) / sizeof(double));
 
 #define ESV_LANES_INLINE [[gnu::always_inline]] inline
 
-ESV_LANES_INLINE Lanes broadcast(double x) { return Lanes{} + x; }
+template <class V>
+ESV_LANES_INLINE V broadcast(double x) {
+  return V{} + x;
+}
 
-// kLanes consecutive values as one (p need not be 64-byte aligned).
-ESV_LANES_INLINE Lanes load(const double* p) {
-  Lanes v;
+// W consecutive values as one (p need not be aligned).
+template <class V, class T>
+ESV_LANES_INLINE V load(const T* p) {
+  static_assert(sizeof(T) == 8);
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-ESV_LANES_INLINE LaneInts load(const std::int64_t* p) {
-  LaneInts v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
+template <class V, class T>
+ESV_LANES_INLINE void store(T* p, V v) {
+  static_assert(sizeof(T) == 8);
+  std::memcpy(p, &v, sizeof v);
 }
 
-ESV_LANES_INLINE Lanes select(LaneInts mask, Lanes if_true, Lanes if_false) {
+template <class M, class V>
+ESV_LANES_INLINE V select(M mask, V if_true, V if_false) {
   return mask ? if_true : if_false;
 }
 
 // Truncation toward zero (= floor for x >= 0), as integers and back as doubles.
-ESV_LANES_INLINE LaneInts truncate_to_int(Lanes x) { return __builtin_convertvector(x, LaneInts); }
-ESV_LANES_INLINE Lanes to_double(LaneInts m) { return __builtin_convertvector(m, Lanes); }
+template <class V>
+ESV_LANES_INLINE auto truncate_to_int(V x) {
+  return __builtin_convertvector(x, typename LaneTypes<lanes_of<V>>::LaneInts);
+}
+template <class M>
+ESV_LANES_INLINE auto to_double(M m) {
+  return __builtin_convertvector(m, typename LaneTypes<lanes_of<M>>::Lanes);
+}
 
 // Whether any lane of mask is true (a shuffle-or reduction: cheaper than bits()).
-ESV_LANES_INLINE bool any(LaneInts m) {
-  LaneInts a = m | __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
-  a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
-  a |= __builtin_shufflevector(a, a, 1, 0, 3, 2, 5, 4, 7, 6);
-  return a[0] != 0;
+template <class M>
+ESV_LANES_INLINE bool any(M m) {
+  constexpr int W = lanes_of<M>;
+  M a = m;
+  if constexpr (W == 8) a |= __builtin_shufflevector(a, a, 4, 5, 6, 7, 0, 1, 2, 3);
+  if constexpr (W >= 4) {
+    if constexpr (W == 8)
+      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
+    else
+      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1);
+  }
+  return (a[0] | a[1]) != 0;
 }
 
 // The smallest lane of x (x not NaN), by a shuffle-min reduction.
-ESV_LANES_INLINE double min_lane(Lanes x) {
-  Lanes m = x, h = __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
-  m = m < h ? m : h;
-  h = __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
-  m = m < h ? m : h;
+template <class V>
+ESV_LANES_INLINE double min_lane(V x) {
+  constexpr int W = lanes_of<V>;
+  V m = x;
+  if constexpr (W == 8) {
+    const V h = __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+    m = m < h ? m : h;
+  }
+  if constexpr (W >= 4) {
+    V h;
+    if constexpr (W == 8)
+      h = __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+    else
+      h = __builtin_shufflevector(m, m, 2, 3, 0, 1);
+    m = m < h ? m : h;
+  }
   return std::min(m[0], m[1]);
 }
 
 // Bit l set iff lane l of mask is true.
-ESV_LANES_INLINE std::uint32_t bits(LaneInts mask) {
+template <class M>
+ESV_LANES_INLINE std::uint32_t bits(M mask) {
   std::uint32_t b = 0;
-  for (int l = 0; l < kLanes; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
+  for (int l = 0; l < lanes_of<M>; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
   return b;
 }
 
 // sin(2π u), cos(2π u) per lane: the same reduction and fdlibm kernels as sincos_turns
 // (core/dither.h, sincos_turns_kernel), so each lane agrees with the scalar path to about one ulp.
-ESV_LANES_INLINE void sincos_turns(Lanes u, Lanes& s, Lanes& c) {
-  Lanes sx, cx, qd;
+template <class V>
+ESV_LANES_INLINE void sincos_turns(V u, V& s, V& c) {
+  V sx, cx, qd;
   sincos_turns_kernel(u, sx, cx, qd);
   // Quadrant q: (s, c) = (sx, cx), (cx, -sx), (-sx, -cx), (-cx, sx).
-  const LaneInts q = truncate_to_int(qd) & 3;
-  const LaneInts odd = (q & 1) != 0;
-  const Lanes s0 = select(odd, cx, sx), c0 = select(odd, sx, cx);
+  const auto q = truncate_to_int(qd) & 3;
+  const auto odd = (q & 1) != 0;
+  const V s0 = select(odd, cx, sx), c0 = select(odd, sx, cx);
   s = select((q & 2) != 0, -s0, s0);
   c = select(((q + 1) & 2) != 0, -c0, c0);
 }

@@ -1,5 +1,6 @@
 // The sampled-data ES loop with square dither (THEORY.md §1b; same physics as sampled_loop.h)
-// for up to batch::kLanes cases at once, one case per SIMD lane; exact event by event:
+// for up to W cases at once (W = 2, 4 or 8: the target's native width), one case per SIMD lane;
+// exact event by event:
 //   samples s_p = p ε/2^n;  y(s_p) = Q(θ̂(s_p) + U^T S(s_p))
 //   dϑ̂_i/dt = k_i M_i(s_p) y(s_p) on [t_p^i, t_(p+1)^i),  t_p^i = s_p + D_i,  p >= q_i   (eq55c)
 // The lanes share the loop (ε, D_i, gains, amplitudes, U), so the square waves, U^T S(s_p), the
@@ -17,15 +18,15 @@
 #include "sim/batched_lanes.h"
 #include "sim/batched_step_view.h"
 #include "sim/loop_spec.h"
+#include "sim/simd/step_block.h"
 #include "sim/step_view.h"
 
 namespace esv {
 
-template <int N>
+template <int N, int W>
 class BatchedSampledLoop {
-  using Lanes = batch::Lanes;
-  using LaneInts = batch::LaneInts;
-  static constexpr int W = batch::kLanes;
+  using Lanes = typename batch::LaneTypes<W>::Lanes;
+  using LaneInts = typename batch::LaneTypes<W>::LaneInts;
 
  public:
   BatchedSampledLoop(const LoopSpec& loop, std::span<const Case> cases, std::int64_t first_case)
@@ -67,8 +68,9 @@ class BatchedSampledLoop {
     mask_ = cap - 1;
   }
 
-  template <class... Obs>
-  ESV_LANES_INLINE void run(SimResult* results, Obs&... obs) {
+  // As BatchedContinuousLoop::run (the views always carry y(s_p) here).
+  template <bool Observe, bool WantY>
+  ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block) {
     std::uint32_t live = count_ >= 32 ? ~0u : (1u << count_) - 1u;
     const std::size_t bytes = (sizeof(*this) + pending_.size() * sizeof(Slopes)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
@@ -117,8 +119,9 @@ class BatchedSampledLoop {
         live &= ~bad;
         if (!live) return;
       }
-      if constexpr (sizeof...(Obs) > 0) {
-        alignas(64) double th[N * W], err[N * W], verr[N * W], yl[W];
+      if constexpr (Observe) {
+        double *th, *err, *verr, *yl;
+        block->next(t, live, first_case_, th, err, verr, yl);
         Lanes e[N];
         for (int i = 0; i < N; ++i) {
           e[i] = theta_hat[i] - theta_star_[i];
@@ -131,8 +134,6 @@ class BatchedSampledLoop {
           std::memcpy(verr + i * W, &s, sizeof(Lanes));
         }
         std::memcpy(yl, &y, sizeof(Lanes));
-        const BatchedStepView view{t, N, live, first_case_, th, err, verr, yl};
-        (obs(view), ...);
       }
     }
     for (int l = 0; l < count_; ++l)

@@ -1,6 +1,7 @@
 // The continuous-time ES loop (THEORY.md §1a; same physics and scheme as continuous_loop.h) for
-// up to batch::kLanes cases at once, one case per SIMD lane. The lanes of a batch share the
-// campaign's loop (ε, dt, delays, gains, amplitudes, U) and differ in θ*, Q*, H, θ̂0 and ΔD(t).
+// up to W cases at once (W = 2, 4 or 8: the target's native width), one case per SIMD lane. The
+// lanes of a batch share the campaign's loop (ε, dt, delays, gains, amplitudes, U) and differ in
+// θ*, Q*, H, θ̂0 and ΔD(t).
 //   θ(t) = θ̂(t) + U^T S(t),  S_i(t) = a_i sin(ω_i t)                          (eq55)
 //   y(t) = Q* + ½ (θ(t - D - ΔD(t)) - θ*)^T H (θ(t - D - ΔD(t)) - θ*)          (eq1)
 //   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  t >= D_M (eq67);  0 before
@@ -47,44 +48,26 @@
 
 #include "core/delay_profile.h"
 #include "core/dither.h"
+#include "sim/batched_kernel.h"
 #include "sim/batched_lanes.h"
 #include "sim/batched_step_view.h"
 #include "sim/continuous_loop.h"
 #include "sim/loop_spec.h"
+#include "sim/simd/step_block.h"
 #include "sim/step_view.h"
 
 namespace esv {
 
-// t0 + x·dt rounded twice, as the scalar loop computes its step times: the AVX-512 build may
-// fuse a multiply-add, and the times the observers see must equal the scalar path's exactly.
-[[gnu::always_inline]] inline double rounded_product(double a, double b) {
-  double p = a * b;
-  asm("" : "+x"(p));  // the product is rounded before any sum
-  return p;
-}
-[[gnu::always_inline]] inline double grid_time(double t0, double x, double dt) {
-  return t0 + rounded_product(x, dt);
-}
-
-// Largest |ω_1 ΔD| of the Taylor lag rotation (lagged_dither); the kernel takes it for a batch
-// whose every lane has 2π ρ_l / ε within it (same expression: batched_kernel_class relies on it).
-inline constexpr double kBatchedSmallLag = 0.1;
-inline bool batched_small_lag(double rho, double inv_eps) {
-  constexpr double kTwoPi = 6.283185307179586476925;
-  return kTwoPi * rho * inv_eps <= kBatchedSmallLag;
-}
-
-template <int N>
+template <int N, int W>
 class BatchedContinuousLoop {
-  using Lanes = batch::Lanes;
-  using LaneInts = batch::LaneInts;
-  static constexpr int W = batch::kLanes;
+  using Lanes = typename batch::LaneTypes<W>::Lanes;
+  using LaneInts = typename batch::LaneTypes<W>::LaneInts;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kShortCosLag = 0.035;  // see lagged_dither
   static constexpr double kCutRotation = 0.1;    // see channel_at
 
  public:
-  // cases: 1..kLanes cases (already validated against loop); lane l simulates cases[l], as case
+  // cases: 1..W cases (already validated against loop); lane l simulates cases[l], as case
   // first_case + l of the caller's span. Lanes past cases.size() repeat the last case, unseen.
   BatchedContinuousLoop(const LoopSpec& loop, std::span<const Case> cases, std::int64_t first_case)
       : dt_(loop.dt),
@@ -174,11 +157,12 @@ class BatchedContinuousLoop {
   }
 
   // Runs every lane to the horizon (or its divergence); results[l] for lane l < cases.size().
-  // Observers: callables taking a BatchedStepView (PerCaseObservers adapts scalar ones).
-  template <class... Obs>
-  ESV_LANES_INLINE void run(SimResult* results, Obs&... obs) {
-    constexpr bool observe = sizeof...(Obs) > 0;
-    constexpr bool want_y = (needs_output<Obs>() || ...);
+  // block: where the steps' views go (flushed to its observer every kBatchedStepBlock steps and
+  // at the end); null when Observe is false. WantY: the views carry y.
+  template <bool Observe, bool WantY>
+  ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block) {
+    constexpr bool observe = Observe;
+    constexpr bool want_y = WantY;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
     const std::size_t bytes = (sizeof(*this) + ring_.size() * sizeof(Interval)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
@@ -191,7 +175,7 @@ class BatchedContinuousLoop {
       for (std::int64_t k = -k0; k < 0; ++k) {
         const double t = grid_time(origin_, static_cast<double>(k), dt_);
         if (t > horizon_) break;
-        emit<want_y>(t, static_cast<double>(k), theta_hat0_, obs...);
+        emit<want_y>(t, static_cast<double>(k), theta_hat0_, *block);
       }
     }
     if (k_end < 0) {
@@ -206,7 +190,7 @@ class BatchedContinuousLoop {
     first_jumps();
     rhs(origin_, 0.0, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
-    if constexpr (observe) emit<want_y>(origin_, 0.0, theta, obs...);
+    if constexpr (observe) emit<want_y>(origin_, 0.0, theta, *block);
     find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
@@ -249,7 +233,7 @@ class BatchedContinuousLoop {
         drop_jumps(bad);
       }
       push(theta, f1, k);
-      if constexpr (observe) emit<want_y>(t1, xk + 1.0, theta, obs...);
+      if constexpr (observe) emit<want_y>(t1, xk + 1.0, theta, *block);
     }
     if (k_end > 0)
       for (int l = 0; l < count_; ++l)
@@ -524,7 +508,7 @@ class BatchedContinuousLoop {
   }
   // Dead lanes and the unseen ones hold jump_at_ = +inf, so the minimum needs no mask.
   ESV_LANES_INLINE void update_next_jump() {
-    for (int j = 0; j < N; ++j) next_jump_[j] = batch::min_lane(batch::load(jump_at_[j]));
+    for (int j = 0; j < N; ++j) next_jump_[j] = batch::min_lane(batch::load<Lanes>(jump_at_[j]));
   }
   void drop_jumps(std::uint32_t dead) {  // diverged lanes: their jumps no longer matter
     for (int l = 0; l < W; ++l)
@@ -553,7 +537,7 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void hold_pieces(int stage) {
     for (int j = 0; j < N; ++j)
       if (stage_moved_[j]) {
-        piece_value_[j] = batch::load(stage_value_[stage][j]);
+        piece_value_[j] = batch::load<Lanes>(stage_value_[stage][j]);
         lag_rotation(piece_value_[j], piece_rot_[j][0], piece_rot_[j][1]);
       }
   }
@@ -573,7 +557,7 @@ class BatchedContinuousLoop {
     std::uint32_t due[N], any_due = 0;
     for (int j = 0; j < N; ++j) {
       stage_s[0][j] = tm - d_in_[j], stage_s[1][j] = t1 - d_in_[j];
-      due[j] = batch::bits(batch::load(jump_at_[j]) <= stage_s[1][j]);
+      due[j] = batch::bits(batch::load<Lanes>(jump_at_[j]) <= stage_s[1][j]);
       any_due |= due[j];
       stage_moved_[j] = false;
       std::memset(complex_[j], 0, sizeof complex_[j]);
@@ -685,16 +669,18 @@ class BatchedContinuousLoop {
     for (int j = 0; j < N; ++j) {
       const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
       const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
-      const LaneInts n = batch::load(n_kept_[j]), complex = batch::load(complex_[j]) != 0;
+      const LaneInts n = batch::load<LaneInts>(n_kept_[j]),
+                     complex = batch::load<LaneInts>(complex_[j]) != 0;
       const LaneInts one = n == 1 && !complex;
       integral[j] = plain;
       if (batch::any(one)) {
         // One cut c; ΔD = B before the lane's jump J (if any, else J = +inf), A after it. The
         // same operations, in the same order, as the per-lane pieces below with one cut.
-        const Lanes J = batch::load(jump_t_[j][0]), A = batch::load(jump_after_[j][0]);
-        const Lanes B = batch::load(before_[j]);
+        const Lanes J = batch::load<Lanes>(jump_t_[j][0]),
+                    A = batch::load<Lanes>(jump_after_[j][0]);
+        const Lanes B = batch::load<Lanes>(before_[j]);
         const auto held = [&](Lanes t) { return batch::select(t - d_in_[j] >= J, A, B); };
-        const Lanes c = batch::load(kept_[j][0]);
+        const Lanes c = batch::load<Lanes>(kept_[j][0]);
         const Lanes cl = c - delta, cr = c + delta, ml = 0.5 * (a0 + cl), mt = 0.5 * (cr + b1);
         const Lanes vl = channel_at(j, cl, held(cl), k, t1);
         const Lanes vm = channel_at(j, ml, held(ml), k, t1);
@@ -737,17 +723,19 @@ class BatchedContinuousLoop {
       Lanes va = v_start, sum = {};
       for (int r = 0; r < rounds; ++r) {
         const LaneInts on = static_cast<std::int64_t>(r) < n;
-        const Lanes a = batch::load(pa[r]), cl = batch::load(pl[r]), cr = batch::load(pr[r]);
-        const Lanes vl = channel_at(j, cl, batch::load(dl[r]), k, t1);
-        const Lanes vm = channel_at(j, batch::load(pm[r]), batch::load(dm[r]), k, t1);
+        const Lanes a = batch::load<Lanes>(pa[r]), cl = batch::load<Lanes>(pl[r]),
+                    cr = batch::load<Lanes>(pr[r]);
+        const Lanes vl = channel_at(j, cl, batch::load<Lanes>(dl[r]), k, t1);
+        const Lanes vm = channel_at(j, batch::load<Lanes>(pm[r]), batch::load<Lanes>(dm[r]), k, t1);
         Lanes next = sum + simpson(a, cl, va, vm, vl);
-        const Lanes vr = channel_at(j, cr, batch::load(dr[r]), k, t1);
+        const Lanes vr = channel_at(j, cr, batch::load<Lanes>(dr[r]), k, t1);
         next += delta * (vl + vr);  // the gap [cl, cr], by the trapezoid rule
         sum = batch::select(on, next, sum);
         va = batch::select(on, vr, va);
       }
-      const Lanes vm = channel_at(j, batch::load(pm[rounds]), batch::load(dm[rounds]), k, t1);
-      const Lanes tail = simpson(batch::load(pa[rounds]), b1, va, vm, v_end);
+      const Lanes vm =
+          channel_at(j, batch::load<Lanes>(pm[rounds]), batch::load<Lanes>(dm[rounds]), k, t1);
+      const Lanes tail = simpson(batch::load<Lanes>(pa[rounds]), b1, va, vm, v_end);
       integral[j] = batch::select(complex, sum + tail, integral[j]);
     }
     for (int i = 0; i < N; ++i) {
@@ -798,9 +786,10 @@ class BatchedContinuousLoop {
         z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800)))));
   }
 
-  template <bool WantY, class... Obs>
-  ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, Obs&... obs) {
-    alignas(64) double th[N * W], err[N * W], verr[N * W], y[W];
+  template <bool WantY>
+  ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, StepBlock<N, W>& block) {
+    double *th, *err, *verr, *y;
+    block.next(t, live_, first_case_, th, err, verr, y);
     Lanes e[N];
     for (int i = 0; i < N; ++i) {
       e[i] = theta[i] - theta_star_[i];
@@ -831,8 +820,6 @@ class BatchedContinuousLoop {
     } else {
       for (int l = 0; l < W; ++l) y[l] = std::numeric_limits<double>::quiet_NaN();
     }
-    const BatchedStepView view{t, N, live_, first_case_, th, err, verr, y};
-    (obs(view), ...);
   }
 
   // Shared by the lanes (one campaign).

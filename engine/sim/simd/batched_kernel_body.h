@@ -1,0 +1,77 @@
+// The body of one batched-kernel implementation of lane width W: included once by each
+// sim/simd/kernel_*.cpp, after that file's `#pragma GCC target` (so every vector operation here
+// and in the loops is lowered for that target), and by no other translation unit. Each width
+// belongs to one target only, so no template instantiation is built for two instruction sets.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+
+#include "sim/batched_kernel.h"
+#include "sim/simd/batched_continuous_loop.h"
+#include "sim/simd/batched_sampled_loop.h"
+#include "sim/simd/step_block.h"
+
+namespace esv::simd {
+
+template <class Loop, int N, int W, bool Observe, bool WantY>
+void run_batches(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
+                 BatchObserver* obs) {
+  if constexpr (Observe) {
+    StepBlock<N, W> block(*obs);
+    for (std::size_t first = 0; first < cases.size(); first += W) {
+      const std::size_t count = std::min<std::size_t>(W, cases.size() - first);
+      Loop batch_loop(loop, cases.subspan(first, count), static_cast<std::int64_t>(first));
+      batch_loop.template run<true, WantY>(results + first, &block);
+      block.flush();  // a block never spans two batches
+    }
+  } else {
+    for (std::size_t first = 0; first < cases.size(); first += W) {
+      const std::size_t count = std::min<std::size_t>(W, cases.size() - first);
+      Loop batch_loop(loop, cases.subspan(first, count), static_cast<std::int64_t>(first));
+      batch_loop.template run<false, false>(results + first, nullptr);
+    }
+  }
+}
+
+template <int N, int W>
+void run_n(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
+           BatchObserver* obs) {
+  const bool want_y = obs && obs->needs_output();
+  if (loop.kind == LoopKind::SampledSquare) {
+    using L = BatchedSampledLoop<N, W>;
+    if (obs)
+      run_batches<L, N, W, true, true>(loop, cases, results, obs);
+    else
+      run_batches<L, N, W, false, false>(loop, cases, results, obs);
+  } else {
+    using L = BatchedContinuousLoop<N, W>;
+    if (!obs)
+      run_batches<L, N, W, false, false>(loop, cases, results, obs);
+    else if (want_y)
+      run_batches<L, N, W, true, true>(loop, cases, results, obs);
+    else
+      run_batches<L, N, W, true, false>(loop, cases, results, obs);
+  }
+}
+
+template <int W>
+void run_batched(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
+                 BatchObserver* obs) {
+  switch (loop.n) {
+    case 1:
+      return run_n<1, W>(loop, cases, results, obs);
+    case 2:
+      return run_n<2, W>(loop, cases, results, obs);
+    case 3:
+      return run_n<3, W>(loop, cases, results, obs);
+    case 4:
+      return run_n<4, W>(loop, cases, results, obs);
+    default:
+      throw std::logic_error("run_batched: n above kMaxBatchedDimension");
+  }
+}
+
+}  // namespace esv::simd
