@@ -45,6 +45,9 @@ foreach(kernel ${ESV_KERNELS})
   set_tests_properties(kernel.${kernel}.run_threads PROPERTIES
                        SKIP_REGULAR_EXPRESSION "not supported by this CPU")
 endforeach()
+# The kernel bodies stay in their own objects, sharing no wide-ISA inline function (nm).
+add_test(NAME kernel.objects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel_objects.sh
+         $<TARGET_FILE:esv_engine> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Script-level tests (CLI end to end) live in tests/cli/*.sh; each is one ctest test.
 file(GLOB ESV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${ESV_CLI_TESTS})
