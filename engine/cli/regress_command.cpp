@@ -113,6 +113,7 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       o.threads = opt->threads;
       o.force = true;
       o.progress = ProgressMode::Never;
+      o.kernel = "scalar";  // evaluate_case: the reference loops, on every machine
       const RunReport rep = run_campaign(
           spec, {0, spec.sampling.cases}, [&ctx](const Case& c) { return evaluate_case(ctx, c); },
           o);
