@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   esv::cli::add_run_command(app, status);
   esv::cli::add_report_command(app, status);
   esv::cli::add_regress_command(app, status);
+  esv::cli::add_kernels_command(app, status);
   // An unknown command word: CLI11 would only say that a subcommand is required.
   std::string known;
   bool listed = false;

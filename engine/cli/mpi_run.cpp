@@ -23,7 +23,6 @@
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "results/folder_lock.h"
-#include "sim/batched_lanes.h"
 
 namespace esv::cli {
 
@@ -230,7 +229,7 @@ int run_distributed(const RunCommandOptions& opt) {
       // The runner's chunk: 2 batches of lanes (run_setup.cpp), so blocks fill batches as a
       // single-process run does.
       const std::int64_t size =
-          work_block_size(case_count(missing), mpi.size(), part.threads, 2 * batch::kLanes);
+          work_block_size(case_count(missing), mpi.size(), part.threads, kRunChunk);
       blocks = work_blocks(missing, size);
     });
 

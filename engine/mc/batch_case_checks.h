@@ -59,8 +59,10 @@ class CaseEnvelope {
   mutable std::vector<Third> third_;
 };
 
-// Records ϑ̃ at every step of the coarse run, then compares the fine run at the shared times.
-struct TrajectoryRecorder {
+// The audit's record of the coarse run: ϑ̃ at every step (TrajectoryComparer then compares the
+// dt/2 run at the shared times). Not sim/trajectory_recorder.h's TrajectoryRecorder, which writes a
+// trajectory CSV.
+struct AuditRecorder {
   int n;
   std::vector<double> t, v;
   void operator()(const StepView& s) {
@@ -69,7 +71,7 @@ struct TrajectoryRecorder {
   }
 };
 struct TrajectoryComparer {
-  const TrajectoryRecorder& coarse;
+  const AuditRecorder& coarse;
   double tol;
   std::size_t k = 0;
   double max_diff = 0.0;
@@ -88,7 +90,7 @@ struct CaseChecks {
   TailMax tail;
   DecayFit decay;
   bool audited = false;
-  std::optional<TrajectoryRecorder> coarse;  // set when audited
+  std::optional<AuditRecorder> coarse;  // set when audited
 
   void operator()(const StepView& s) {
     throw_if_cases_aborted();  // a second SIGINT (interruption.h)
