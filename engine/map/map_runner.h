@@ -1,0 +1,44 @@
+// run_map: evaluates every grid point of a design (map_grid.h) — the analytic figures, then M
+// sampled cases simulated and classified (map_point.h, map_case.h) — and streams one row per
+// point to DIR/map.csv as soon as its last case finishes. Parallel over (point, case) pairs
+// (OpenMP, dynamic schedule); a case is a pure function of (campaign, point seed, case id), so the
+// rows do not depend on the thread count or order. A SIGKILL loses at most the points in flight;
+// `resume` recomputes only the points missing from map.csv. At the end map.csv is rewritten in
+// point order, DIR/map.json holds the design, the frontiers (map_frontier.h) and, apart, the
+// run's clock figures.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/campaign_spec.h"
+#include "map/map_grid.h"
+
+namespace esv::map {
+
+enum class Progress { Auto, Never, Always };
+
+struct MapOptions {
+  std::string out_dir;
+  std::int64_t cases = 16;  // M per point
+  int threads = 0;          // 0: OpenMP default
+  bool resume = false, force = false;
+  Progress progress = Progress::Auto;
+  std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity
+};
+
+struct MapReport {
+  nlohmann::json json;  // what map.json holds
+  std::int64_t evaluated = 0, resumed = 0;
+  double wall_seconds = 0.0;
+};
+
+// The identity line of map.csv: campaign name, its identity, the design, M and the seed.
+std::string map_identity(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o);
+
+// Throws InputError for an existing map.csv without resume/force, a resume of another design,
+// M < 1, or an unwritable folder — before any case runs.
+MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& options);
+
+}  // namespace esv::map
