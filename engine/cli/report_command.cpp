@@ -1,9 +1,10 @@
 // `esv report DIR [--format md|html] [--campaign FILE] [--case ID] [--python PATH]`: the report of
-// a results folder written by `esv run`. The C++ side re-simulates the traced case (default: the
-// largest envelope ratio) with its envelope, reruns the extreme cases at half the step, and writes
-// DIR/report/report_data.json and a trajectory CSV; scripts/report.py (matplotlib, Agg) then draws
-// the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
-// Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
+// a results folder written by `esv run` (or of a map folder of `esv map`: cli/map_report.h). The
+// C++ side re-simulates the traced case (default: the largest envelope ratio) with its envelope,
+// reruns the extreme cases at half the step, and writes DIR/report/report_data.json and a
+// trajectory CSV; scripts/report.py (matplotlib, Agg) then draws the plots into DIR/report/ and
+// writes DIR/report.md or DIR/report.html. Exit status: 0 written, 2 bad input (missing folder or
+// file, unusable campaign, plotting failed).
 #include <fmt/core.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/map_report.h"
 #include "core/input_error.h"
 #include "mc/evaluate_case.h"
 #include "report/case_trajectory.h"
@@ -98,6 +100,10 @@ void add_report_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--buckets", opt->buckets, "time buckets of the trajectory plot")
       ->check(CLI::Range(10, 1000000));
   cmd->callback([opt, &exit_status] {
+    if (fs::exists(fs::path(opt->dir) / "map.json")) {  // a map folder (`esv map`)
+      exit_status = report_map_folder(opt->dir, opt->format, opt->python, find_report_script());
+      return;
+    }
     const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
     const CampaignContext ctx = prepare_campaign(in.spec);
     const CaseResult& traced = case_to_trace(in, opt->case_id);

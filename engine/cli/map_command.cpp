@@ -1,0 +1,173 @@
+// `esv map FILE --x KEY=LO:HI:N[:log] [--y KEY=LO:HI:N[:log]] [--cases M] [--out DIR]
+//  [--threads N] [--progress auto|always|never] [--resume | --force] [--horizon T]
+//  [--search BUDGET]`:
+// the design-space map (engine/map/): at every grid point the theorem's figures and M sampled
+// cases of the assumed set simulated and classified, DIR/map.csv (one row per point) and
+// DIR/map.json (design, frontiers), then the frontiers printed. Default DIR:
+// results/maps/<name>__<x key>[__<y key>].
+// Exit status: 0 written, 2 bad input (one line on stderr).
+#include <fmt/core.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cli/commands.h"
+#include "core/input_error.h"
+#include "io/campaign_file.h"
+#include "map/map_grid.h"
+#include "map/map_runner.h"
+
+namespace esv::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct MapCommandOptions {
+  std::string file, x, y, out, progress = "auto";
+  long long cases = 16;
+  long long search = -1;
+  int threads = 0;
+  bool resume = false, force = false;
+  double horizon = 0.0;
+};
+
+std::string safe(const std::string& key) {
+  std::string s;
+  for (const char c : key) s += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
+  return s;
+}
+
+// FNV-1a 64 of the campaign file's bytes: a resume against an edited file is refused.
+std::string file_identity(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream b;
+  b << in.rdbuf();
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : b.str()) h = (h ^ c) * 0x100000001b3ull;
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
+std::string edge(const nlohmann::json& run, const char* side) {
+  if (!run.value("exists", false)) return "none";
+  const auto& e = run[side];
+  if (e["censored"].get<bool>())
+    return fmt::format("{:.6g} (grid end: censored)", e["value"].get<double>());
+  return fmt::format("{:.6g} (next grid value {:.6g} fails)", e["value"].get<double>(),
+                     e["next"].get<double>());
+}
+
+void print_line_frontier(const nlohmann::json& f, const std::string& at) {
+  const auto& emp = f["empirical"];
+  fmt::print("{}{}: empirically convergent up to {}", at, f["key"].get<std::string>(),
+             edge(emp, "upper"));
+  if (emp.value("exists", false) && !emp["lower"]["censored"].get<bool>())
+    fmt::print(", down to {}", edge(emp, "lower"));
+  fmt::print("; {} cases/point (a failure rate above {:.3g} would show, 95%)\n",
+             emp["cases_per_point"].get<long long>(), emp["failure_probability_95"].get<double>());
+  fmt::print("{}  certified on the grid up to {}", at, edge(f["certified_grid"], "upper"));
+  if (!f["eps_star"].is_null()) fmt::print("; eps* = {:.6g}", f["eps_star"].get<double>());
+  if (!f["delay_condition"].is_null())
+    fmt::print("; delta D_M = 1/e at {:.6g}", f["delay_condition"].get<double>());
+  else if (f.contains("delay_condition_note"))
+    fmt::print("; {}", f["delay_condition_note"].get<std::string>());
+  fmt::print("\n");
+  if (f.contains("ratio_to_eps_star"))
+    fmt::print("{}  empirical / eps* = {:.3g}\n", at, f["ratio_to_eps_star"].get<double>());
+  if (f.contains("ratio_to_delay_condition"))
+    fmt::print("{}  empirical / (delta D_M = 1/e) = {:.3g}\n", at,
+               f["ratio_to_delay_condition"].get<double>());
+}
+
+}  // namespace
+
+void add_map_command(CLI::App& app, int& exit_status) {
+  auto opt = std::make_shared<MapCommandOptions>();
+  auto* cmd = app.add_subcommand(
+      "map", "Design-space map: certified vs empirically convergent region over 1-2 campaign keys");
+  cmd->add_option("file", opt->file, "campaign file (TOML)")->required();
+  cmd->add_option("--x", opt->x,
+                  "first axis KEY=LO:HI:N or KEY=LO:HI:N:log; KEY: algorithm.epsilon, "
+                  "algorithm.gains[i] (1-based), algorithm.gains[*] (set all), algorithm.gains* "
+                  "(scale all), algorithm.amplitudes, plant.output_delay, plant.input_delays[i], "
+                  "plant.mu, plant.kappa, plant.Q_M, plant.h_m, plant.h_M, guarantee.sigma0, "
+                  "guarantee.sigma")
+      ->required();
+  cmd->add_option("--y", opt->y, "second axis, same form (2-D map)");
+  cmd->add_option("--cases", opt->cases, "sampled cases per grid point (default 16)");
+  cmd->add_option("--search", opt->search,
+                  "worst-case search of BUDGET simulations per point: not yet available (needs "
+                  "the falsifier, engine/search/)");
+  cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)");
+  cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--horizon", opt->horizon,
+                  "simulation horizon T (s) instead of simulation.horizon (shorter: faster, but "
+                  "slow decays may read as undecided)");
+  auto* force = cmd->add_flag("--force", opt->force, "replace the map already in the folder");
+  cmd->add_flag("--resume", opt->resume, "continue the map.csv already in the folder")
+      ->excludes(force);
+  cmd->add_option("--progress", opt->progress,
+                  "progress line on stderr: auto (terminal), always, never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  cmd->callback([opt, &exit_status] {
+    if (opt->search >= 0)
+      throw InputError("--search", std::to_string(opt->search),
+                       "not yet: the worst-case search (engine/search/, issue 13) has not landed; "
+                       "run the map without --search");
+    CampaignSpec spec = load_campaign(opt->file);
+    if (opt->horizon != 0.0) {
+      if (!(opt->horizon > 0) || !std::isfinite(opt->horizon))
+        throw InputError("--horizon", fmt::format("{}", opt->horizon), "must be finite and > 0");
+      spec.simulation.horizon = opt->horizon;
+    }
+    if (!(spec.simulation.horizon > 0))
+      throw InputError(opt->file, "simulation.horizon", "missing: give it or --horizon");
+    if (opt->cases < 1 || opt->cases > 1000000)
+      throw InputError("--cases", std::to_string(opt->cases), "must be in [1, 1000000]");
+    std::vector<map::MapAxis> axes{map::parse_axis(opt->x, spec, "--x")};
+    if (!opt->y.empty()) axes.push_back(map::parse_axis(opt->y, spec, "--y"));
+    const map::MapGrid grid = map::make_grid(std::move(axes), spec);
+
+    map::MapOptions o;
+    o.cases = opt->cases;
+    o.threads = opt->threads;
+    o.resume = opt->resume;
+    o.force = opt->force;
+    o.progress = opt->progress == "always"  ? map::Progress::Always
+                 : opt->progress == "never" ? map::Progress::Never
+                                            : map::Progress::Auto;
+    o.campaign_identity = file_identity(opt->file);
+    o.out_dir = opt->out;
+    if (o.out_dir.empty()) {
+      std::string name = spec.name + "__" + safe(grid.axes[0].key.path);
+      if (grid.axes.size() > 1) name += "__" + safe(grid.axes[1].key.path);
+      o.out_dir = (fs::path("results") / "maps" / name).string();
+    }
+    const map::MapReport rep = map::run_map(spec, grid, o);
+    std::error_code ec;
+    fs::copy_file(opt->file, fs::path(o.out_dir) / "campaign.toml",
+                  fs::copy_options::overwrite_existing, ec);
+    fmt::print("map {}: {} points x {} cases ({} resumed) in {:.1f} s\n", spec.name, grid.size(),
+               o.cases, rep.resumed, rep.wall_seconds);
+    const auto& fx = rep.json["frontier"]["x"];
+    const std::size_t shown = std::min<std::size_t>(fx.size(), 12);
+    for (std::size_t k = 0; k < shown; ++k) {
+      const std::string at =
+          fx[k].contains("at_y")
+              ? fmt::format("[{} = {:.6g}] ", grid.axes[1].key.path, fx[k]["at_y"].get<double>())
+              : "";
+      print_line_frontier(fx[k], at);
+    }
+    if (shown < fx.size()) fmt::print("... {} more lines in map.json\n", fx.size() - shown);
+    fmt::print("map: {}/map.csv, {}/map.json\n", o.out_dir, o.out_dir);
+    exit_status = 0;
+  });
+}
+
+}  // namespace esv::cli

@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""Generate results/paper/MAPS.md: design-space maps of the paper's examples (`esv map`).
+
+Usage: /usr/bin/python3 scripts/make_maps.py [--esv build/release/esv] [--threads N]
+       [--only NAME ...] [--no-figures] [--out results/paper/MAPS.md] [--maps results/maps]
+
+Runs `esv map` for every map in MAPS below (an argument vector, never a shell; --force, so a
+rerun replaces the folders), then `esv report` on each folder (figures), and writes MAPS.md from
+the folders' map.json and map.csv: the frontiers (empirical vs epsilon* and delta D_M < 1/e), the
+conservatism ratios, the wall times, and each map as a character grid.
+Errors: one line on stderr, exit status 2.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+# name, campaign, --x, --y (or None), cases per point, --horizon (or None), what it shows
+MAPS = [
+    ("ex3_2_eps", "campaigns/paper/ex3_2_theorem1.toml", "algorithm.epsilon=0.05:2:24", None, 64,
+     None, "Example 3.2 (Theorem 1) over the dither period: the issue's reference map"),
+    # D on a linear grid of round steps keeps the delays commensurable (A1); the horizon covers
+    # several periods 4 D of the delay oscillation near the averaged frontier pi / (2 delta).
+    ("ex3_2_eps_D", "campaigns/paper/ex3_2_theorem1.toml", "algorithm.epsilon=0.25:2:8",
+     "plant.output_delay=1:401:9", 8, 5000,
+     "Example 3.2 over (epsilon, D): how far the output delay may grow"),
+    ("ex4_2_eps_D", "campaigns/paper/ex4_2_theorem2.toml", "algorithm.epsilon=0.05:2:8",
+     "plant.input_delays[*]=2:122:9", 8, 3000,
+     "Example 4.2 (Theorem 2, sampled data) over (epsilon, D_1 = D_2)"),
+    ("ex4_1_113_eps", "campaigns/paper/ex4_1_113_corollary3.toml", "algorithm.epsilon=0.02:1:16",
+     None, 16, None, "Example 4.1 (113), Corollary 3, over epsilon; Table 4's other method marked"),
+]
+
+
+class MapsError(Exception):
+    pass
+
+
+def num(s):
+    try:
+        return float(s) if s not in (None, "") else math.nan
+    except ValueError:
+        return math.nan
+
+
+def fmt(v, digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{digits}g}"
+
+
+def run(argv):
+    r = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        raise MapsError(f"{' '.join(argv)} exited with {r.returncode}: {r.stderr.strip()}")
+    return r.stdout
+
+
+def edge(run_json, side="upper"):
+    if not run_json.get("exists"):
+        return "none"
+    e = run_json[side]
+    if e["censored"]:
+        return f">= {fmt(e['value'])} (grid end)"
+    return f"{fmt(e['value'])} .. {fmt(e['next'])}"
+
+
+def symbol(r):
+    simulated = num(r["cases"]) - num(r["outside_assumptions"])
+    conv = r["convergent"] == "1"
+    cert = r["certified"] == "1"
+    if simulated <= 0:
+        return "?"
+    if cert and conv:
+        return "C"
+    if cert and not conv:
+        return "!"
+    if conv:
+        return "+"
+    return "x" if int(r["diverged"]) > 0 else "o"
+
+
+def char_map(design, rows):
+    """Rows: y from top (largest) to bottom; columns: x."""
+    axes = design["axes"]
+    nx = axes[0]["count"]
+    ny = axes[1]["count"] if len(axes) > 1 else 1
+    grid = [["?"] * nx for _ in range(ny)]
+    for r in rows:
+        grid[int(r["iy"])][int(r["ix"])] = symbol(r)
+    out = ["```"]
+    ylab = axes[1]["key"] if len(axes) > 1 else ""
+    for iy in reversed(range(ny)):
+        y = f"{axes[1]['values'][iy]:>9.4g} " if len(axes) > 1 else ""
+        out.append(f"{y}{' '.join(grid[iy])}")
+    xs = axes[0]["values"]
+    pad = " " * (10 if len(axes) > 1 else 0)
+    out.append(f"{pad}x = {axes[0]['key']}: {fmt(xs[0])} .. {fmt(xs[-1])} ({nx} points, "
+               f"{axes[0]['spacing']})" + (f"; y = {ylab}" if ylab else ""))
+    out.append("```")
+    return out
+
+
+def section(name, what, folder):
+    with open(os.path.join(folder, "map.json"), encoding="utf-8") as f:
+        j = json.load(f)
+    with open(os.path.join(folder, "map.csv"), encoding="utf-8", newline="") as f:
+        rows = list(csv.DictReader(f.read().splitlines()[1:]))
+    d = j["design"]
+    lines = [f"## {name}: {what}", "",
+             f"`esv map {d['campaign_file']} " + " ".join(
+                 ("--x " if k == 0 else "--y ") + a["text"] for k, a in enumerate(d["axes"])) +
+             f" --cases {d['cases_per_point']}`; horizon {fmt(d['horizon'])} s; "
+             f"{j['run']['threads']} threads, {fmt(j['run']['wall_seconds'], 3)} s wall.", ""]
+    lines += char_map(d, rows)
+    lines += ["", "| line | empirical frontier (last convergent .. first failing) | certified "
+              "(grid) | epsilon* | delta D_M = 1/e at | empirical / epsilon* | empirical / "
+              "delay condition |", "|---|---|---|---|---|---|---|"]
+    for f in j["frontier"]["x"] + j["frontier"].get("y", []):
+        at = (f"{d['axes'][1]['key']} = {fmt(f['at_y'])}" if "at_y" in f else
+              f"{d['axes'][0]['key']} = {fmt(f['at_x'])}" if "at_x" in f else "")
+        lines.append(f"| {f['key']}{' at ' + at if at else ''} | {edge(f['empirical'])} | "
+                     f"{edge(f['certified_grid'])} | {fmt(f.get('eps_star'))} | "
+                     f"{fmt(f.get('delay_condition'))} | {fmt(f.get('ratio_to_eps_star'), 3)} | "
+                     f"{fmt(f.get('ratio_to_delay_condition'), 3)} |")
+    cons = [num(r["conservatism"]) for r in rows if math.isfinite(num(r["conservatism"]))]
+    if cons:
+        lines += ["", f"Refined UB / worst tail where certified: {fmt(min(cons), 3)} .. "
+                      f"{fmt(max(cons), 3)} over {len(cons)} points."]
+    broken = [r for r in rows if r["certified"] == "1" and r["convergent"] != "1"]
+    if broken:
+        lines += ["", f"**{len(broken)} certified points did not converge in every case** "
+                      f"(marked `!`): points {', '.join(r['point'] for r in broken)}."]
+    lines += ["", f"Figures (after `esv report {folder}`): `{folder}/report/map_region.png`, "
+                  f"`{folder}/report/map_conservatism.png`.", ""]
+    return lines
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--esv", default="build/release/esv")
+    p.add_argument("--threads", type=int, default=0)
+    p.add_argument("--only", nargs="*")
+    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--skip-run", action="store_true", help="only rewrite MAPS.md from the folders")
+    p.add_argument("--out", default="results/paper/MAPS.md")
+    p.add_argument("--maps", default="results/maps")
+    args = p.parse_args()
+    chosen = [m for m in MAPS if not args.only or m[0] in args.only]
+    body = []
+    for name, campaign, x, y, cases, horizon, what in chosen:
+        folder = os.path.join(args.maps, "paper_" + name)
+        if not args.skip_run:
+            argv = [args.esv, "map", campaign, "--x", x, "--cases", str(cases), "--out", folder,
+                    "--force", "--progress", "never", "--threads", str(args.threads)]
+            if y:
+                argv += ["--y", y]
+            if horizon:
+                argv += ["--horizon", str(horizon)]
+            t0 = time.time()
+            run(argv)
+            print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
+            if not args.no_figures:
+                run([args.esv, "report", folder])
+        body += section(name, what, folder)
+    try:
+        load = os.getloadavg()
+    except OSError:
+        load = (math.nan,) * 3
+    head = ["# Design-space maps of the paper's examples", "",
+            "Generated by `scripts/make_maps.py` (do not edit by hand). Each map is a grid over "
+            "campaign keys; at every point `esv map` computes the theorem's figures and simulates "
+            "M sampled cases of the assumed set (README.md, \"esv map\").", "",
+            "Symbols: `C` certified and every case converged, `+` converged but not certified, "
+            "`!` certified but some case did not converge (would contradict the theorem), `x` some "
+            "case diverged, `o` some case left the a priori box or was undecided, `?` not "
+            "simulated. Rows: y from the top (largest) down.", "",
+            f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, load "
+            f"average {load[0]:.2f}/{load[1]:.2f}/{load[2]:.2f} when written.", ""]
+    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
+    with open(args.out, "w", encoding="utf-8") as f:
+        f.write("\n".join(head + body) + "\n")
+    print(f"written: {args.out}")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except (MapsError, OSError, KeyError, json.JSONDecodeError) as e:
+        print(f"make_maps.py: error: {e}", file=sys.stderr)
+        sys.exit(2)

@@ -1,0 +1,282 @@
+#!/usr/bin/python3
+"""Report of an `esv map` folder: figures (matplotlib, Agg) and a Markdown or HTML page.
+
+Usage: /usr/bin/python3 scripts/report_map.py DIR [--format md|html]
+
+Reads DIR/map.json and DIR/map.csv (written by `esv map`). Writes DIR/report/map_region.png (the
+certified and the empirically convergent region on one plot: 1-D curves or a 2-D map),
+DIR/report/map_conservatism.png (refined UB over the worst tail figure where both exist) and
+DIR/report.md or DIR/report.html. Normally run by `esv report DIR`.
+Errors: one line on stderr, exit status 2.
+"""
+
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import sys
+
+# The other method's epsilon* where the paper quotes one (Tables 4 and 5; the same figures as
+# engine/bounds/paper_reference.cpp, rows "OtherWork"). Keyed by campaign-name prefix.
+OTHER_EPS_STAR = {
+    "ex4_1_113": ("[zfo21cdc] with (113), D = 0.01", 0.045),
+    "ex4_1_114": ("[zfo21cdc] with (114), D = 0.01", 0.036),
+    "ex4_2": ("[zfo22tac], D = 0.01", 0.09),
+}
+
+
+class ReportError(Exception):
+    pass
+
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except FileNotFoundError:
+        raise ReportError(f"{path}: missing (not a map folder: run `esv map` first)")
+    except json.JSONDecodeError as e:
+        raise ReportError(f"{path}: not valid JSON: {e}")
+
+
+def read_rows(path):
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            lines = f.read().splitlines()
+    except FileNotFoundError:
+        raise ReportError(f"{path}: missing")
+    if len(lines) < 2 or not lines[0].startswith("# esv map"):
+        raise ReportError(f"{path}: not a map.csv")
+    return list(csv.DictReader(lines[1:]))
+
+
+def num(s):
+    try:
+        return float(s) if s not in (None, "") else math.nan
+    except ValueError:
+        return math.nan
+
+
+def fmt(v, digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{digits}g}"
+
+
+def other_eps_star(campaign):
+    for prefix, entry in OTHER_EPS_STAR.items():
+        if campaign.startswith(prefix):
+            return entry
+    return None
+
+
+def convergent_fraction(r):
+    simulated = num(r["cases"]) - num(r["outside_assumptions"])
+    return num(r["converged"]) / simulated if simulated > 0 else math.nan
+
+
+def edge_text(run, side):
+    if not run.get("exists"):
+        return "none"
+    e = run[side]
+    if e["censored"]:
+        return f"{fmt(e['value'])} (grid end: censored)"
+    return f"{fmt(e['value'])} (next grid value {fmt(e['next'])} fails)"
+
+
+def plot_1d(plt, design, rows, frontier, campaign, path):
+    axis = design["axes"][0]
+    x = [num(r["x"]) for r in rows]
+    frac = [convergent_fraction(r) for r in rows]
+    cert = [num(r["certified"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.step(x, frac, where="mid", color="tab:blue", label="empirically convergent (fraction of cases)")
+    feas = [num(r["feasible"]) for r in rows]
+    if feas != cert:
+        ax.fill_between(x, 0, feas, step="mid", color="tab:olive", alpha=0.15,
+                        label="conditions hold at the admissible epsilon below (A5)")
+    ax.fill_between(x, 0, cert, step="mid", color="tab:green", alpha=0.35,
+                    label="certified by the theorem")
+    f = frontier["x"][0]
+    emp = f["empirical"]
+    if emp.get("exists"):
+        up = emp["upper"]
+        ax.axvline(up["value"], color="tab:blue", ls="--", lw=1)
+        if up.get("next") is not None:
+            ax.axvspan(up["value"], up["next"], color="tab:blue", alpha=0.12,
+                       label="empirical frontier (grid bracket)")
+    if f.get("eps_star") is not None and axis["key"] == "algorithm.epsilon":
+        ax.axvline(f["eps_star"], color="tab:green", lw=2, label=f"epsilon* = {fmt(f['eps_star'])}")
+    if f.get("delay_condition") is not None:
+        ax.axvline(f["delay_condition"], color="tab:red", lw=1.5,
+                   label=f"delta D_M = 1/e at {fmt(f['delay_condition'])}")
+    other = other_eps_star(campaign)
+    if other and axis["key"] == "algorithm.epsilon":
+        ax.axvline(other[1], color="tab:purple", ls=":", lw=2, label=f"{other[0]}: epsilon* = {other[1]}")
+    ax2 = ax.twinx()
+    tail = [num(r["tail_max"]) for r in rows]
+    if any(math.isfinite(t) and t > 0 for t in tail):
+        ax2.semilogy(x, [t if math.isfinite(t) and t > 0 else math.nan for t in tail], "k.",
+                     ms=4, label="worst tail |vartheta_err|")
+        ax2.set_ylabel("worst tail max |vartheta_err| (log)")
+    ax.set_xlabel(axis["key"] + (" (log)" if axis["spacing"] == "log" else ""))
+    if axis["spacing"] == "log":
+        ax.set_xscale("log")
+    ax.set_ylabel("fraction / certified")
+    ax.set_ylim(-0.02, 1.05)
+    ax.legend(loc="lower left", fontsize=7)
+    ax.set_title(f"{campaign}: certified vs empirically convergent")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def grid_arrays(design, rows, value):
+    nx, ny = design["axes"][0]["count"], design["axes"][1]["count"]
+    z = [[math.nan] * nx for _ in range(ny)]
+    for r in rows:
+        z[int(r["iy"])][int(r["ix"])] = value(r)
+    return z
+
+
+def plot_2d(plt, design, rows, frontier, campaign, path, value, label, cmap, certified_overlay):
+    ax_x, ax_y = design["axes"]
+    xs, ys = ax_x["values"], ax_y["values"]
+    z = grid_arrays(design, rows, value)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    mesh = ax.pcolormesh(xs, ys, z, shading="nearest", cmap=cmap)
+    fig.colorbar(mesh, ax=ax, label=label)
+    if certified_overlay:
+        cert = grid_arrays(design, rows, lambda r: num(r["certified"]))
+        for iy, y in enumerate(ys):
+            for ix, x in enumerate(xs):
+                if cert[iy][ix] == 1:
+                    ax.plot(x, y, marker="s", mfc="none", mec="white", ms=6, mew=1.2)
+        ax.plot([], [], marker="s", mfc="none", mec="k", ls="", label="certified (theorem)")
+    fx = [(f["at_y"], f["empirical"]) for f in frontier["x"]]
+    pts = [(e["upper"]["value"], y) for y, e in fx if e.get("exists") and not e["upper"]["censored"]]
+    if pts:
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "c-", lw=2, label="empirical frontier (x)")
+    stars = [(f["eps_star"], f["at_y"]) for f in frontier["x"] if f.get("eps_star") is not None]
+    if stars and ax_x["key"] == "algorithm.epsilon":
+        ax.plot([s[0] for s in stars], [s[1] for s in stars], "g-", lw=2, label="epsilon*")
+    dc = [(f["delay_condition"], f["at_x"]) for f in frontier.get("y", [])
+          if f.get("delay_condition") is not None]
+    if dc:
+        ax.plot([d[1] for d in dc], [d[0] for d in dc], "r--", lw=1.5, label="delta D_M = 1/e")
+    other = other_eps_star(campaign)
+    if other and ax_x["key"] == "algorithm.epsilon":
+        ax.axvline(other[1], color="tab:purple", ls=":", lw=2, label=f"{other[0]}: epsilon*")
+    if ax_x["spacing"] == "log":
+        ax.set_xscale("log")
+    if ax_y["spacing"] == "log":
+        ax.set_yscale("log")
+    ax.set_xlabel(ax_x["key"])
+    ax.set_ylabel(ax_y["key"])
+    ax.legend(loc="upper right", fontsize=7)
+    ax.set_title(f"{campaign}: {label}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_conservatism_1d(plt, design, rows, campaign, path):
+    axis = design["axes"][0]
+    x = [num(r["x"]) for r in rows]
+    c = [num(r["conservatism"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    if any(math.isfinite(v) for v in c):
+        ax.semilogy(x, c, "o-")
+    ax.set_xlabel(axis["key"])
+    ax.set_ylabel("refined UB / worst tail")
+    ax.set_title(f"{campaign}: conservatism where certified and simulated")
+    if axis["spacing"] == "log":
+        ax.set_xscale("log")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def frontier_lines(frontier, cases):
+    out = []
+    for f in frontier["x"]:
+        at = f" at {f.get('at_y_key', 'y')} = {fmt(f['at_y'])}" if "at_y" in f else ""
+        emp = f["empirical"]
+        line = (f"- {f['key']}{at}: empirically convergent up to {edge_text(emp, 'upper')}; "
+                f"certified on the grid up to {edge_text(f['certified_grid'], 'upper')}")
+        if f.get("eps_star") is not None:
+            line += f"; epsilon* = {fmt(f['eps_star'])}"
+            if f.get("eps_star_admissible") is not None:
+                line += f" (largest admissible {fmt(f['eps_star_admissible'])})"
+        if f.get("delay_condition") is not None:
+            line += f"; delta D_M = 1/e at {fmt(f['delay_condition'])}"
+        if "ratio_to_eps_star" in f:
+            line += f"; empirical/epsilon* = {fmt(f['ratio_to_eps_star'], 3)}"
+        if "ratio_to_delay_condition" in f:
+            line += f"; empirical/delay condition = {fmt(f['ratio_to_delay_condition'], 3)}"
+        out.append(line)
+    out.append(f"- cases per point: {cases}; with all of them convergent, a failure rate above "
+               f"{fmt(frontier['x'][0]['empirical']['failure_probability_95'], 3)} would have shown "
+               f"(95 %, one-sided)")
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("dir")
+    p.add_argument("--format", choices=["md", "html"], default="md")
+    args = p.parse_args()
+    j = read_json(os.path.join(args.dir, "map.json"))
+    rows = read_rows(os.path.join(args.dir, "map.csv"))
+    design, frontier = j["design"], j["frontier"]
+    campaign = design["campaign"]
+    out = os.path.join(args.dir, "report")
+    os.makedirs(out, exist_ok=True)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    if len(design["axes"]) == 1:
+        plot_1d(plt, design, rows, frontier, campaign, os.path.join(out, "map_region.png"))
+        plot_conservatism_1d(plt, design, rows, campaign, os.path.join(out, "map_conservatism.png"))
+    else:
+        plot_2d(plt, design, rows, frontier, campaign, os.path.join(out, "map_region.png"),
+                convergent_fraction, "fraction of cases convergent", "viridis", True)
+        plot_2d(plt, design, rows, frontier, campaign, os.path.join(out, "map_conservatism.png"),
+                lambda r: math.log10(num(r["conservatism"])) if num(r["conservatism"]) > 0 else math.nan,
+                "log10(refined UB / worst tail)", "magma", False)
+    axes = " x ".join(f"{a['key']} {fmt(a['lo'])}..{fmt(a['hi'])} ({a['count']}, {a['spacing']})"
+                      for a in design["axes"])
+    lines = [f"# Map of {campaign}", "",
+             f"Theorem: {design['theorem']}; axes: {axes}; {design['cases_per_point']} cases per "
+             f"point; horizon {fmt(design['horizon'])} s; seed {design['seed']}.", "",
+             "## Frontiers", ""] + frontier_lines(frontier, design["cases_per_point"]) + [
+             "", "## Figures", "", "![region](report/map_region.png)", "",
+             "![conservatism](report/map_conservatism.png)", "",
+             f"Classification: {j['classification']}."]
+    if args.format == "md":
+        text = "\n".join(lines) + "\n"
+    else:
+        body = []
+        for l in lines:
+            if l.startswith("# "):
+                body.append(f"<h1>{html.escape(l[2:])}</h1>")
+            elif l.startswith("## "):
+                body.append(f"<h2>{html.escape(l[3:])}</h2>")
+            elif l.startswith("!["):
+                src = l[l.index("(") + 1:-1]
+                body.append(f'<img src="{html.escape(src)}">')
+            elif l:
+                body.append(f"<p>{html.escape(l)}</p>")
+        text = "<!doctype html><html><body>" + "\n".join(body) + "</body></html>\n"
+    with open(os.path.join(args.dir, "report." + args.format), "w", encoding="utf-8") as f:
+        f.write(text)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except ReportError as e:
+        print(f"report_map.py: error: {e}", file=sys.stderr)
+        sys.exit(2)

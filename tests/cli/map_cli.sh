@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# esv map end to end: bad input is one line and exit 2 (unknown key with its hint, N < 2, a range
+# outside the key's values, --search before engine/search/ lands, an existing folder); a map
+# killed by SIGKILL and resumed equals an uninterrupted one byte for byte (map.csv) and in
+# map.json's reproducible part; `esv report` on a map folder writes the page and both figures.
+set -euo pipefail
+esv="$1"; root="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+c="$root/campaigns/paper/ex3_1_corollary2.toml"
+
+expect_bad() {  # expect_bad "needle" args...
+  local needle="$1"; shift
+  set +e; "$esv" map "$@" > "$tmp/out" 2> "$tmp/err"; local rc=$?; set -e
+  [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc: $*"; cat "$tmp/err"; exit 1; }
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || { echo "expected one line: $*"; cat "$tmp/err"; exit 1; }
+  grep -qF -- "$needle" "$tmp/err" || { echo "missing '$needle': $*"; cat "$tmp/err"; exit 1; }
+}
+expect_bad "did you mean plant.output_delay?" "$c" --x plant.output_dealy=1:2:3 --out "$tmp/a"
+expect_bad "N = 1 must be >= 2" "$c" --x algorithm.epsilon=0.1:1:1 --out "$tmp/a"
+expect_bad "must be > 0" "$c" --x plant.output_delay=-1:2:3 --out "$tmp/a"
+expect_bad "outside 1..1 (1-based" "$c" --x "plant.input_delays[2]=1:2:3" --out "$tmp/a"
+expect_bad "not yet" "$c" --x algorithm.epsilon=0.1:1:3 --search 100 --out "$tmp/a"
+expect_bad "malformed" "$c" --x algorithm.epsilon:0.1:1:3 --out "$tmp/a"
+[ ! -e "$tmp/a" ] || { echo "a refused map left a folder"; exit 1; }
+
+# A quick map: Corollary 2 of Example 3.1 over ε, short horizon, coarse step.
+sed -e 's/^horizon = .*/horizon = 2000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' "$c" > "$tmp/c.toml"
+args=(--x algorithm.epsilon=0.2:3:12 --cases 6 --progress never)
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/ref" --threads 2 > "$tmp/ref.log"
+grep -q "empirically convergent" "$tmp/ref.log"
+expect_bad "use --resume" "$tmp/c.toml" "${args[@]}" --out "$tmp/ref"
+
+rows() { [ -f "$1/map.csv" ] && echo $(( $(wc -l < "$1/map.csv") - 2 )) || echo 0; }
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/kill" --threads 1 > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 2000); do [ "$(rows "$tmp/kill")" -ge 2 ] && break; sleep 0.01; done
+kill -KILL "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 137 ] || { echo "SIGKILL: expected 137, got $rc"; exit 1; }
+[ "$(rows "$tmp/kill")" -lt 12 ] || { echo "the map finished before the signal; nothing tested"; exit 1; }
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/kill" --threads 2 --resume > "$tmp/resume.log"
+grep -q "resumed" "$tmp/resume.log"
+cmp "$tmp/ref/map.csv" "$tmp/kill/map.csv" || { echo "map.csv differs after resume"; exit 1; }
+/usr/bin/python3 - "$tmp/ref/map.json" "$tmp/kill/map.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["run"]["resumed"] > 0, b["run"]
+a.pop("run"); b.pop("run")
+assert a == b, "map.json differs after resume"
+PY
+
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  "$esv" report "$tmp/ref" > /dev/null
+  for f in report.md report/map_region.png report/map_conservatism.png; do
+    [ -s "$tmp/ref/$f" ] || { echo "esv report: $f missing"; exit 1; }
+  done
+fi
+echo ok
