@@ -28,7 +28,7 @@ MAPS = [
     # D on a linear grid of round steps keeps the delays commensurable (A1); the horizon covers
     # several periods 4 D of the delay oscillation near the averaged frontier pi / (2 delta).
     ("ex3_2_eps_D", "campaigns/paper/ex3_2_theorem1.toml", "algorithm.epsilon=0.25:2:8",
-     "plant.output_delay=1:401:9", 8, 5000,
+     "plant.output_delay=1:401:9", 4, 4000,
      "Example 3.2 over (epsilon, D): how far the output delay may grow"),
     ("ex4_2_eps_D", "campaigns/paper/ex4_2_theorem2.toml", "algorithm.epsilon=0.05:2:8",
      "plant.input_delays[*]=2:122:9", 8, 3000,
@@ -107,6 +107,19 @@ def char_map(design, rows):
     return out
 
 
+def same_design(folder, campaign, x, y, cases, horizon):
+    try:
+        with open(os.path.join(folder, "map.json"), encoding="utf-8") as f:
+            j = json.load(f)
+    except (OSError, json.JSONDecodeError):
+        return False
+    d = j["design"]
+    texts = [a["text"] for a in d["axes"]]
+    return (j.get("complete") and d["campaign_file"] == campaign and texts == [x] + ([y] if y else [])
+            and d["cases_per_point"] == cases
+            and (horizon is None or abs(d["horizon"] - horizon) < 1e-9))
+
+
 def section(name, what, folder):
     with open(os.path.join(folder, "map.json"), encoding="utf-8") as f:
         j = json.load(f)
@@ -129,10 +142,19 @@ def section(name, what, folder):
                      f"{edge(f['certified_grid'])} | {fmt(f.get('eps_star'))} | "
                      f"{fmt(f.get('delay_condition'))} | {fmt(f.get('ratio_to_eps_star'), 3)} | "
                      f"{fmt(f.get('ratio_to_delay_condition'), 3)} |")
-    cons = [num(r["conservatism"]) for r in rows if math.isfinite(num(r["conservatism"]))]
+    # A tail still decaying (every case's last-window peak below the previous one's by more than
+    # the tolerance) is a transient, not the asymptotic amplitude: no conservatism there.
+    g = d["growth_tolerance"]
+    cons = [num(r["conservatism"]) for r in rows if math.isfinite(num(r["conservatism"]))
+            and num(r["tail_ratio_max"]) * (1 + g) >= 1]
+    unsettled = sum(1 for r in rows if r["certified"] == "1"
+                    and num(r["tail_ratio_max"]) * (1 + g) < 1)
     if cons:
-        lines += ["", f"Refined UB / worst tail where certified: {fmt(min(cons), 3)} .. "
-                      f"{fmt(max(cons), 3)} over {len(cons)} points."]
+        lines += ["", f"Refined UB / worst tail where certified and settled: {fmt(min(cons), 3)} "
+                      f".. {fmt(max(cons), 3)} over {len(cons)} points."]
+    if unsettled:
+        lines += ["", f"{unsettled} certified points still decay at the horizon (tail not "
+                      f"settled): their UB / tail ratio is not an asymptotic figure and is left out."]
     broken = [r for r in rows if r["certified"] == "1" and r["convergent"] != "1"]
     if broken:
         lines += ["", f"**{len(broken)} certified points did not converge in every case** "
@@ -149,6 +171,8 @@ def main():
     p.add_argument("--only", nargs="*")
     p.add_argument("--no-figures", action="store_true")
     p.add_argument("--skip-run", action="store_true", help="only rewrite MAPS.md from the folders")
+    p.add_argument("--reuse", action="store_true",
+                   help="keep a folder whose complete map.json has the same design")
     p.add_argument("--out", default="results/paper/MAPS.md")
     p.add_argument("--maps", default="results/maps")
     args = p.parse_args()
@@ -156,7 +180,9 @@ def main():
     body = []
     for name, campaign, x, y, cases, horizon, what in chosen:
         folder = os.path.join(args.maps, "paper_" + name)
-        if not args.skip_run:
+        if args.reuse and same_design(folder, campaign, x, y, cases, horizon):
+            print(f"{name}: reused {folder}", file=sys.stderr)
+        elif not args.skip_run:
             argv = [args.esv, "map", campaign, "--x", x, "--cases", str(cases), "--out", folder,
                     "--force", "--progress", "never", "--threads", str(args.threads)]
             if y:

@@ -35,4 +35,7 @@ TEST_CASE("map cases: the classification rule", "[map]") {
   CHECK(r.tail == 0.3);
   CHECK(r.tail_ratio == Approx(0.75));
   CHECK(r.peak == 1.3);
+  CHECK_FALSE(r.settled);  // 0.4 -> 0.3: still decaying by more than 5 %
+  f.last = {0.39};
+  CHECK(classify_case(f, Eigen::VectorXd::Constant(1, 1.0)).settled);
 }

@@ -16,6 +16,7 @@
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "map/map_csv.h"
+#include "map/map_frontier.h"
 #include "map/map_grid.h"
 #include "map/map_runner.h"
 
@@ -145,4 +146,26 @@ TEST_CASE("map: identical for any thread count and after a resume", "[map]") {
   CHECK_THROWS_WITH(run_map(f.spec, other, resume), Catch::Contains("another map"));
   fs::remove_all(one);
   fs::remove_all(two);
+}
+
+TEST_CASE("map frontiers: runs, edges, censoring, a one-point run", "[map]") {
+  Fixture f;
+  const MapAxis& axis = f.grid.axes[0];
+  std::vector<CsvRow> rows(4);
+  const int conv[] = {1, 1, 0, 1}, cert[] = {1, 0, 0, 0};
+  for (int k = 0; k < 4; ++k) {
+    rows[k].field["convergent"] = std::to_string(conv[k]);
+    rows[k].field["certified"] = std::to_string(cert[k]);
+    rows[k].field["delay_product"] = std::to_string(0.2 * k);  // 1/e between k = 1 and 2
+  }
+  const std::vector<const CsvRow*> line{&rows[0], &rows[1], &rows[2], &rows[3]};
+  const nlohmann::json j = line_frontier(line, {1.0, 2.0, 3.0, 4.0}, axis, 4);
+  CHECK(j["empirical"]["upper"]["value"] == 2.0);
+  CHECK(j["empirical"]["upper"]["next"] == 3.0);
+  CHECK(j["empirical"]["lower"]["censored"] == true);
+  CHECK(j["certified_grid"]["exists"] == true);  // one point is a run
+  CHECK(j["certified_grid"]["upper"]["value"] == 1.0);
+  CHECK(j["delay_condition"].get<double>() == Approx(2.0 + (std::exp(-1.0) - 0.2) / 0.2));
+  CHECK(j["ratio_to_delay_condition"].get<double>() ==
+        Approx(2.0 / j["delay_condition"].get<double>()));
 }

@@ -1,10 +1,10 @@
 // `esv report DIR [--format md|html] [--campaign FILE] [--case ID] [--python PATH]`: the report of
-// a results folder written by `esv run` (or of a map folder of `esv map`: cli/map_report.h). The
-// C++ side re-simulates the traced case (default: the largest envelope ratio) with its envelope,
-// reruns the extreme cases at half the step, and writes DIR/report/report_data.json and a
-// trajectory CSV; scripts/report.py (matplotlib, Agg) then draws the plots into DIR/report/ and
-// writes DIR/report.md or DIR/report.html. Exit status: 0 written, 2 bad input (missing folder or
-// file, unusable campaign, plotting failed).
+// a results folder written by `esv run`. The C++ side re-simulates the traced case (default: the
+// largest envelope ratio) with its envelope, reruns the extreme cases at half the step, and writes
+// DIR/report/report_data.json and a trajectory CSV; scripts/report.py (matplotlib, Agg) then draws
+// the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
+// Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
+// A map folder of `esv map` (DIR/map.json) is drawn by scripts/report_map.py (cli/map_report.h).
 #include <fmt/core.h>
 #include <sys/wait.h>
 #include <unistd.h>

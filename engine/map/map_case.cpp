@@ -25,6 +25,7 @@ const char* to_string(CaseOutcome o) {
 MapCaseResult classify_case(const TailFigures& f, const Eigen::VectorXd& sigma) {
   MapCaseResult r;
   bool growing_above = false, growing_below = false, outside = false;
+  r.settled = true;
   const auto n = f.last.size();
   for (std::size_t i = 0; i < n; ++i) {
     const double m1 = f.previous[i], m2 = f.last[i], e0 = f.initial[i];
@@ -32,6 +33,7 @@ MapCaseResult classify_case(const TailFigures& f, const Eigen::VectorXd& sigma) 
     r.peak = std::max(r.peak, f.peak[i]);
     r.tail_ratio = std::max(r.tail_ratio, m1 > 0 ? m2 / m1 : (m2 > 0 ? INFINITY : 1.0));
     const bool growing = m2 > (1.0 + kGrowthTolerance) * m1;
+    r.settled &= m2 * (1.0 + kGrowthTolerance) >= m1;
     growing_above |= growing && m2 > e0;
     growing_below |= growing && m2 <= e0;
     outside |= m2 >= sigma(static_cast<Eigen::Index>(i));
@@ -45,7 +47,7 @@ MapCaseResult classify_case(const TailFigures& f, const Eigen::VectorXd& sigma) 
     r.outcome = CaseOutcome::Undecided;
   else
     r.outcome = CaseOutcome::Converged;
-  if (f.blew_up || f.nonfinite) r.tail = r.peak = INFINITY, r.box_exit = true;
+  if (f.blew_up || f.nonfinite) r.tail = r.peak = INFINITY, r.box_exit = true, r.settled = false;
   return r;
 }
 

@@ -36,6 +36,9 @@ struct MapCaseResult {
   double peak = 0.0;            // max_i max_{t >= D_M} |ϑ̃_i|
   bool box_exit = false;        // some |ϑ̃_i(t)| >= σ̄_i after D_M (even if it came back)
   bool outside_sigma0 = false;  // e0_i > σ̄0_i: outside eq65a's hypothesis
+  // The tail is stationary: on every channel m2_i >= m1_i / (1 + g) (no longer decaying by more
+  // than the tolerance), so `tail` estimates the asymptotic amplitude, not a transient.
+  bool settled = false;
 };
 
 // Inputs of classify_case, so that the rule can be tested without a simulation.

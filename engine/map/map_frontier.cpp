@@ -14,12 +14,12 @@ json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 // Longest run of consecutive `ok` entries (by value order); -1, -1 when none.
 std::pair<int, int> longest_run(const std::vector<bool>& ok) {
-  int best_a = -1, best_b = -1, a = -1;
+  int best_a = -1, best_b = -1, best_len = 0, a = -1;
   for (int k = 0; k <= static_cast<int>(ok.size()); ++k) {
     const bool on = k < static_cast<int>(ok.size()) && ok[static_cast<std::size_t>(k)];
     if (on && a < 0) a = k;
     if (!on && a >= 0) {
-      if (k - a > best_b - best_a + 1) best_a = a, best_b = k - 1;
+      if (k - a > best_len) best_a = a, best_b = k - 1, best_len = k - a;
       a = -1;
     }
   }

@@ -99,7 +99,7 @@ PointAnalysis analyse_point(const CampaignSpec& spec) {
 void fold_cases(MapRow& row, const std::vector<std::optional<MapCaseResult>>& cases) {
   row.cases = static_cast<std::int64_t>(cases.size());
   double tail = 0, ratio = 0, peak = 0;
-  bool any = false;
+  bool any = false, settled = true;
   for (const auto& c : cases) {
     if (!c) {
       ++row.outside_assumptions;
@@ -121,6 +121,7 @@ void fold_cases(MapRow& row, const std::vector<std::optional<MapCaseResult>>& ca
         break;
     }
     row.box_exits += c->box_exit;
+    settled &= c->settled;
     row.outside_sigma0 += c->outside_sigma0;
     tail = std::max(tail, c->tail);
     ratio = std::max(ratio, c->tail_ratio);
@@ -131,7 +132,8 @@ void fold_cases(MapRow& row, const std::vector<std::optional<MapCaseResult>>& ca
     row.tail_ratio_max = ratio;
     row.peak_max = peak;
   }
-  if (any && row.a.certified && !row.a.refined.empty() && tail > 0 && std::isfinite(tail))
+  if (any && settled && row.a.certified && !row.a.refined.empty() && tail > 0 &&
+      std::isfinite(tail))
     row.conservatism = *std::max_element(row.a.refined.begin(), row.a.refined.end()) / tail;
 }
 

@@ -52,7 +52,9 @@ struct MapRow {
   double tail_max = NAN;        // worst last-window max |ϑ̃_i| over the cases
   double tail_ratio_max = NAN;  // worst m2/m1
   double peak_max = NAN;
-  double conservatism = NAN;  // max_i refined UB_i / tail_max, where certified and simulated
+  // max_i refined UB_i / tail_max, where certified, simulated and every case's tail settled
+  // (MapCaseResult::settled): a tail still decaying is a transient, not the asymptotic amplitude.
+  double conservatism = NAN;
   bool convergent() const {
     return cases > outside_assumptions && converged == cases - outside_assumptions;
   }
