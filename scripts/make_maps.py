@@ -79,8 +79,10 @@ def symbol(r):
         return "?"
     if cert and conv:
         return "C"
-    if cert and not conv:
+    if cert and (int(r["diverged"]) > 0 or int(r["left_box"]) > 0):
         return "!"
+    if cert and not conv:
+        return "u"
     if conv:
         return "+"
     return "x" if int(r["diverged"]) > 0 else "o"
@@ -120,6 +122,18 @@ def same_design(folder, campaign, x, y, cases, horizon):
             and (horizon is None or abs(d["horizon"] - horizon) < 1e-9))
 
 
+def timing_text(folder, j):
+    try:
+        with open(os.path.join(folder, "timing.json"), encoding="utf-8") as f:
+            t = json.load(f)
+        load = t.get("load_average") or [math.nan] * 3
+        return (f"{j['run']['threads']} threads: {fmt(t['wall_seconds'], 3)} s wall, "
+                f"{fmt(t['cpu_seconds'], 3)} s CPU (load average {fmt(load[0], 3)} on 2 cores).")
+    except (OSError, KeyError, json.JSONDecodeError):
+        return (f"{j['run']['threads']} threads, {fmt(j['run']['wall_seconds'], 3)} s wall in the "
+                f"last call (a resume counts only its own work).")
+
+
 def section(name, what, folder):
     with open(os.path.join(folder, "map.json"), encoding="utf-8") as f:
         j = json.load(f)
@@ -130,7 +144,7 @@ def section(name, what, folder):
              f"`esv map {d['campaign_file']} " + " ".join(
                  ("--x " if k == 0 else "--y ") + a["text"] for k, a in enumerate(d["axes"])) +
              f" --cases {d['cases_per_point']}`; horizon {fmt(d['horizon'])} s; "
-             f"{j['run']['threads']} threads, {fmt(j['run']['wall_seconds'], 3)} s wall.", ""]
+             + timing_text(folder, j), ""]
     lines += char_map(d, rows)
     lines += ["", "| line | empirical frontier (last convergent .. first failing) | certified "
               "(grid) | epsilon* | delta D_M = 1/e at | empirical / epsilon* | empirical / "
@@ -155,13 +169,53 @@ def section(name, what, folder):
     if unsettled:
         lines += ["", f"{unsettled} certified points still decay at the horizon (tail not "
                       f"settled): their UB / tail ratio is not an asymptotic figure and is left out."]
-    broken = [r for r in rows if r["certified"] == "1" and r["convergent"] != "1"]
+    broken = [r for r in rows if symbol(r) == "!"]
     if broken:
-        lines += ["", f"**{len(broken)} certified points did not converge in every case** "
+        lines += ["", f"**{len(broken)} certified points had a case diverge or leave the box** "
                       f"(marked `!`): points {', '.join(r['point'] for r in broken)}."]
+    for r in rows:
+        if symbol(r) == "u":
+            lines += ["", f"Point {r['point']} (x = {fmt(num(r['x']))}) is certified; of its "
+                          f"{r['cases']} cases {r['converged']} converged and {r['undecided']} are "
+                          f"undecided (their tail grew by more than {100 * d['growth_tolerance']:.0f} % "
+                          f"from one window to the next while below its start)."]
     lines += ["", f"Figures (after `esv report {folder}`): `{folder}/report/map_region.png`, "
                   f"`{folder}/report/map_conservatism.png`.", ""]
     return lines
+
+
+def findings(names_folders):
+    """The measured conservatism of epsilon* and of delta D_M < 1/e, over every map line."""
+    out = ["## Measured conservatism", "",
+           "Ratio of the empirical frontier (last convergent grid value; `>=` where the "
+           "convergent run reaches the grid's end) to the theorem's: epsilon* for epsilon lines, "
+           "the value where max_i delta_i D_iM = 1/e for the other lines.", ""]
+    for name, folder in names_folders:
+        with open(os.path.join(folder, "map.json"), encoding="utf-8") as f:
+            j = json.load(f)
+        eps, dly = [], []
+        for ln in j["frontier"]["x"] + j["frontier"].get("y", []):
+            emp = ln["empirical"]
+            if not emp.get("exists"):
+                continue
+            ge = ">= " if emp["upper"]["censored"] else ""
+            if "ratio_to_eps_star" in ln:
+                eps.append((ge, ln["ratio_to_eps_star"]))
+            if "ratio_to_delay_condition" in ln:
+                dly.append((ge, ln["ratio_to_delay_condition"]))
+        parts = []
+        for label, vals in (("epsilon / epsilon*", eps), ("D / (delta D_M = 1/e)", dly)):
+            if vals:
+                lo, hi = min(v for _, v in vals), max(v for _, v in vals)
+                ge = ">= " if any(g for g, _ in vals) else ""
+                parts.append(f"{label} {ge}{fmt(lo, 3)} .. {fmt(hi, 3)} ({len(vals)} lines)")
+        out.append(f"- {name}: " + ("; ".join(parts) if parts else "no convergent line with a "
+                                                                   "theorem value to compare"))
+    out += ["", "In Example 3.2 the convergent epsilon are islands, not an interval: off the "
+            "A5 lattice epsilon = D̄_j/(q m_j) the demodulated phase 2 pi i D̄_j / epsilon turns "
+            "some channel's averaged gain negative and the loop diverges (the `x` between the "
+            "`+`). A5 is a property of the loop here, not only of the proof.", ""]
+    return out
 
 
 def main():
@@ -178,6 +232,7 @@ def main():
     args = p.parse_args()
     chosen = [m for m in MAPS if not args.only or m[0] in args.only]
     body = []
+    done = []
     for name, campaign, x, y, cases, horizon, what in chosen:
         folder = os.path.join(args.maps, "paper_" + name)
         if args.reuse and same_design(folder, campaign, x, y, cases, horizon):
@@ -190,11 +245,19 @@ def main():
             if horizon:
                 argv += ["--horizon", str(horizon)]
             t0 = time.time()
+            c0 = os.times()
             run(argv)
-            print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr)
+            c1 = os.times()
+            wall = time.time() - t0
+            with open(os.path.join(folder, "timing.json"), "w", encoding="utf-8") as f:
+                json.dump({"command": argv, "wall_seconds": wall,
+                           "cpu_seconds": c1.children_user - c0.children_user,
+                           "load_average": os.getloadavg()}, f)
+            print(f"{name}: {wall:.1f} s", file=sys.stderr)
             if not args.no_figures:
                 run([args.esv, "report", folder])
         body += section(name, what, folder)
+        done.append((name, folder))
     try:
         load = os.getloadavg()
     except OSError:
@@ -204,14 +267,15 @@ def main():
             "campaign keys; at every point `esv map` computes the theorem's figures and simulates "
             "M sampled cases of the assumed set (README.md, \"esv map\").", "",
             "Symbols: `C` certified and every case converged, `+` converged but not certified, "
-            "`!` certified but some case did not converge (would contradict the theorem), `x` some "
+            "`!` certified but some case diverged or left the box (would contradict the theorem), `u` "
+            "certified, some case undecided at the horizon (still growing, below its start), `x` some "
             "case diverged, `o` some case left the a priori box or was undecided, `?` not "
             "simulated. Rows: y from the top (largest) down.", "",
             f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, load "
             f"average {load[0]:.2f}/{load[1]:.2f}/{load[2]:.2f} when written.", ""]
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w", encoding="utf-8") as f:
-        f.write("\n".join(head + body) + "\n")
+        f.write("\n".join(head + findings(done) + body) + "\n")
     print(f"written: {args.out}")
 
 
