@@ -4,6 +4,7 @@
 // DIR/report/report_data.json and a trajectory CSV; scripts/report.py (matplotlib, Agg) then draws
 // the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
 // Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
+// A map folder of `esv map` (DIR/map.json) is drawn by scripts/report_map.py (cli/map_report.h).
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -19,6 +20,7 @@
 #include "cli/child_process.h"
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "cli/map_report.h"
 #include "core/input_error.h"
 #include "mc/evaluate_case.h"
 #include "report/case_trajectory.h"
@@ -87,6 +89,10 @@ void add_report_command(CLI::App& app, int& exit_status) {
     std::optional<FolderLock> lock;
     std::error_code query;
     if (fs::is_directory(opt->dir, query)) lock.emplace(FolderLock::acquire(opt->dir, "dir"));
+    if (fs::exists(fs::path(opt->dir) / "map.json")) {  // a map folder (`esv map`)
+      exit_status = report_map_folder(opt->dir, opt->format, opt->python, find_report_script());
+      return;
+    }
     const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
     const CampaignContext ctx = prepare_campaign(in.spec);
     const CaseResult& traced = case_to_trace(in, opt->case_id);
