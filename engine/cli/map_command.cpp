@@ -17,10 +17,12 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "map/map_grid.h"
 #include "map/map_runner.h"
+#include "results/folder_lock.h"
 
 namespace esv::cli {
 
@@ -43,15 +45,9 @@ std::string safe(const std::string& key) {
   return s;
 }
 
-// FNV-1a 64 of the campaign file's bytes: a resume against an edited file is refused.
-std::string file_identity(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream b;
-  b << in.rdbuf();
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const unsigned char c : b.str()) h = (h ^ c) * 0x100000001b3ull;
-  return fmt::format("fnv1a64:{:016x}", h);
-}
+// The campaign file's content hash (results/row_set_identity.h, as cases.csv carries it): a
+// resume against an edited file is refused.
+std::string file_identity(const CampaignSpec& spec) { return "fnv1a64:" + spec.content_hash; }
 
 std::string edge(const nlohmann::json& run, const char* side) {
   if (!run.value("exists", false)) return "none";
@@ -103,7 +99,8 @@ void add_map_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--search", opt->search,
                   "worst-case search of BUDGET simulations per point: not yet available (needs "
                   "the falsifier, engine/search/)");
-  cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)");
+  cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)")
+      ->check(results_path_check());
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--horizon", opt->horizon,
@@ -142,13 +139,14 @@ void add_map_command(CLI::App& app, int& exit_status) {
     o.progress = opt->progress == "always"  ? map::Progress::Always
                  : opt->progress == "never" ? map::Progress::Never
                                             : map::Progress::Auto;
-    o.campaign_identity = file_identity(opt->file);
+    o.campaign_identity = file_identity(spec);
     o.out_dir = opt->out;
     if (o.out_dir.empty()) {
       std::string name = spec.name + "__" + safe(grid.axes[0].key.path);
       if (grid.axes.size() > 1) name += "__" + safe(grid.axes[1].key.path);
       o.out_dir = (fs::path("results") / "maps" / name).string();
     }
+    const FolderLock lock = FolderLock::acquire(o.out_dir, opt->out.empty() ? "output" : "--out");
     const map::MapReport rep = map::run_map(spec, grid, o);
     std::error_code ec;
     fs::copy_file(opt->file, fs::path(o.out_dir) / "campaign.toml",

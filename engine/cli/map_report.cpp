@@ -1,18 +1,14 @@
 #include "cli/map_report.h"
 
 #include <fmt/core.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
 
+#include "cli/child_process.h"
 #include "core/input_error.h"
-
-extern char** environ;
 
 namespace esv::cli {
 
@@ -28,23 +24,13 @@ int report_map_folder(const std::string& dir, const std::string& format, std::st
   }
   if (access(python.c_str(), X_OK) != 0)
     throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
-  std::vector<std::string> argv{python, script.string(), dir, "--format", format};
-  std::vector<char*> args;
-  for (auto& a : argv) args.push_back(a.data());
-  args.push_back(nullptr);
-  std::fflush(stdout);
-  pid_t pid = 0;
-  int status = 0;
-  int rc = 127;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, args.data(), environ) == 0) {
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
+  std::string why;
+  const int rc = run_child_process({python, script.string(), dir, "--format", format}, why);
   const fs::path written = fs::path(dir) / ("report." + format);
   if (rc != 0 || !fs::exists(written)) {
-    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} exited with status {})\n",
-               written.string(), python, script.string(), rc);
+    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
+               script.string(),
+               rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
     return 2;
   }
   fmt::print("report: {}\n", written.string());
