@@ -43,13 +43,13 @@ esv::CampaignSpec sampled_spec(int n, double horizon) {
   return s;
 }
 
-void run(benchmark::State& state, const esv::CampaignSpec& spec) {
+void run(benchmark::State& state, const esv::CampaignSpec& spec, bool dynamic = false) {
   const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
   const esv::Case c = esv::nominal_case(spec);
   std::int64_t steps = 0;
   std::size_t bytes = 0;
   for (auto _ : state) {
-    const esv::SimResult r = esv::simulate(loop, c);
+    const esv::SimResult r = dynamic ? esv::simulate_dynamic(loop, c) : esv::simulate(loop, c);
     benchmark::DoNotOptimize(r.time);
     steps += r.steps;
     bytes = r.state_bytes;
@@ -65,6 +65,18 @@ void BM_SimContinuous(benchmark::State& state) {
   run(state, continuous_spec(static_cast<int>(state.range(0)), 200.0));
 }
 BENCHMARK(BM_SimContinuous)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+
+// n = 8: the largest fixed-size loop; n = 12: the run-time-n loop (n > kMaxSimDimension).
+void BM_SimContinuousLarge(benchmark::State& state) {
+  run(state, continuous_spec(static_cast<int>(state.range(0)), 50.0));
+}
+BENCHMARK(BM_SimContinuousLarge)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+
+// The run-time-n loop forced at n <= 8: its cost against the fixed-size loop of the same n.
+void BM_SimContinuousDynamic(benchmark::State& state) {
+  run(state, continuous_spec(static_cast<int>(state.range(0)), 50.0), true);
+}
+BENCHMARK(BM_SimContinuousDynamic)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 
 void BM_SimSampled(benchmark::State& state) {
   run(state, sampled_spec(static_cast<int>(state.range(0)), 2000.0));

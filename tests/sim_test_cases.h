@@ -33,6 +33,7 @@ inline CampaignSpec example_3_3(double horizon = 200.0) {
   CampaignSpec s = example_3_2(horizon);
   s.source_file = "ex3_3(test)";
   s.plant.H_bar = Eigen::Matrix2d{{-2.0, -2.0}, {-2.0, -4.0}};
+  s.plant.channel_order = ChannelOrder::Ascending;  // the paper's pairing (channel 1: h̄ = -5.24)
   s.plant.input_delays = Eigen::Vector2d(0.5, 1.5);
   s.plant.mu = 0.003;
   s.plant.extremum = Extremum::Maximum;

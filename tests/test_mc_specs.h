@@ -40,6 +40,7 @@ inline CampaignSpec example_3_3_uncertain(std::int64_t cases = 100) {
   s.plant.theta_hi = Eigen::Vector2d(0.3, 1.3);
   s.plant.Q_M = 1.0;
   s.plant.H_bar = Eigen::Matrix2d{{-2.0, -2.0}, {-2.0, -4.0}};
+  s.plant.channel_order = ChannelOrder::Ascending;  // the paper's pairing (channel 1: h̄ = -5.24)
   s.plant.kappa = 0.2;
   s.plant.input_delays = Eigen::Vector2d(0.5, 1.5);
   s.plant.mu = 0.001;

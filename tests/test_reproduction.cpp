@@ -1,10 +1,15 @@
 // The reproduction report: its precision helpers, and the status of every printed number (so a
 // change in the engine that flips an entry, either way, fails here).
 #include <catch2/catch.hpp>
+#include <fstream>
 #include <map>
+#include <sstream>
+#include <string>
 
 #include "bounds/paper_examples.h"
 #include "bounds/reproduction.h"
+#include "esv_source_dir.h"
+#include "io/campaign_file.h"
 
 using namespace esv;
 
@@ -50,4 +55,22 @@ TEST_CASE("reproduction statuses", "[reproduction]") {
         ReproductionStatus::Matches);
   const std::string md = reproduction_markdown(rows, "test");
   CHECK(md.find("## Table 6") != std::string::npos);
+}
+
+TEST_CASE("results/paper/REPRODUCTION.md is what the committed campaigns give, byte for byte",
+          "[reproduction]") {
+  // As `esv reproduce` writes it (engine/cli/reproduce_command.cpp): a change of the channel
+  // rules, of a paper campaign's U or of any formula that moves a printed digit fails here.
+  const std::string dir = std::string(ESV_SOURCE_DIR) + "/campaigns/paper/";
+  const auto rows =
+      reproduce_paper([&](const std::string& name) { return load_campaign(dir + name + ".toml"); });
+  std::ifstream in(std::string(ESV_SOURCE_DIR) + "/results/paper/REPRODUCTION.md",
+                   std::ios::binary);
+  REQUIRE(in);
+  std::stringstream committed;
+  committed << in.rdbuf();
+  CHECK(reproduction_markdown(rows, "campaigns/paper/*.toml") == committed.str());
+  // ... and the C++ builders (paper_examples.cpp, the paper's U included) give the same report.
+  const auto built = reproduce_paper([](const std::string& n) { return paper_example(n); });
+  CHECK(reproduction_markdown(built, "campaigns/paper/*.toml") == committed.str());
 }

@@ -17,7 +17,7 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
   const int n = static_cast<int>(s.algorithm.gains.size());
   const double eps = *s.algorithm.epsilon, rho = s.plant.mu * eps, D = s.plant.output_delay;
   const Eigen::VectorXd& din = s.plant.input_delays;
-  const Eigen::MatrixXd U = esv::diagonalise(s.plant.H_bar).U;
+  const Eigen::MatrixXd U = esv::plant_diagonalisation(s.plant).U;
   const Eigen::MatrixXd H = s.simulation.H ? *s.simulation.H : s.plant.H_bar;
   const double DM = din.maxCoeff() + D + rho;
   const double pi = std::acos(-1.0);
@@ -76,7 +76,9 @@ std::vector<Eigen::VectorXd> reference(const esv::CampaignSpec& s, double dt, do
 namespace {
 // Runs the fast integrator at `dt` and the reference (Richardson from h, 2h) and compares θ̃
 // every out_dt. The fast error at its step is ~1e-12; the plain scheme's own error ~1e-9.
-void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double t_end) {
+// abs_tol: the agreement asked for; 1e-10 where the reference resolves that (n = 2).
+void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double t_end,
+                            double abs_tol = 1e-10) {
   const int n = static_cast<int>(spec.algorithm.gains.size());
   const double eps = *spec.algorithm.epsilon, out_dt = eps / 4;
   spec.simulation.horizon = t_end;
@@ -102,8 +104,8 @@ void compare_with_reference(esv::CampaignSpec spec, double dt, double h, double 
   }
   INFO("reference self-correction " << richardson_gap << ", |fast - reference| " << diff
                                     << ", largest change of θ̃ " << moved);
-  CHECK(moved > 1e-3);  // the comparison is over a trajectory that moves
-  CHECK(diff < 1e-10);  // agreement far below any bound
+  CHECK(moved > 1e-3);    // the comparison is over a trajectory that moves
+  CHECK(diff < abs_tol);  // agreement far below any bound
   // ... and well below the plain scheme's own error. (Its Richardson residual is limited by the
   // DDE kinks, which it does not treat: ~1e-11..1e-10 here, while the fast integrator's own
   // step-halving differences are ~1e-13, see test_sim_continuous.)
@@ -128,4 +130,27 @@ TEST_CASE("continuous loop agrees with the reference on its generic paths", "[si
 TEST_CASE("continuous loop agrees with the reference: Corollary 2's phase shift (Ex 3.1)",
           "[sim]") {
   compare_with_reference(esv::test::example_3_1(), 0.74 / 256, 0.74 / 2048, 20.0);
+}
+
+TEST_CASE("continuous loop at n = 12 (the dynamic-n variant) agrees with the reference", "[sim]") {
+  // Beyond the fixed-size loops (n <= 8): a coupled H̄ (tridiagonal, so U is not I), distinct
+  // input delays. Steps scaled so that ω_12 dt matches the n = 2 cases above.
+  auto s = esv::test::example_3_2();
+  const int n = 12;
+  s.plant.n = n;
+  Eigen::MatrixXd H = 2.0 * Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i + 1 < n; ++i) H(i, i + 1) = H(i + 1, i) = 0.1;
+  s.plant.H_bar = H;
+  s.plant.input_delays = Eigen::VectorXd::LinSpaced(n, 0.3, 0.85);
+  s.plant.output_delay = 0.5;
+  s.algorithm.gains = Eigen::VectorXd::Constant(n, -0.02);
+  s.algorithm.amplitudes = Eigen::VectorXd::Constant(n, 0.2);
+  s.algorithm.epsilon = 2.0;
+  s.simulation.theta_star = Eigen::VectorXd::Zero(n);
+  s.simulation.theta_hat0 = Eigen::VectorXd::LinSpaced(n, 0.5, -0.5);
+  REQUIRE(n > esv::kMaxSimDimension);
+  // The plain reference is far less accurate here (ω_12 = 12 ω_1: its Richardson self-correction
+  // is ~2e-8, measured), so the absolute agreement asked for is 2e-9 (measured 6.5e-10 to t = 7);
+  // the relative check (fast within 5% of the reference's own correction) is unchanged.
+  compare_with_reference(s, 2.0 / 2048, 2.0 / 16384, 5.0, 2e-9);
 }

@@ -148,6 +148,8 @@ CheckedInputs check_assumptions(const CampaignSpec& spec, FormulaVariant variant
     f.h_abs = Eigen::VectorXd::Constant(1, 0.5 * (p.h_m + p.h_M));
     out.diag.U = Eigen::MatrixXd::Identity(1, 1);
     out.diag.h_bar = Eigen::VectorXd::Constant(1, sign * 0.5 * (p.h_m + p.h_M));
+    out.diag.coordinate = {0};
+    out.diag.rule = "one-dimensional: U = 1";
     out.multipliers = {1};
     out.needs_admissible_epsilon = false;
     out.epsilon_rule = th == Theorem::Corollary2
@@ -160,9 +162,23 @@ CheckedInputs check_assumptions(const CampaignSpec& spec, FormulaVariant variant
   if (p.H_bar.rows() != n || p.H_bar.cols() != n)
     fail(spec, "plant.H_bar", fmt::format("must be {} x {}", n, n));
   try {
-    out.diag = diagonalise(p.H_bar);
+    out.diag = plant_diagonalisation(p);
   } catch (const std::invalid_argument& e) {
-    fail(spec, "plant.H_bar", e.what());
+    fail(spec, p.U ? "plant.U" : "plant.H_bar", e.what());
+  }
+  // A diagonal H̄ reads as channel i = θ_i; an explicit U or order that pairs otherwise is
+  // allowed, but the per-channel vectors then do not follow θ's coordinates.
+  if (!out.diag.identity_pairing() && is_diagonal(p.H_bar)) {
+    std::string pairs;
+    for (int i = 0; i < n; ++i)
+      if (out.diag.coordinate[i] != i)
+        pairs += fmt::format("{}channel {} <-> theta_{}", pairs.empty() ? "" : ", ", i + 1,
+                             out.diag.coordinate[i] + 1);
+    out.pairing_warning = fmt::format(
+        "H_bar is diagonal but {} pairs {}: gains, amplitudes, input_delays, sigma0 and sigma are "
+        "per channel, not per theta coordinate",
+        p.U ? "plant.U" : fmt::format("plant.channel_order = {}", to_string(p.channel_order)),
+        pairs);
   }
   const Eigen::VectorXd& hb = out.diag.h_bar;
   const bool pos = (hb.array() > 0.0).all(), neg = (hb.array() < 0.0).all();

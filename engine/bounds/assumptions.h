@@ -21,6 +21,7 @@ struct CheckedInputs {
   bool needs_admissible_epsilon;  // A5 / eq85 restricts ε (false: any ε > 0, see epsilon_rule)
   std::string epsilon_rule;       // human-readable statement of the ε restriction
   std::vector<std::string> warnings;
+  std::string pairing_warning;  // non-empty: a diagonal H̄ whose channels are not θ's coordinates
 };
 
 CheckedInputs check_assumptions(const CampaignSpec& spec, FormulaVariant variant);

@@ -62,6 +62,9 @@ Guarantee compute_guarantee(const CampaignSpec& spec, std::optional<double> epsi
   G.inputs = in;
   G.U = chk.diag.U;
   G.h_bar = chk.diag.h_bar;
+  G.pairing = chk.diag.coordinate;
+  G.channel_rule = chk.diag.rule;
+  G.pairing_warning = chk.pairing_warning;
   G.multipliers = chk.multipliers;
   G.epsilon_rule = chk.epsilon_rule;
   G.warnings = chk.warnings;

@@ -20,9 +20,12 @@ struct Guarantee {
   Theorem theorem = Theorem::Theorem1;
   FormulaVariant variant = FormulaVariant::Proof;
   int n = 0;
-  FormulaInputs inputs;  // what the formulas read (ϑ-coordinates)
-  Eigen::MatrixXd U;     // rows: eigenvectors of H̄ (identity for the corollaries)
-  Eigen::VectorXd h_bar;
+  FormulaInputs inputs;          // what the formulas read (ϑ-coordinates)
+  Eigen::MatrixXd U;             // rows: eigenvectors of H̄ (identity for the corollaries)
+  Eigen::VectorXd h_bar;         // h̄_i of channel i
+  std::vector<int> pairing;      // channel i <-> θ_(pairing[i]) (0-based, core/diagonalisation.h)
+  std::string channel_rule;      // how U was obtained ("plant.U", "channel_order = aligned", ...)
+  std::string pairing_warning;   // non-empty: diagonal H̄, channels not θ's coordinates
   std::vector<int> multipliers;  // A1
   std::string epsilon_rule;      // A5 / eq85, or "any epsilon"
 

@@ -28,6 +28,11 @@ nlohmann::json to_json(const Guarantee& g, bool with_trace) {
   nlohmann::json U = nlohmann::json::array();
   for (Eigen::Index r = 0; r < g.U.rows(); ++r) U.push_back(vec(g.U.row(r).transpose()));
   j["U"] = U;
+  nlohmann::json pairing = nlohmann::json::array();  // 1-based: channel i <-> theta_(pairing[i])
+  for (int c : g.pairing) pairing.push_back(c + 1);
+  j["pairing"] = pairing;
+  j["channel_rule"] = g.channel_rule;
+  j["pairing_warning"] = g.pairing_warning;
   j["multipliers"] = g.multipliers;
   j["epsilon_rule"] = g.epsilon_rule;
   j["epsilon"] = g.epsilon > 0.0 ? nlohmann::json(g.epsilon) : nlohmann::json(nullptr);

@@ -77,6 +77,16 @@ Eigen::MatrixXd ex3_3_H_bar() {
   return H;
 }
 
+}  // namespace
+
+Eigen::MatrixXd paper_ex3_3_U() {
+  Eigen::MatrixXd U(2, 2);
+  U << 0.5257, 0.8507, -0.8507, 0.5257;  // as printed after eq82b (four digits)
+  return U;
+}
+
+namespace {
+
 // Example 3.3 (eq82b, eq60), Table 3.
 CampaignSpec ex3_3(bool uncertain) {
   CampaignSpec s =
@@ -87,6 +97,7 @@ CampaignSpec ex3_3(bool uncertain) {
   p.theta_hi = vec({0.3633, 1.0 + 0.3633});
   p.Q_M = 1.0;
   p.H_bar = ex3_3_H_bar();
+  p.U = paper_ex3_3_U();
   p.extremum = Extremum::Maximum;
   p.kappa = uncertain ? 0.2 : 0.0;
   p.output_delay = 1.0;
@@ -163,6 +174,7 @@ CampaignSpec ex4_3(bool uncertain) {
   p.theta_hi = vec({0.3633, 1.0 + 0.3633});
   p.Q_M = 1.0;
   p.H_bar = ex3_3_H_bar();
+  p.U = paper_ex3_3_U();
   p.extremum = Extremum::Maximum;
   p.kappa = uncertain ? 0.2 : 0.0;
   p.output_delay = 0.0;

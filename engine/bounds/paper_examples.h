@@ -16,6 +16,10 @@ namespace esv {
 // ex4_3_uncertain.
 const std::vector<std::string>& paper_example_names();
 
+// The U the paper states for Example 3.3's H̄ (also used in Example 4.3), to its four digits:
+// row 1 belongs to h̄_1 = -5.2361, row 2 to h̄_2 = -0.7639.
+Eigen::MatrixXd paper_ex3_3_U();
+
 // Throws std::out_of_range for an unknown name.
 CampaignSpec paper_example(const std::string& name);
 

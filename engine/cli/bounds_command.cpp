@@ -35,6 +35,21 @@ std::string list(const Eigen::VectorXd& v, const char* spec = "{:.4g}") {
   return s;
 }
 
+// Channel i is row i of U (THEORY.md §1): its h̄_i, U's row, and the θ-coordinate it acts on.
+void print_channels(const Guarantee& g) {
+  std::string rows, pairs;
+  for (Eigen::Index i = 0; i < g.U.rows(); ++i) {
+    std::string row;
+    for (Eigen::Index j = 0; j < g.U.cols(); ++j)
+      row += fmt::format("{}{:.4f}", j ? ", " : "", g.U(i, j));
+    rows += fmt::format("{}[{}]", i ? ", " : "", row);
+    pairs += fmt::format("{}{}<->theta_{}", i ? ", " : "", i + 1,
+                         i < static_cast<Eigen::Index>(g.pairing.size()) ? g.pairing[i] + 1 : 0);
+  }
+  fmt::print("  channels ({}): h_bar = {}; U = [{}]; channel<->coordinate {}\n", g.channel_rule,
+             list(g.h_bar), rows, pairs);
+}
+
 void print_table(const std::vector<std::pair<std::string, Guarantee>>& rows, bool trace) {
   fmt::print("{:<28} {:<10} {:<7} {:<15} {:<6} {:<10} {:<9} {:<8} {:<21} {:<21}\n", "file",
              "theorem", "variant", "delta", "kappa", "epsilon*", "omega*", "epsilon",
@@ -52,6 +67,7 @@ void print_table(const std::vector<std::pair<std::string, Guarantee>>& rows, boo
                std::filesystem::path(file).stem().string(), to_string(g.theorem),
                to_string(g.variant), list(g.delta), kappa, eps_star, omega, eps, B, Bt);
     if (!g.feasible) fmt::print("  {}\n", g.reason);
+    print_channels(g);
     for (const auto& w : g.warnings) fmt::print("  warning: {}\n", w);
     if (trace && !g.trace.empty()) {
       fmt::print("  Remark 3 at epsilon = {:.6g} ({}):\n", g.epsilon, g.refinement_stop);
@@ -86,6 +102,9 @@ void add_bounds_command(CLI::App& app, int& exit_status) {
     std::vector<std::pair<std::string, Guarantee>> rows;
     for (const auto& f : opt->files)
       rows.emplace_back(f, compute_guarantee(load_campaign(f), opt->epsilon, variant));
+    for (const auto& [file, g] : rows)
+      if (!g.pairing_warning.empty())
+        fmt::print(stderr, "{}: warning: {}\n", file, g.pairing_warning);
     if (opt->json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& [file, g] : rows) {

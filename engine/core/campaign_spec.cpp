@@ -12,6 +12,15 @@ const char* to_string(Theorem t) {
   return "?";
 }
 
+const char* to_string(ChannelOrder o) {
+  switch (o) {
+    case ChannelOrder::Aligned: return "aligned";
+    case ChannelOrder::Ascending: return "ascending";
+    case ChannelOrder::Descending: return "descending";
+  }
+  return "?";
+}
+
 const char* to_string(Dither d) { return d == Dither::Sine ? "sine" : "square"; }
 
 const char* to_string(FormulaVariant v) { return v == FormulaVariant::Proof ? "proof" : "printed"; }

@@ -17,6 +17,10 @@ enum class Dither { Sine, Square };
 // `proof`: X = ||a||, what the proof's bound on Y_2i gives (THEORY.md §2, default).
 enum class FormulaVariant { Proof, Printed };
 enum class Extremum { Minimum, Maximum };
+// How channels are ordered when plant.U is not given (core/diagonalisation.h states the rules):
+// `aligned` keeps what the user wrote (channel i is the eigenvector most aligned with θ_i; U = I
+// for a diagonal H̄); `ascending` / `descending` sort the channels by h̄_i.
+enum class ChannelOrder { Aligned, Ascending, Descending };
 
 // True for the sampled-data results (Section 4).
 inline bool is_sampled(Theorem t) { return t == Theorem::Theorem2 || t == Theorem::Corollary3; }
@@ -41,6 +45,10 @@ struct PlantBounds {
   double output_delay = 0.0;  // D
   Eigen::VectorXd input_delays;  // D_i^in (continuous) or D_i (sampled)
   double mu = 0.0;            // ρ = μ ε (eq21a)
+  // Channels (THEORY.md §1): channel i is row i of U (ϑ = U θ, eq32a) and owns k_i, a_i, D_i^in,
+  // σ̄0_i, σ̄_i and ω_i. U as the user states it (rows = channels), or the channel_order rule.
+  std::optional<Eigen::MatrixXd> U;
+  ChannelOrder channel_order = ChannelOrder::Aligned;
 };
 
 // [algorithm]: the ES loop being verified.
@@ -143,4 +151,5 @@ const char* to_string(Dither d);
 const char* to_string(FormulaVariant v);
 const char* to_string(DelayProfileKind k);
 const char* to_string(SamplingDesign d);
+const char* to_string(ChannelOrder o);
 }  // namespace esv

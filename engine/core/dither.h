@@ -90,6 +90,20 @@ template <int N, class T>
   }
 }
 
+// The same for a dimension n known only at run time (the scalar loops' dynamic variant).
+template <class T>
+[[gnu::always_inline]] inline void harmonics_sin(T s, T c, T* out, int n) {
+  T sk = s, ck = c;
+  out[0] = s;
+  for (int i = 1; i < n; ++i) {
+    const T sn = sk * c + ck * s;
+    const T cn = ck * c - sk * s;
+    sk = sn;
+    ck = cn;
+    out[i] = sk;
+  }
+}
+
 // (sin, cos)(2π u_m), u_m = u0 + m·du, along a uniform grid: consecutive m cost one complex
 // multiply; every 64th index, and any jump, is evaluated directly, so the rounding drift of the
 // recurrence stays below ~64 ulp.

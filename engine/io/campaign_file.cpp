@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/diagonalisation.h"
 #include "io/toml_table_reader.h"
 
 namespace esv {
@@ -101,6 +102,22 @@ void read_guarantee(TomlTableReader r, CampaignSpec& s, int n) {
   r.finish();
 }
 
+// plant.U (rows = channels) or plant.channel_order: which eigenvector of H_bar is channel i.
+void read_channels(TomlTableReader& r, PlantBounds& p) {
+  if (auto order = r.choice("channel_order", {"aligned", "ascending", "descending"})) {
+    if (r.has("U")) r.fail("channel_order", "give either U or channel_order, not both");
+    p.channel_order = static_cast<ChannelOrder>(*order);
+  }
+  if (auto U = r.matrix("U")) {
+    try {
+      diagonalise_with(p.H_bar, *U);  // the checks, with their residuals
+    } catch (const std::invalid_argument& e) {
+      r.fail("U", e.what());
+    }
+    p.U = *U;
+  }
+}
+
 void read_plant(TomlTableReader r, CampaignSpec& s, int n) {
   auto& p = s.plant;
   const Theorem th = s.guarantee.theorem;
@@ -121,6 +138,8 @@ void read_plant(TomlTableReader r, CampaignSpec& s, int n) {
     if (p.h_M < p.h_m) r.fail("h_M", fmt::format("must be >= h_m ({} < {})", p.h_M, p.h_m));
     if (r.has("H_bar")) r.fail("H_bar", "not used by the corollaries: give h_m, h_M and extremum");
     if (r.has("kappa")) r.fail("kappa", "not used by the corollaries: give h_m and h_M");
+    for (const char* k : {"U", "channel_order"})
+      if (r.has(k)) r.fail(k, "not used by the corollaries (n = 1: one channel)");
     const double sign = p.extremum == Extremum::Minimum ? 1.0 : -1.0;
     p.H_bar = Eigen::MatrixXd::Constant(1, 1, sign * 0.5 * (p.h_m + p.h_M));
     p.kappa = 0.5 * (p.h_M - p.h_m);
@@ -131,6 +150,7 @@ void read_plant(TomlTableReader r, CampaignSpec& s, int n) {
     if (p.H_bar.size() == 0) r.fail("H_bar", "missing (required)");
     p.kappa = r.number("kappa", 0.0);
     if (p.kappa < 0) r.fail("kappa", fmt::format("must be >= 0, got {}", p.kappa));
+    read_channels(r, p);
   }
 
   p.input_delays = sized(r, "input_delays", n, true);

@@ -237,7 +237,7 @@ Case draw_case(const CampaignSpec& spec, std::int64_t id, double epsilon) {
 std::optional<std::string> assumption_violation(const CampaignSpec& spec, const Case& c) {
   const bool maximum = is_one_dimensional(spec.guarantee.theorem)
                            ? spec.plant.extremum == Extremum::Maximum
-                           : diagonalise(spec.plant.H_bar).h_bar.maxCoeff() < 0;
+                           : plant_diagonalisation(spec.plant).h_bar.maxCoeff() < 0;
   const Eigen::VectorXd h =
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.H, Eigen::EigenvaluesOnly).eigenvalues();
   if (!maximum && !(h.minCoeff() > 0))

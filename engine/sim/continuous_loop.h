@@ -19,6 +19,7 @@
 #include "core/dither.h"
 #include "sim/history_buffer.h"
 #include "sim/loop_spec.h"
+#include "sim/sim_dimension.h"
 #include "sim/step_view.h"
 
 namespace esv {
@@ -26,6 +27,14 @@ namespace esv {
 template <int N>
 class ContinuousLoop {
  public:
+  static constexpr int C = kSimCapacity<N>;  // array capacity (sim/sim_dimension.h)
+  // n: N itself (a constant for the optimiser), or the LoopSpec's n when N = kDynamicDim.
+  [[gnu::always_inline]] int n() const {
+    if constexpr (N == kDynamicDim)
+      return n_;
+    else
+      return N;
+  }
   ContinuousLoop(const LoopSpec& loop, const Case& c)
       : dt_(loop.dt),
         inv_dt_(1.0 / loop.dt),
@@ -34,14 +43,15 @@ class ContinuousLoop {
         horizon_(loop.horizon),
         blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star),
-        history_(history_nodes(loop), loop.dt, c.theta_hat0.data()) {
+        history_(history_nodes(loop), loop.dt, c.theta_hat0.data(), loop.n) {
+    if constexpr (N == kDynamicDim) n_ = loop.n;
     const DelayProfile profile(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt,
                                loop.file);
     // Corollary 2's phase shift S(t) = a sin(ω(t + D^in + D)), in turns of ω_1.
     shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
     out_profile_ = profile;
     break_profile_ = profile;
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < n(); ++j) {
       profile_[j] = profile;
       d_in_[j] = loop.input_delays(j);
       d_bar_[j] = loop.input_delays(j) + loop.output_delay;
@@ -49,7 +59,7 @@ class ContinuousLoop {
       k_M_[j] = 2.0 * loop.gains(j) / loop.amplitudes(j);  // k_j · (2/a_j)
       theta_star_[j] = c.theta_star(j);
       theta_hat0_[j] = c.theta_hat0(j);
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n(); ++i) {
         U_[j][i] = loop.U(j, i);
         Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
         H_[j][i] = c.H(j, i);
@@ -61,12 +71,12 @@ class ContinuousLoop {
     const double half = 0.5 * loop.dt;
     demod_.start(origin_ * inv_eps_, half * inv_eps_);
     sine_profile_ = profile.kind() == DelayProfileKind::Sine;
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < n(); ++j)
       profile_rotor_[j].start(profile.nu_turns() * (origin_ - d_in_[j]) + profile.phi_turns(),
                               profile.nu_turns() * half);
     profile_level_ = profile.level();
     small_delta_ = kTwoPi * profile.bound() * inv_eps_ <= 0.1;
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < n(); ++j)
       sincos_turns(shift_turns_ - d_bar_[j] * inv_eps_, lag_sin_[j], lag_cos_[j]);
   }
 
@@ -94,26 +104,26 @@ class ContinuousLoop {
     }
 
     // f = U^T v: v_j = k_j M_j y_j, channel j's part, kept for the split steps (split_step).
-    double theta[N], f0[N], fm[N], f1[N], v0[N], vm[N], v1[N];
-    for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
+    double theta[C], f0[C], fm[C], f1[C], v0[C], vm[C], v1[C];
+    for (int i = 0; i < n(); ++i) theta[i] = theta_hat0_[i];
     {
       const std::int64_t m0[1] = {0};
-      double f00[1][N], v00[1][N];
+      double f00[1][C], v00[1][C];
       rhs<1>(m0, f00, v00);  // right limit at D_M: the estimator is on
-      for (int i = 0; i < N; ++i) f0[i] = f00[0][i], v0[i] = v00[0][i];
+      for (int i = 0; i < n(); ++i) f0[i] = f00[0][i], v0[i] = v00[0][i];
     }
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
 
     // First-generation breakpoints (DDE): where τ_j(t) passes D_M, dθ̂(τ_j)/dt jumps from 0, so
     // dθ̂/dt has a kink; Simpson across it costs orders. Those steps are split at the kink.
-    Breakpoint breaks[N];
+    Breakpoint breaks[C];
     const int n_breaks = find_breakpoints(breaks, k_end);
     int next_break = 0;
     // Jumps of a square or switching ΔD: channel j's dθ̂/dt jumps at (profile jump) + D_j^in.
-    double jump_at[N];  // profile time of each channel's next jump
+    double jump_at[C];  // profile time of each channel's next jump
     double next_jump = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < n(); ++j) {
       jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
       next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
     }
@@ -123,9 +133,9 @@ class ContinuousLoop {
       const double xk = static_cast<double>(k);
       {
         const std::int64_t ms[2] = {2 * k + 1, 2 * k + 2};  // midpoint and end of the step
-        double fs[2][N], vs[2][N];
+        double fs[2][C], vs[2][C];
         rhs<2>(ms, fs, vs);
-        for (int i = 0; i < N; ++i) {
+        for (int i = 0; i < n(); ++i) {
           fm[i] = fs[0][i], f1[i] = fs[1][i];
           vm[i] = vs[0][i], v1[i] = vs[1][i];
         }
@@ -139,7 +149,7 @@ class ContinuousLoop {
           ++next_break;
         }
         next_jump = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < N; ++j) {
+        for (int j = 0; j < n(); ++j) {
           while (jump_at[j] + d_in_[j] < t1) {
             if (n_cuts < kMaxCuts) cuts[n_cuts++] = Cut{jump_at[j] + d_in_[j], j};
             jump_at[j] = break_profile_.next_jump_after(jump_at[j]);
@@ -148,10 +158,10 @@ class ContinuousLoop {
         }
         split_step(origin_ + xk * dt_, t1, cuts, n_cuts, v0, vm, v1, theta);
       } else {
-        for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
+        for (int i = 0; i < n(); ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       }
       double norm2 = 0.0;
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n(); ++i) {
         norm2 += theta[i] * theta[i];
         f0[i] = f1[i];
         v0[i] = v1[i];
@@ -174,24 +184,32 @@ class ContinuousLoop {
   }
 
  private:
+  template <class T>
+  [[gnu::always_inline]] inline void harmonics(T s, T c, T* out) const {
+    if constexpr (N == kDynamicDim)
+      harmonics_sin(s, c, out, n_);
+    else
+      harmonics_sin<N>(s, c, out);
+  }
+
   // y at a time τ whose history coordinate is x_tau = (τ - D_M)/dt.
   [[gnu::always_inline]] inline double output_at(double tau, double x_tau) const {
-    double th[N], s[N];
+    double th[C], s[C];
     history_.at(x_tau, th);
     double s1, c1;
     sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
-    harmonics_sin<N>(s1, c1, s);  // sin(ω_i τ) = sin(2π i τ/ε)
-    for (int i = 0; i < N; ++i) s[i] *= a_[i];
-    double e[N];
-    for (int i = 0; i < N; ++i) {
+    harmonics(s1, c1, s);  // sin(ω_i τ) = sin(2π i τ/ε)
+    for (int i = 0; i < n(); ++i) s[i] *= a_[i];
+    double e[C];
+    for (int i = 0; i < n(); ++i) {
       double v = th[i] - theta_star_[i];
-      for (int j = 0; j < N; ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
+      for (int j = 0; j < n(); ++j) v += U_[j][i] * s[j];  // θ = θ̂ + U^T S
       e[i] = v;
     }
     double q = 0.0;
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n(); ++i) {
       double hi = 0.0;
-      for (int j = 0; j < N; ++j) hi += H_[i][j] * e[j];
+      for (int j = 0; j < n(); ++j) hi += H_[i][j] * e[j];
       q += e[i] * hi;
     }
     return Q_star_ + 0.5 * q;
@@ -203,29 +221,30 @@ class ContinuousLoop {
   // vectorise them: the work is latency-bound otherwise.
   // v[s][j]: channel j's k_j M_j y_j at stage s (f = U^T v).
   template <int S>
-  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[N], double (*v)[N]) {
-    constexpr int L = S * N;
-    double t[S], x[S], dm[S][N];
+  [[gnu::always_inline]] inline void rhs(const std::int64_t* ms, double (*f)[C], double (*v)[C]) {
+    constexpr int L = S * C;  // capacity; lanes in use: S * n()
+    const int lanes = S * n();
+    double t[S], x[S], dm[S][C];
     for (int s = 0; s < S; ++s) {
       x[s] = 0.5 * static_cast<double>(ms[s]);
       t[s] = origin_ + x[s] * dt_;
       demod_.at(ms[s], sw_[s], cw_[s]);
-      harmonics_sin<N>(sw_[s], cw_[s], dm[s]);  // sin(ω_j t)
+      harmonics(sw_[s], cw_[s], dm[s]);  // sin(ω_j t)
     }
     double dd[L];
-    for (int j = 0; j < N; ++j)
+    for (int j = 0; j < n(); ++j)
       for (int s = 0; s < S; ++s) {
         if (sine_profile_) {
           double ps, pc;
           profile_rotor_[j].at(ms[s], ps, pc);
-          dd[s * N + j] = profile_level_ * ps;  // ρA sin(ν(t - D_j^in) + φ)
+          dd[s * n() + j] = profile_level_ * ps;  // ρA sin(ν(t - D_j^in) + φ)
         } else {
-          dd[s * N + j] = profile_[j](t[s] - d_in_[j]);
+          dd[s * n() + j] = profile_[j](t[s] - d_in_[j]);
         }
       }
-    double tau[L], th[L][N];
-    for (int l = 0; l < L; ++l) {
-      const int s = l / N, j = l % N;
+    double tau[L], th[L][C];
+    for (int l = 0; l < lanes; ++l) {
+      const int s = l / n(), j = l % n();
       const double delay = d_bar_[j] + dd[l];
       tau[l] = t[s] - delay;
       history_.at(x[s] - delay * inv_dt_, th[l]);  // θ̂(τ)
@@ -234,8 +253,8 @@ class ContinuousLoop {
     // by the constant -ω_1 D̄_j and the small angle -ω_1 ΔD instead of a full sine.
     double sn[L], cs[L];
     if (small_delta_) {
-      for (int l = 0; l < L; ++l) {
-        const int s = l / N, j = l % N;
+      for (int l = 0; l < lanes; ++l) {
+        const int s = l / n(), j = l % n();
         const double sa = sw_[s] * lag_cos_[j] + cw_[s] * lag_sin_[j];
         const double ca = cw_[s] * lag_cos_[j] - sw_[s] * lag_sin_[j];
         double sb, cb;
@@ -244,31 +263,31 @@ class ContinuousLoop {
         cs[l] = ca * cb - sa * sb;
       }
     } else {
-      for (int l = 0; l < L; ++l) sincos_turns(tau[l] * inv_eps_ + shift_turns_, sn[l], cs[l]);
+      for (int l = 0; l < lanes; ++l) sincos_turns(tau[l] * inv_eps_ + shift_turns_, sn[l], cs[l]);
     }
     double y[L];
-    for (int l = 0; l < L; ++l) {
-      double sd[N];
-      harmonics_sin<N>(sn[l], cs[l], sd);  // sin(ω_i τ)
-      double e[N];
-      for (int i = 0; i < N; ++i) {
+    for (int l = 0; l < lanes; ++l) {
+      double sd[C];
+      harmonics(sn[l], cs[l], sd);  // sin(ω_i τ)
+      double e[C];
+      for (int i = 0; i < n(); ++i) {
         double ei = th[l][i] - theta_star_[i];
-        for (int j = 0; j < N; ++j) ei += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
+        for (int j = 0; j < n(); ++j) ei += Ua_[j][i] * sd[j];  // θ = θ̂ + U^T S
         e[i] = ei;
       }
       double q = 0.0;
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n(); ++i) {
         double hi = 0.0;
-        for (int j = 0; j < N; ++j) hi += H_[i][j] * e[j];
+        for (int j = 0; j < n(); ++j) hi += H_[i][j] * e[j];
         q += e[i] * hi;
       }
       y[l] = Q_star_ + 0.5 * q;
     }
     for (int s = 0; s < S; ++s) {
-      for (int j = 0; j < N; ++j) v[s][j] = k_M_[j] * dm[s][j] * y[s * N + j];
-      for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < n(); ++j) v[s][j] = k_M_[j] * dm[s][j] * y[s * n() + j];
+      for (int i = 0; i < n(); ++i) {
         double acc = 0.0;
-        for (int j = 0; j < N; ++j) acc += U_[j][i] * v[s][j];  // U^T v
+        for (int j = 0; j < n(); ++j) acc += U_[j][i] * v[s][j];  // U^T v
         f[s][i] = acc;
       }
     }
@@ -291,7 +310,7 @@ class ContinuousLoop {
   int find_breakpoints(Breakpoint* out, std::int64_t k_end) {
     int nb = 0;
     const double reach = out_profile_.bound();
-    for (int j = 0; j < N; ++j) {
+    for (int j = 0; j < n(); ++j) {
       auto k = std::max<std::int64_t>(
           0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
       const auto k_stop = std::min<std::int64_t>(
@@ -311,9 +330,10 @@ class ContinuousLoop {
         break;
       }
     }
-    nb = std::min(nb, N);
-    for (int a = 1; a < nb && a < N; ++a)  // insertion sort by time (nb <= N is tiny)
-      for (int b = a; b > 0 && b < N && out[b].t < out[b - 1].t; --b) std::swap(out[b], out[b - 1]);
+    nb = std::min(nb, n());
+    for (int a = 1; a < nb && a < n(); ++a)  // insertion sort by time (nb <= N is tiny)
+      for (int b = a; b > 0 && b < n() && out[b].t < out[b - 1].t; --b)
+        std::swap(out[b], out[b - 1]);
     return nb;
   }
 
@@ -328,7 +348,7 @@ class ContinuousLoop {
     double t;
     int j;
   };
-  static constexpr int kMaxCuts = 4 * N;
+  static constexpr int kMaxCuts = 4 * C;
   static double simpson(double lo, double hi, double flo, double fmid, double fhi) {
     return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
   }
@@ -338,8 +358,8 @@ class ContinuousLoop {
     for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
       for (int q = p; q > 0 && q < kMaxCuts && cuts[q].t < cuts[q - 1].t; --q)
         std::swap(cuts[q], cuts[q - 1]);
-    double integral[N];
-    for (int j = 0; j < N; ++j) {
+    double integral[C];
+    for (int j = 0; j < n(); ++j) {
       double a = a0, va = v_start[j], sum = 0.0;
       bool cut = false;
       for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
@@ -357,18 +377,18 @@ class ContinuousLoop {
       integral[j] = cut ? sum + simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1)), v_end[j])
                         : simpson(a0, b1, v_start[j], v_mid[j], v_end[j]);
     }
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n(); ++i) {
       double acc = 0.0;
-      for (int j = 0; j < N; ++j) acc += U_[j][i] * integral[j];  // U^T v
+      for (int j = 0; j < n(); ++j) acc += U_[j][i] * integral[j];  // U^T v
       theta[i] += acc;
     }
   }
 
   // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at any t, plainly (full sines, no rotors).
   double channel_direct(int j, double t) {
-    double sw, cw, dm[N];
+    double sw, cw, dm[C];
     sincos_turns(t * inv_eps_, sw, cw);
-    harmonics_sin<N>(sw, cw, dm);
+    harmonics(sw, cw, dm);
     const double x = (t - origin_) * inv_dt_;
     const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
     return k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
@@ -376,11 +396,11 @@ class ContinuousLoop {
 
   template <class... Obs>
   void emit(double t, double x, const double* theta, bool want_y, Obs&... obs) {
-    double err[N], verr[N];
-    for (int i = 0; i < N; ++i) err[i] = theta[i] - theta_star_[i];
-    for (int i = 0; i < N; ++i) {
+    double err[C], verr[C];
+    for (int i = 0; i < n(); ++i) err[i] = theta[i] - theta_star_[i];
+    for (int i = 0; i < n(); ++i) {
       double s = 0.0;
-      for (int j = 0; j < N; ++j) s += U_[i][j] * err[j];
+      for (int j = 0; j < n(); ++j) s += U_[i][j] * err[j];
       verr[i] = s;
     }
     double y = std::numeric_limits<double>::quiet_NaN();
@@ -388,28 +408,29 @@ class ContinuousLoop {
       const double delay = output_delay_ + out_profile_(t);
       y = output_at(t - delay, x - delay * inv_dt_);
     }
-    const StepView view{t, std::span<const double>(theta, N), std::span<const double>(err, N),
-                        std::span<const double>(verr, N), y};
+    const StepView view{t, std::span<const double>(theta, n()), std::span<const double>(err, n()),
+                        std::span<const double>(verr, n()), y};
     (obs(view), ...);
   }
 
   double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, Q_star_;
   double shift_turns_ = 0.0, output_delay_ = 0.0;
-  double d_in_[N], d_bar_[N], a_[N], k_M_[N], theta_star_[N], theta_hat0_[N];
-  double U_[N][N], H_[N][N];
-  double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
-  DelayProfile profile_[N];  // one per channel: each has its own switching cache
+  double d_in_[C], d_bar_[C], a_[C], k_M_[C], theta_star_[C], theta_hat0_[C];
+  double U_[C][C], H_[C][C];
+  double Ua_[C][C];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
+  DelayProfile profile_[C];  // one per channel: each has its own switching cache
   DelayProfile out_profile_;
   DelayProfile break_profile_;  // for breakpoints and split steps
   Rotor demod_;
-  Rotor profile_rotor_[N];
+  Rotor profile_rotor_[C];
   bool sine_profile_ = false;
   bool small_delta_ = false;
-  double lag_sin_[N], lag_cos_[N];  // sin, cos of ω_1 (shift - D̄_j)
+  double lag_sin_[C], lag_cos_[C];  // sin, cos of ω_1 (shift - D̄_j)
   double sw_[2], cw_[2];            // sin, cos of ω_1 t at the stages being evaluated
   static constexpr double kTwoPi = 6.283185307179586476925;
   double profile_level_ = 0.0;
   HistoryBuffer<N> history_;
+  int n_ = C;
 };
 
 }  // namespace esv

@@ -14,29 +14,44 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/sim_dimension.h"
+
 namespace esv {
 
 template <int N>
 class HistoryBuffer {
  public:
+  static constexpr int C = kSimCapacity<N>;  // array capacity (sim/sim_dimension.h)
+  // n: N itself (a constant for the optimiser), or the LoopSpec's n when N = kDynamicDim.
+  [[gnu::always_inline]] int n() const {
+    if constexpr (N == kDynamicDim)
+      return n_;
+    else
+      return N;
+  }
   struct Node {
-    double value[N];
-    double slope[N];
+    double value[C];
+    double slope[C];
   };
 
   // min_nodes: how many of the newest nodes must stay readable (rounded up to a power of two).
-  HistoryBuffer(std::int64_t min_nodes, double dt, const double* initial) : dt_(dt) {
+  // dim: the dimension when N = kDynamicDim (ignored otherwise).
+  HistoryBuffer(std::int64_t min_nodes, double dt, const double* initial, int dim = N) : dt_(dt) {
+    if constexpr (N == kDynamicDim)
+      n_ = dim;
+    else
+      static_cast<void>(dim);
     std::int64_t cap = 2;
     while (cap < min_nodes) cap *= 2;
     nodes_.resize(static_cast<std::size_t>(cap));
     mask_ = cap - 1;
-    for (int i = 0; i < N; ++i) initial_[i] = initial[i];
+    for (int i = 0; i < n(); ++i) initial_[i] = initial[i];
   }
 
   // Appends node newest()+1.
   void push(const double* value, const double* slope) {
     Node& node = nodes_[static_cast<std::size_t>((++newest_) & mask_)];
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n(); ++i) {
       node.value[i] = value[i];
       node.slope[i] = slope[i];
     }
@@ -45,7 +60,7 @@ class HistoryBuffer {
   // θ̂ at x steps after the origin (x = (τ - t_origin)/dt).
   void at(double x, double* out) const {
     if (x < 0.0) {  // initial function
-      for (int i = 0; i < N; ++i) out[i] = initial_[i];
+      for (int i = 0; i < n(); ++i) out[i] = initial_[i];
       return;
     }
     const auto m = static_cast<std::int64_t>(x);
@@ -53,7 +68,7 @@ class HistoryBuffer {
     if (m + 1 > newest_ || m < newest_ - mask_) {
       if (m == newest_ && s == 0.0 && newest_ >= 0) {  // exactly on the newest node
         const Node& last = nodes_[static_cast<std::size_t>(m & mask_)];
-        for (int i = 0; i < N; ++i) out[i] = last.value[i];
+        for (int i = 0; i < n(); ++i) out[i] = last.value[i];
         return;
       }
       out_of_window(x);
@@ -66,7 +81,7 @@ class HistoryBuffer {
     const double h10 = s * r * r * dt_;
     const double h01 = s2 * (3.0 - 2.0 * s);
     const double h11 = -s2 * r * dt_;
-    for (int i = 0; i < N; ++i)
+    for (int i = 0; i < n(); ++i)
       out[i] = h00 * a.value[i] + h10 * a.slope[i] + h01 * b.value[i] + h11 * b.slope[i];
   }
 
@@ -85,7 +100,8 @@ class HistoryBuffer {
   std::int64_t mask_ = 0;
   std::int64_t newest_ = -1;
   double dt_;
-  double initial_[N];
+  double initial_[C];
+  int n_ = C;
 };
 
 }  // namespace esv

@@ -37,9 +37,9 @@ LoopSpec make_loop_spec(const CampaignSpec& spec, double epsilon) {
     loop.U = Eigen::MatrixXd::Identity(loop.n, loop.n);
   } else {
     try {
-      loop.U = diagonalise(spec.plant.H_bar).U;
+      loop.U = plant_diagonalisation(spec.plant).U;  // the bounds' U: same channel pairing
     } catch (const std::invalid_argument& e) {
-      throw InputError(file, "plant.H_bar", e.what());
+      throw InputError(file, spec.plant.U ? "plant.U" : "plant.H_bar", e.what());
     }
   }
   loop.gains = spec.algorithm.gains;

@@ -14,6 +14,7 @@
 
 #include "core/dither.h"
 #include "sim/loop_spec.h"
+#include "sim/sim_dimension.h"
 #include "sim/step_view.h"
 
 namespace esv {
@@ -21,14 +22,23 @@ namespace esv {
 template <int N>
 class SampledLoop {
  public:
+  static constexpr int C = kSimCapacity<N>;  // array capacity (sim/sim_dimension.h)
+  // n: N itself (a constant for the optimiser), or the LoopSpec's n when N = kDynamicDim.
+  [[gnu::always_inline]] int n() const {
+    if constexpr (N == kDynamicDim)
+      return n_;
+    else
+      return N;
+  }
   SampledLoop(const LoopSpec& loop, const Case& c)
       : h_(sample_period(loop)),
         horizon_(loop.horizon),
         blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star) {
+    if constexpr (N == kDynamicDim) n_ = loop.n;
     const double d_max = estimator_start(loop);
     std::int64_t deepest = 0;
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < n(); ++i) {
       const double r = loop.input_delays(i) / h_;
       // Tolerance: D_i that is a whole number of sample periods up to rounding counts as one.
       lag_[i] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(r - 1e-9)));
@@ -39,7 +49,7 @@ class SampledLoop {
       gain_[i] = loop.gains(i) / loop.amplitudes(i);  // k_i M_i = (k_i/a_i) sq
       a_[i] = loop.amplitudes(i);
       theta_star_[i] = c.theta_star(i);
-      for (int j = 0; j < N; ++j) {
+      for (int j = 0; j < n(); ++j) {
         U_[i][j] = loop.U(i, j);
         H_[i][j] = c.H(i, j);
       }
@@ -48,9 +58,9 @@ class SampledLoop {
     while (cap < deepest + 2) cap *= 2;
     pending_.resize(static_cast<std::size_t>(cap));
     mask_ = cap - 1;
-    for (int i = 0; i < N; ++i) {  // ϑ̂0 = U θ̂0
+    for (int i = 0; i < n(); ++i) {  // ϑ̂0 = U θ̂0
       double s = 0.0;
-      for (int j = 0; j < N; ++j) s += U_[i][j] * c.theta_hat0(j);
+      for (int j = 0; j < n(); ++j) s += U_[i][j] * c.theta_hat0(j);
       anchor_[i] = s;
       slope_[i] = 0.0;
     }
@@ -63,20 +73,20 @@ class SampledLoop {
     const auto p_end = static_cast<std::int64_t>(std::floor(horizon_ / h_ + 1e-9));
     for (std::int64_t p = 0; p <= p_end; ++p) {
       const double t = static_cast<double>(p) * h_;
-      double vth[N], theta_hat[N], theta[N];
-      for (int i = 0; i < N; ++i) {
+      double vth[C], theta_hat[C], theta[C];
+      for (int i = 0; i < n(); ++i) {
         // Channel i's latest update at or before s_p is m = p - lag_i, at t_m^i = s_p - offset.
         const std::int64_t m = p - lag_[i];
         anchor_[i] += slope_[i] * h_;  // slope held on [t_(m-1)^i, t_m^i); 0 before any update
         if (lag_[i] > 0) slope_[i] = m >= first_[i] ? pending_[m & mask_].v[i] : 0.0;
         vth[i] = anchor_[i] + slope_[i] * offset_[i];
       }
-      double sq[N];
-      for (int i = 0; i < N; ++i) sq[i] = square_at_sample(p, i + 1, N);
+      double sq[C];
+      for (int i = 0; i < n(); ++i) sq[i] = square_at_sample(p, i + 1, n());
       double norm2 = 0.0;
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n(); ++i) {
         double th = 0.0, s = 0.0;
-        for (int j = 0; j < N; ++j) {
+        for (int j = 0; j < n(); ++j) {
           th += U_[j][i] * vth[j];        // θ̂ = U^T ϑ̂
           s += U_[j][i] * a_[j] * sq[j];  // U^T S(s_p)
         }
@@ -85,15 +95,15 @@ class SampledLoop {
         norm2 += th * th;
       }
       double q = 0.0;
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < n(); ++i) {
         double hi = 0.0;
-        for (int j = 0; j < N; ++j) hi += H_[i][j] * theta[j];
+        for (int j = 0; j < n(); ++j) hi += H_[i][j] * theta[j];
         q += theta[i] * hi;
       }
       const double y = Q_star_ + 0.5 * q;
       Slopes& out = pending_[p & mask_];
-      for (int i = 0; i < N; ++i) out.v[i] = gain_[i] * sq[i] * y;  // k_i M_i(s_p) y(s_p)
-      for (int i = 0; i < N; ++i)
+      for (int i = 0; i < n(); ++i) out.v[i] = gain_[i] * sq[i] * y;  // k_i M_i(s_p) y(s_p)
+      for (int i = 0; i < n(); ++i)
         if (lag_[i] == 0) slope_[i] = p >= first_[i] ? out.v[i] : 0.0;  // D_i = 0: update now
       result.steps = p + 1;
       result.time = t;
@@ -102,15 +112,16 @@ class SampledLoop {
         return result;
       }
       if constexpr (sizeof...(Obs) > 0) {
-        double err[N], verr[N];
-        for (int i = 0; i < N; ++i) err[i] = theta_hat[i] - theta_star_[i];
-        for (int i = 0; i < N; ++i) {
+        double err[C], verr[C];
+        for (int i = 0; i < n(); ++i) err[i] = theta_hat[i] - theta_star_[i];
+        for (int i = 0; i < n(); ++i) {
           double s = 0.0;
-          for (int j = 0; j < N; ++j) s += U_[i][j] * err[j];
+          for (int j = 0; j < n(); ++j) s += U_[i][j] * err[j];
           verr[i] = s;
         }
-        const StepView view{t, std::span<const double>(theta_hat, N),
-                            std::span<const double>(err, N), std::span<const double>(verr, N), y};
+        const StepView view{t, std::span<const double>(theta_hat, n()),
+                            std::span<const double>(err, n()), std::span<const double>(verr, n()),
+                            y};
         (obs(view), ...);
       }
     }
@@ -119,15 +130,16 @@ class SampledLoop {
 
  private:
   struct Slopes {
-    double v[N];
+    double v[C];
   };
   double h_, horizon_, blowup2_, Q_star_;
-  std::int64_t lag_[N], first_[N];
-  double offset_[N], gain_[N], a_[N], theta_star_[N];
-  double U_[N][N], H_[N][N];
-  double anchor_[N], slope_[N];
+  std::int64_t lag_[C], first_[C];
+  double offset_[C], gain_[C], a_[C], theta_star_[C];
+  double U_[C][C], H_[C][C];
+  double anchor_[C], slope_[C];
   std::vector<Slopes> pending_;
   std::int64_t mask_ = 0;
+  int n_ = C;
 };
 
 }  // namespace esv

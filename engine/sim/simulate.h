@@ -1,7 +1,8 @@
 // simulate(loop, case, observers...): runs one case of the ES loop and streams every step to the
 // observers (callables taking a StepView; see step_view.h), storing no trajectory. Which loop:
 // loop.kind (make_loop_spec picks it from guarantee.theorem and algorithm.dither). The state is
-// templated on n, so the hot loop has fixed-size arrays, no heap traffic and inlined observers.
+// templated on n, so the hot loop has fixed-size arrays, no heap traffic and inlined observers;
+// n > kMaxSimDimension runs the same template with N = kDynamicDim (sim/sim_dimension.h), n <= 32.
 #pragma once
 
 #include <fmt/core.h>
@@ -28,9 +29,11 @@ SimResult simulate_n(const LoopSpec& loop, const Case& c, Obs&... obs) {
 template <int N, class... Obs>
 SimResult dispatch(const LoopSpec& loop, const Case& c, Obs&... obs) {
   if constexpr (N > kMaxSimDimension) {
-    throw InputError(
-        loop.file, "algorithm.gains",
-        fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxSimDimension));
+    if (loop.n > kMaxDynamicDim)
+      throw InputError(
+          loop.file, "algorithm.gains",
+          fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxDynamicDim));
+    return simulate_n<kDynamicDim>(loop, c, obs...);
   } else {
     if (loop.n == N) return simulate_n<N>(loop, c, obs...);
     return dispatch<N + 1>(loop, c, obs...);
@@ -42,6 +45,18 @@ template <class... Obs>
 SimResult simulate(const LoopSpec& loop, const Case& c, Obs&&... obs) {
   validate(loop, c);
   return detail::dispatch<1>(loop, c, obs...);
+}
+
+// The run-time-n variant at any n <= kMaxDynamicDim (what n > kMaxSimDimension gets): for tests
+// that compare it with the fixed-size loops, and for timing it.
+template <class... Obs>
+SimResult simulate_dynamic(const LoopSpec& loop, const Case& c, Obs&&... obs) {
+  validate(loop, c);
+  if (loop.n > kMaxDynamicDim)
+    throw InputError(
+        loop.file, "algorithm.gains",
+        fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxDynamicDim));
+  return detail::simulate_n<kDynamicDim>(loop, c, obs...);
 }
 
 }  // namespace esv
