@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/safe_name.h"
 #include "core/diagonalisation.h"
+#include "core/safe_name.h"
 #include "io/toml_table_reader.h"
 #include "results/row_set_identity.h"
 
