@@ -103,7 +103,8 @@ TEST_CASE("dist: 3 ranks merge to the single run; a lost part resumes on 2 ranks
     const fs::path csv = dir / "rank-1" / "cases.csv";
     std::ifstream in(csv);
     std::string line, kept;
-    for (int k = 0; k < 11 && std::getline(in, line); ++k) kept += line + "\n";  // header + 10
+    // identity line, header, 10 rows
+    for (int k = 0; k < 12 && std::getline(in, line); ++k) kept += line + "\n";
     in.close();
     std::ofstream(csv, std::ios::trunc) << kept << "17,torn";  // plus half a row
   }

@@ -95,7 +95,7 @@ TEST_CASE("simulate runs n > 8 on the dynamic loop and rejects n above its limit
   CHECK(tr.theta_hat.back() != 0.5);
   // n = 33 (continuous: the sampled loop stops at n = 30 by itself) passes validate() and is
   // refused by the dimension limit, with a message that says so.
-  auto b = esv::test::example_3_2(1.0);
+  auto b = esv::test::example_3_2(3.0);  // a horizon past D_M + one step (validate)
   const int m = esv::kMaxDynamicDim + 1;
   b.plant.n = m;
   b.plant.H_bar = 2.0 * Eigen::MatrixXd::Identity(m, m);

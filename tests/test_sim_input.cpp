@@ -22,8 +22,21 @@ TEST_CASE("simulate: bad input is an InputError naming the key", "[sim]") {
   auto s = esv::test::example_3_2(10.0);
   s.simulation.dt = 1.0 + 0.5 - s.plant.mu * 0.25;  // = the smallest delay: not below it
   expect_input_error(s, "simulation.dt");
-  s.simulation.dt = 1.49;  // below: accepted
+  // Just below the smallest delay is accepted where the dither allows such a step: ε = 12 s
+  // (a quarter period 1.5 s for n = 2) and μ = 0 (smallest delay 1.5 s).
+  s.plant.mu = 0.0;
+  s.simulation.dt = 1.49;
+  CHECK_NOTHROW(esv::simulate(esv::make_loop_spec(s, 12.0), esv::nominal_case(s)));
+  // A step above a quarter of the fastest dither period (ε/n = 0.125 s) is refused (issue 12).
+  s = esv::test::example_3_2(10.0);
+  s.simulation.dt = 0.6;
+  CHECK_THROWS_WITH(esv::simulate(esv::make_loop_spec(s, 0.25), esv::nominal_case(s)),
+                    Catch::Contains("simulation.dt") && Catch::Contains("quarter"));
+  s.simulation.dt = 0.125 / 4;  // exactly 4 steps per period: accepted
   CHECK_NOTHROW(esv::simulate(esv::make_loop_spec(s, 0.25), esv::nominal_case(s)));
+  // A horizon that ends before D_M + one step (was a SIGSEGV in `esv simulate`, issue 12).
+  s = esv::test::example_3_2(1e-3);
+  expect_input_error(s, "simulation.horizon");
 
   s = esv::test::example_3_2(10.0);
   s.algorithm.amplitudes(1) = 0.0;

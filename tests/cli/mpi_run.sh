@@ -24,15 +24,15 @@ sed -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi 
     "$root/campaigns/paper/ex3_2_theorem1.toml" > camp.toml
 printf '\n[sampling]\ncases = 8\nprofiles = ["sine", "switching"]\n' >> camp.toml
 
-same_results() {  # same_results DIR_A DIR_B: equal statistics, equal rows, both complete
-  /usr/bin/python3 - "$1" "$2" <<'PY'
+same_results() {  # same_results DIR_A DIR_B [ROWS]: equal statistics, equal rows (8), both complete
+  /usr/bin/python3 - "$1" "$2" "${3:-8}" <<'PY'
 import json, sys
-a, b = sys.argv[1], sys.argv[2]
+a, b, rows = sys.argv[1], sys.argv[2], int(sys.argv[3])
 sa, sb = (json.load(open(f"{d}/summary.json")) for d in (a, b))
 assert sa["complete"] and sb["complete"], (sa["complete"], sb["complete"])
 assert sa["statistics"] == sb["statistics"], "statistics differ"
 ra, rb = (sorted(open(f"{d}/cases.csv").read().splitlines()[2:]) for d in (a, b))
-assert len(ra) == 8 and ra == rb, (len(ra), len(rb))
+assert len(ra) == rows and ra == rb, (len(ra), len(rb))
 PY
 }
 evaluated_now() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"]["evaluated_now"])' "$1/summary.json"; }
@@ -44,7 +44,7 @@ data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 2 )) || echo 0; }  # ide
 # 1. Two ranks = one process.
 mpi -np 2 "$esv" run camp.toml --out dist --kernel scalar --progress never > dist.log
 cat dist.log
-[ "$(grep -c "^ex3_2_theorem1: 8 cases" dist.log)" = 1 ] || { echo "FAIL: rank 0 must report once"; exit 1; }
+[ "$(grep -c "^ex3_2_theorem1: cases \[0, 8)" dist.log)" = 1 ] || { echo "FAIL: rank 0 must report once"; exit 1; }
 [ "$(data_rows dist/rank-0/cases.csv)" = 4 ] && [ "$(data_rows dist/rank-1/cases.csv)" = 4 ]
 same_results single dist
 
@@ -137,5 +137,5 @@ set -e
 wait "$first" || { cat held.log; echo "FAIL: the first writer failed"; exit 1; }
 [ "$rc_second" = 2 ] && grep -q "another esv process" second.log ||
   { cat second.log; echo "FAIL: a second writer was not refused (rc $rc_second)"; exit 1; }
-same_results single40 held
+same_results single40 held 40
 echo ok

@@ -15,10 +15,11 @@ rows() { [ -f "$1/cases.csv" ] && echo $(( $(wc -l < "$1/cases.csv") - 2 )) || e
 
 start_holder() {  # start_holder DIR [args]: a run holding DIR, stopped (SIGSTOP) once it wrote a row
   local dir="$1"; shift
+  local before; before=$(rows "$dir")  # a resumed folder already holds rows: wait for a new one
   "$esv" run "$tmp/c.toml" --out "$dir" --threads 1 --progress never "$@" > "$tmp/holder.log" 2>&1 &
   holder=$!
   for _ in $(seq 1 4000); do
-    if [ "$(rows "$dir")" -ge 1 ]; then
+    if [ "$(rows "$dir")" -gt "$before" ]; then
       kill -STOP "$holder"
       [ "$(rows "$dir")" -lt 40 ] && return 0
       echo "the holder finished before it could be held"; exit 1
