@@ -23,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -40,8 +41,8 @@ struct Problem {
 };
 
 Problem problem(const char* file, double horizon, int count) {
-  esv::CampaignSpec spec =
-      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + file);
+  esv::CampaignSpec spec = esv::load_campaign(
+      (std::filesystem::path(ESV_SOURCE_DIR "/campaigns/paper") / file).string());
   spec.simulation.horizon = horizon;
   Problem p{esv::make_loop_spec(spec, *spec.algorithm.epsilon), {}};
   const esv::Case base = esv::nominal_case(spec);

@@ -15,7 +15,7 @@ namespace {
 
 esv::CampaignSpec ex3_2() {
   auto spec =
-      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      esv::load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.plant.theta_lo = Eigen::Vector2d(0.1, -0.5);
   spec.plant.theta_hi = Eigen::Vector2d(0.5, -0.1);
   spec.sampling.cases = 1000;

@@ -1,18 +1,19 @@
 // campaigns/paper/*.toml state the same studies as engine/bounds/paper_examples: same guarantee.
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "bounds/guarantee.h"
 #include "bounds/paper_examples.h"
-#include "io/campaign_file.h"
 #include "esv_source_dir.h"
+#include "io/campaign_file.h"
 
 using namespace esv;
 
 TEST_CASE("paper campaign files match the C++ examples", "[bounds][campaign_files]") {
   for (const auto& name : paper_example_names()) {
     INFO(name);
-    const CampaignSpec file =
-        load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/" + name + ".toml");
+    const CampaignSpec file = load_campaign(
+        (std::filesystem::path(ESV_SOURCE_DIR "/campaigns/paper") / (name + ".toml")).string());
     CHECK(file.name == name);
     const Guarantee a = compute_guarantee(file);
     const Guarantee b = compute_guarantee(paper_example(name));

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/batch_evaluate.h"
 #include "mc/cases_csv.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "mc/sampler.h"
-#include "esv_source_dir.h"
 
 using namespace esv;
 namespace fs = std::filesystem;
@@ -26,7 +26,7 @@ namespace {
 
 CampaignSpec ex3_2_batch(std::int64_t cases) {
   CampaignSpec spec =
-      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.sampling.cases = cases;
   spec.checks.audit_fraction = 0.3;  // some audited cases (scalar dt/2 rerun after the batch)
   return spec;

@@ -25,7 +25,7 @@ namespace {
 
 CampaignSpec ex3_2_lanes() {
   CampaignSpec spec =
-      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.sampling.profiles = {DelayProfileKind::None, DelayProfileKind::Constant,
                             DelayProfileKind::Sine};
   spec.checks.audit_fraction = 0.3;

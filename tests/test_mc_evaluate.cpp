@@ -3,17 +3,17 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/evaluate_case.h"
 #include "mc/sampler.h"
-#include "esv_source_dir.h"
 
 using namespace esv;
 
 namespace {
 CampaignSpec ex3_2_small(std::int64_t cases) {
   CampaignSpec spec =
-      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   // θ* near θ̂0 so that |ϑ̃(D_M)| <= σ̄0 = 0.5 holds for every draw (U = I here).
   spec.plant.theta_lo = Eigen::Vector2d(0.1, -0.5);
   spec.plant.theta_hi = Eigen::Vector2d(0.5, -0.1);

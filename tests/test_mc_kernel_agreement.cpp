@@ -34,7 +34,7 @@ double rel(double a, double b) {
 TEST_CASE("batched kernels: verdict figures within the documented tolerance of scalar",
           "[mc][kernels]") {
   CampaignSpec spec =
-      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.simulation.horizon = 450.0;  // just past T_i = 428 s
   spec.simulation.steps_per_period = 16;
   spec.checks.audit_fraction = 0.0;

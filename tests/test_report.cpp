@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/input_error.h"
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/cases_csv.h"
 #include "mc/evaluate_case.h"
@@ -13,7 +14,6 @@
 #include "report/case_trajectory.h"
 #include "report/report_data.h"
 #include "report/report_inputs.h"
-#include "esv_source_dir.h"
 
 using namespace esv;
 namespace fs = std::filesystem;
@@ -23,7 +23,7 @@ namespace {
 // Example 3.2 on a short horizon (just past T_i ≈ 428 s) and a coarse step, so a case runs fast.
 CampaignSpec ex3_2_short() {
   CampaignSpec spec =
-      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.plant.theta_lo = Eigen::Vector2d(0.1, -0.5);
   spec.plant.theta_hi = Eigen::Vector2d(0.5, -0.1);
   spec.simulation.horizon = 450.0;
@@ -125,7 +125,7 @@ TEST_CASE("half_step_context halves the step and turns the nested audit off", "[
 
 TEST_CASE("load_report_inputs: missing or mismatched inputs are one-line InputErrors", "[report]") {
   TempDir tmp;
-  const std::string campaign = std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml";
+  const std::string campaign = std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml");
   CHECK_THROWS_AS(load_report_inputs((tmp.path / "nope").string(), ""), InputError);
   CHECK_THROWS_WITH(load_report_inputs(tmp.path.string(), campaign),
                     Catch::Contains("summary.json") && Catch::Contains("missing"));

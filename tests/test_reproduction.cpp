@@ -61,11 +61,10 @@ TEST_CASE("results/paper/REPRODUCTION.md is what the committed campaigns give, b
           "[reproduction]") {
   // As `esv reproduce` writes it (engine/cli/reproduce_command.cpp): a change of the channel
   // rules, of a paper campaign's U or of any formula that moves a printed digit fails here.
-  const std::string dir = std::string(ESV_SOURCE_DIR) + "/campaigns/paper/";
+  const std::string dir = std::string(ESV_SOURCE_DIR "/campaigns/paper/");
   const auto rows =
       reproduce_paper([&](const std::string& name) { return load_campaign(dir + name + ".toml"); });
-  std::ifstream in(std::string(ESV_SOURCE_DIR) + "/results/paper/REPRODUCTION.md",
-                   std::ios::binary);
+  std::ifstream in(std::string(ESV_SOURCE_DIR "/results/paper/REPRODUCTION.md"), std::ios::binary);
   REQUIRE(in);
   std::stringstream committed;
   committed << in.rdbuf();

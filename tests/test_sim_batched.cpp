@@ -128,7 +128,7 @@ std::vector<const esv::BatchedKernel*> isas() { return esv::test::test_kernels()
 TEST_CASE("batched continuous loop matches simulate() lane by lane: Example 3.2 file",
           "[sim][batched]") {
   esv::CampaignSpec spec =
-      esv::load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+      esv::load_campaign(std::string(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml"));
   spec.simulation.horizon = 40.0;
   const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
   const auto cases = lane_cases(spec, 11);  // one full batch and a partial one

@@ -38,7 +38,7 @@ void add_reproduce_command(CLI::App& app, int& exit_status) {
     std::string dir = opt->campaigns;
     if (dir.empty())
       dir = fs::is_directory("campaigns/paper") ? "campaigns/paper"
-                                                : std::string(ESV_SOURCE_DIR) + "/campaigns/paper";
+                                                : std::string(ESV_SOURCE_DIR "/campaigns/paper");
     if (!fs::is_directory(dir)) throw InputError("", "--campaigns", "no such folder: " + dir);
     const auto rows = reproduce_paper([&](const std::string& name) {
       return load_campaign((fs::path(dir) / (name + ".toml")).string());
