@@ -35,7 +35,7 @@ struct MapCommandOptions {
   long long cases = 16;
   long long search = -1;
   int threads = 0;
-  bool resume = false, force = false;
+  bool resume = false, force = false, allow_large = false;
   double horizon = 0.0;
 };
 
@@ -106,6 +106,8 @@ void add_map_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--horizon", opt->horizon,
                   "simulation horizon T (s) instead of simulation.horizon (shorter: faster, but "
                   "slow decays may read as undecided)");
+  cmd->add_flag("--allow-large", opt->allow_large,
+                "lift the limits on steps, memory and total work (README: Limits)");
   auto* force = cmd->add_flag("--force", opt->force, "replace the map already in the folder");
   cmd->add_flag("--resume", opt->resume, "continue the map.csv already in the folder")
       ->excludes(force);
@@ -136,6 +138,7 @@ void add_map_command(CLI::App& app, int& exit_status) {
     o.threads = opt->threads;
     o.resume = opt->resume;
     o.force = opt->force;
+    o.allow_large = opt->allow_large;
     o.progress = opt->progress == "always"  ? map::Progress::Always
                  : opt->progress == "never" ? map::Progress::Never
                                             : map::Progress::Auto;

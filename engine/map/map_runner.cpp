@@ -19,6 +19,7 @@
 #include "map/map_frontier.h"
 #include "map/tail_windows.h"
 #include "mc/sampler.h"
+#include "mc/work_limits.h"
 
 namespace esv::map {
 
@@ -92,15 +93,14 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   if (exists && !o.resume && !o.force)
     throw InputError(csv.string(), "--out",
                      "a map already exists; use --resume to continue or --force to replace");
+  std::optional<std::uintmax_t> resume_bytes;  // map.csv is opened only once the work is accepted
   if (exists && o.resume) {
     const MapCsvFile f = read_map_csv(csv.string(), n);
     if (f.identity != identity)
       throw InputError(csv.string(), "--resume",
                        "was written for another map (" + f.identity + "), not " + identity);
     for (const auto& r : f.rows) done.insert(r.point);
-    writer.emplace(MapCsvWriter::open_resume(csv.string(), f.valid_bytes));
-  } else {
-    writer.emplace(MapCsvWriter::open_new(csv.string(), identity, n));
+    resume_bytes = f.valid_bytes;
   }
 
   // Analytic part of every point still to do (cheap next to the simulations), in point order.
@@ -137,6 +137,26 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
     }
   }
   if (failure) std::rethrow_exception(failure);
+
+  // Refuse oversized work (README "Limits") before any case runs or map.csv is touched.
+  {
+    std::vector<const LoopSpec*> loops;
+    std::vector<std::string> at;
+    for (const auto& w : work) {
+      if (!w->row.a.loop) continue;
+      loops.push_back(&*w->row.a.loop);
+      std::string label =
+          fmt::format("point {} ({} = {:.6g}", w->row.point, grid.axes[0].key.path, w->row.x);
+      if (grid.axes.size() > 1)
+        label += fmt::format(", {} = {:.6g}", grid.axes[1].key.path, w->row.y);
+      at.push_back(label + ")");
+    }
+    enforce_map_limits(spec.source_file, loops, at, o.cases, o.allow_large);
+  }
+  if (resume_bytes)
+    writer.emplace(MapCsvWriter::open_resume(csv.string(), *resume_bytes));
+  else
+    writer.emplace(MapCsvWriter::open_new(csv.string(), identity, n));
 
   // Tasks: (point, case) pairs, slow points (small ε: many steps) spread by the dynamic schedule.
   std::vector<std::pair<std::int64_t, std::int64_t>> tasks;

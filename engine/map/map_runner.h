@@ -24,6 +24,7 @@ struct MapOptions {
   std::int64_t cases = 16;  // M per point
   int threads = 0;          // 0: OpenMP default
   bool resume = false, force = false;
+  bool allow_large = false;  // lift the work limits (README "Limits")
   Progress progress = Progress::Auto;
   std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity
 };

@@ -27,21 +27,21 @@ const char* step_key(const LoopSpec& loop) {
   return loop.kind == LoopKind::SampledSquare ? "algorithm.epsilon" : "simulation.dt";
 }
 
-void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w) {
+void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w, const std::string& at = "") {
   if (!(w.steps <= kWorkLimits.steps_per_case))
     throw InputError(
         loop.file, "simulation.horizon",
-        fmt::format("{:.3g} s at a step of {:.3g} s is {:.3g} steps per case, above "
+        fmt::format("{}{:.3g} s at a step of {:.3g} s is {:.3g} steps per case, above "
                     "the limit of {:.3g} (horizon or {}){}",
-                    loop.horizon,
+                    at, loop.horizon,
                     loop.kind == LoopKind::SampledSquare ? sample_period(loop) : loop.dt, w.steps,
                     kWorkLimits.steps_per_case, step_key(loop), kLift));
   if (!(w.history_bytes <= kWorkLimits.history_bytes))
     throw InputError(
         loop.file, step_key(loop),
-        fmt::format("the delay history at this step needs {} per case, above the "
+        fmt::format("{}the delay history at this step needs {} per case, above the "
                     "limit of {}{}",
-                    bytes_text(w.history_bytes), bytes_text(kWorkLimits.history_bytes), kLift));
+                    at, bytes_text(w.history_bytes), bytes_text(kWorkLimits.history_bytes), kLift));
 }
 
 }  // namespace
@@ -101,6 +101,30 @@ void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int
     throw InputError(spec.source_file, "sampling.cases",
                      fmt::format("cases.csv would take about {}, above the limit of {}{}",
                                  bytes_text(csv), bytes_text(kWorkLimits.results_bytes), kLift));
+}
+
+void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
+                        const std::vector<std::string>& at, std::int64_t cases, bool allow_large) {
+  if (allow_large) return;
+  double total = 0.0;
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    const CaseWorkEstimate w = estimate_case_work(*loops[k]);
+    enforce_case(*loops[k], w, at[k] + ": ");
+    total += static_cast<double>(cases) * w.steps;
+  }
+  const double ids = static_cast<double>(cases) * static_cast<double>(loops.size());
+  if (ids > kWorkLimits.cases_per_run)
+    throw InputError(file, "--cases",
+                     fmt::format("{} points x {} cases are {:.3g} cases, above the limit of {:.3g} "
+                                 "(fewer points or cases){}",
+                                 loops.size(), cases, ids, kWorkLimits.cases_per_run, kLift));
+  if (!(total <= kWorkLimits.case_steps_per_run))
+    throw InputError(
+        file, "--cases",
+        fmt::format("{} points x {} cases are {:.3g} case-steps, above the limit of "
+                    "{:.3g} (fewer points or cases, a shorter --horizon, or a grid "
+                    "that avoids the smallest epsilon){}",
+                    loops.size(), cases, total, kWorkLimits.case_steps_per_run, kLift));
 }
 
 }  // namespace esv

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/campaign_spec.h"
 #include "sim/loop_spec.h"
@@ -30,5 +31,11 @@ void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool aud
 // `esv run` (one process or all MPI ranks together): `cases` ids of `spec` at `loop`.
 void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int64_t cases,
                         bool allow_large);
+
+// `esv map`: `cases` sampled cases at every grid point still to run, point k simulated with
+// `loops[k]` (the points that are not simulated are left out). `at[k]` names the point in the
+// message, e.g. "point 3 (algorithm.epsilon = 0.01)".
+void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
+                        const std::vector<std::string>& at, std::int64_t cases, bool allow_large);
 
 }  // namespace esv

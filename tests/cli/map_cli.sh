@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # esv map end to end: bad input is one line and exit 2 (unknown key with its hint, N < 2, a range
-# outside the key's values, --search before engine/search/ lands, an existing folder); a map
-# killed by SIGKILL and resumed equals an uninterrupted one byte for byte (map.csv) and in
+# outside the key's values, --search before engine/search/ lands, an existing folder, work above
+# the README's limits); a map killed by SIGKILL and resumed equals an uninterrupted one byte for
+# byte (map.csv) and in
 # map.json's reproducible part; `esv report` on a map folder writes the page and both figures.
 set -euo pipefail
 esv="$1"; root="$2"
@@ -22,6 +23,11 @@ expect_bad "outside 1..1 (1-based" "$c" --x "plant.input_delays[2]=1:2:3" --out 
 expect_bad "not yet" "$c" --x algorithm.epsilon=0.1:1:3 --search 100 --out "$tmp/a"
 expect_bad "malformed" "$c" --x algorithm.epsilon:0.1:1:3 --out "$tmp/a"
 [ ! -e "$tmp/a" ] || { echo "a refused map left a folder"; exit 1; }
+# Work limits, refused before any case runs and before map.csv exists: one point's steps, and
+# the whole grid's case-steps (each alone within the per-case limit).
+expect_bad "steps per case, above the limit" "$c" --x algorithm.epsilon=0.2:3:3 --horizon 1e12 --out "$tmp/big"
+expect_bad "case-steps, above the limit" "$c" --x algorithm.epsilon=0.2:3:12 --cases 1000000 --horizon 1e5 --out "$tmp/big"
+[ ! -e "$tmp/big/map.csv" ] || { echo "a map refused for its size left map.csv"; exit 1; }
 
 # A quick map: Corollary 2 of Example 3.1 over ε, short horizon, coarse step.
 sed -e 's/^horizon = .*/horizon = 2000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' "$c" > "$tmp/c.toml"
