@@ -5,7 +5,8 @@
 // cases of the assumed set simulated and classified, DIR/map.csv (one row per point) and
 // DIR/map.json (design, frontiers), then the frontiers printed. Default DIR:
 // results/maps/<name>__<x key>[__<y key>].
-// Exit status: 0 written, 2 bad input (one line on stderr).
+// Exit status: 0 written, 2 bad input (one line on stderr), 130 SIGINT (the points done are kept;
+// --resume continues).
 #include <fmt/core.h>
 
 #include <cctype>
@@ -156,6 +157,14 @@ void add_map_command(CLI::App& app, int& exit_status) {
                   fs::copy_options::overwrite_existing, ec);
     fmt::print("map {}: {} points x {} cases ({} resumed) in {:.1f} s\n", spec.name, grid.size(),
                o.cases, rep.resumed, rep.wall_seconds);
+    if (rep.interrupted) {
+      fmt::print(
+          "map: interrupted (SIGINT): {} of {} points written to {}/map.csv; --resume "
+          "continues\n",
+          rep.resumed + rep.evaluated, grid.size(), o.out_dir);
+      exit_status = 130;
+      return;
+    }
     const auto& fx = rep.json["frontier"]["x"];
     const std::size_t shown = std::min<std::size_t>(fx.size(), 12);
     for (std::size_t k = 0; k < shown; ++k) {

@@ -18,7 +18,9 @@
 #include "map/map_csv.h"
 #include "map/map_frontier.h"
 #include "map/tail_windows.h"
+#include "mc/interruption.h"
 #include "mc/sampler.h"
+#include "mc/sigint_guard.h"
 #include "mc/work_limits.h"
 
 namespace esv::map {
@@ -176,9 +178,10 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   const auto total_tasks = static_cast<std::int64_t>(tasks.size());
   std::int64_t finished_tasks = 0;
   auto last_print = std::chrono::steady_clock::now();
+  const SigintGuard sigint;  // first SIGINT: no new cases; second: in-flight cases stop too
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t t = 0; t < total_tasks; ++t) {
-    if (stop.load()) continue;
+    if (stop.load() || SigintGuard::interrupted()) continue;
     try {
       const auto [k, c] = tasks[static_cast<std::size_t>(t)];
       PointWork& w = *work[static_cast<std::size_t>(k)];
@@ -206,12 +209,15 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
                      static_cast<long long>(total_tasks), rate, eta);
         std::fflush(stderr);
       }
+    } catch (const CaseAborted&) {
+      // A second SIGINT: this point's row is not written; --resume redoes the point.
     } catch (...) {
       const std::lock_guard lock(io);
       if (!failure) failure = std::current_exception();
       stop.store(true);
     }
   }
+  const bool interrupted = SigintGuard::interrupted() && finished_tasks < total_tasks;
   if (show) std::fprintf(stderr, "\n");
   writer.reset();
   if (failure) std::rethrow_exception(failure);
@@ -220,8 +226,9 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   const MapCsvFile back = read_map_csv(csv.string(), n);
   finish_map_csv(csv.string(), back, n);
   MapReport rep;
-  rep.evaluated = points;
+  rep.evaluated = finished_points;
   rep.resumed = static_cast<std::int64_t>(done.size());
+  rep.interrupted = interrupted;
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
   j["design"] = design_json(spec, grid, o);
@@ -236,6 +243,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   j["frontier"] = map_frontiers(back, grid, o.cases);
   // Not reproducible by nature (clock, machine): kept apart.
   j["run"] = {{"evaluated_now", rep.evaluated},
+              {"interrupted", rep.interrupted},
               {"resumed", rep.resumed},
               {"threads", threads},
               {"wall_seconds", rep.wall_seconds}};

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -21,41 +20,13 @@
 #include "mc/counterexample.h"
 #include "mc/interruption.h"
 #include "mc/sampler.h"
+#include "mc/sigint_guard.h"
 
 namespace esv {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "flag must be safe in a signal handler");
-// First SIGINT: no new cases. Second: the in-flight cases stop too (interruption.h).
-extern "C" void on_sigint(int) {
-  if (g_interrupted.exchange(true)) g_abort_cases.store(true);
-}
-
-// Installs the SIGINT handler for the lifetime of a run and restores the previous one.
-class SigintGuard {
- public:
-  SigintGuard() {
-    g_interrupted.store(false);
-    g_abort_cases.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &previous_);
-  }
-  ~SigintGuard() {
-    sigaction(SIGINT, &previous_, nullptr);
-    g_abort_cases.store(false);
-  }
-  SigintGuard(const SigintGuard&) = delete;
-  SigintGuard& operator=(const SigintGuard&) = delete;
-
- private:
-  struct sigaction previous_ {};
-};
 
 void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
   const fs::path tmp = path.string() + ".tmp";
@@ -220,7 +191,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
     const auto chunks = static_cast<std::int64_t>(starts.size()) - 1;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (std::int64_t q = 0; q < chunks; ++q) {
-      if (stop.load() || g_interrupted.load()) continue;
+      if (stop.load() || SigintGuard::interrupted()) continue;
       try {
         const std::int64_t first = starts[q], last = starts[q + 1];
         std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
@@ -280,7 +251,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
         stop.store(true);
       }
     }
-    report.interrupted = g_interrupted.load() && finished < count;
+    report.interrupted = SigintGuard::interrupted() && finished < count;
   }
   if (show) std::fprintf(stderr, "\n");
   writer.reset();  // close before reading back

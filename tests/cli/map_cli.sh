@@ -2,8 +2,8 @@
 # esv map end to end: bad input is one line and exit 2 (unknown key with its hint, N < 2, a range
 # outside the key's values, --search before engine/search/ lands, an existing folder, work above
 # the README's limits); a map killed by SIGKILL and resumed equals an uninterrupted one byte for
-# byte (map.csv) and in
-# map.json's reproducible part; `esv report` on a map folder writes the page and both figures.
+# byte (map.csv) and in map.json's reproducible part, and so does one stopped by SIGINT (exit 130);
+# `esv report` on a map folder writes the page and both figures.
 set -euo pipefail
 esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -54,6 +54,18 @@ assert b["run"]["resumed"] > 0, b["run"]
 a.pop("run"); b.pop("run")
 assert a == b, "map.json differs after resume"
 PY
+
+# SIGINT twice: exit 130, the points done are kept, and --resume ends with the same map.csv.
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 1 > "$tmp/int.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 2000); do [ "$(rows "$tmp/int")" -ge 2 ] && break; sleep 0.01; done
+kill -INT "$pid"; sleep 0.05; kill -INT "$pid" 2> /dev/null || true
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" -eq 130 ] || { echo "SIGINT: expected 130, got $rc"; cat "$tmp/int.log"; exit 1; }
+grep -q "interrupted (SIGINT)" "$tmp/int.log" || { echo "no interruption line"; cat "$tmp/int.log"; exit 1; }
+[ "$(rows "$tmp/int")" -lt 12 ] || { echo "the map finished before SIGINT; nothing tested"; exit 1; }
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 2 --resume > /dev/null
+cmp "$tmp/ref/map.csv" "$tmp/int/map.csv" || { echo "map.csv differs after SIGINT + resume"; exit 1; }
 
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   "$esv" report "$tmp/ref" > /dev/null

@@ -1,0 +1,36 @@
+#include "mc/sigint_guard.h"
+
+#include <atomic>
+
+#include "mc/interruption.h"
+
+namespace esv {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "flag must be safe in a signal handler");
+
+extern "C" void on_sigint(int) {
+  if (g_interrupted.exchange(true)) g_abort_cases.store(true);
+}
+
+}  // namespace
+
+SigintGuard::SigintGuard() {
+  g_interrupted.store(false);
+  g_abort_cases.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &previous_);
+}
+
+SigintGuard::~SigintGuard() {
+  sigaction(SIGINT, &previous_, nullptr);
+  g_abort_cases.store(false);
+}
+
+bool SigintGuard::interrupted() { return g_interrupted.load(); }
+
+}  // namespace esv

@@ -1,0 +1,25 @@
+// The SIGINT contract of every long command (run, map): the first signal stops handing out new
+// work and lets what is in flight finish; the second sets g_abort_cases (interruption.h), so the
+// in-flight cases throw CaseAborted at their next check and are simply not written.
+#pragma once
+
+#include <csignal>
+
+namespace esv {
+
+// Installs the handler for its lifetime and restores the previous one; one at a time.
+class SigintGuard {
+ public:
+  SigintGuard();
+  ~SigintGuard();
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+  // A first SIGINT arrived since this guard was installed.
+  static bool interrupted();
+
+ private:
+  struct sigaction previous_ {};
+};
+
+}  // namespace esv
