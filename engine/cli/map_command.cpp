@@ -175,6 +175,13 @@ void add_map_command(CLI::App& app, int& exit_status) {
       print_line_frontier(fx[k], at);
     }
     if (shown < fx.size()) fmt::print("... {} more lines in map.json\n", fx.size() - shown);
+    const auto& h = rep.json["step_halving"];
+    if (h["points"].get<long long>() > 0)
+      fmt::print(
+          "step halving (each point's worst case at dt/2): tail_max error <= {:.3g} "
+          "({:.3g} relative); outcome changed at {} of {} points\n",
+          h["max_abs_error"].get<double>(), h["max_rel_error"].get<double>(),
+          h["outcome_changed"].get<long long>(), h["points"].get<long long>());
     fmt::print("map: {}/map.csv, {}/map.json\n", o.out_dir, o.out_dir);
     exit_status = 0;
   });

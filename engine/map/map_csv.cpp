@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kMagic = "# esv map v1 ";
+constexpr const char* kMagic = "# esv map v2 ";  // v2: the step-halving columns
 
 std::string num(double v) { return std::isnan(v) ? std::string() : fmt::format("{:.17g}", v); }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string(); }
@@ -62,9 +62,11 @@ std::vector<std::string> map_columns(int n) {
                              "delay_product"};
   for (const char* f : {"delta", "Omega", "refined_ub", "T"})
     for (int i = 1; i <= n; ++i) c.push_back(fmt::format("{}_{}", f, i));
-  for (const char* f : {"cases", "outside_assumptions", "outside_sigma0", "converged", "diverged",
-                        "left_box", "undecided", "box_exits", "convergent", "tail_max",
-                        "tail_ratio_max", "peak_max", "conservatism", "reason", "sim_reason"})
+  for (const char* f :
+       {"cases", "outside_assumptions", "outside_sigma0", "converged", "diverged", "left_box",
+        "undecided", "box_exits", "convergent", "tail_max", "tail_ratio_max", "peak_max",
+        "conservatism", "halving_case", "tail_max_dt2", "halving_error", "halving_outcome_same",
+        "reason", "sim_reason"})
     c.emplace_back(f);
   return c;
 }
@@ -95,6 +97,10 @@ std::string format_row(const MapRow& r, int n) {
   f.push_back(std::to_string(r.convergent()));
   for (const double v : {r.tail_max, r.tail_ratio_max, r.peak_max, r.conservatism})
     f.push_back(num(v));
+  f.push_back(r.halving_case >= 0 ? std::to_string(r.halving_case) : "");
+  f.push_back(num(r.tail_dt2));
+  f.push_back(num(r.halving_error));
+  f.push_back(r.halving_same >= 0 ? std::to_string(r.halving_same) : "");
   f.push_back(text(a.reason));
   f.push_back(text(a.sim_reason));
   std::string line;
@@ -126,7 +132,7 @@ MapCsvFile read_map_csv(const std::string& path, int n) {
     const std::string line = all.substr(pos, nl - pos);
     ++line_no;
     if (line_no == 1) {
-      if (line.rfind(kMagic, 0) != 0) throw InputError(path, "", "not a map.csv of esv map v1");
+      if (line.rfind(kMagic, 0) != 0) throw InputError(path, "", "not a map.csv of esv map v2");
       file.identity = line.substr(std::string(kMagic).size());
     } else if (line_no == 2) {
       if (line != header)

@@ -55,6 +55,12 @@ struct MapRow {
   // max_i refined UB_i / tail_max, where certified, simulated and every case's tail settled
   // (MapCaseResult::settled): a tail still decaying is a transient, not the asymptotic amplitude.
   double conservatism = NAN;
+  // Step halving (continuous loops): the case with the worst tail rerun at dt/2. -1: not run
+  // (sampled-data loops are exact between samples; nothing simulated).
+  std::int64_t halving_case = -1;
+  double tail_dt2 = NAN;       // that case's tail figure at dt/2
+  double halving_error = NAN;  // |tail(dt) - tail(dt/2)|: the numerical error of tail_max
+  int halving_same = -1;       // 1: the same outcome at dt/2, 0: it changed
   bool convergent() const {
     return cases > outside_assumptions && converged == cases - outside_assumptions;
   }

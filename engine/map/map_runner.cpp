@@ -4,8 +4,10 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -35,6 +37,55 @@ struct PointWork {
   std::vector<std::optional<MapCaseResult>> cases;
   std::atomic<std::int64_t> left{0};
 };
+
+// Step halving of a finished point: the case with the worst tail (the one that sets tail_max)
+// rerun at dt/2 gives the numerical error of the point's tail figure and whether its outcome
+// holds. Sampled-data loops are exact between samples (sim/loop_spec.h): nothing to halve.
+void halve_worst_case(PointWork& w) {
+  const LoopSpec& loop = *w.row.a.loop;
+  if (loop.kind != LoopKind::ContinuousSine) return;
+  std::int64_t worst = -1;
+  for (std::size_t c = 0; c < w.cases.size(); ++c)
+    if (w.cases[c] &&
+        (worst < 0 || w.cases[c]->tail > w.cases[static_cast<std::size_t>(worst)]->tail))
+      worst = static_cast<std::int64_t>(c);
+  if (worst < 0) return;
+  LoopSpec half = loop;
+  half.dt = loop.dt / 2;  // dwell_step stays: both runs see the same ΔD(t)
+  const MapCaseResult& coarse = *w.cases[static_cast<std::size_t>(worst)];
+  const MapCaseResult fine =
+      evaluate_map_case(w.spec, half, draw_case(w.spec, worst, w.row.a.epsilon));
+  w.row.halving_case = worst;
+  w.row.tail_dt2 = fine.tail;
+  w.row.halving_error = std::abs(fine.tail - coarse.tail);
+  w.row.halving_same = fine.outcome == coarse.outcome;
+}
+
+// Over the written rows: the largest step-halving error of tail_max, absolute and relative, and
+// the points whose worst case changed its outcome at dt/2.
+nlohmann::json halving_summary(const MapCsvFile& back) {
+  double worst_abs = 0, worst_rel = 0;
+  std::int64_t points = 0, flips = 0;
+  nlohmann::json flipped = nlohmann::json::array();
+  for (const auto& r : back.rows) {
+    const double same = r.number("halving_outcome_same");
+    if (std::isnan(same)) continue;
+    ++points;
+    if (same == 0) ++flips, flipped.push_back(r.point);
+    const double e = r.number("halving_error"), t = r.number("tail_max");
+    if (std::isfinite(e)) {
+      worst_abs = std::max(worst_abs, e);
+      if (t > 0 && std::isfinite(t)) worst_rel = std::max(worst_rel, e / t);
+    }
+  }
+  return {
+      {"method", "per point, the case with the worst tail rerun at dt/2: |tail(dt) - tail(dt/2)|"},
+      {"points", points},
+      {"max_abs_error", worst_abs},
+      {"max_rel_error", worst_rel},
+      {"outcome_changed", flips},
+      {"outcome_changed_points", flipped}};
+}
 
 void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
   const fs::path tmp = path.string() + ".tmp";
@@ -189,6 +240,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       if (!assumption_violation(w.spec, drawn))
         w.cases[static_cast<std::size_t>(c)] = evaluate_map_case(w.spec, *w.row.a.loop, drawn);
       const bool last = w.left.fetch_sub(1) == 1;
+      if (last) halve_worst_case(w);  // outside the lock: a simulation at dt/2
       const std::lock_guard lock(io);
       ++finished_tasks;
       if (last) {
@@ -241,6 +293,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       "[D_M, T]; diverged: blow-up, non-finite or m2 > (1+g) m1 and m2 > e0; left_box: m2 >= "
       "sigma_i; undecided: m2 > (1+g) m1, m2 <= e0; else converged";
   j["frontier"] = map_frontiers(back, grid, o.cases);
+  j["step_halving"] = halving_summary(back);
   // Not reproducible by nature (clock, machine): kept apart.
   j["run"] = {{"evaluated_now", rep.evaluated},
               {"interrupted", rep.interrupted},

@@ -110,7 +110,7 @@ void enforce_map_limits(const std::string& file, const std::vector<const LoopSpe
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const CaseWorkEstimate w = estimate_case_work(*loops[k]);
     enforce_case(*loops[k], w, at[k] + ": ");
-    total += static_cast<double>(cases) * w.steps;
+    total += (static_cast<double>(cases) + 2.0) * w.steps;  // + the dt/2 rerun of the worst case
   }
   const double ids = static_cast<double>(cases) * static_cast<double>(loops.size());
   if (ids > kWorkLimits.cases_per_run)

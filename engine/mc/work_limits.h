@@ -34,7 +34,7 @@ void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int
 
 // `esv map`: `cases` sampled cases at every grid point still to run, point k simulated with
 // `loops[k]` (the points that are not simulated are left out). `at[k]` names the point in the
-// message, e.g. "point 3 (algorithm.epsilon = 0.01)".
+// message, e.g. "point 3 (algorithm.epsilon = 0.01)". Each point also reruns one case at dt/2.
 void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
                         const std::vector<std::string>& at, std::int64_t cases, bool allow_large);
 

@@ -53,6 +53,11 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 assert b["run"]["resumed"] > 0, b["run"]
 a.pop("run"); b.pop("run")
 assert a == b, "map.json differs after resume"
+# Step halving: every simulated point reran its worst case at dt/2 (this campaign is continuous),
+# and at 32 steps per period the tail figure moves by far less than the figure itself.
+h = a["step_halving"]
+assert h["points"] == 12, h
+assert 0 < h["max_abs_error"] and h["max_rel_error"] < 0.05, h
 PY
 
 # SIGINT twice: exit 130, the points done are kept, and --resume ends with the same map.csv.
