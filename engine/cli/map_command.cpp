@@ -18,6 +18,8 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/map_setup.h"
+#include "cli/mpi_run.h"
 #include "cli/path_option.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
@@ -30,15 +32,6 @@ namespace esv::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct MapCommandOptions {
-  std::string file, x, y, out, progress = "auto";
-  long long cases = 16;
-  long long search = -1;
-  int threads = 0;
-  bool resume = false, force = false, allow_large = false;
-  double horizon = 0.0;
-};
 
 std::string safe(const std::string& key) {
   std::string s;
@@ -83,6 +76,80 @@ void print_line_frontier(const nlohmann::json& f, const std::string& at) {
 
 }  // namespace
 
+PreparedMap prepare_map(const MapCommandOptions& opt) {
+  if (opt.search >= 0)
+    throw InputError("--search", std::to_string(opt.search),
+                     "not yet: the worst-case search (engine/search/, issue 13) has not landed; "
+                     "run the map without --search");
+  CampaignSpec spec = load_campaign(opt.file);
+  if (opt.horizon != 0.0) {
+    if (!(opt.horizon > 0) || !std::isfinite(opt.horizon))
+      throw InputError("--horizon", fmt::format("{}", opt.horizon), "must be finite and > 0");
+    spec.simulation.horizon = opt.horizon;
+  }
+  if (!(spec.simulation.horizon > 0))
+    throw InputError(opt.file, "simulation.horizon", "missing: give it or --horizon");
+  if (opt.cases < 1 || opt.cases > 1000000)
+    throw InputError("--cases", std::to_string(opt.cases), "must be in [1, 1000000]");
+  std::vector<map::MapAxis> axes{map::parse_axis(opt.x, spec, "--x")};
+  if (!opt.y.empty()) axes.push_back(map::parse_axis(opt.y, spec, "--y"));
+  map::MapGrid grid = map::make_grid(std::move(axes), spec);
+
+  map::MapOptions o;
+  o.cases = opt.cases;
+  o.threads = opt.threads;
+  o.resume = opt.resume;
+  o.force = opt.force;
+  o.allow_large = opt.allow_large;
+  o.progress = opt.progress == "always"  ? map::Progress::Always
+               : opt.progress == "never" ? map::Progress::Never
+                                         : map::Progress::Auto;
+  o.campaign_identity = file_identity(spec);
+  o.out_dir = opt.out;
+  if (o.out_dir.empty()) {
+    std::string name = spec.name + "__" + safe(grid.axes[0].key.path);
+    if (grid.axes.size() > 1) name += "__" + safe(grid.axes[1].key.path);
+    o.out_dir = (fs::path("results") / "maps" / name).string();
+  }
+  PreparedMap p;
+  p.out_key = opt.out.empty() ? "output" : "--out";
+  p.spec = std::move(spec);
+  p.grid = std::move(grid);
+  p.options = std::move(o);
+  return p;
+}
+
+int report_map(const PreparedMap& p, const map::MapReport& rep) {
+  fmt::print("map {}: {} points x {} cases ({} resumed) in {:.1f} s\n", p.spec.name, p.grid.size(),
+             p.options.cases, rep.resumed, rep.wall_seconds);
+  if (rep.interrupted) {
+    fmt::print(
+        "map: interrupted (SIGINT): {} of {} points written to {}/map.csv; --resume "
+        "continues\n",
+        rep.resumed + rep.evaluated, p.grid.size(), p.options.out_dir);
+    return 130;
+  }
+  const auto& fx = rep.json["frontier"]["x"];
+  const std::size_t shown = std::min<std::size_t>(fx.size(), 12);
+  for (std::size_t k = 0; k < shown; ++k) {
+    const std::string at =
+        fx[k].contains("at_y")
+            ? fmt::format("[{} = {:.6g}] ", p.grid.axes[1].key.path, fx[k]["at_y"].get<double>())
+            : "";
+    print_line_frontier(fx[k], at);
+  }
+  if (shown < fx.size()) fmt::print("... {} more lines in map.json\n", fx.size() - shown);
+  const auto& h = rep.json["step_halving"];
+  if (h["points"].get<long long>() > 0)
+    fmt::print(
+        "step halving (each point's worst case at dt/2): tail_max error <= {:.3g} "
+        "({:.3g} relative); outcome changed at {} of {} points\n",
+        h["max_abs_error"].get<double>(), h["max_rel_error"].get<double>(),
+        h["outcome_changed"].get<long long>(), h["points"].get<long long>());
+  fmt::print("map: {}/map.csv, {}/map.json\n", p.options.out_dir, p.options.out_dir);
+  return 0;
+}
+
 void add_map_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<MapCommandOptions>();
   auto* cmd = app.add_subcommand(
@@ -116,74 +183,19 @@ void add_map_command(CLI::App& app, int& exit_status) {
                   "progress line on stderr: auto (terminal), always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
   cmd->callback([opt, &exit_status] {
-    if (opt->search >= 0)
-      throw InputError("--search", std::to_string(opt->search),
-                       "not yet: the worst-case search (engine/search/, issue 13) has not landed; "
-                       "run the map without --search");
-    CampaignSpec spec = load_campaign(opt->file);
-    if (opt->horizon != 0.0) {
-      if (!(opt->horizon > 0) || !std::isfinite(opt->horizon))
-        throw InputError("--horizon", fmt::format("{}", opt->horizon), "must be finite and > 0");
-      spec.simulation.horizon = opt->horizon;
-    }
-    if (!(spec.simulation.horizon > 0))
-      throw InputError(opt->file, "simulation.horizon", "missing: give it or --horizon");
-    if (opt->cases < 1 || opt->cases > 1000000)
-      throw InputError("--cases", std::to_string(opt->cases), "must be in [1, 1000000]");
-    std::vector<map::MapAxis> axes{map::parse_axis(opt->x, spec, "--x")};
-    if (!opt->y.empty()) axes.push_back(map::parse_axis(opt->y, spec, "--y"));
-    const map::MapGrid grid = map::make_grid(std::move(axes), spec);
-
-    map::MapOptions o;
-    o.cases = opt->cases;
-    o.threads = opt->threads;
-    o.resume = opt->resume;
-    o.force = opt->force;
-    o.allow_large = opt->allow_large;
-    o.progress = opt->progress == "always"  ? map::Progress::Always
-                 : opt->progress == "never" ? map::Progress::Never
-                                            : map::Progress::Auto;
-    o.campaign_identity = file_identity(spec);
-    o.out_dir = opt->out;
-    if (o.out_dir.empty()) {
-      std::string name = spec.name + "__" + safe(grid.axes[0].key.path);
-      if (grid.axes.size() > 1) name += "__" + safe(grid.axes[1].key.path);
-      o.out_dir = (fs::path("results") / "maps" / name).string();
-    }
-    const FolderLock lock = FolderLock::acquire(o.out_dir, opt->out.empty() ? "output" : "--out");
-    const map::MapReport rep = map::run_map(spec, grid, o);
-    std::error_code ec;
-    fs::copy_file(opt->file, fs::path(o.out_dir) / "campaign.toml",
-                  fs::copy_options::overwrite_existing, ec);
-    fmt::print("map {}: {} points x {} cases ({} resumed) in {:.1f} s\n", spec.name, grid.size(),
-               o.cases, rep.resumed, rep.wall_seconds);
-    if (rep.interrupted) {
-      fmt::print(
-          "map: interrupted (SIGINT): {} of {} points written to {}/map.csv; --resume "
-          "continues\n",
-          rep.resumed + rep.evaluated, grid.size(), o.out_dir);
-      exit_status = 130;
+#ifdef ESV_WITH_MPI
+    if (started_by_mpi_launcher()) {
+      exit_status = map_distributed(*opt);
       return;
     }
-    const auto& fx = rep.json["frontier"]["x"];
-    const std::size_t shown = std::min<std::size_t>(fx.size(), 12);
-    for (std::size_t k = 0; k < shown; ++k) {
-      const std::string at =
-          fx[k].contains("at_y")
-              ? fmt::format("[{} = {:.6g}] ", grid.axes[1].key.path, fx[k]["at_y"].get<double>())
-              : "";
-      print_line_frontier(fx[k], at);
-    }
-    if (shown < fx.size()) fmt::print("... {} more lines in map.json\n", fx.size() - shown);
-    const auto& h = rep.json["step_halving"];
-    if (h["points"].get<long long>() > 0)
-      fmt::print(
-          "step halving (each point's worst case at dt/2): tail_max error <= {:.3g} "
-          "({:.3g} relative); outcome changed at {} of {} points\n",
-          h["max_abs_error"].get<double>(), h["max_rel_error"].get<double>(),
-          h["outcome_changed"].get<long long>(), h["points"].get<long long>());
-    fmt::print("map: {}/map.csv, {}/map.json\n", o.out_dir, o.out_dir);
-    exit_status = 0;
+#endif
+    const PreparedMap p = prepare_map(*opt);
+    const FolderLock lock = FolderLock::acquire(p.options.out_dir, p.out_key);
+    const map::MapReport rep = map::run_map(p.spec, p.grid, p.options);
+    std::error_code ec;
+    fs::copy_file(opt->file, fs::path(p.options.out_dir) / "campaign.toml",
+                  fs::copy_options::overwrite_existing, ec);
+    exit_status = report_map(p, rep);
   });
 }
 

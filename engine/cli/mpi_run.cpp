@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli/mpi_session.h"
 #include "core/input_error.h"
 #include "dist/rank_share.h"
 #include "dist/result_parts.h"
@@ -27,104 +28,6 @@
 namespace esv::cli {
 
 namespace {
-
-// MPI_Init on construction, MPI_Finalize on destruction (also while an exception unwinds, so
-// that mpirun sees a clean exit on every rank).
-class MpiSession {
- public:
-  MpiSession() {
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      int provided = 0;  // only the main thread calls MPI; OpenMP workers never do
-      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-      owner_ = true;
-    }
-    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-    MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  }
-  ~MpiSession() {
-    if (owner_) MPI_Finalize();
-  }
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  bool root() const { return rank_ == 0; }
-
- private:
-  bool owner_ = false;
-  int rank_ = 0, size_ = 1;
-};
-
-// Thrown on the ranks that must end quietly with `status` (the message is printed elsewhere).
-struct QuietStop {
-  int status;
-};
-
-// Completes a non-blocking collective, sleeping between tests: a rank that finished its share
-// early waits for the others without spinning on a core (MPI's blocking calls busy-poll), which
-// matters where ranks share cores with each other or with other work.
-void wait_for(int /*started*/, MPI_Request& request) {
-  int done = 0;
-  for (MPI_Test(&request, &done, MPI_STATUS_IGNORE); !done;
-       MPI_Test(&request, &done, MPI_STATUS_IGNORE))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-}
-
-// Runs `step` here, then every rank learns whether any rank failed (a collective, so it is also
-// the barrier between phases). On a failure every rank leaves: the failing rank with its own
-// exception (printed by main) unless the root failed too (then only the root prints: the same
-// input gives the same error everywhere); the root, if it did not fail, names the failing rank.
-template <class Step>
-void agreed(const MpiSession& mpi, Step&& step) {
-  int code = 0;  // 0 ok, 2 InputError, 3 any other exception (main's exit statuses)
-  std::exception_ptr failure;
-  try {
-    step();
-  } catch (const InputError&) {
-    code = 2;
-    failure = std::current_exception();
-  } catch (...) {
-    code = 3;
-    failure = std::current_exception();
-  }
-  struct {
-    int code, rank;
-  } mine{code, mpi.rank()}, worst{0, 0};
-  MPI_Request request;
-  wait_for(MPI_Iallreduce(&mine, &worst, 1, MPI_2INT, MPI_MAXLOC, MPI_COMM_WORLD, &request),
-           request);  // the lowest failing rank
-  int root_code = code;
-  MPI_Bcast(&root_code, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (worst.code == 0) return;
-  if (failure && (mpi.root() || root_code == 0)) std::rethrow_exception(failure);
-  if (mpi.root())
-    fmt::print(stderr, "esv: error: MPI rank {} stopped (see its own message); nothing merged\n",
-               worst.rank);
-  throw QuietStop{failure ? code : worst.code};
-}
-
-// Threads per rank when --threads is not given: OMP_NUM_THREADS if set; else the cores the
-// launcher bound this rank to (when that is fewer than the node's); else the node's cores shared
-// evenly among the ranks on this node. On this 2-core machine, 2 ranks get 1 thread each.
-int default_threads() {
-  if (std::getenv("OMP_NUM_THREADS")) return omp_get_max_threads();
-  MPI_Comm node;
-  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
-  int local = 1;
-  MPI_Comm_size(node, &local);
-  MPI_Comm_free(&node);
-  const long online = sysconf(_SC_NPROCESSORS_ONLN);
-  const int cores = online > 0 ? static_cast<int>(online) : 1;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    const int bound = CPU_COUNT(&set);
-    if (bound > 0 && bound < cores) return bound;
-  }
-  return std::max(1, cores / std::max(1, local));
-}
 
 // Hands out work-block numbers: rank k first takes block k, then asks for the next unclaimed one
 // (an atomic fetch-and-add on a counter in rank 0's memory, passive target: rank 0 keeps
@@ -186,17 +89,9 @@ nlohmann::json rank_phases(const std::vector<double>& p, int ranks) {
 
 }  // namespace
 
-bool started_by_mpi_launcher() {
-  if (const char* force = std::getenv("ESV_MPI"); force && std::string(force) == "0") return false;
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 int run_distributed(const RunCommandOptions& opt) {
   MpiSession mpi;
   int status = 0;
-  std::exception_ptr own_error;  // this rank prints it, before the last collective
   try {
     const auto t0 = std::chrono::steady_clock::now();
     PreparedRun p;
@@ -285,34 +180,10 @@ int run_distributed(const RunCommandOptions& opt) {
       status = report_run(p.spec.name, p.range, summary, evaluated_all, resumed, wall,
                           interrupted_any != 0, dir);
     });
-  } catch (const QuietStop& stop) {
-    status = stop.status;
-  } catch (const InputError&) {
-    status = 2;
-    own_error = std::current_exception();
   } catch (...) {
-    status = 3;
-    own_error = std::current_exception();
+    return finish_on_every_rank(std::current_exception(), status);
   }
-  // Printed here, not by main after MPI_Finalize: once one rank exits with a non-zero status,
-  // mpirun kills the others, which would lose their unprinted message and buffered stdout.
-  if (own_error) {
-    try {
-      std::rethrow_exception(own_error);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "esv: error: {}\n", e.what());
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "esv: internal error: {}\n", e.what());
-    } catch (...) {
-      fmt::print(stderr, "esv: internal error: unknown exception\n");
-    }
-  }
-  std::fflush(stdout);
-  std::fflush(stderr);
-  // Every rank reaches this collective, whatever happened above, so none waits for ever; all
-  // return the root's status (mpirun reports it).
-  MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  return status;
+  return finish_on_every_rank(nullptr, status);
 }
 
 }  // namespace esv::cli

@@ -1,4 +1,4 @@
-// map.csv: one row per grid point, every figure of map_point.h. Line 1 is "# esv map v1 <identity>"
+// map.csv: one row per grid point, every figure of map_point.h. Line 1 is "# esv map v2 <identity>"
 // (the campaign, the design and the case count: a resume must match it), line 2 the column names.
 // Numbers are written with 17 significant digits (they read back to the same double), a missing
 // figure is an empty field, and text fields hold no comma or quote. Rows are appended as points

@@ -160,6 +160,8 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   std::vector<std::unique_ptr<PointWork>> work;
   for (std::int64_t p = 0; p < grid.size(); ++p) {
     if (done.count(p)) continue;
+    if (o.only_points && !std::binary_search(o.only_points->begin(), o.only_points->end(), p))
+      continue;  // another rank's point (MPI)
     auto w = std::make_unique<PointWork>();
     w->spec = grid.point_spec(spec, p);
     w->spec.sampling.cases = o.cases;
@@ -282,9 +284,22 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   rep.resumed = static_cast<std::int64_t>(done.size());
   rep.interrupted = interrupted;
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!o.summarise) return rep;
+  // Not reproducible by nature (clock, machine): kept apart.
+  const nlohmann::json run = {{"evaluated_now", rep.evaluated},
+                              {"interrupted", rep.interrupted},
+                              {"resumed", rep.resumed},
+                              {"threads", threads},
+                              {"wall_seconds", rep.wall_seconds}};
+  rep.json = summarise_map(spec, grid, o, back, run);
+  return rep;
+}
+
+nlohmann::json summarise_map(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o,
+                             const MapCsvFile& back, const nlohmann::json& run) {
   nlohmann::json j;
   j["design"] = design_json(spec, grid, o);
-  j["identity"] = identity;
+  j["identity"] = map_identity(spec, grid, o);
   std::set<std::int64_t> have;
   for (const auto& r : back.rows) have.insert(r.point);
   j["complete"] = static_cast<std::int64_t>(have.size()) == grid.size();
@@ -294,15 +309,9 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       "sigma_i; undecided: m2 > (1+g) m1, m2 <= e0; else converged";
   j["frontier"] = map_frontiers(back, grid, o.cases);
   j["step_halving"] = halving_summary(back);
-  // Not reproducible by nature (clock, machine): kept apart.
-  j["run"] = {{"evaluated_now", rep.evaluated},
-              {"interrupted", rep.interrupted},
-              {"resumed", rep.resumed},
-              {"threads", threads},
-              {"wall_seconds", rep.wall_seconds}};
-  write_json_atomically(dir / "map.json", j);
-  rep.json = j;
-  return rep;
+  j["run"] = run;
+  write_json_atomically(fs::path(o.out_dir) / "map.json", j);
+  return j;
 }
 
 }  // namespace esv::map

@@ -10,9 +10,12 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/campaign_spec.h"
+#include "map/map_csv.h"
 #include "map/map_grid.h"
 
 namespace esv::map {
@@ -27,6 +30,10 @@ struct MapOptions {
   bool allow_large = false;  // lift the work limits (README "Limits")
   Progress progress = Progress::Auto;
   std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity
+  // A distributed map (cli/mpi_map.cpp): run only these points (sorted; the others belong to
+  // other ranks) and leave map.json to the root's merge (map_parts.h).
+  std::optional<std::vector<std::int64_t>> only_points;
+  bool summarise = true;
 };
 
 struct MapReport {
@@ -42,5 +49,12 @@ std::string map_identity(const CampaignSpec& spec, const MapGrid& grid, const Ma
 // Throws InputError for an existing map.csv without resume/force, a resume of another design,
 // M < 1, or an unwritable folder — before any case runs.
 MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& options);
+
+// map.json of the rows `back` (map.csv read back, every point at most once): the design, the
+// identity, the frontiers, the step-halving errors and `run` (the clock figures, kept apart).
+// Written atomically to options.out_dir; also returned.
+nlohmann::json summarise_map(const CampaignSpec& spec, const MapGrid& grid,
+                             const MapOptions& options, const MapCsvFile& back,
+                             const nlohmann::json& run);
 
 }  // namespace esv::map
