@@ -102,6 +102,13 @@ def quantile_text(block, p):
     return "—"
 
 
+def amplitude_status_text(st):
+    if not st:
+        return "—"
+    return (f"{st.get('converged', 0)} (unconverged: {st.get('unconverged-short', 0)} / "
+            f"{st.get('unconverged-transient', 0)} / {st.get('unconverged-drift', 0)})")
+
+
 # ---------------------------------------------------------------- plots
 
 def finite(values):
@@ -442,10 +449,16 @@ def build_doc(summary, data, cases, n, rel_dir):
     ]
     for key, label in (("conservatism", "Ω_i / tail max"),
                        ("conservatism_refined", "refined UB_i / tail max"),
+                       ("amplitude", "asymptotic amplitude A_i = lim sup |ϑ̃_i|"),
+                       ("refined_ub_over_amplitude", "refined UB_i / A_i"),
+                       ("omega_over_amplitude", "Ω_i / A_i"),
                        ("decay_rate_over_delta", "fitted decay rate / δ_i")):
         for p, pname in ((0.0, "min"), (0.05, "5%"), (0.5, "median"), (0.95, "95%"), (1.0, "max")):
             rows.append([f"{label}, {pname} [95% CI]"] +
                         [quantile_text(cget(i, key), p) for i in range(n)])
+    rows.append(["A_i converged (cases; else unconverged: short / transient / drift)"] +
+                [amplitude_status_text(coords[i].get("amplitude_status", {}))
+                 if i < len(coords) else "—" for i in range(n)])
     rows.append(["`rate below δ` (cases with fitted rate < δ_i, of fitted)"] +
                 [f"{coords[i].get('rate_below_delta')} of {coords[i].get('rate_fitted')}"
                  if i < len(coords) else "—" for i in range(n)])

@@ -12,5 +12,6 @@ void add_simulate_command(CLI::App& app, int& exit_status);
 void add_run_command(CLI::App& app, int& exit_status);
 void add_report_command(CLI::App& app, int& exit_status);
 void add_regress_command(CLI::App& app, int& exit_status);
+void add_falsify_command(CLI::App& app, int& exit_status);
 
 }  // namespace esv::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   esv::cli::add_run_command(app, status);
   esv::cli::add_report_command(app, status);
   esv::cli::add_regress_command(app, status);
+  esv::cli::add_falsify_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -162,10 +162,21 @@ int run_simulate(const SimulateOptions& opts) {
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
   bool replay_failed = false;
+  // The case judged as `esv run` judges it (same checks, bound_scale, audit): for a replay, and
+  // for the asymptotic amplitude A_i printed below (its own run: the figures need the checks).
+  std::optional<CaseResult> judged;
+  std::string judged_why;
+  if (cx || g.feasible) {
+    try {
+      const CampaignContext ctx = prepare_campaign(spec);
+      judged = evaluate_case(ctx, nominal);
+    } catch (const InputError& e) {
+      if (cx) throw;
+      judged_why = e.what();
+    }
+  }
   if (cx) {
-    // Judge the replayed case exactly as `esv run` did (same checks, bound_scale, audit).
-    const CampaignContext ctx = prepare_campaign(spec);
-    const CaseResult r = evaluate_case(ctx, nominal);
+    const CaseResult& r = *judged;
     fmt::print(
         "replay of case {} (seed {}): status {} (recorded {}), worst envelope ratio {:.12g} "
         "(recorded {:.12g}) at t = {:g} on coordinate {}\n",
@@ -225,6 +236,23 @@ int run_simulate(const SimulateOptions& opts) {
                  g.refined_B ? fmt::format(", refined B = {:.4g}", (*g.refined_B)(i)) : "");
   } else {
     fmt::print("envelope: no guarantee at epsilon = {:g} ({})\n", epsilon, g.reason);
+  }
+  if (judged) {
+    for (int i = 0; i < g.n && i < static_cast<int>(judged->amplitude_status.size()); ++i) {
+      const AmplitudeStatus st = judged->amplitude_status[i];
+      if (st == AmplitudeStatus::Converged)
+        fmt::print(
+            "channel {}: asymptotic amplitude A = lim sup |vartheta_err| = {:.6g} (converged); "
+            "refined UB / A = {:.4g}, Omega / A = {:.4g}\n",
+            i + 1, judged->amplitude[i], judged->refined_over_amplitude[i],
+            judged->omega_over_amplitude[i]);
+      else
+        fmt::print("channel {}: asymptotic amplitude A: {} (no number: see "
+                   "engine/mc/asymptotic_amplitude.h)\n",
+                   i + 1, to_string(st));
+    }
+  } else if (g.feasible) {
+    fmt::print("asymptotic amplitude: not computed ({})\n", judged_why);
   }
 
   nlohmann::json j;

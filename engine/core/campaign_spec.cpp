@@ -23,6 +23,8 @@ const char* to_string(DelayProfileKind k) {
     case DelayProfileKind::Sine: return "sine";
     case DelayProfileKind::Square: return "square";
     case DelayProfileKind::Switching: return "switching";
+    case DelayProfileKind::MultiSine: return "multisine";
+    case DelayProfileKind::Pieces: return "pieces";
   }
   return "?";
 }

@@ -66,7 +66,10 @@ struct GuaranteeSpec {
   double finite_time_margin = 0.0;     // ΔΩ_i of Remark 2 as a fraction of Ω_i; 0 = default 0.1
 };
 
-enum class DelayProfileKind { None, Constant, Sine, Square, Switching };
+// MultiSine and Pieces are the worst-case search's families (engine/search/): the Monte Carlo
+// sampler never draws them, the campaign file does not name them, and the batched kernel does
+// not take them (mc/batch_evaluate.cpp runs such cases on the scalar path).
+enum class DelayProfileKind { None, Constant, Sine, Square, Switching, MultiSine, Pieces };
 enum class SwitchingLevels { Interval, Extremes };
 
 // ΔD(t), |ΔD| <= ρ = μ ε. Parameters of one profile (simulation) or the nominal one.
@@ -79,6 +82,14 @@ struct DelayProfileSpec {
   double max_dwell = 1.0;
   SwitchingLevels levels = SwitchingLevels::Interval;
   std::uint64_t seed = 0;  // switching: its own random stream
+  // multisine: ΔD = ρ A Σ_k c_k sin(ν_k t + φ_k), Σ_k |c_k| <= 1 (so |ΔD| <= ρ |A|).
+  // pieces: periodic piecewise constant, period `period` s, phase φ (rad, as sine): with
+  //   f = frac(t / period + φ / 2π), ΔD = ρ A levels_k on [breaks_k, breaks_(k+1)) (the last
+  //   level also before breaks_0: it wraps); breaks ascending in [0, 1), |levels_k| <= 1. A
+  //   period longer than the horizon is K free switching times; levels ±1 are bang-bang.
+  std::vector<double> coefficients, frequencies, phases;  // multisine c_k, ν_k (rad/s), φ_k
+  double period = 1.0;                                    // pieces
+  std::vector<double> breaks, piece_levels;               // pieces
 };
 
 // [simulation]: the nominal case (the paper's figure settings) and numerics.

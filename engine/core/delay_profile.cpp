@@ -2,6 +2,7 @@
 
 #include <Random123/philox.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -24,7 +25,7 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
   };
   const int k = static_cast<int>(spec.kind);
   if (k < static_cast<int>(DelayProfileKind::None) ||
-      k > static_cast<int>(DelayProfileKind::Switching))
+      k > static_cast<int>(DelayProfileKind::Pieces))
     fail("kind", "unknown delay profile kind");
   if (!std::isfinite(rho) || rho < 0) fail("kind", "rho = mu*epsilon must be finite and >= 0");
   if (!std::isfinite(spec.amplitude) || std::abs(spec.amplitude) > 1.0)
@@ -58,6 +59,82 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
       level_ = std::abs(level_);
       break;
     }
+    case DelayProfileKind::MultiSine: {
+      const std::size_t m = spec.coefficients.size();
+      if (spec.frequencies.size() != m || spec.phases.size() != m)
+        fail("coefficients", "coefficients, frequencies and phases must have one length");
+      double sum = 0.0;
+      for (std::size_t j = 0; j < m; ++j) {
+        if (!std::isfinite(spec.coefficients[j])) fail("coefficients", "must be finite");
+        if (!std::isfinite(spec.frequencies[j]) || spec.frequencies[j] < 0)
+          fail("frequencies", "must be finite and >= 0");
+        if (!std::isfinite(spec.phases[j])) fail("phases", "must be finite");
+        sum += std::abs(spec.coefficients[j]);
+        coef_.push_back(level_ * spec.coefficients[j]);
+        nu_k_.push_back(spec.frequencies[j] / kTwoPi);
+        phi_k_.push_back(spec.phases[j] / kTwoPi);
+      }
+      if (sum > 1.0 + 1e-12) fail("coefficients", "sum of |c_k| must be <= 1 (|dD| <= rho)");
+      bound_ = std::abs(level_) * std::min(sum, 1.0);
+      break;
+    }
+    case DelayProfileKind::Pieces: {
+      if (!std::isfinite(spec.period) || spec.period <= 0) fail("period", "must be finite and > 0");
+      if (!std::isfinite(spec.phi)) fail("phi", "must be finite");
+      if (spec.breaks.empty() || spec.breaks.size() != spec.piece_levels.size())
+        fail("breaks", "breaks and piece_levels must be non-empty and of one length");
+      double top = 0.0;
+      for (std::size_t j = 0; j < spec.breaks.size(); ++j) {
+        const double b = spec.breaks[j];
+        if (!(b >= 0.0 && b < 1.0) || (j > 0 && !(b > spec.breaks[j - 1])))
+          fail("breaks", "must ascend strictly in [0, 1)");
+        const double v = spec.piece_levels[j];
+        if (!std::isfinite(v) || std::abs(v) > 1.0) fail("piece_levels", "must lie in [-1, 1]");
+        top = std::max(top, std::abs(v));
+        piece_level_.push_back(level_ * v);
+      }
+      inv_period_ = 1.0 / spec.period;
+      phi_turns_ = spec.phi / kTwoPi;
+      breaks_ = spec.breaks;
+      bound_ = std::abs(level_) * top;
+      break;
+    }
+  }
+}
+
+double DelayProfile::multisine(double t) const {
+  double s = 0.0;
+  for (std::size_t j = 0; j < coef_.size(); ++j) s += coef_[j] * sin_turns(nu_k_[j] * t + phi_k_[j]);
+  return s;
+}
+
+// The level of the piece holding fraction f = frac(t / period + φ_turns) of the period.
+double DelayProfile::pieces(double t) const {
+  const double u = t * inv_period_ + phi_turns_;
+  const double f = u - floor_exact(u);
+  std::size_t j = breaks_.size();  // before breaks_[0]: the last level (wrap-around)
+  for (std::size_t k = 0; k < breaks_.size() && breaks_[k] <= f; ++k) j = k + 1;
+  return piece_level_[j == 0 ? breaks_.size() - 1 : j - 1];
+}
+
+double slowest_period(const DelayProfileSpec& spec) {
+  switch (spec.kind) {
+    case DelayProfileKind::Sine:
+    case DelayProfileKind::Square:
+      return spec.nu > 0 ? kTwoPi / spec.nu : 0.0;
+    case DelayProfileKind::Switching:
+      return 2.0 * spec.max_dwell;
+    case DelayProfileKind::MultiSine: {
+      double slowest = 0.0;
+      for (std::size_t k = 0; k < spec.frequencies.size(); ++k)
+        if (spec.frequencies[k] > 0 && k < spec.coefficients.size() && spec.coefficients[k] != 0)
+          slowest = std::max(slowest, kTwoPi / spec.frequencies[k]);
+      return slowest;
+    }
+    case DelayProfileKind::Pieces:
+      return spec.period;
+    default:
+      return 0.0;
   }
 }
 
@@ -123,6 +200,19 @@ double DelayProfile::next_jump_after(double s) {
       const auto c = static_cast<std::int64_t>(floor_exact(s * inv_cell_length_));
       const double t = cached_cell(c).switch_time;
       return t > s ? t : cached_cell(c + 1).switch_time;
+    }
+    case DelayProfileKind::Pieces: {
+      if (level_ == 0.0) break;
+      // Breaks at t = (c + b_k - φ_turns) · period for whole c.
+      const double period = 1.0 / inv_period_;
+      const double u = s * inv_period_ + phi_turns_;
+      double c = floor_exact(u) - 1.0;
+      for (int round = 0; round < 4; ++round, c += 1.0)
+        for (double b : breaks_) {
+          const double t = (c + b - phi_turns_) * period;
+          if (t > s) return t;
+        }
+      break;
     }
     default:
       break;

@@ -5,10 +5,16 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/campaign_spec.h"
 
 namespace esv {
+
+// The slowest period of ΔD (s): 2π/ν for sine and square, twice the longest dwell for a
+// switching profile (a level held for max_dwell and back), 0 for none and constant (nothing
+// oscillates). Sets the length of the asymptotic amplitude's window (mc/asymptotic_amplitude.h).
+double slowest_period(const DelayProfileSpec& spec);
 
 class DelayProfile {
  public:
@@ -31,6 +37,10 @@ class DelayProfile {
         return square(t);
       case DelayProfileKind::Switching:
         return switching(t);
+      case DelayProfileKind::MultiSine:
+        return multisine(t);
+      case DelayProfileKind::Pieces:
+        return pieces(t);
     }
     return 0.0;
   }
@@ -51,6 +61,8 @@ class DelayProfile {
   double sine(double t) const;
   double square(double t) const;
   double switching(double t);
+  double multisine(double t) const;
+  double pieces(double t) const;
   // Cell c of the switching profile: one switch at c·L + offset, then level `after`.
   struct Cell {
     std::int64_t index;
@@ -70,6 +82,10 @@ class DelayProfile {
   double inv_cell_length_ = 1.0;
   double offset_range_ = 0.0;  // switch offset within a cell: [0, (max_dwell - min_dwell)/2]
   std::uint64_t seed_ = 0;
+  // multisine: ρ A c_k, ν_k / 2π, φ_k / 2π; pieces: 1 / period, breaks, ρ A levels_k.
+  std::vector<double> coef_, nu_k_, phi_k_;
+  double inv_period_ = 0.0;
+  std::vector<double> breaks_, piece_level_;
   Cell cells_[4] = {{INT64_MIN, 0.0, 0.0},  // cell c in slot c mod 4 (cached_cell)
                     {INT64_MIN, 0.0, 0.0},
                     {INT64_MIN, 0.0, 0.0},

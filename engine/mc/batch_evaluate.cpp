@@ -23,7 +23,9 @@ int kernel_class(const LoopSpec& loop, const Case& c) { return batched_kernel_cl
 
 int batch_group(const CampaignContext& ctx, const Case& c) {
   if (outside_hypothesis(ctx, c)) return -1;
-  return ctx.loop.n <= kMaxBatchedDimension ? kernel_class(ctx.loop, c) : 0;
+  const bool scalar = c.delay.kind == DelayProfileKind::MultiSine ||
+                      c.delay.kind == DelayProfileKind::Pieces;  // see evaluate_batch
+  return ctx.loop.n <= kMaxBatchedDimension && !scalar ? kernel_class(ctx.loop, c) : 0;
 }
 
 std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases) {
@@ -45,7 +47,10 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
   const bool lanes = ctx.loop.n <= kMaxBatchedDimension;
   std::array<std::vector<std::size_t>, kBatchedKernelClasses> classes;  // indices into inside
   for (std::size_t k = 0; k < inside.size(); ++k) {
-    if (!lanes)
+    // The search's ΔD families (multisine, pieces) are not lane kinds: the kernel would hold a
+    // multisine between jumps that never come. They take the scalar path.
+    const DelayProfileKind kind = inside[k].delay.kind;
+    if (!lanes || kind == DelayProfileKind::MultiSine || kind == DelayProfileKind::Pieces)
       results[where[k]] = evaluate_case(ctx, inside[k]);
     else
       classes[static_cast<std::size_t>(kernel_class(ctx.loop, inside[k]))].push_back(k);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/delay_profile.h"
+
 namespace esv {
 
 const char* to_string(CaseStatus s) {
@@ -36,6 +38,8 @@ CaseResult blank_case_result(const Case& c, int n) {
   const std::vector<double> nan(n, NAN);
   r.tail_max = r.omega = r.tail_bound = r.refined_ub = nan;
   r.conservatism = r.conservatism_refined = r.decay_rate = r.delta = nan;
+  r.amplitude = r.refined_over_amplitude = r.omega_over_amplitude = nan;
+  r.amplitude_status.assign(n, AmplitudeStatus::None);
   return r;
 }
 
@@ -63,6 +67,8 @@ CaseResult judge_case(const Case& c, const GuaranteeFigures& g, const EnvelopeRe
   r.note = sim.note;
 
   bool tail_violated = false, tail_empty = false;
+  const double slowest =
+      std::max(g.dither_period, slowest_period(c.delay));  // of the forcing (dither, ΔD)
   for (int i = 0; i < n; ++i) {
     r.tail_max[i] = tail.max(i);
     r.omega[i] = scale * g.omega[i];
@@ -72,6 +78,15 @@ CaseResult judge_case(const Case& c, const GuaranteeFigures& g, const EnvelopeRe
     r.conservatism_refined[i] = r.refined_ub[i] / r.tail_max[i];
     r.delta[i] = g.delta[i];
     r.decay_rate[i] = decay.rate(i);
+    if (!sim.diverged && i < static_cast<int>(decay.window_maxima_count())) {
+      const AmplitudeEstimate a = estimate_asymptotic_amplitude(
+          decay.window_maxima(i), decay.t_start(), decay.window(), tail.tail_start()[i],
+          r.tail_max[i], g.delta[i], slowest);
+      r.amplitude_status[i] = a.status;
+      r.amplitude[i] = a.value;
+      r.refined_over_amplitude[i] = r.refined_ub[i] / a.value;
+      r.omega_over_amplitude[i] = r.omega[i] / a.value;
+    }
     if (std::isnan(r.tail_max[i])) {
       tail_empty = true;
       continue;

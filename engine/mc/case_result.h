@@ -9,6 +9,7 @@
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
+#include "mc/asymptotic_amplitude.h"
 #include "mc/checks.h"
 
 namespace esv {
@@ -37,6 +38,11 @@ struct CaseResult {
   std::vector<double> conservatism_refined;  // refined_ub_i / tail_max_i
   std::vector<double> decay_rate;            // fitted empirical rate (1/s)
   std::vector<double> delta;                 // δ_i, the theorem's rate
+  // Asymptotic amplitude (mc/asymptotic_amplitude.h): A_i = lim sup |ϑ̃_i|, NaN unless converged.
+  std::vector<double> amplitude;
+  std::vector<double> refined_over_amplitude;  // refined_ub_i / A_i
+  std::vector<double> omega_over_amplitude;    // Ω_i / A_i
+  std::vector<AmplitudeStatus> amplitude_status;
   double audit_error = NAN;  // max |ϑ̃(dt) - ϑ̃(dt/2)| of the audit rerun; NaN = not audited
   std::string note;          // why (outside assumptions, inconclusive, diverged), free text
 };
@@ -52,6 +58,7 @@ struct GuaranteeFigures {
   std::vector<double> tail_bound;  // Ω_i + ΔΩ_i, valid for t >= T_i (Remark 2)
   std::vector<double> tail_start;  // T_i
   std::vector<double> refined_ub;  // Remark 3 refined B_i, or empty
+  double dither_period = 0.0;      // the slowest dither period (ε): for the amplitude's window
 };
 
 // What the simulator reports beside the observers.
@@ -69,6 +76,8 @@ struct SimulationOutcome {
 //   audit_error > audit_tolerance · min margin -> Inconclusive (numerical error not small next
 //                                   to the margin, so "pass" would not be earned)
 //   otherwise                    -> Pass.
+// The asymptotic amplitude is a figure, not part of the verdict: its window follows from
+// g.dither_period, the case's slowest ΔD period and δ_i (mc/asymptotic_amplitude.h).
 CaseResult judge_case(const Case& c, const GuaranteeFigures& g, const EnvelopeRecord& envelope,
                       const TailMax& tail, const DecayFit& decay, const SimulationOutcome& sim,
                       const CheckSpec& checks);

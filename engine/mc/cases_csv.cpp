@@ -36,13 +36,15 @@ const char* levels_name(SwitchingLevels l) {
 }
 
 // The per-coordinate blocks, in column order.
-constexpr const char* kVectorColumns[] = {"tail_max",   "omega",        "tail_bound",
-                                          "refined_ub", "conservatism", "conservatism_refined",
-                                          "decay_rate", "delta"};
+constexpr const char* kVectorColumns[] = {
+    "tail_max",   "omega", "tail_bound", "refined_ub",          "conservatism",
+    "conservatism_refined", "decay_rate", "delta", "amplitude", "refined_ub_over_amplitude",
+    "omega_over_amplitude"};
 std::vector<double> CaseResult::*const kVectorMembers[] = {
     &CaseResult::tail_max,   &CaseResult::omega,        &CaseResult::tail_bound,
     &CaseResult::refined_ub, &CaseResult::conservatism, &CaseResult::conservatism_refined,
-    &CaseResult::decay_rate, &CaseResult::delta};
+    &CaseResult::decay_rate, &CaseResult::delta,        &CaseResult::amplitude,
+    &CaseResult::refined_over_amplitude, &CaseResult::omega_over_amplitude};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -138,6 +140,9 @@ bool parse_row(const std::string& line, int n, CaseResult& r) {
     for (int i = 0; i < n; ++i)
       if (!d(v[i])) return false;
   }
+  r.amplitude_status.resize(n);
+  for (int i = 0; i < n; ++i)
+    if (!parse_amplitude_status(f[k++], r.amplitude_status[i])) return false;
   if (!d(r.audit_error)) return false;
   r.note = f[k++];
   return k == f.size();
@@ -158,6 +163,7 @@ std::string cases_csv_header(int n) {
        "min_margin";
   for (const char* name : kVectorColumns)
     for (int i = 1; i <= n; ++i) h << ',' << name << '_' << i;
+  for (int i = 1; i <= n; ++i) h << ",amplitude_status_" << i;
   h << ",audit_error,note";
   return h.str();
 }
@@ -192,6 +198,9 @@ std::string format_case_row(const CaseResult& r, int n) {
       throw std::invalid_argument("format_case_row: a per-coordinate figure has the wrong length");
     for (double x : v) add(x);
   }
+  if (static_cast<int>(r.amplitude_status.size()) != n)
+    throw std::invalid_argument("format_case_row: amplitude_status has the wrong length");
+  for (AmplitudeStatus st : r.amplitude_status) s += ',' + std::string(to_string(st));
   add(r.audit_error);
   s += ',' + text(r.note) + '\n';
   return s;

@@ -231,6 +231,7 @@ class DecayFit {
   double rate(int i, double floor = 0.0, double plateau_factor = 3.0) const;
   const std::vector<double>& window_times() const { return mid_; }
   const std::vector<double>& window_maxima(int i) const { return max_[i]; }
+  std::size_t window_maxima_count() const { return max_.size(); }  // n
   double t_start() const { return t_start_; }
   double window() const { return window_; }
   // Whether a step at t >= t_start would fall in the window of the last step seen without

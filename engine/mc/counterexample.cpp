@@ -53,7 +53,13 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
                 {"min_dwell", d.min_dwell},
                 {"max_dwell", d.max_dwell},
                 {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
-                {"seed", d.seed}}}}},
+                {"seed", d.seed},
+                {"coefficients", d.coefficients},
+                {"frequencies", d.frequencies},
+                {"phases", d.phases},
+                {"period", d.period},
+                {"breaks", d.breaks},
+                {"piece_levels", d.piece_levels}}}}},
             {"result",
              {{"status", to_string(r.status)},
               {"worst_ratio", number(r.worst_ratio)},
@@ -99,7 +105,8 @@ Counterexample read_counterexample(const std::string& path) {
     const std::string kind = d.at("kind").get<std::string>();
     bool known = false;
     for (auto k : {DelayProfileKind::None, DelayProfileKind::Constant, DelayProfileKind::Sine,
-                   DelayProfileKind::Square, DelayProfileKind::Switching})
+                   DelayProfileKind::Square, DelayProfileKind::Switching,
+                   DelayProfileKind::MultiSine, DelayProfileKind::Pieces})
       if (kind == to_string(k)) {
         cx.drawn.delay.kind = k;
         known = true;
@@ -113,6 +120,16 @@ Counterexample read_counterexample(const std::string& path) {
     cx.drawn.delay.levels =
         d.at("levels") == "extremes" ? SwitchingLevels::Extremes : SwitchingLevels::Interval;
     cx.drawn.delay.seed = d.at("seed").get<std::uint64_t>();
+    // The search's families (files of older versions have none of these keys).
+    const auto list = [&d](const char* key) {
+      return d.contains(key) ? d.at(key).get<std::vector<double>>() : std::vector<double>{};
+    };
+    cx.drawn.delay.coefficients = list("coefficients");
+    cx.drawn.delay.frequencies = list("frequencies");
+    cx.drawn.delay.phases = list("phases");
+    cx.drawn.delay.breaks = list("breaks");
+    cx.drawn.delay.piece_levels = list("piece_levels");
+    if (d.contains("period")) cx.drawn.delay.period = d.at("period").get<double>();
     const json& r = j.at("result");
     const auto st = parse_case_status(r.at("status").get<std::string>());
     if (!st) throw InputError(path, "result.status", "unknown status");

@@ -45,6 +45,7 @@ CampaignContext prepare_campaign(const CampaignSpec& spec) {
   const double margin =
       spec.guarantee.finite_time_margin > 0 ? spec.guarantee.finite_time_margin : 0.1;
   auto& f = ctx.figures;
+  f.dither_period = g.epsilon;  // channel j's dither has period ε/j (sine) or ε/2^(j-1) (square)
   for (int i = 0; i < n; ++i) {
     f.delta.push_back(g.delta(i));
     f.omega.push_back(g.Omega(i));

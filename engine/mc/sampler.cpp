@@ -133,6 +133,9 @@ DelayProfileSpec draw_delay_profile(const CampaignSpec& spec, const ScalarDraws&
           u(d.profile(kLevels)) < 0.5 ? SwitchingLevels::Interval : SwitchingLevels::Extremes;
       p.seed = CounterRng(spec.sampling.seed, id, Stream::ProfileSeed).bits(0);
       break;
+    case DelayProfileKind::MultiSine:  // the search's families: no campaign file names them
+    case DelayProfileKind::Pieces:
+      break;
   }
   return p;
 }

@@ -137,10 +137,20 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
 
   json coords = json::array();
   for (int i = 0; i < n; ++i) {
-    std::vector<double> cons, cons_refined, rate_over_delta, tail;
+    std::vector<double> cons, cons_refined, rate_over_delta, tail, amp, refined_over_amp,
+        omega_over_amp;
     std::int64_t below = 0, rated = 0;
+    std::map<AmplitudeStatus, std::int64_t> amp_status;
     for (const auto& r : rows) {
       if (!judged(r)) continue;
+      if (static_cast<int>(r.amplitude_status.size()) > i) ++amp_status[r.amplitude_status[i]];
+      if (static_cast<int>(r.amplitude.size()) > i && std::isfinite(r.amplitude[i])) {
+        amp.push_back(r.amplitude[i]);
+        if (std::isfinite(r.refined_over_amplitude[i]))
+          refined_over_amp.push_back(r.refined_over_amplitude[i]);
+        if (std::isfinite(r.omega_over_amplitude[i]))
+          omega_over_amp.push_back(r.omega_over_amplitude[i]);
+      }
       if (std::isfinite(r.conservatism[i])) cons.push_back(r.conservatism[i]);
       if (std::isfinite(r.conservatism_refined[i]))
         cons_refined.push_back(r.conservatism_refined[i]);
@@ -162,6 +172,19 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
     c["rate_fitted"] = rated;
     c["tail_max_largest"] =
         number(tail.empty() ? NAN : *std::max_element(tail.begin(), tail.end()));
+    // The asymptotic amplitude (mc/asymptotic_amplitude.h), over the cases where it converged;
+    // streams after every coordinate's three above, so adding these changed none of them.
+    const auto amp_stream = static_cast<std::uint32_t>(1 + 3 * n + 3 * i);
+    json st;
+    for (auto a : {AmplitudeStatus::Converged, AmplitudeStatus::Short, AmplitudeStatus::Transient,
+                   AmplitudeStatus::Drift, AmplitudeStatus::None})
+      st[to_string(a)] = amp_status[a];
+    c["amplitude_status"] = st;
+    c["amplitude"] = quantiles_with_ci(amp, o, spec.sampling.seed, amp_stream);
+    c["refined_ub_over_amplitude"] =
+        quantiles_with_ci(refined_over_amp, o, spec.sampling.seed, amp_stream + 1);
+    c["omega_over_amplitude"] =
+        quantiles_with_ci(omega_over_amp, o, spec.sampling.seed, amp_stream + 2);
     coords.push_back(c);
   }
   s["coordinates"] = coords;

@@ -23,6 +23,12 @@ json numbers(const Eigen::VectorXd& v) {
   return numbers(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
+json amplitude_statuses(const std::vector<AmplitudeStatus>& v) {
+  json a = json::array();
+  for (AmplitudeStatus s : v) a.push_back(to_string(s));
+  return a;
+}
+
 json case_figures(const CaseResult& r) {
   return {{"status", to_string(r.status)},
           {"worst_ratio", number(r.worst_ratio)},
@@ -34,6 +40,10 @@ json case_figures(const CaseResult& r) {
           {"conservatism", numbers(r.conservatism)},
           {"conservatism_refined", numbers(r.conservatism_refined)},
           {"decay_rate", numbers(r.decay_rate)},
+          {"amplitude", numbers(r.amplitude)},
+          {"refined_ub_over_amplitude", numbers(r.refined_over_amplitude)},
+          {"omega_over_amplitude", numbers(r.omega_over_amplitude)},
+          {"amplitude_status", amplitude_statuses(r.amplitude_status)},
           {"audit_error", number(r.audit_error)}};
 }
 

@@ -1,0 +1,153 @@
+#include "search/falsify.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/input_error.h"
+#include "mc/rng.h"
+#include "search/cmaes.h"
+#include "sim/loop_spec.h"
+
+namespace esv {
+
+namespace {
+
+// Counter-RNG streams of the search (mc/rng.h: new quantities get new ids).
+constexpr std::uint32_t kRandomPointStream = 0x46536d70u;  // "FSmp": the random sample
+constexpr std::uint32_t kRestartMeanStream = 0x46536d6eu;  // "FSmn": CMA-ES start means
+constexpr std::int64_t kIdsPerObjective = 1'000'000'000;   // case ids: random 0.., objective o..
+
+bool better(Objective o, double a, double b) {  // a worse for the theorem than b
+  if (std::isnan(a)) return false;
+  if (std::isnan(b)) return true;
+  return minimised(o) ? a < b : a > b;
+}
+bool violates(const Evaluation& e) {
+  return e.result.status == CaseStatus::Violation || e.result.status == CaseStatus::Diverged;
+}
+
+std::vector<Evaluation> evaluate_all(const CampaignContext& ctx, const std::vector<Case>& cases,
+                                     int threads) {
+  std::vector<Evaluation> out(cases.size());
+  const auto count = static_cast<std::int64_t>(cases.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
+  for (std::int64_t k = 0; k < count; ++k)
+    out[static_cast<std::size_t>(k)] = evaluate_candidate(ctx, cases[static_cast<std::size_t>(k)]);
+  return out;
+}
+
+void record(MethodOutcome& m, Objective o, const Evaluation& e, DelayFamily f) {
+  ++m.simulations;
+  const double v = e.value(o);
+  if (std::isnan(v)) ++m.no_value;
+  if (m.first_violation < 0 && violates(e)) m.first_violation = m.simulations;
+  if (m.first_falsified < 0 && !minimised(o) && v >= 1.0) m.first_falsified = m.simulations;
+  if (!std::isnan(v) && (!m.found || better(o, v, m.best_value))) {
+    m.found = true;
+    m.best_value = v;
+    m.best = e;
+    m.best_family = f;
+    m.trace.push_back({m.simulations, v});
+  }
+}
+
+void close_trace(MethodOutcome& m) {
+  if (m.trace.empty() || m.trace.back().simulations != m.simulations)
+    m.trace.push_back({m.simulations, m.best_value});
+}
+
+}  // namespace
+
+FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
+  if (o.budget < 1) throw InputError("<command line>", "--budget", "must be >= 1");
+  if (o.restarts < 1) throw InputError("<command line>", "--restarts", "must be >= 1");
+  const SearchSpace space(ctx.spec, ctx.guarantee, ctx.loop.horizon, ctx.loop.rho);
+  const auto& families = space.families();
+  const auto stopped = [&]() { return o.stop && o.stop->load(); };
+  const std::int64_t planned = 1 + o.budget * (1 + static_cast<std::int64_t>(o.objectives.size()));
+  FalsifyOutcome out;
+  const auto tick = [&](std::int64_t sims) {
+    out.simulations += sims;
+    if (o.progress) o.progress(out.simulations, planned);
+  };
+
+  out.paper = evaluate_candidate(ctx, nominal_case(ctx.spec));
+  tick(1);
+  for (Objective obj : o.objectives) out.objectives.push_back({obj, {}, {}, 0});
+
+  // Random sampling: point k uniform in the box of family k mod F, shared by every objective.
+  constexpr std::int64_t kRandomBatch = 64;
+  for (std::int64_t first = 0; first < o.budget && !stopped(); first += kRandomBatch) {
+    const std::int64_t count = std::min(kRandomBatch, o.budget - first);
+    std::vector<Case> cases;
+    std::vector<DelayFamily> fam;
+    for (std::int64_t k = first; k < first + count; ++k) {
+      const DelayFamily f = families[static_cast<std::size_t>(k) % families.size()];
+      const CounterRng rng(o.seed, k, kRandomPointStream);
+      std::vector<double> u(static_cast<std::size_t>(space.dimension(f)));
+      for (std::size_t j = 0; j < u.size(); ++j) u[j] = rng.uniform(j);
+      cases.push_back(space.decode(u, f, k));
+      fam.push_back(f);
+    }
+    const auto evals = evaluate_all(ctx, cases, o.threads);
+    for (auto& oo : out.objectives)
+      for (std::size_t k = 0; k < evals.size(); ++k)
+        record(oo.random, oo.objective, evals[k], fam[k]);
+    tick(count);
+  }
+  for (auto& oo : out.objectives) close_trace(oo.random);
+
+  // One search per objective.
+  for (std::size_t oi = 0; oi < out.objectives.size() && !stopped(); ++oi) {
+    ObjectiveOutcome& oo = out.objectives[oi];
+    const Objective obj = oo.objective;
+    const std::int64_t id_base = kIdsPerObjective * static_cast<std::int64_t>(oi + 1);
+    std::int64_t used = 0;
+    for (int r = 0; r < o.restarts && !stopped(); ++r) {
+      const DelayFamily f = families[static_cast<std::size_t>(r) % families.size()];
+      const std::int64_t share =
+          o.budget / o.restarts + (r < o.budget % o.restarts ? 1 : 0);  // sums to the budget
+      const std::int64_t until = used + share;
+      const int d = space.dimension(f);
+      for (int start = 0; used < until && !stopped(); ++start) {
+        // A new CMA-ES: mean uniform in the box, its own seed (objective, restart, start).
+        const std::uint64_t key = o.seed ^ (0x9E3779B97F4A7C15ull * (oi + 1)) ^
+                                  (0xBF58476D1CE4E5B9ull * (r + 1)) ^
+                                  (0x94D049BB133111EBull * static_cast<std::uint64_t>(start + 1));
+        const CounterRng mean_rng(key, 0, kRestartMeanStream);
+        Eigen::VectorXd m0(d);
+        for (int j = 0; j < d; ++j) m0(j) = mean_rng.uniform(static_cast<std::uint64_t>(j));
+        Cmaes es(m0, o.sigma0, key);
+        ++oo.cmaes_starts;
+        while (used < until && !stopped() && !es.stalled()) {
+          const auto& xs = es.ask();
+          const std::int64_t count = std::min<std::int64_t>(es.lambda(), until - used);
+          std::vector<Case> cases;
+          for (std::int64_t k = 0; k < count; ++k) {
+            const Eigen::VectorXd& x = xs[static_cast<std::size_t>(k)];
+            cases.push_back(
+                space.decode(std::span<const double>(x.data(), x.size()), f, id_base + used + k));
+          }
+          const auto evals = evaluate_all(ctx, cases, o.threads);
+          std::vector<double> values(static_cast<std::size_t>(es.lambda()),
+                                     std::numeric_limits<double>::infinity());
+          for (std::size_t k = 0; k < evals.size(); ++k) {
+            record(oo.search, obj, evals[k], f);
+            values[k] = -evals[k].score(obj);  // CMA-ES minimises; -inf score -> +inf
+          }
+          es.tell(values);
+          used += count;
+          tick(count);
+        }
+      }
+    }
+    close_trace(oo.search);
+  }
+  out.interrupted = stopped();
+  return out;
+}
+
+}  // namespace esv

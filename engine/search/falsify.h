@@ -1,0 +1,77 @@
+// The worst-case search driver (issue 13, `esv falsify`): for each objective, CMA-ES restarts
+// (search/cmaes.h) over the assumed set (search/parameter_space.h) against plain random
+// sampling of the same set with the same number of simulations, plus the campaign's nominal
+// case (the paper's ΔD = ρ sin t setting) for scale.
+//
+// Work: the random sample (budget points, shared by every objective: each simulation gives all
+// four values) and one search per objective (budget simulations each), evaluated in batches
+// (a CMA-ES generation; 64 random points) on `threads` threads. Every evaluation is pure in its
+// case, results are placed by index, and the optimiser's and the sample's random numbers are
+// counter-based (mc/rng.h) from the seed: the whole result is bitwise the same for any thread
+// count. The scalar kernel evaluates (search/objectives.h): the search's ΔD families are not lane
+// kinds.
+//
+// Restarts: restart r of R searches ΔD family r mod F (multisine, bangbang, switching) from a
+// random mean with step 0.3, on budget / R simulations; a stalled CMA-ES (sampler flat or step
+// collapsed) starts again from a new random mean within the same share.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "mc/evaluate_case.h"
+#include "search/objectives.h"
+#include "search/parameter_space.h"
+
+namespace esv {
+
+struct FalsifyOptions {
+  std::int64_t budget = 2000;  // simulations per method and objective
+  std::vector<Objective> objectives = all_objectives();
+  std::uint64_t seed = 1;
+  int restarts = 3;
+  int threads = 1;
+  double sigma0 = 0.3;
+  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return
+  // Called after every batch with (simulations done, simulations planned): the progress line.
+  std::function<void(std::int64_t, std::int64_t)> progress;
+};
+
+struct TracePoint {
+  std::int64_t simulations;  // of this method for this objective
+  double best;               // best value so far (the objective's own sense)
+};
+
+struct MethodOutcome {
+  bool found = false;           // some evaluation gave a value
+  double best_value = NAN;      // the objective's value of the best case
+  Evaluation best;              // its evaluation (result.drawn: the case)
+  DelayFamily best_family = DelayFamily::None;
+  std::int64_t simulations = 0;
+  std::int64_t first_violation = -1;  // simulations up to the first violating/diverging case
+  // Simulations up to the first case whose objective figure passed its bound (value >= 1 for
+  // asymptotic, tail, envelope: the falsification of that statement; decay has none: -1).
+  std::int64_t first_falsified = -1;
+  std::int64_t no_value = 0;          // evaluations without a value (e.g. unconverged A_i)
+  std::vector<TracePoint> trace;      // one point per improvement, and the last
+};
+
+struct ObjectiveOutcome {
+  Objective objective;
+  MethodOutcome search, random;
+  std::int64_t cmaes_starts = 0;  // CMA-ES instances over all restarts (stalls start anew)
+};
+
+struct FalsifyOutcome {
+  Evaluation paper;  // the campaign's nominal case ([simulation], e.g. ΔD = ρ sin t)
+  std::vector<ObjectiveOutcome> objectives;
+  std::int64_t simulations = 0;  // all of them, paper case included
+  bool interrupted = false;
+};
+
+// Throws InputError for a budget < 1 or restarts < 1.
+FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& options);
+
+}  // namespace esv

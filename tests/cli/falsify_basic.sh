@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# `esv falsify`: bad input is one line and exit 2; a small search writes falsify.json, trace.csv
+# and counterexamples that `esv simulate --replay` reruns to the same figures.
+set -uo pipefail
+esv="$1"; root="$2"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+file="$root/campaigns/paper/ex3_1_corollary2.toml"
+for args in "--objective nonsense" "--budget 0" "--restarts 0"; do
+  "$esv" falsify "$file" $args --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  [ $rc -eq 2 ] || fail "$args: exit $rc, expected 2"
+  [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "$args: not one line: $(cat "$tmp/err")"
+done
+grep -q -- "--restarts" "$tmp/err" || fail "the message does not name the option: $(cat "$tmp/err")"
+"$esv" falsify "$root/tests/data/falsify/infeasible.toml" --budget 2 --out "$tmp/bad" \
+  >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "infeasible guarantee: exit $rc, expected 2 ($(cat "$tmp/err"))"
+[ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "infeasible: not one line: $(cat "$tmp/err")"
+
+"$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 2 --out "$tmp/f" \
+  >"$tmp/out" 2>&1 || fail "falsify failed: $(cat "$tmp/out")"
+[ -s "$tmp/f/falsify.json" ] || fail "no falsify.json"
+[ "$(head -1 "$tmp/f/trace.csv")" = "objective,method,simulations,best" ] || fail "trace header"
+grep -q '^tail,search,3,' "$tmp/f/trace.csv" || fail "trace has no last search point"
+for cx in "$tmp/f/best_tail_search.json" "$tmp/f/paper.json"; do
+  [ -s "$cx" ] || fail "no $cx"
+  "$esv" simulate --replay "$cx" --out "$tmp/replay" >"$tmp/rout" 2>&1
+  line=$(grep '^replay of case' "$tmp/rout") || fail "no replay verdict: $(cat "$tmp/rout")"
+  now=$(echo "$line" | sed -E 's/.*worst envelope ratio ([^ ]+) \(recorded ([^)]+)\).*/\1 \2/')
+  set -- $now
+  [ "$1" = "$2" ] || fail "replay worst ratio $1 differs from the recorded $2"
+done
+# Same bytes on one thread.
+"$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 1 --out "$tmp/g" \
+  >/dev/null 2>&1 || fail "falsify on one thread failed"
+cmp -s "$tmp/f/falsify.json" "$tmp/g/falsify.json" || fail "falsify.json differs between 2 and 1 threads"
+echo ok
