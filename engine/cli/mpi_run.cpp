@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,7 +22,7 @@
 #include "dist/work_blocks.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
-#include "sim/batched_lanes.h"
+#include "results/folder_lock.h"
 
 namespace esv::cli {
 
@@ -201,12 +202,14 @@ int run_distributed(const RunCommandOptions& opt) {
     PreparedRun p;
     agreed(mpi, [&] { p = prepare_run(opt); });
     const std::string dir = p.options.out_dir;
+    std::optional<FolderLock> lock;  // rank 0 holds the folder; every rank writes its own part
     agreed(mpi, [&] {
       if (!mpi.root()) return;
+      lock.emplace(FolderLock::acquire(dir, opt.out.empty() ? "output.dir" : "--out"));
       prepare_parts_folder(dir, opt.resume, opt.force);
       RunOptions snap = p.options;
       snap.force = true;  // prepare_parts_folder already refused or cleared existing results
-      snapshot_campaign(opt.file, snap);
+      snapshot_campaign(p.spec, opt.file, snap);
     });
 
     RunOptions part = p.options;
@@ -226,7 +229,7 @@ int run_distributed(const RunCommandOptions& opt) {
       // The runner's chunk: 2 batches of lanes (run_setup.cpp), so blocks fill batches as a
       // single-process run does.
       const std::int64_t size =
-          work_block_size(case_count(missing), mpi.size(), part.threads, 2 * batch::kLanes);
+          work_block_size(case_count(missing), mpi.size(), part.threads, kRunChunk);
       blocks = work_blocks(missing, size);
     });
 

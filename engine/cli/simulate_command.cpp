@@ -6,7 +6,6 @@
 #include <fmt/ostream.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -15,16 +14,22 @@
 #include <optional>
 
 #include "bounds/guarantee.h"
+#include "cli/child_process.h"
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "cli/simulate_timing.h"
 #include "core/input_error.h"
+#include "core/safe_name.h"
+#include "esv_source_dir.h"
 #include "io/campaign_file.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
+#include "mc/work_limits.h"
+#include "results/folder_lock.h"
+#include "sim/batched_kernel.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/trajectory_recorder.h"
-#include "esv_source_dir.h"
 
 namespace esv::cli {
 
@@ -44,6 +49,7 @@ struct SimulateOptions {
   std::string replay;  // counterexample JSON of `esv run`
   bool audit = false;
   bool plot = false;
+  bool allow_large = false;
 };
 
 // Largest |ϑ̃_i(t)| / B_i(t) over t >= D_M (B_i: the theorem's envelope), and the final |ϑ̃_i|.
@@ -122,17 +128,26 @@ int run_simulate(const SimulateOptions& opts) {
   }
   if (o.horizon) spec.simulation.horizon = *o.horizon;
   if (o.stride) {
-    if (*o.stride < 1) throw InputError("<command line>", "--stride", "must be >= 1");
+    if (*o.stride < 1 || *o.stride > 1000000000)
+      throw InputError("<command line>", "--stride",
+                       fmt::format("must be in [1, 1e9], got {}", *o.stride));
     spec.simulation.stride = static_cast<int>(*o.stride);
   }
   if (o.steps_per_period) {
-    if (*o.steps_per_period < 1 || *o.steps_per_period > 1000000)
-      throw InputError("<command line>", "--steps-per-period", "must be in [1, 1e6]");
+    // The same range as the file key [simulation].steps_per_period.
+    if (*o.steps_per_period < 4 || *o.steps_per_period > 1000000)
+      throw InputError("<command line>", "--steps-per-period",
+                       fmt::format("must be in [4, 1e6], got {}", *o.steps_per_period));
     spec.simulation.steps_per_period = static_cast<int>(*o.steps_per_period);
     spec.simulation.dt.reset();  // the step follows from steps_per_period, not the file's dt
   }
-  if (o.kernel != "scalar" && o.kernel != "batched")
-    throw InputError("<command line>", "--kernel", "must be scalar or batched, got " + o.kernel);
+  KernelChoice kernel;
+  try {
+    kernel = choose_kernel(o.kernel);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
+  }
+
   if (o.time_kernel && (*o.time_kernel < 1 || *o.time_kernel > 4096))
     throw InputError("<command line>", "--time-kernel", "must be in [1, 4096] copies");
   if (o.time_repeats < 1 || o.time_repeats > 1000)
@@ -146,14 +161,28 @@ int run_simulate(const SimulateOptions& opts) {
                                  "pass --epsilon",
                                  g.reason));
   const LoopSpec loop = make_loop_spec(spec, epsilon);
+  // n above the lanes' limit: simulate_batched runs the scalar loop.
+  const std::string kernel_name =
+      kernel.batched && loop.n > kMaxBatchedDimension ? "scalar" : kernel.name();
   const Case nominal = cx ? cx->drawn : nominal_case(spec);
   validate(loop, nominal);
+  // `run` refuses such a campaign (eq65a needs |ϑ̃_i(D_M)| <= σ̄0_i); exploring is allowed here.
+  if (g.feasible) {
+    const Eigen::VectorXd start = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
+    for (int i = 0; i < g.n; ++i)
+      if (start(i) > g.sigma0(i))
+        fmt::print(stderr,
+                   "esv simulate: warning: {}: simulation.theta_hat0: |vartheta_err_{}(D_M)| = "
+                   "{:.6g} is above sigma0 = {:.6g}: the theorem's hypothesis (eq65a) does not "
+                   "hold, so its envelope is not a guarantee here\n",
+                   spec.source_file, i + 1, start(i), g.sigma0(i));
+  }
   if (o.grid) {
     // Rows at D_M + m·grid: the recorder starts at D_M (a grid point: t_k = D_M + k dt), and
     // keeps every (grid/dt)-th step. Output times shared by runs at different steps.
     const double steps = *o.grid / loop.dt;
     if (!(*o.grid > 0) || !std::isfinite(steps) || std::round(steps) < 1 ||
-        std::abs(std::round(steps) - steps) > 1e-9 * steps)
+        std::round(steps) > 1e9 || std::abs(std::round(steps) - steps) > 1e-9 * steps)
       throw InputError(
           "<command line>", "--grid",
           *o.grid > 0
@@ -161,6 +190,7 @@ int run_simulate(const SimulateOptions& opts) {
               : fmt::format("must be > 0 s, got {:g}", *o.grid));
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
+  enforce_simulate_limits(loop, spec.simulation.stride, o.audit, o.allow_large);
   bool replay_failed = false;
   // The case judged as `esv run` judges it (same checks, bound_scale, audit): for a replay, and
   // for the asymptotic amplitude A_i printed below (its own run: the figures need the checks).
@@ -193,9 +223,9 @@ int run_simulate(const SimulateOptions& opts) {
   const fs::path dir = !o.out.empty()             ? fs::path(o.out)
                        : !spec.output.dir.empty() ? fs::path(spec.output.dir)
                                                   : fs::path("results") / spec.name;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("<command line>", "--out", "cannot create " + dir.string());
+  if (const auto why = unsafe_path_reason(dir.string()))
+    throw InputError("<command line>", "--out", *why);
+  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "output.dir" : "--out");
   const fs::path csv = dir / "trajectory.csv", meta = dir / "trajectory.json";
   std::ofstream out(csv);
   if (!out) throw InputError("<command line>", "--out", "cannot write " + csv.string());
@@ -206,12 +236,12 @@ int run_simulate(const SimulateOptions& opts) {
     TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
     TrajectorySink sink{&recorder, g.feasible ? &env : nullptr,
                         o.grid ? estimator_start(loop) : -std::numeric_limits<double>::infinity()};
-    if (o.kernel == "batched") {
+    if (kernel.batched) {
       // The lanes kernel (one case in a batch of one), so that the trajectory compared with a
       // reference is the one the timed kernel computes.
       std::vector<TrajectorySink> sinks{sink};
       result = simulate_batched(loop, std::span<const Case>(&nominal, 1),
-                                std::span<TrajectorySink>(sinks))
+                                std::span<TrajectorySink>(sinks), kernel.batched)
                    .front();
     } else {
       result = simulate(loop, nominal, sink);
@@ -224,7 +254,7 @@ int run_simulate(const SimulateOptions& opts) {
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
   fmt::print("trajectory: {} ({} rows, stride {}, {} kernel)\n", csv.string(), rows,
-             spec.simulation.stride, o.kernel);
+             spec.simulation.stride, kernel_name);
 
   if (g.feasible) {
     fmt::print(
@@ -232,7 +262,7 @@ int run_simulate(const SimulateOptions& opts) {
         env.worst, env.worst_t, env.worst < 1.0 ? "" : "  ** ABOVE THE ENVELOPE **");
     for (int i = 0; i < g.n; ++i)
       fmt::print("channel {}: final |vartheta_err| = {:.4g}, ultimate bound Omega = {:.4g}{}\n",
-                 i + 1, env.last(i), g.Omega(i),
+                 i + 1, env.last.size() == g.n ? env.last(i) : NAN, g.Omega(i),
                  g.refined_B ? fmt::format(", refined B = {:.4g}", (*g.refined_B)(i)) : "");
   } else {
     fmt::print("envelope: no guarantee at epsilon = {:g} ({})\n", epsilon, g.reason);
@@ -272,13 +302,13 @@ int run_simulate(const SimulateOptions& opts) {
   j["time"] = result.time;
   j["steps"] = result.steps;
   j["state_bytes"] = result.state_bytes;
-  j["kernel"] = o.kernel;
+  j["kernel"] = kernel_name;
   j["steps_per_period"] = spec.simulation.steps_per_period;
   j["stride"] = spec.simulation.stride;
   if (o.grid) j["grid"] = *o.grid;
   if (o.time_kernel) {
-    const nlohmann::json kt =
-        time_kernels(loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats});
+    const nlohmann::json kt = time_kernels(
+        loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats, kernel.batched});
     const auto& b = kt["batched"]["timing"];
     const auto& s = kt["scalar"]["timing"];
     fmt::print(
@@ -339,11 +369,12 @@ int run_simulate(const SimulateOptions& opts) {
   if (o.plot) {
     const fs::path png = dir / "trajectory.png";
     const fs::path script = fs::path(ESV_SOURCE_DIR) / "scripts" / "plot_trajectory.py";
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}' '{}'", script.string(),
-                                        csv.string(), meta.string(), png.string());
-    const int rc = std::system(cmd.c_str());
+    std::string why;
+    const int rc = run_child_process(
+        {"/usr/bin/python3", script.string(), csv.string(), meta.string(), png.string()}, why);
     if (rc != 0) {
-      fmt::print(stderr, "esv simulate: plotting failed (status {})\n", rc);
+      fmt::print(stderr, "esv simulate: plotting failed ({})\n",
+                 rc < 0 ? "cannot start /usr/bin/python3: " + why : fmt::format("status {}", rc));
       return 3;
     }
     fmt::print("plot: {}\n", png.string());
@@ -360,7 +391,8 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("file", o->file,
                   "campaign file (TOML); with --replay, default: the results folder's "
                   "campaign.toml");
-  cmd->add_option("--out", o->out, "output folder (default: [output].dir or results/<name>)");
+  cmd->add_option("--out", o->out, "output folder (default: [output].dir or results/<name>)")
+      ->check(results_path_check());
   cmd->add_option("--horizon", o->horizon, "simulated time T_end (s)");
   cmd->add_option("--stride", o->stride, "keep every N-th step in the trajectory");
   cmd->add_option("--epsilon", o->epsilon, "dither period (overrides the file)");
@@ -374,8 +406,8 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--grid", o->grid,
                   "write rows at D_M + m*G only (G a whole number of steps; overrides --stride)");
   cmd->add_option("--kernel", o->kernel,
-                  "which path simulates the written trajectory: scalar (default) or batched "
-                  "(the SIMD-lane kernel)");
+                  "which path simulates the written trajectory: scalar (default), auto, batched "
+                  "(the widest SIMD lanes this CPU runs) or avx512, avx2, sse2 (`esv kernels`)");
   cmd->add_option("--time-kernel", o->time_kernel,
                   "also time the bare kernels on the nominal case: simulate_batched on K copies "
                   "and scalar simulate; per-case times into trajectory.json (kernel_timing)");
@@ -383,6 +415,9 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
                   "timed calls per kernel with --time-kernel (median; default 5)");
   cmd->add_flag("--audit", o->audit, "rerun at half the step and print the largest change");
   cmd->add_flag("--plot", o->plot, "draw trajectory.png (matplotlib)");
+  cmd->add_flag("--allow-large", o->allow_large,
+                "simulate even when the estimated steps, memory or trajectory size is above the "
+                "documented limits (README: Limits)");
   cmd->callback([o, &exit_status] { exit_status = run_simulate(*o); });
 }
 
