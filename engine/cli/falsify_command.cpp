@@ -20,11 +20,14 @@
 #include <thread>
 
 #include "cli/commands.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "io/json_number.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
+#include "mc/work_limits.h"
+#include "results/folder_lock.h"
 #include "search/falsify.h"
 #include "search/tightness.h"
 
@@ -39,12 +42,13 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_falsify_sigint(int) { g_stop.store(true); }
 
 struct FalsifyCommandOptions {
-  std::string file, objective = "all", out;
+  std::string file, objective = "all", out, family;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;
   int restarts = 3;
   int threads = 0;
   std::optional<double> horizon;
+  bool allow_large = false;
 };
 
 std::string save_case(const fs::path& dir, const std::string& name, const CampaignSpec& spec,
@@ -102,6 +106,19 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
           "unknown objective '" + o.objective + "' (asymptotic, tail, envelope, decay or all)");
     fo.objectives = {*obj};
   }
+  if (!o.family.empty()) {
+    bool known = false;
+    for (DelayFamily f :
+         {DelayFamily::None, DelayFamily::MultiSine, DelayFamily::BangBang, DelayFamily::Switching})
+      if (o.family == to_string(f)) {
+        fo.families = {f};
+        known = true;
+      }
+    if (!known)
+      throw InputError("<command line>", "--family",
+                       "unknown family '" + o.family +
+                           "' (multisine, bangbang, switching; none for the sampled loop)");
+  }
   if (o.budget < 1)
     throw InputError("<command line>", "--budget", "must be >= 1, got " + std::to_string(o.budget));
   if (o.restarts < 1 || o.restarts > 1000)
@@ -119,11 +136,14 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   fo.restarts = o.restarts;
   fo.threads = o.threads > 0 ? o.threads
                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Every simulation of the search, the random sample and the paper's case, before any starts.
+  const std::int64_t simulations =
+      1 + o.budget * (1 + static_cast<std::int64_t>(fo.objectives.size()));
+  enforce_run_limits(spec, ctx.loop, simulations, o.allow_large);
   const fs::path dir =
       !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-falsify");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("<command line>", "--out", "cannot create " + dir.string());
+  // One writer per folder (results/folder_lock.h), for the whole search.
+  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
 
   g_stop.store(false);
   struct sigaction sa {
@@ -161,10 +181,15 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--budget", o->budget, "simulations per method and objective (default 2000)");
   cmd->add_option("--objective", o->objective,
                   "asymptotic, tail, envelope, decay or all (default all)");
+  cmd->add_option("--family", o->family,
+                  "search and sample one Delta D family only: multisine, bangbang, switching "
+                  "(none: the sampled loop's only one); default all");
   cmd->add_option("--seed", o->seed, "seed of the search and of the random sample (default 1)");
   cmd->add_option("--restarts", o->restarts,
                   "CMA-ES restarts per objective, cycling the Delta D families (default 3)");
-  cmd->add_option("--out", o->out, "results folder (default results/<name>-falsify)");
+  cmd->add_option("--out", o->out, "results folder (default results/<name>-falsify)")
+      ->check(results_path_check());
+  cmd->add_flag("--allow-large", o->allow_large, "lift the work limits (README \"Limits\")");
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
   cmd->add_option("--horizon", o->horizon,
                   "simulated time T_end (s) instead of the file's (replay with the same)");

@@ -125,6 +125,7 @@ int run_simulate(const SimulateOptions& opts) {
                        fmt::format("belongs to campaign \"{}\", not \"{}\" ({})", cx->campaign,
                                    spec.name, o.file));
     o.epsilon = cx->epsilon;  // the counterexample's ε, whatever the command line says
+    if (cx->horizon) spec.simulation.horizon = *cx->horizon;  // --horizon below still overrides
   }
   if (o.horizon) spec.simulation.horizon = *o.horizon;
   if (o.stride) {
@@ -277,9 +278,10 @@ int run_simulate(const SimulateOptions& opts) {
             i + 1, judged->amplitude[i], judged->refined_over_amplitude[i],
             judged->omega_over_amplitude[i]);
       else
-        fmt::print("channel {}: asymptotic amplitude A: {} (no number: see "
-                   "engine/mc/asymptotic_amplitude.h)\n",
-                   i + 1, to_string(st));
+        fmt::print(
+            "channel {}: asymptotic amplitude A: {} (no number: see "
+            "engine/mc/asymptotic_amplitude.h)\n",
+            i + 1, to_string(st));
     }
   } else if (g.feasible) {
     fmt::print("asymptotic amplitude: not computed ({})\n", judged_why);

@@ -63,6 +63,7 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
       const std::size_t m = spec.coefficients.size();
       if (spec.frequencies.size() != m || spec.phases.size() != m)
         fail("coefficients", "coefficients, frequencies and phases must have one length");
+      if (m > kMaxTerms) fail("coefficients", "at most 16 sines");
       double sum = 0.0;
       for (std::size_t j = 0; j < m; ++j) {
         if (!std::isfinite(spec.coefficients[j])) fail("coefficients", "must be finite");
@@ -83,6 +84,7 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
       if (!std::isfinite(spec.phi)) fail("phi", "must be finite");
       if (spec.breaks.empty() || spec.breaks.size() != spec.piece_levels.size())
         fail("breaks", "breaks and piece_levels must be non-empty and of one length");
+      if (spec.breaks.size() > kMaxTerms) fail("breaks", "at most 16 pieces");
       double top = 0.0;
       for (std::size_t j = 0; j < spec.breaks.size(); ++j) {
         const double b = spec.breaks[j];
@@ -95,7 +97,7 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
       }
       inv_period_ = 1.0 / spec.period;
       phi_turns_ = spec.phi / kTwoPi;
-      breaks_ = spec.breaks;
+      for (double b : spec.breaks) breaks_.push_back(b);
       bound_ = std::abs(level_) * top;
       break;
     }
@@ -104,7 +106,8 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
 
 double DelayProfile::multisine(double t) const {
   double s = 0.0;
-  for (std::size_t j = 0; j < coef_.size(); ++j) s += coef_[j] * sin_turns(nu_k_[j] * t + phi_k_[j]);
+  for (std::size_t j = 0; j < coef_.size(); ++j)
+    s += coef_[j] * sin_turns(nu_k_[j] * t + phi_k_[j]);
   return s;
 }
 

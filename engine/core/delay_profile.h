@@ -3,6 +3,7 @@
 // grows with t, so a 10^6 s horizon costs what a 10^3 s one does.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -82,10 +83,27 @@ class DelayProfile {
   double inv_cell_length_ = 1.0;
   double offset_range_ = 0.0;  // switch offset within a cell: [0, (max_dwell - min_dwell)/2]
   std::uint64_t seed_ = 0;
+  // Fixed capacity, so that DelayProfile stays trivially destructible: the SIMD kernels'
+  // objects then share no out-of-line helper with the rest (tests/kernel_objects.sh).
+  struct Terms {
+    static constexpr std::size_t kCapacity = 16;
+    std::array<double, kCapacity> v{};
+    std::size_t n = 0;
+    void push_back(double x) { v[n++] = x; }
+    std::size_t size() const { return n; }
+    double operator[](std::size_t k) const { return v[k]; }
+    const double* begin() const { return v.data(); }
+    const double* end() const { return v.data() + n; }
+  };
   // multisine: ρ A c_k, ν_k / 2π, φ_k / 2π; pieces: 1 / period, breaks, ρ A levels_k.
-  std::vector<double> coef_, nu_k_, phi_k_;
+  Terms coef_, nu_k_, phi_k_;
   double inv_period_ = 0.0;
-  std::vector<double> breaks_, piece_level_;
+  Terms breaks_, piece_level_;
+
+ public:
+  static constexpr std::size_t kMaxTerms = Terms::kCapacity;  // sines, or pieces
+
+ private:
   Cell cells_[4] = {{INT64_MIN, 0.0, 0.0},  // cell c in slot c mod 4 (cached_cell)
                     {INT64_MIN, 0.0, 0.0},
                     {INT64_MIN, 0.0, 0.0},

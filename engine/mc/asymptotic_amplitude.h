@@ -42,7 +42,7 @@ bool parse_amplitude_status(const std::string& s, AmplitudeStatus& out);
 
 struct AmplitudeEstimate {
   AmplitudeStatus status = AmplitudeStatus::None;
-  double value = NAN;     // A_i when converged, else NaN
+  double value = NAN;       // A_i when converged, else NaN
   double window_max = NAN;  // max over the last window whatever the status (diagnostic)
   double previous_max = NAN;
   double window_start = NAN, window_length = NAN;

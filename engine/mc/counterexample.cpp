@@ -40,6 +40,7 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
             {"seed", spec.sampling.seed},
             {"id", r.id},
             {"epsilon", epsilon},
+            {"horizon", spec.simulation.horizon},  // the T_end it ran to: replay uses the same
             {"case",
              {{"tag", c.tag},
               {"theta_star", vec(c.theta_star)},
@@ -108,6 +109,8 @@ Counterexample read_counterexample(const std::string& path) {
       for (Eigen::Index k = 0; k < n; ++k) cx.drawn.H(i, k) = H[i][k].get<double>();
     }
     cx.drawn.theta_hat0 = read_vec(c.at("theta_hat0"));
+    // Files of older versions have no horizon: the campaign's then.
+    if (j.contains("horizon")) cx.horizon = j.at("horizon").get<double>();
     const json& d = c.at("delay");
     const std::string kind = d.at("kind").get<std::string>();
     bool known = false;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "core/campaign_spec.h"
@@ -18,6 +19,7 @@ struct Counterexample {
   std::uint64_t seed = 0;
   std::int64_t id = -1;
   double epsilon = 0.0;
+  std::optional<double> horizon;  // simulation.horizon it ran to (none in older files)
   Case drawn;
   CaseStatus status = CaseStatus::Violation;
   double worst_ratio = 0.0, worst_time = 0.0;

@@ -18,6 +18,8 @@ namespace {
 // Counter-RNG streams of the search (mc/rng.h: new quantities get new ids).
 constexpr std::uint32_t kRandomPointStream = 0x46536d70u;  // "FSmp": the random sample
 constexpr std::uint32_t kRestartMeanStream = 0x46536d6eu;  // "FSmn": CMA-ES start means
+constexpr std::uint32_t kDesignStream = 0x46536473u;       // "FSds": each restart's design
+constexpr std::int64_t kRandomBatch = 64;                  // random points per batch
 constexpr std::int64_t kIdsPerObjective = 1'000'000'000;   // case ids: random 0.., objective o..
 
 bool better(Objective o, double a, double b) {  // a worse for the theorem than b
@@ -65,7 +67,14 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   if (o.budget < 1) throw InputError("<command line>", "--budget", "must be >= 1");
   if (o.restarts < 1) throw InputError("<command line>", "--restarts", "must be >= 1");
   const SearchSpace space(ctx.spec, ctx.guarantee, ctx.loop.horizon, ctx.loop.rho);
-  const auto& families = space.families();
+  std::vector<DelayFamily> families = space.families();
+  if (!o.families.empty()) {  // a subset, for search and random sampling alike
+    for (DelayFamily f : o.families)
+      if (std::find(families.begin(), families.end(), f) == families.end())
+        throw InputError("<command line>", "--family",
+                         std::string("family '") + to_string(f) + "' is not one of this loop's");
+    families = o.families;
+  }
   const auto stopped = [&]() { return o.stop && o.stop->load(); };
   const std::int64_t planned = 1 + o.budget * (1 + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
@@ -79,7 +88,6 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   for (Objective obj : o.objectives) out.objectives.push_back({obj, {}, {}, 0});
 
   // Random sampling: point k uniform in the box of family k mod F, shared by every objective.
-  constexpr std::int64_t kRandomBatch = 64;
   for (std::int64_t first = 0; first < o.budget && !stopped(); first += kRandomBatch) {
     const std::int64_t count = std::min(kRandomBatch, o.budget - first);
     std::vector<Case> cases;
@@ -112,15 +120,52 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
           o.budget / o.restarts + (r < o.budget % o.restarts ? 1 : 0);  // sums to the budget
       const std::int64_t until = used + share;
       const int d = space.dimension(f);
+      const std::uint64_t restart_key = o.seed ^ (0x9E3779B97F4A7C15ull * (oi + 1)) ^
+                                        (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(r + 1));
+      // The restart's own initial design: a quarter of its share, uniform in the box (its own
+      // stream, not the random sample's points); CMA-ES then starts at the design's best point
+      // with a small step, so the local search refines the basin the design found.
+      const std::int64_t design = std::min(share, std::max<std::int64_t>(8, share / 4));
+      Eigen::VectorXd best_u;
+      double best_score = -std::numeric_limits<double>::infinity();
+      for (std::int64_t first = used; first < used + design && !stopped(); first += kRandomBatch) {
+        const std::int64_t count = std::min(kRandomBatch, used + design - first);
+        std::vector<Case> cases;
+        std::vector<Eigen::VectorXd> points;
+        for (std::int64_t k = first; k < first + count; ++k) {
+          const CounterRng rng(restart_key, k - used, kDesignStream);
+          Eigen::VectorXd u(d);
+          for (int j = 0; j < d; ++j) u(j) = rng.uniform(static_cast<std::uint64_t>(j));
+          cases.push_back(
+              space.decode(std::span<const double>(u.data(), u.size()), f, id_base + k));
+          points.push_back(std::move(u));
+        }
+        const auto evals = evaluate_all(ctx, cases, o.threads);
+        for (std::size_t k = 0; k < evals.size(); ++k) {
+          record(oo.search, obj, evals[k], f);
+          if (evals[k].score(obj) > best_score) {
+            best_score = evals[k].score(obj);
+            best_u = points[k];
+          }
+        }
+        tick(count);
+      }
+      used += design;
       for (int start = 0; used < until && !stopped(); ++start) {
-        // A new CMA-ES: mean uniform in the box, its own seed (objective, restart, start).
-        const std::uint64_t key = o.seed ^ (0x9E3779B97F4A7C15ull * (oi + 1)) ^
-                                  (0xBF58476D1CE4E5B9ull * (r + 1)) ^
-                                  (0x94D049BB133111EBull * static_cast<std::uint64_t>(start + 1));
-        const CounterRng mean_rng(key, 0, kRestartMeanStream);
+        // A new CMA-ES: the first at the design's best point (step 0.1), each later one (after
+        // a stall) from a random mean (step 0.3); its own seed (objective, restart, start).
+        const std::uint64_t key =
+            restart_key ^ (0x94D049BB133111EBull * static_cast<std::uint64_t>(start + 1));
         Eigen::VectorXd m0(d);
-        for (int j = 0; j < d; ++j) m0(j) = mean_rng.uniform(static_cast<std::uint64_t>(j));
-        Cmaes es(m0, o.sigma0, key);
+        double step = o.sigma0;
+        if (start == 0 && best_u.size() == d) {
+          m0 = best_u;
+          step = o.local_sigma0;
+        } else {
+          const CounterRng mean_rng(key, 0, kRestartMeanStream);
+          for (int j = 0; j < d; ++j) m0(j) = mean_rng.uniform(static_cast<std::uint64_t>(j));
+        }
+        Cmaes es(m0, step, key);
         ++oo.cmaes_starts;
         while (used < until && !stopped() && !es.stalled()) {
           const auto& xs = es.ask();

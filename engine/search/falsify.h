@@ -11,9 +11,10 @@
 // count. The scalar kernel evaluates (search/objectives.h): the search's ΔD families are not lane
 // kinds.
 //
-// Restarts: restart r of R searches ΔD family r mod F (multisine, bangbang, switching) from a
-// random mean with step 0.3, on budget / R simulations; a stalled CMA-ES (sampler flat or step
-// collapsed) starts again from a new random mean within the same share.
+// Restarts: restart r of R searches ΔD family r mod F (multisine, bangbang, switching) on
+// budget / R simulations: first its own uniform design (a quarter of the share, at least 8
+// points), then CMA-ES from the design's best point with step 0.1; a stalled CMA-ES (sampler
+// flat or step collapsed) starts again from a random mean (step 0.3) within the same share.
 #pragma once
 
 #include <atomic>
@@ -32,8 +33,11 @@ struct FalsifyOptions {
   std::vector<Objective> objectives = all_objectives();
   std::uint64_t seed = 1;
   int restarts = 3;
+  // The ΔD families searched and sampled (empty: all of the loop's, SearchSpace::families()).
+  std::vector<DelayFamily> families;
   int threads = 1;
-  double sigma0 = 0.3;
+  double sigma0 = 0.3;                      // CMA-ES step of a start from a random mean (box units)
+  double local_sigma0 = 0.1;                // of the start at a restart's design's best point
   const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return
   // Called after every batch with (simulations done, simulations planned): the progress line.
   std::function<void(std::int64_t, std::int64_t)> progress;
@@ -45,17 +49,17 @@ struct TracePoint {
 };
 
 struct MethodOutcome {
-  bool found = false;           // some evaluation gave a value
-  double best_value = NAN;      // the objective's value of the best case
-  Evaluation best;              // its evaluation (result.drawn: the case)
+  bool found = false;       // some evaluation gave a value
+  double best_value = NAN;  // the objective's value of the best case
+  Evaluation best;          // its evaluation (result.drawn: the case)
   DelayFamily best_family = DelayFamily::None;
   std::int64_t simulations = 0;
   std::int64_t first_violation = -1;  // simulations up to the first violating/diverging case
   // Simulations up to the first case whose objective figure passed its bound (value >= 1 for
   // asymptotic, tail, envelope: the falsification of that statement; decay has none: -1).
   std::int64_t first_falsified = -1;
-  std::int64_t no_value = 0;          // evaluations without a value (e.g. unconverged A_i)
-  std::vector<TracePoint> trace;      // one point per improvement, and the last
+  std::int64_t no_value = 0;      // evaluations without a value (e.g. unconverged A_i)
+  std::vector<TracePoint> trace;  // one point per improvement, and the last
 };
 
 struct ObjectiveOutcome {

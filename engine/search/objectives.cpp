@@ -71,14 +71,12 @@ void fill_objectives(Evaluation& e, double envelope) {
   }
   if (!judged) return;
   const int n = static_cast<int>(r.tail_max.size());
-  // asymptotic: every A_i must have converged for the case to count.
+  // asymptotic: over the coordinates whose A_i converged (an unconverged A_i is NaN and is
+  // skipped): a lower bound on max_i A_i / UB_i, so a reported value is never overstated. A case
+  // whose every A_i is unconverged gives none.
   std::vector<double> ub(n);
-  bool all = n > 0;
-  for (int i = 0; i < n; ++i) {
-    ub[i] = std::isnan(r.refined_ub[i]) ? r.omega[i] : r.refined_ub[i];
-    all = all && r.amplitude_status[i] == AmplitudeStatus::Converged;
-  }
-  if (all) e.values[0] = worst_over(r.amplitude, ub);
+  for (int i = 0; i < n; ++i) ub[i] = std::isnan(r.refined_ub[i]) ? r.omega[i] : r.refined_ub[i];
+  e.values[0] = worst_over(r.amplitude, ub);
   e.values[1] = worst_over(r.tail_max, r.tail_bound);
   e.values[2] = envelope;
   double rate = NAN;
@@ -106,9 +104,9 @@ Evaluation evaluate_candidate(const CampaignContext& ctx, const Case& c) {
   };
   const SimResult sim = simulate(ctx.loop, c, both);
   e.result = finish_case(ctx, c, checks, sim);
-  e.envelope_after_first_window =
-      late.check.record().saw_nonfinite ? std::numeric_limits<double>::infinity()
-                                        : late.check.record().worst_ratio;
+  e.envelope_after_first_window = late.check.record().saw_nonfinite
+                                      ? std::numeric_limits<double>::infinity()
+                                      : late.check.record().worst_ratio;
   fill_objectives(e, e.envelope_after_first_window);
   return e;
 }

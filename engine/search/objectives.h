@@ -4,7 +4,8 @@
 // minimised, so its value is min rate/δ and the search maximises -value.
 //
 //   asymptotic  max_i A_i / refined UB_i (Ω_i when no refined bound): how close the lim sup gets
-//               to the ultimate bound. An unconverged A_i gives no value (the case ranks last).
+//               to the ultimate bound, over the coordinates whose A_i converged (a lower bound
+//               of the max over all i); no value when none did (the case ranks last).
 //   tail        max_i max_(t >= T_i) |ϑ̃_i| / (Ω_i + ΔΩ_i): Remark 2's checked statement.
 //   envelope    max_i max_(t >= D_M + ε) |ϑ̃_i(t)| / B_i(t): the transient envelope outside its
 //               first window [D_M, D_M + ε], where it is tight by construction (B_i(D_M) =
@@ -38,7 +39,7 @@ inline bool minimised(Objective o) { return o == Objective::Decay; }
 struct Evaluation {
   CaseResult result;
   double envelope_after_first_window = NAN;  // max over t >= D_M + ε of |ϑ̃_i| / B_i(t)
-  double values[4] = {NAN, NAN, NAN, NAN};    // indexed by Objective
+  double values[4] = {NAN, NAN, NAN, NAN};   // indexed by Objective
   double value(Objective o) const { return values[static_cast<int>(o)]; }
   // The value as the search ranks it (larger worse for the theorem; NaN -> -inf).
   double score(Objective o) const;

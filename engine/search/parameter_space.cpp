@@ -74,7 +74,10 @@ double SearchSpace::frequency(double ua, double ub) const {
   if (ua < kResonant) {
     const auto r = std::min(resonances_.size() - 1,
                             static_cast<std::size_t>(ua / kResonant * resonances_.size()));
-    return resonances_[r] * (1.0 + 0.02 * (2.0 * ub - 1.0));
+    // Locked (no detuning) on the middle half of u_b: a positive share of the box, so that
+    // neither the search nor random sampling needs to hit a needle; detuned up to ±2% outside.
+    const double off = std::max(0.0, std::abs(ub - 0.5) - 0.25) / 0.25;
+    return resonances_[r] * (1.0 + std::copysign(0.02 * off * off, ub - 0.5));
   }
   return nu_lo_ * std::pow(nu_hi_ / nu_lo_, ub);
 }

@@ -14,9 +14,14 @@
 //     switching  kSwitches free switching times in [0, T_end] and kSwitches + 1 free levels in
 //                [-ρ, ρ] (held-constant pieces; ±ρ where the search pushes them, bang-bang).
 //   A frequency takes two coordinates (u_a, u_b): for u_a < 0.7 a dither resonance ω_r (each
-//   ω_i, 2ω_i, 3ω_i, ω_i ± ω_j: sampler.h dither_resonances, plus 3ω_i) picked by u_a and
-//   detuned by ±2% with u_b; else log-uniform in [2π / T_end, 4 max ω_r] with u_b. Phase-locked
-//   perturbations (the worst ones in time-delay loops) are then easy to reach, the rest is covered.
+//   ω_i, 2ω_i, 3ω_i, ω_i ± ω_j: sampler.h dither_resonances, plus 3ω_i) picked by u_a, exactly
+//   locked for |u_b - 0.5| <= 1/4 and detuned by up to ±2% (quadratically) beyond; else
+//   log-uniform in [2π / T_end, 4 max ω_r] with u_b. Why locked on a set of positive measure: a
+//   ΔD at ω_i or 3ω_i in the right phase biases channel i's gradient estimate by a constant
+//   (the dither's sin(2ω_i t) sin(ω_i t) product has a mean against cos(ω_i t) and cos(3ω_i t)),
+//   which the loop integrates to an offset ~ a_i ω_i ρ / 4, more than an order of magnitude above
+//   ΔD = ρ sin t; detuned by Δν > δ_i the offset beats and averages out. The peak is only δ_i /
+//   ω_i wide in relative frequency (~1e-4): a continuous detuning would make it a needle.
 #pragma once
 
 #include <cstdint>

@@ -6,12 +6,12 @@ esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 file="$root/campaigns/paper/ex3_1_corollary2.toml"
-for args in "--objective nonsense" "--budget 0" "--restarts 0"; do
+for args in "--objective nonsense" "--budget 0" "--restarts 0" "--family nonsense"; do
   "$esv" falsify "$file" $args --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
   [ $rc -eq 2 ] || fail "$args: exit $rc, expected 2"
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "$args: not one line: $(cat "$tmp/err")"
 done
-grep -q -- "--restarts" "$tmp/err" || fail "the message does not name the option: $(cat "$tmp/err")"
+grep -q -- "--family" "$tmp/err" || fail "the message does not name the option: $(cat "$tmp/err")"
 "$esv" falsify "$root/tests/data/falsify/infeasible.toml" --budget 2 --out "$tmp/bad" \
   >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "infeasible guarantee: exit $rc, expected 2 ($(cat "$tmp/err"))"
