@@ -68,6 +68,8 @@ void write_outputs(const fs::path& dir, const CampaignContext& ctx, const Falsif
   j["restarts"] = o.restarts;
   j["campaign_file"] = o.file;
   j["paper"]["counterexample"] = save_case(dir, "paper", ctx.spec, eps, r.paper);
+  j["paper_centred"]["counterexample"] =
+      save_case(dir, "paper_centred", ctx.spec, eps, r.paper_centred);
   for (std::size_t k = 0; k < r.objectives.size(); ++k) {
     const ObjectiveOutcome& oo = r.objectives[k];
     const std::string name = to_string(oo.objective);
@@ -138,7 +140,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Every simulation of the search, the random sample and the paper's case, before any starts.
   const std::int64_t simulations =
-      1 + o.budget * (1 + static_cast<std::int64_t>(fo.objectives.size()));
+      2 + o.budget * (1 + static_cast<std::int64_t>(fo.objectives.size()));
   enforce_run_limits(spec, ctx.loop, simulations, o.allow_large);
   const fs::path dir =
       !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-falsify");

@@ -76,7 +76,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
     families = o.families;
   }
   const auto stopped = [&]() { return o.stop && o.stop->load(); };
-  const std::int64_t planned = 1 + o.budget * (1 + static_cast<std::int64_t>(o.objectives.size()));
+  const std::int64_t planned = 2 + o.budget * (1 + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;
@@ -84,7 +84,10 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   };
 
   out.paper = evaluate_candidate(ctx, nominal_case(ctx.spec));
-  tick(1);
+  Case centred = nominal_case(ctx.spec);
+  centred.theta_hat0 = centred.theta_star;
+  out.paper_centred = evaluate_candidate(ctx, centred);
+  tick(2);
   for (Objective obj : o.objectives) out.objectives.push_back({obj, {}, {}, 0});
 
   // Random sampling: point k uniform in the box of family k mod F, shared by every objective.

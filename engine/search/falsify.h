@@ -70,6 +70,10 @@ struct ObjectiveOutcome {
 
 struct FalsifyOutcome {
   Evaluation paper;  // the campaign's nominal case ([simulation], e.g. ΔD = ρ sin t)
+  // The same case started at the optimum (θ̂0 = θ*): its A_i converges within a horizon that the
+  // nominal start's transient (|ϑ̃(D_M)| up to σ̄0) would need several times over; a lim sup
+  // does not depend on the start.
+  Evaluation paper_centred;
   std::vector<ObjectiveOutcome> objectives;
   std::int64_t simulations = 0;  // all of them, paper case included
   bool interrupted = false;

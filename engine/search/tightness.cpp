@@ -131,12 +131,14 @@ json falsify_json(const CampaignContext& ctx, const FalsifyOutcome& r) {
                     {"tail_start", numbers(ctx.figures.tail_start)},
                     {"refined_ub", numbers(ctx.figures.refined_ub)}};
   j["paper"] = evaluation_json(r.paper);
+  j["paper_centred"] = evaluation_json(r.paper_centred);
   json objs = json::array();
   for (const ObjectiveOutcome& oo : r.objectives) {
     const Objective o = oo.objective;
     json jo = {{"objective", to_string(o)},
                {"sense", minimised(o) ? "minimise" : "maximise"},
                {"paper_value", number(r.paper.value(o))},
+               {"paper_centred_value", number(r.paper_centred.value(o))},
                {"cmaes_starts", oo.cmaes_starts},
                {"search", method_json(o, oo.search)},
                {"random", method_json(o, oo.random)},
@@ -153,11 +155,11 @@ std::vector<std::string> falsify_summary_lines(const FalsifyOutcome& r) {
   for (const ObjectiveOutcome& oo : r.objectives) {
     const Objective o = oo.objective;
     lines.push_back(fmt::format(
-        "{:<10} ({}): search {:.6g} [{} sims, {}]  random {:.6g}  paper {:.6g}  "
-        "search/random {:.3g}",
+        "{:<10} ({}): search {:.6g} [{} sims, {}]  random {:.6g}  paper {:.6g} (from "
+        "theta*: {:.6g})  search/random {:.3g}",
         to_string(o), minimised(o) ? "min" : "max", oo.search.best_value, oo.search.simulations,
         oo.search.found ? to_string(oo.search.best_family) : "-", oo.random.best_value,
-        r.paper.value(o), oo.search.best_value / oo.random.best_value));
+        r.paper.value(o), r.paper_centred.value(o), oo.search.best_value / oo.random.best_value));
   }
   return lines;
 }
