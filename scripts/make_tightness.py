@@ -89,11 +89,13 @@ def section(name, what, j, wall):
                  f"per method" + (f", {wall:.0f} s wall" if wall is not None else "") + ".")
     lines.append("")
     lines.append("| coordinate | worst found A_i | guaranteed (refined UB_i) | ratio | "
-                 "random best A_i | paper ΔD = ρ sin t: A_i |")
+                 "random best A_i | paper's ΔD from θ̂0 = θ*: A_i |")
     lines.append("|---|---|---|---|---|---|")
     search = o["search"].get("tightness", [])
     rnd = o["random"].get("tightness", [])
-    paper = j["paper"].get("amplitude", [])
+    # The paper's ΔD from the optimum (its A_i converges; from the file's start it often does not).
+    centred = j.get("paper_centred", j["paper"])
+    paper = centred.get("amplitude", [])
     for k, b in enumerate(search):
         r = rnd[k]["worst_found"] if k < len(rnd) else None
         p = paper[k] if k < len(paper) else None
@@ -103,8 +105,9 @@ def section(name, what, j, wall):
     fam = o["search"].get("family", "-")
     lines.append(f"Objective max_i A_i / UB_i: search {fmt(o['search']['best_value'])} "
                  f"({fam}), random sampling {fmt(o['random']['best_value'])}, paper's case "
-                 f"{fmt(o['paper_value'])}; search / random = {fmt(o['search_over_random'], 3)}, "
-                 f"search / paper = {fmt(o['search_over_paper'], 3)}.")
+                 f"{fmt(o['paper_value'])} (from θ̂0 = θ*: {fmt(o.get('paper_centred_value'))}); "
+                 f"search / random = {fmt(o['search_over_random'], 3)}. A '-' is an unconverged "
+                 "amplitude (no number).")
     lines.append("")
     return lines
 
