@@ -113,9 +113,25 @@ bool BatchedCaseChecks::step_supported(int lanes) {
   return false;
 }
 
-void BatchedCaseChecks::flush() {
-  throw_if_cases_aborted();  // a second SIGINT (interruption.h): once per buffered block
-  if (buffered_ == 0) return;
+void BatchedCaseChecks::observe(std::span<const BatchedStepView> steps) {
+  throw_if_cases_aborted();  // a second SIGINT (interruption.h): once per block
+  std::size_t at = 0;
+  while (at < steps.size()) {  // each run of steps of one batch
+    const std::int64_t first = steps[at].first_case;
+    if (first != batch_first_) [[unlikely]]
+      begin_batch(first, steps[at].n, steps[at].lanes);
+    std::size_t end = at + 1;
+    while (end < steps.size() && steps[end].first_case == first) ++end;
+    steps_ = steps.data() + at;
+    steps_count_ = static_cast<int>(end - at);
+    check_block();
+    at = end;
+  }
+  steps_ = nullptr;
+  steps_count_ = 0;
+}
+
+void BatchedCaseChecks::check_block() {
   switch (lanes_) {
 #if defined(__x86_64__)
     case 8:
@@ -128,15 +144,13 @@ void BatchedCaseChecks::flush() {
     default:
       BatchedChecksStepBaseline::run(*this);  // 2 (step_supported)
   }
-  buffered_ = 0;
 }
 
 void BatchedCaseChecks::begin_batch(std::int64_t first_case, int n, int lanes) {
-  flush();
   if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
       static_cast<std::size_t>(first_case) >= checks_.size())
     throw std::logic_error("BatchedCaseChecks: a view of no batch of these checks");
-  buffer_first_ = first_case;
+  batch_first_ = first_case;
 }
 
 void BatchedCaseChecks::refresh(Batch& s, int l) {
@@ -162,15 +176,15 @@ void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {
   for (int l = 0; l < lanes_; ++l) s.live_mask[l] = (l < s.count && ((live >> l) & 1u)) ? -1 : 0;
 }
 
-void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, double t, const double* slot) {
+void BatchedCaseChecks::exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b) {
   double te[kMaxN], ve[kMaxN];
   for (int l = 0; l < lanes_; ++l) {
     if (!((lanes >> l) & 1u)) continue;
     for (int i = 0; i < n_; ++i) {
-      ve[i] = slot[i * lanes_ + l];
-      te[i] = slot[(n_ + i) * lanes_ + l];
+      ve[i] = b.vartheta_err[i * lanes_ + l];
+      te[i] = b.theta_err[i * lanes_ + l];
     }
-    checks_[s.first + static_cast<std::size_t>(l)].env.update(t, te, ve);
+    checks_[s.first + static_cast<std::size_t>(l)].env.update(b.t, te, ve);
     ++exact_steps_;
     refresh(s, l);
   }
@@ -183,28 +197,27 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
     if (s.live_mask[l]) s.windows[l] = static_cast<std::int64_t>(k + 1);
 }
 
-void BatchedCaseChecks::record(Batch& s, int steps) {
-  s.times.insert(s.times.end(), buffer_t_, buffer_t_ + steps);
-  const auto stride = static_cast<std::size_t>(2 * n_ * lanes_);
+void BatchedCaseChecks::record(Batch& s) {
+  const int steps = steps_count_;
+  for (int j = 0; j < steps; ++j) s.times.push_back(steps_[j].t);
   for (int l = 0; l < s.count; ++l) {  // the lanes live at each step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
     if (!checks_[c].audited) continue;
     std::vector<double>& v = values_[c];
     std::size_t at = v.size();
     int live = 0;
-    for (int j = 0; j < steps; ++j) live += (buffer_live_[j] >> l) & 1u;
+    for (int j = 0; j < steps; ++j) live += (steps_[j].live >> l) & 1u;
     v.resize(at + static_cast<std::size_t>(live * n_));
     s.recorded[l] += live;
     for (int j = 0; j < steps; ++j) {
-      if (!((buffer_live_[j] >> l) & 1u)) continue;
-      const double* slot = buffer_ + static_cast<std::size_t>(j) * stride + l;
-      for (int i = 0; i < n_; ++i) v[at++] = slot[i * lanes_];
+      if (!((steps_[j].live >> l) & 1u)) continue;
+      const double* ve = steps_[j].vartheta_err + l;
+      for (int i = 0; i < n_; ++i) v[at++] = ve[i * lanes_];
     }
   }
 }
 
 void BatchedCaseChecks::finish() {
-  flush();
   for (Batch& s : batches_) {
     const std::vector<double>& mids = s.locator.window_times();
     for (int l = 0; l < s.count; ++l) {
@@ -257,19 +270,30 @@ BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, int lanes, std::vect
 }
 
 void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n, int lanes) {
-  flush();
   if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
       static_cast<std::size_t>(first_case) >= coarse_.size())
     throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
-  buffer_first_ = first_case;
+  batch_first_ = first_case;
 }
 
-void BatchedTrajectoryComparer::flush() const {
+void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) {
   throw_if_cases_aborted();
-  if (buffered_ == 0) return;
+  std::size_t at = 0;
+  while (at < steps.size()) {  // each run of steps of one batch
+    const std::int64_t first = steps[at].first_case;
+    if (first != batch_first_) [[unlikely]]
+      begin_batch(first, steps[at].n, steps[at].lanes);
+    std::size_t end = at + 1;
+    while (end < steps.size() && steps[end].first_case == first) ++end;
+    compare(steps.subspan(at, end - at));
+    at = end;
+  }
+}
+
+void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) {
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
-  std::size_t& k = k_[static_cast<std::size_t>(buffer_first_ / lanes_)];
-  const auto first = static_cast<std::size_t>(buffer_first_);
+  std::size_t& k = k_[static_cast<std::size_t>(batch_first_ / lanes_)];
+  const auto first = static_cast<std::size_t>(batch_first_);
   const int lanes = static_cast<int>(std::min<std::size_t>(lanes_, coarse_.size() - first));
   std::size_t length[kMaxW] = {};
   const double* values[kMaxW];
@@ -281,20 +305,19 @@ void BatchedTrajectoryComparer::flush() const {
     m[l] = max_diff_[first + static_cast<std::size_t>(l)];
   }
   const auto n = static_cast<std::size_t>(n_);
-  for (int j = 0; j < buffered_; ++j) {
-    const double t = buffer_t_[j];
+  for (const BatchedStepView& b : steps) {
+    const double t = b.t;
     while (k < grid_.size() && grid_[k] < t - tol_) ++k;
     if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
-    const double* fine = buffer_ + static_cast<std::size_t>(j) * n * lanes_;
+    const double* fine = b.vartheta_err;
     for (int l = 0; l < lanes; ++l) {
-      if (!((buffer_live_[j] >> l) & 1u) || !(k < length[l])) continue;
+      if (!((b.live >> l) & 1u) || !(k < length[l])) continue;
       const double* v = values[l] + k * n;
       for (std::size_t i = 0; i < n; ++i)
         m[l] = std::max(m[l], std::abs(fine[i * lanes_ + l] - v[i]));
     }
   }
   for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];
-  buffered_ = 0;
 }
 
 }  // namespace esv

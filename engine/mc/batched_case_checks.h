@@ -42,35 +42,17 @@ class BatchedCaseChecks final : public BatchObserver {
   // doubles each; the times are kept once per batch).
   BatchedCaseChecks(std::span<CaseChecks> checks, int lanes, std::int64_t expected_steps = 0);
 
-  void observe(std::span<const BatchedStepView> steps) override {
-    for (const BatchedStepView& b : steps) (*this)(b);
-  }
-
-  // Every BatchedStepView of the run, in order: the step's θ̃ and ϑ̃ go into a buffer; every
-  // kBuffered steps (and at a new batch, and in finish()) the checks run on the buffered steps,
-  // built for the instruction set of the kernel's width (AVX-512 for 8 lanes, AVX2 for 4, the
-  // baseline for 2), with the batch's running state in registers.
-  void operator()(const BatchedStepView& b) {
-    if (b.first_case != buffer_first_) [[unlikely]]
-      begin_batch(b.first_case, b.n, b.lanes);
-    const int k = buffered_;
-    buffer_t_[k] = b.t;
-    buffer_live_[k] = b.live;
-    const int w = lanes_;
-    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(2 * b.n * w);
-    const auto bytes = static_cast<std::size_t>(w) * sizeof(double);
-    for (int i = 0; i < b.n; ++i) {
-      std::memcpy(slot + i * w, b.vartheta_err + i * w, bytes);
-      std::memcpy(slot + (b.n + i) * w, b.theta_err + i * w, bytes);
-    }
-    if (++buffered_ == kBuffered) [[unlikely]]
-      flush();
-  }
+  // Every BatchedStepView of the run, in order, in blocks of consecutive steps: the checks run on
+  // the block in place (no copy), built for the instruction set of the kernel's width (AVX-512
+  // for 8 lanes, AVX2 for 4, the baseline for 2), with the batch's running state in registers
+  // over the block. Steps of several batches may share a block (each run of one batch is checked
+  // in turn).
+  void observe(std::span<const BatchedStepView> steps) override;
+  void operator()(const BatchedStepView& b) { observe(std::span<const BatchedStepView>(&b, 1)); }
   int lanes() const { return lanes_; }
 
-  // After the run: checks the steps still buffered, then writes each lane's TailMax, DecayFit and
-  // envelope sample count into its CaseChecks, which then hold what the scalar feeding would have
-  // left.
+  // After the run: writes each lane's TailMax, DecayFit and envelope sample count into its
+  // CaseChecks, which then hold what the scalar feeding would have left.
   void finish();
 
   // The recorded coarse trajectory of audited case c: its step times and ϑ̃ ([k * n + i]).
@@ -81,15 +63,14 @@ class BatchedCaseChecks final : public BatchObserver {
   std::int64_t exact_steps() const { return exact_steps_; }
 
  private:
-  // The checks of the buffered steps, in batched_case_checks_step.inc: compiled once per width,
-  // each under the #pragma GCC target of its instruction set, since GCC lowers vector operations
-  // for the ISA of the function they are written in (an always_inline body inlined into an
-  // AVX-512 function came out as scalar compares).
+  // The checks of the block steps_[0, steps_count_), in batched_case_checks_step.inc: compiled once
+  // per width, each under the #pragma GCC target of its instruction set, since GCC lowers vector
+  // operations for the ISA of the function they are written in (an always_inline body inlined into
+  // an AVX-512 function came out as scalar compares).
   friend struct BatchedChecksStepAvx512;
   friend struct BatchedChecksStepAvx2;
   friend struct BatchedChecksStepBaseline;
-  static constexpr int kBuffered = 32;  // steps: 8 KiB at n = 2, 16 KiB at n = kMaxN
-  [[gnu::noinline]] void flush();
+  [[gnu::noinline]] void check_block();
   static bool step_supported(int lanes);  // a kernel of that width runs on this CPU
   [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n, int lanes);
 
@@ -119,11 +100,11 @@ class BatchedCaseChecks final : public BatchObserver {
   };
 
   [[gnu::noinline]] void set_live(Batch& s, std::uint32_t live);
-  // Buffered step `slot`: ϑ̃_i of lane l at slot[i * lanes + l], θ̃_i at slot[(n + i) * lanes + l].
-  [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, double t, const double* slot);
+  // The lanes of `lanes` at step b (ϑ̃_i of lane l at b.vartheta_err[i * lanes + l], θ̃_i alike).
+  [[gnu::noinline]] void exact(Batch& s, std::uint32_t lanes, const BatchedStepView& b);
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
-  [[gnu::noinline]] void record(Batch& s, int steps);  // the buffered steps, for the audit
-  void refresh(Batch& s, int lane);  // the lane's floor-test thresholds from its record
+  [[gnu::noinline]] void record(Batch& s);  // the block's steps, for the audit
+  void refresh(Batch& s, int lane);         // the lane's floor-test thresholds from its record
 
   std::span<CaseChecks> checks_;
   int lanes_ = 0;
@@ -133,12 +114,11 @@ class BatchedCaseChecks final : public BatchObserver {
   std::vector<Batch> batches_;
   std::vector<std::vector<double>> values_;  // per case: recorded ϑ̃ (audited only)
   std::int64_t exact_steps_ = 0;
-  // The steps not yet checked, all of the batch of lanes starting at case buffer_first_.
-  std::int64_t buffer_first_ = -1;
-  int buffered_ = 0;
-  double buffer_t_[kBuffered];
-  std::uint32_t buffer_live_[kBuffered];
-  alignas(64) double buffer_[kBuffered * 2 * kMaxN * kMaxW];  // step k at [k * 2 n lanes]
+  // The block being checked (during observe() only), all of the batch of lanes starting at case
+  // batch_first_.
+  std::int64_t batch_first_ = -1;
+  const BatchedStepView* steps_ = nullptr;
+  int steps_count_ = 0;
 };
 
 // The audit's fine runs (simulate_batched_view at dt/2) compared with the coarse recordings, as
@@ -156,48 +136,23 @@ class BatchedTrajectoryComparer final : public BatchObserver {
   // coarse[c] is the recording of case c of the span given to simulate_batched_view, whose
   // kernel runs `lanes` cases per batch.
   BatchedTrajectoryComparer(int n, int lanes, std::vector<Coarse> coarse, double tol);
-  void observe(std::span<const BatchedStepView> steps) override {
-    for (const BatchedStepView& b : steps) (*this)(b);
-  }
-  // As BatchedCaseChecks: the step's ϑ̃ goes into a buffer, compared every kBuffered steps (at a
-  // new batch, and before max_diff() answers).
-  void operator()(const BatchedStepView& b) {
-    if (b.first_case != buffer_first_) [[unlikely]]
-      begin_batch(b.first_case, b.n, b.lanes);
-    const int k = buffered_;
-    buffer_t_[k] = b.t;
-    buffer_live_[k] = b.live;
-    const int w = lanes_;
-    double* slot = buffer_ + static_cast<std::size_t>(k) * static_cast<std::size_t>(b.n * w);
-    for (int i = 0; i < b.n; ++i)
-      std::memcpy(slot + i * w, b.vartheta_err + i * w,
-                  static_cast<std::size_t>(w) * sizeof(double));
-    if (++buffered_ == kBuffered) [[unlikely]]
-      flush();
-  }
-  double max_diff(std::size_t c) const {
-    flush();
-    return max_diff_[c];
-  }
+  // As BatchedCaseChecks: each block is compared in place.
+  void observe(std::span<const BatchedStepView> steps) override;
+  void operator()(const BatchedStepView& b) { observe(std::span<const BatchedStepView>(&b, 1)); }
+  double max_diff(std::size_t c) const { return max_diff_[c]; }
 
  private:
-  static constexpr int kBuffered = 32;
-  [[gnu::noinline]] void flush() const;
+  void compare(std::span<const BatchedStepView> steps);  // steps of batch batch_first_
   [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n, int lanes);
 
   int n_;
   int lanes_;
   std::vector<Coarse> coarse_;
   double tol_;
-  std::span<const double> grid_;        // the longest coarse time series
-  mutable std::vector<std::size_t> k_;  // per batch
-  mutable std::vector<double> max_diff_;
-  // The steps not yet compared (the pending state is logically part of max_diff_).
-  std::int64_t buffer_first_ = -1;
-  mutable int buffered_ = 0;
-  double buffer_t_[kBuffered];
-  std::uint32_t buffer_live_[kBuffered];
-  alignas(64) double buffer_[kBuffered * BatchedCaseChecks::kMaxN * kMaxW];  // [(k n + i) w + l]
+  std::span<const double> grid_;  // the longest coarse time series
+  std::vector<std::size_t> k_;    // per batch
+  std::vector<double> max_diff_;
+  std::int64_t batch_first_ = -1;  // the batch of the last block
 };
 
 }  // namespace esv

@@ -1,4 +1,4 @@
-// The body of BatchedCaseChecks' flush, included once per lane width ESV_STEP_W by
+// The body of BatchedCaseChecks' check_block (the block steps_[0, steps_count_), in place), included once per lane width ESV_STEP_W by
 // batched_case_checks.cpp, each under the #pragma GCC target of the kernel of that width
 // (ESV_STEP = BatchedChecksStepAvx512: 8 lanes, ...Avx2: 4, ...Baseline: 2). Its vector helpers
 // and types are defined here too, so that each copy is lowered for its own instruction set. Only
@@ -98,20 +98,21 @@ struct ESV_STEP {
 
   // Dimension N at compile time: the coordinate loops unroll, and the batch's running state
   // (maxima, counts, floor-test thresholds, the current DecayFit row) stays in registers over the
-  // buffered steps. The steps run in a tight loop without calls as long as nothing but the
+  // block's steps. The steps run in a tight loop without calls as long as nothing but the
   // register state changes; a step where something else happens (a lane's liveness changes, a
   // lane fails the floor test, a new DecayFit window) leaves it for the general step, which
   // makes the out-of-line calls (every vector register is caller-saved: calls inside the tight
   // loop made GCC keep its state in memory). Per step, in the order the scalar CaseChecks sees
-  // them: liveness, the audit recording (done first for all the buffered steps), EnvelopeCheck,
+  // them: liveness, the audit recording (done first for all the block's steps), EnvelopeCheck,
   // TailMax, DecayFit.
   template <int N>
   static void run_n(BatchedCaseChecks& c) {
-    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.buffer_first_ / W)];
-    // (c.lanes_ == W: flush() picks this copy by the width)
-    const int steps = c.buffered_;
+    BatchedCaseChecks::Batch& s = c.batches_[static_cast<std::size_t>(c.batch_first_ / W)];
+    // (c.lanes_ == W: check_block() picks this copy by the width)
+    const BatchedStepView* views = c.steps_;
+    const int steps = c.steps_count_;
     if (s.records) [[unlikely]]
-      c.record(s, steps);
+      c.record(s);
     Lanes lim_v[N], floor_v[N], lim_t[N], quick_v[N], min_margin;
     const auto thresholds = [&] {  // the floor test's, after refresh()
       for (int i = 0; i < N; ++i) lim_v[i] = load(s.lim_v[i]), floor_v[i] = load(s.floor_v[i]);
@@ -177,13 +178,13 @@ struct ESV_STEP {
     while (j < steps) {
       Lanes ve[N], te[N];
       for (; j < steps; ++j) {  // the tight loop: no calls
-        const double t = c.buffer_t_[j];
-        const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-        if (c.buffer_live_[j] != view_live || !(t >= env_start)) break;
+        const BatchedStepView& b = views[j];
+        const double t = b.t;
+        if (b.live != view_live || !(t >= env_start)) break;
         if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
         for (int i = 0; i < N; ++i) {
-          ve[i] = abs(load(slot + i * W));
-          te[i] = abs(load(slot + (N + i) * W));
+          ve[i] = abs(load(b.vartheta_err + i * W));
+          te[i] = abs(load(b.theta_err + i * W));
         }
         // EnvelopeCheck: the quick floor test passed, so cannot_change holds: ++samples only.
         if (quick_fail<N>(ve, te, quick_v, lim_t, live, live_bits)) break;
@@ -192,22 +193,22 @@ struct ESV_STEP {
       }
       if (j == steps) break;
       // The general step j.
-      const double t = c.buffer_t_[j];
-      const double* slot = c.buffer_ + static_cast<std::size_t>(j) * (2 * N * W);
-      if (c.buffer_live_[j] != view_live) {
-        c.set_live(s, c.buffer_live_[j]);
+      const BatchedStepView& b = views[j];
+      const double t = b.t;
+      if (b.live != view_live) {
+        c.set_live(s, b.live);
         live = load(s.live_mask);
         view_live = s.live_bits;
         live_bits = view_live & cases;
       }
       for (int i = 0; i < N; ++i) {
-        ve[i] = abs(load(slot + i * W));
-        te[i] = abs(load(slot + (N + i) * W));
+        ve[i] = abs(load(b.vartheta_err + i * W));
+        te[i] = abs(load(b.theta_err + i * W));
       }
       if (t >= env_start) {
         env_samples -= live;
         if (const std::uint32_t lanes = floor_fail(ve, te)) {
-          c.exact(s, lanes, t, slot);
+          c.exact(s, lanes, b);
           thresholds();
         }
       }
