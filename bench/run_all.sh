@@ -12,7 +12,8 @@
 #                      1 MPI repeat of 96 cases (full: 3 of 200), peer at two tolerances (full: six),
 #                      200 s and, for the C peer, 1500 s (a few minutes; the first run also
 #                      computes the 1500 s reference, ~80 s, cached in results/bench/raw/peers)
-#   --update-baseline  also write this run's figures to results/bench/baseline.json (commit it)
+#   --update-baseline  also write this run's figures to results/bench/baseline-<isa>.json (commit it;
+#                      <isa>: the implementation `esv kernels` says auto picks, e.g. avx512, avx2)
 #   --strict           exit 3 when a slow-down beyond 10% against the baseline is flagged
 #   --skip LIST        comma-separated: bench, throughput, mpi, peer
 #   --filter REGEX     --benchmark_filter for esv_bench (default: all)
@@ -40,7 +41,7 @@ esv="$build/esv"; bench="$build/bench/esv_bench"
 out="$root/results/bench"; raw="$out/raw"
 mkdir -p "$raw/peers"
 rm -f "$raw/esv_bench.json" "$raw/esv_bench.txt" "$raw/mc_throughput.txt" "$raw/mpi.json" \
-      "$raw/mpi.txt" "$raw/peer.txt" "$raw/load.txt" "$raw/notes.txt"
+      "$raw/mpi.txt" "$raw/peer.txt" "$raw/load.txt" "$raw/notes.txt" "$raw/kernels.txt"
 load() { echo "$1 $(cut -d' ' -f1-3 /proc/loadavg)" >> "$raw/load.txt"; }
 note() { echo "$*" >> "$raw/notes.txt"; echo "run_all.sh: $*" >&2; }
 why() { local w; w=$(grep -m1 -i 'error' "$1" | cut -c1-240); echo "${w:+: $w}"; }
@@ -121,13 +122,23 @@ else
 fi
 
 load "end:"
-[ -f "$out/baseline.json" ] && report_args+=(--baseline "$out/baseline.json")
-[ $update = 1 ] && report_args+=(--write-baseline "$out/baseline.json.new")
+# Baselines are kept per instruction set (results/bench/baseline-<isa>.json, <isa> what
+# `esv kernels` says auto picks): a run is compared only with figures of the same one.
+isa=unknown
+if [ -x "$esv" ] && "$esv" kernels > "$raw/kernels.txt" 2>/dev/null; then
+  isa=$(awk '/^auto picks:/ {print $3}' "$raw/kernels.txt")
+  report_args+=(--kernels "$raw/kernels.txt")
+fi
+report_args+=(--isa "${isa:-unknown}")
+base_file="$out/baseline-${isa:-unknown}.json"
+if [ -f "$base_file" ]; then report_args+=(--baseline "$base_file")
+else note "baseline: no $(basename "$base_file") (figures of instruction set ${isa:-unknown}): nothing compared; --update-baseline writes it"; fi
+[ $update = 1 ] && report_args+=(--write-baseline "$base_file.new")
 [ $strict = 1 ] && report_args+=(--fail-on-slowdown)
 "$PY" "$root/bench/report/make_report.py" "${report_args[@]}" --out "$out/REPORT.md"
 rc=$?
-if [ $update = 1 ] && [ -f "$out/baseline.json.new" ]; then
-  mv "$out/baseline.json.new" "$out/baseline.json" && echo "run_all.sh: wrote $out/baseline.json"
+if [ $update = 1 ] && [ -f "$base_file.new" ]; then
+  mv "$base_file.new" "$base_file" && echo "run_all.sh: wrote $base_file"
 fi
 echo "run_all.sh: report in $out/REPORT.md"
 exit $rc

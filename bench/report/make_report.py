@@ -86,10 +86,30 @@ def meta(args, contexts):
             "cpu": cpu, "num_cpus": ctx.get("num_cpus") or os.cpu_count(),
             "library_build_type": ctx.get("library_build_type", ""),
             "gbench_load_avg": ctx.get("load_avg"), "load": read_lines(args.load),
-            "mode": args.mode}
+            "mode": args.mode, "isa": args.isa or "unknown", "kernels": read_kernels(args.kernels)}
 
 
-def kernel_section(out, entries):
+def read_kernels(path):
+    """`esv kernels`: {name: instruction set in words} of the implementations this CPU runs."""
+    got = {}
+    for line in read_lines(path):
+        parts = line.split()
+        if len(parts) >= 4 and parts[1].isdigit() and parts[-1] != "no" and "yes" in parts:
+            got[parts[0]] = " ".join(parts[2:parts.index("yes")])
+    return got
+
+
+def kernel_isa(entry, kernels):
+    """The instruction set a benchmark ran: its /<implementation> suffix, else the scalar loops
+    (compiled for the baseline) or the implementation auto picks."""
+    tail = entry["name"].split("/")
+    for part in reversed(tail):
+        if part in kernels:
+            return f"{part}: {kernels[part]}"
+    return "scalar (baseline ISA)" if classify.kernel(entry) == "scalar" else "auto"
+
+
+def kernel_section(out, entries, kernels):
     rows = [e for e in entries if classify.per_step(e) or (classify.loop(e) and e["error"])]
     out.append("## Simulator: ns per case-step by loop and n\n")
     if not rows:
@@ -98,8 +118,8 @@ def kernel_section(out, entries):
     out.append("Median over the repeats of the benchmark's per-step counter (Google Benchmark "
                "computes it from CPU time); spread = (max - min) / median of the repeats' CPU "
                "time. A case-step is one step of one case (sampled loop: one sample event).\n")
-    out.append("| loop | n | kernel | benchmark | ns per case-step | steps/s | state bytes per case | repeats | spread |")
-    out.append("|---|---|---|---|---|---|---|---|---|")
+    out.append("| loop | n | kernel | instruction set | benchmark | ns per case-step | steps/s | state bytes per case | repeats | spread |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|")
     key = lambda e: (classify.loop(e) or "~", classify.n(e) or 0, classify.kernel(e), e["name"])
     for e in sorted(rows, key=key):
         ps = classify.per_step(e)
@@ -109,7 +129,7 @@ def kernel_section(out, entries):
             val = f"{ps[1]:.3g}" + ("" if ps[0] in classify.PER_STEP_COUNTERS[:3] else f" ({ps[0]})")
         sb = classify.state_bytes(e)
         out.append(f"| {classify.loop(e) or '?'} | {g(classify.n(e), 'd') if classify.n(e) else '?'} "
-                   f"| {classify.kernel(e)} | `{e['name']}` | {val} | {g(classify.steps_per_s(e), '.3e')} "
+                   f"| {classify.kernel(e)} | {kernel_isa(e, kernels)} | `{e['name']}` | {val} | {g(classify.steps_per_s(e), '.3e')} "
                    f"| {g(sb, '.0f')} | {e['repetitions']} | {g(e['spread'] and 100 * e['spread'], '.1f')}% |")
     out.append("")
     pairs = [(e, classify.scalar_counterpart(e, entries)) for e in rows if not e["error"]]
@@ -347,7 +367,9 @@ def main():
     ap.add_argument("--throughput", help="stdout of bench/mc_throughput.sh")
     ap.add_argument("--mpi", help="JSON_OUT of bench/mpi_efficiency.sh")
     ap.add_argument("--peer", help="timings_*.json of bench/peers/run_peer.sh (with ESV_BIN)")
-    ap.add_argument("--baseline", help="baseline JSON to compare against")
+    ap.add_argument("--baseline", help="baseline JSON to compare against (of the same --isa)")
+    ap.add_argument("--isa", help="the implementation `esv kernels` says auto picks (avx512, avx2, ...)")
+    ap.add_argument("--kernels", help="text file: the output of `esv kernels`")
     ap.add_argument("--write-baseline", help="write this run's figures as a baseline here")
     ap.add_argument("--notes", help="text file: one note per line (skipped steps, ...)")
     ap.add_argument("--load", help="text file: load averages taken during the run, one per line")
@@ -377,6 +399,8 @@ def main():
            f"- run: {m['date']}, commit {m['commit']}, mode {m['mode']}",
            f"- machine: {m['host']}, {m['num_cpus']} CPUs, {m['cpu'] or '?'}"
            + (f"; Google Benchmark library build: {m['library_build_type']}" if m['library_build_type'] else ""),
+           f"- instruction set: `--kernel auto` runs **{m['isa']}** here; implementations this CPU runs: "
+           + (", ".join(f"{k} ({v})" for k, v in m["kernels"].items()) or "not recorded"),
            "- load average (1, 5, 15 min) during the run: "
            + ("; ".join(m["load"]) if m["load"] else "not recorded")
            + (f"; at the benchmark start (Google Benchmark): {', '.join(f'{x:.2f}' for x in m['gbench_load_avg'])}"
@@ -391,7 +415,7 @@ def main():
         out += [f"- {n}" for n in notes]
         out.append("")
     targets_section(out, entries, tp, mp, pr)
-    kernel_section(out, entries)
+    kernel_section(out, entries, m["kernels"])
     throughput_section(out, tp, note_for("throughput"))
     mpi_section(out, mp, note_for("mpi"))
     peer_section(out, pr, note_for("peer"))
@@ -404,6 +428,11 @@ def main():
             base = baseline.load(a.baseline)
         except (OSError, ValueError) as ex:
             err = f"cannot read {a.baseline} ({ex})"
+        base_isa = (base or {}).get("meta", {}).get("isa")
+        if base and base_isa and a.isa and base_isa != a.isa:
+            # Figures of another instruction set are another machine's: never compared.
+            err = f"{rel(a.baseline)} holds {base_isa} figures, this run's are {a.isa}: not compared"
+            base = None
     flagged = baseline_section(out, base, a.baseline, new_metrics, a.threshold, err)
 
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)

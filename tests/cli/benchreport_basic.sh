@@ -69,10 +69,10 @@ row throughput:2_threads cases/s | grep -q "+25.0%.*SLOWER" || fail "cases/s dro
 grep -q "2 slow-down(s) beyond 10%" "$r" || fail "summary line does not count 2 slow-downs"
 grep -q "In the baseline, not in this run: \`bench:BM_Gone\`" "$r" || fail "missing benchmark not listed"
 # kernel table: medians of the repeats (not the aggregates' 999), loop / n / kernel, state bytes
-grep -F "| continuous | 2 | scalar | \`BM_SimContinuous/2\` | 120 |" "$r" | grep -qF "| 4096 | 3 |" \
+grep -F "| continuous | 2 | scalar | scalar (baseline ISA) | \`BM_SimContinuous/2\` | 120 |" "$r" | grep -qF "| 4096 | 3 |" \
   || fail "continuous n=2 row (median 120 ns, 4096 bytes, 3 repeats)"
-grep -qF "| sampled | 2 | scalar | \`BM_SimSampled/2\` | 10.5 |" "$r" || fail "sampled n=2 row"
-grep -qF "| continuous | 2 | batched | \`BM_BatchedContinuousEx32/1\` | 15 |" "$r" || fail "batched row"
+grep -qF "| sampled | 2 | scalar | scalar (baseline ISA) | \`BM_SimSampled/2\` | 10.5 |" "$r" || fail "sampled n=2 row"
+grep -qF "| continuous | 2 | batched | auto | \`BM_BatchedContinuousEx32/1\` | 15 |" "$r" || fail "batched row"
 grep -F "\`BM_BatchedContinuousEx32/1\` | \`BM_ScalarContinuousEx32\`" "$r" | grep -qF "**8.00x**" \
   || fail "batched/scalar ratio from the same run"
 grep -qF "| \`BM_DrawCase/0\` | 2 µs | 4 µs |" "$r" || fail "other benchmark: median CPU time 2 us (not the aggregates' 999)"
@@ -83,6 +83,32 @@ grep -q "Not measured:.*mpi" "$r" || fail "MPI section should say it was not mea
 /usr/bin/python3 "$gen" --gbench "$tmp/bench.json" --baseline "$tmp/new_base.json" --out "$tmp/R2.md" \
   --fail-on-slowdown > /dev/null || fail "run against its own baseline exited non-zero"
 grep -q "No slow-down beyond 10%" "$tmp/R2.md" || fail "self-comparison flagged something"
+# Baselines per instruction set: the run records its ISA and the kernels' instruction sets, and a
+# baseline of another ISA is never compared (a baseline without one still is, as before).
+cat > "$tmp/kernels.txt" <<'TXT'
+kernel   lanes  instruction set                      this CPU
+avx512       8  x86-64 AVX-512 F/DQ/VL/BW + FMA      no
+avx2         4  x86-64 AVX2 + FMA                    yes (auto)
+sse2         2  x86-64 SSE2 (baseline)               yes
+scalar       1  any (the reference loops)            yes
+auto picks: avx2
+TXT
+/usr/bin/python3 "$gen" --gbench "$tmp/bench.json" --baseline "$tmp/base.json" --isa avx2 \
+  --kernels "$tmp/kernels.txt" --out "$tmp/R5.md" --write-baseline "$tmp/avx2_base.json" > /dev/null
+grep -qF -- "- instruction set: \`--kernel auto\` runs **avx2** here; implementations this CPU runs: avx2 (x86-64 AVX2 + FMA), sse2 (x86-64 SSE2 (baseline)), scalar (any (the reference loops))" "$tmp/R5.md" \
+  || fail "ISA line of the header"
+grep -q "SLOWER" "$tmp/R5.md" || fail "a baseline without an ISA is no longer compared"
+/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(d['meta']['isa'] != 'avx2')" \
+  "$tmp/avx2_base.json" || fail "the written baseline does not record its ISA"
+/usr/bin/python3 - "$tmp/base.json" "$tmp/avx512_base.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d.setdefault("meta", {})["isa"] = "avx512"
+json.dump(d, open(sys.argv[2], "w"))
+PY
+/usr/bin/python3 "$gen" --gbench "$tmp/bench.json" --baseline "$tmp/avx512_base.json" --isa avx2 \
+  --fail-on-slowdown --out "$tmp/R6.md" > /dev/null || fail "another ISA's baseline was compared (exit != 0)"
+grep -q "SLOWER" "$tmp/R6.md" && fail "an avx512 baseline was compared with an avx2 run"
+grep -q "holds avx512 figures, this run's are avx2: not compared" "$tmp/R6.md" || fail "no note on the ISA mismatch"
 # --fail-on-slowdown: exit 3 with the 20% slow-down
 set +e
 /usr/bin/python3 "$gen" --gbench "$tmp/bench.json" --baseline "$tmp/base.json" --out "$tmp/R3.md" \
