@@ -81,6 +81,26 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
     throw InputError(opt.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
   }
   o.kernel = p.kernel.name();
+  if (const auto& ch = p.ctx.step_choice) {  // steps_per_period = "auto": what it chose and why
+    nlohmann::json trials = nlohmann::json::array();
+    for (const StepTrial& t : ch->trials)
+      trials.push_back({{"steps_per_period", t.steps_per_period},
+                        {"dt", t.dt},
+                        {"error", t.error},
+                        {"margin", t.margin},
+                        {"worst_case", t.worst_case},
+                        {"pilot_cases", t.pilot_cases},
+                        {"accepted", t.accepted}});
+    o.numerics = {{"steps_per_period", ch->steps_per_period},
+                  {"auto", true},
+                  {"dt", ch->dt},
+                  {"pilot_step_error", ch->error},
+                  {"pilot_margin", ch->margin},
+                  {"pilot_worst_case", ch->worst_case},
+                  {"pilot_cases", ch->pilot_cases},
+                  {"fraction", ch->fraction},
+                  {"trials", trials}};
+  }
   return p;
 }
 
@@ -139,6 +159,16 @@ int report_run(const std::string& name, CaseRange range, const nlohmann::json& s
       count(summary, "inconclusive"), count(summary, "outside-assumptions"));
   if (summary.contains("run") && summary["run"].contains("kernel"))
     fmt::print("kernel: {}\n", summary["run"]["kernel"].get<std::string>());
+  if (summary.contains("numerics") && summary["numerics"].value("auto", false)) {
+    const nlohmann::json& m = summary["numerics"];
+    const double err = m["pilot_step_error"].get<double>(), mar = m["pilot_margin"].get<double>();
+    fmt::print(
+        "steps_per_period: auto -> {} (dt {:.4g} s; step-halving error at most {:.2g}% of the "
+        "margin on {} pilot cases, worst case {}: {:.3g} of {:.3g}; limit {:g}%)\n",
+        m["steps_per_period"].get<int>(), m["dt"].get<double>(), 100 * err / mar,
+        m["pilot_cases"].get<int>(), m["pilot_worst_case"].get<std::int64_t>(), err, mar,
+        100 * m["fraction"].get<double>());
+  }
   fmt::print("results: {}/summary.json, {}/cases.csv\n", out_dir, out_dir);
   if (interrupted) {
     fmt::print("interrupted: run again with --resume to complete the range\n");

@@ -141,6 +141,17 @@ int run_simulate(const SimulateOptions& opts) {
     spec.simulation.steps_per_period = static_cast<int>(*o.steps_per_period);
     spec.simulation.dt.reset();  // the step follows from steps_per_period, not the file's dt
   }
+  if (spec.simulation.auto_steps && !o.steps_per_period && !spec.simulation.dt) {
+    // steps_per_period = "auto": the step `esv run` would choose (at the file's epsilon).
+    const CampaignContext ctx = prepare_campaign(spec);
+    if (const auto& ch = ctx.step_choice) {
+      spec.simulation.steps_per_period = ch->steps_per_period;
+      fmt::print(stderr,
+                 "esv simulate: steps_per_period auto -> {} (step-halving error at most {:.3g} "
+                 "of the margin on {} pilot cases; limit {:g}%)\n",
+                 ch->steps_per_period, ch->error / ch->margin, ch->pilot_cases, 100 * ch->fraction);
+    }
+  }
   KernelChoice kernel;
   try {
     kernel = choose_kernel(o.kernel);

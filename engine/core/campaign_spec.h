@@ -94,6 +94,9 @@ struct SimulationSpec {
   double horizon = 0.0;      // T_end (s); 0 = not given
   std::optional<double> dt;  // step (s); default: fastest dither period / steps_per_period
   int steps_per_period = 64;
+  // steps_per_period = "auto": prepare_campaign replaces steps_per_period by the coarsest step
+  // that its step-halving test on the nominal case accepts (mc/step_choice.h).
+  bool auto_steps = false;
   Eigen::VectorXd theta_star;        // true θ* of the nominal case
   double Q_star = 0.0;               // true Q*
   std::optional<Eigen::MatrixXd> H;  // true H of the nominal case; default H_bar

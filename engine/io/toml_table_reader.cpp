@@ -11,16 +11,26 @@ namespace {
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -53,6 +63,11 @@ void TomlTableReader::fail(const std::string& key, const std::string& reason) co
 }
 
 bool TomlTableReader::has(const std::string& key) const { return table_->contains(key); }
+
+bool TomlTableReader::is_string(const std::string& key) const {
+  const toml::node* n = table_->get(key);
+  return n && n->is_string();
+}
 
 const toml::node* TomlTableReader::node(const std::string& key) {
   read_.insert(key);
@@ -152,7 +167,8 @@ std::optional<Eigen::MatrixXd> TomlTableReader::matrix(const std::string& key) {
     for (std::size_t j = 0; j < c; ++j) {
       const auto& e = *row->get(j);
       if (!e.is_number())
-        fail(key, fmt::format("entry ({}, {}) must be a number, got {}", i + 1, j + 1, type_name(e)));
+        fail(key,
+             fmt::format("entry ({}, {}) must be a number, got {}", i + 1, j + 1, type_name(e)));
       m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = to_double(e, key);
     }
   }

@@ -3,12 +3,13 @@
 // Internal to engine/io: nothing outside this folder includes toml++.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <Eigen/Dense>
 #include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
 #include <utility>
 #include <vector>
 
@@ -23,6 +24,7 @@ class TomlTableReader {
   TomlTableReader(const toml::table& table, std::string file, std::string path);
 
   bool has(const std::string& key) const;
+  bool is_string(const std::string& key) const;  // present and a string
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
   std::string full_key(const std::string& key) const;
 

@@ -16,6 +16,19 @@
 namespace esv {
 
 CampaignContext prepare_campaign(const CampaignSpec& spec) {
+  CampaignContext ctx = prepare_campaign_at_step(spec);
+  if (!spec.simulation.auto_steps || spec.simulation.dt ||
+      ctx.loop.kind != LoopKind::ContinuousSine)
+    return ctx;  // the sampled loop is exact between events: no step to choose
+  StepChoice choice = choose_steps(spec);
+  CampaignSpec chosen = spec;
+  chosen.simulation.steps_per_period = choice.steps_per_period;
+  ctx = prepare_campaign_at_step(chosen);
+  ctx.step_choice = std::move(choice);
+  return ctx;
+}
+
+CampaignContext prepare_campaign_at_step(const CampaignSpec& spec) {
   CampaignContext ctx;
   ctx.spec = spec;
   ctx.guarantee = compute_guarantee(spec);
@@ -136,6 +149,17 @@ CaseResult finish_case(const CampaignContext& ctx, const Case& c, CaseChecks& ch
 CaseResult evaluate_case(const CampaignContext& ctx, const Case& c) {
   if (auto r = outside_hypothesis(ctx, c)) return *r;
   CaseChecks checks = make_case_checks(ctx, c);
+  const SimResult sim = simulate(ctx.loop, c, checks);
+  return finish_case(ctx, c, checks, sim);
+}
+
+CaseResult evaluate_case_audited(const CampaignContext& ctx, const Case& c) {
+  if (auto r = outside_hypothesis(ctx, c)) return *r;
+  CaseChecks checks = make_case_checks(ctx, c);
+  if (!checks.audited) {
+    checks.audited = true;
+    checks.coarse.emplace(AuditRecorder{ctx.guarantee.n, {}, {}});
+  }
   const SimResult sim = simulate(ctx.loop, c, checks);
   return finish_case(ctx, c, checks, sim);
 }

@@ -308,6 +308,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
       {"kernel", options.kernel},
       {"wall_seconds", report.wall_seconds},
       {"cases_per_second", report.wall_seconds > 0 ? report.evaluated / report.wall_seconds : 0.0}};
+  if (!options.numerics.is_null()) summary["numerics"] = options.numerics;
   write_json_atomically(dir / "summary.json", summary);
   report.summary = summary;
   return report;

@@ -46,6 +46,7 @@ struct RunOptions {
   ProgressMode progress = ProgressMode::Auto;
   SummaryOptions summary;
   std::string kernel;  // the simulation kernel that ran (summary.json run.kernel); "" = unstated
+  nlohmann::json numerics;  // summary.json "numerics" (the step chosen by "auto"); null = none
 };
 
 struct RunReport {

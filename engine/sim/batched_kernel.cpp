@@ -23,7 +23,7 @@ constexpr std::array kAll = {
 // What auto picks: the first of these the CPU runs, else the scalar loops. Measured on an AMD
 // EPYC Zen 3 (README "Kernels"): Ex 3.2 continuous, per case-step, AVX2 lanes 3.1x and SSE2 lanes
 // 1.25x faster than the scalar loop; AVX-512 lanes 6.4x on an AVX-512 machine
-// (results/bench/baseline.json).
+// (results/bench/baseline-avx512.json).
 constexpr std::array<const char*, 4> kAutoOrder = {"avx512", "avx2", "sse2", "neon"};
 
 KernelChoice auto_choice() {
