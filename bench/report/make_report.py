@@ -90,12 +90,14 @@ def meta(args, contexts):
 
 
 def read_kernels(path):
-    """`esv kernels`: {name: instruction set in words} of the implementations this CPU runs."""
+    """`esv kernels`: {name: (instruction set in words, whether this CPU runs it)}."""
     got = {}
     for line in read_lines(path):
         parts = line.split()
-        if len(parts) >= 4 and parts[1].isdigit() and parts[-1] != "no" and "yes" in parts:
-            got[parts[0]] = " ".join(parts[2:parts.index("yes")])
+        if len(parts) >= 4 and parts[1].isdigit():
+            runs = "yes" in parts[3:]
+            end = parts.index("yes") if runs else len(parts) - 1
+            got[parts[0]] = (" ".join(parts[2:end]), runs)
     return got
 
 
@@ -105,7 +107,8 @@ def kernel_isa(entry, kernels):
     tail = entry["name"].split("/")
     for part in reversed(tail):
         if part in kernels:
-            return f"{part}: {kernels[part]}"
+            isa, runs = kernels[part]
+            return f"{part}: {isa}" + ("" if runs else " (not on this CPU)")
     return "scalar (baseline ISA)" if classify.kernel(entry) == "scalar" else "auto"
 
 
@@ -400,7 +403,7 @@ def main():
            f"- machine: {m['host']}, {m['num_cpus']} CPUs, {m['cpu'] or '?'}"
            + (f"; Google Benchmark library build: {m['library_build_type']}" if m['library_build_type'] else ""),
            f"- instruction set: `--kernel auto` runs **{m['isa']}** here; implementations this CPU runs: "
-           + (", ".join(f"{k} ({v})" for k, v in m["kernels"].items()) or "not recorded"),
+           + (", ".join(f"{k} ({v[0]})" for k, v in m["kernels"].items() if v[1]) or "not recorded"),
            "- load average (1, 5, 15 min) during the run: "
            + ("; ".join(m["load"]) if m["load"] else "not recorded")
            + (f"; at the benchmark start (Google Benchmark): {', '.join(f'{x:.2f}' for x in m['gbench_load_avg'])}"
