@@ -24,6 +24,9 @@ grep -q "short.toml" "$tmp/horizon.err"
 sed 's/^sigma0 = .*/sigma0 = [0.5, 0.4]/' "$base" > "$tmp/sigma0.toml"  # box needs 0.5
 expect_error sigma0 "guarantee.sigma0" "$tmp/sigma0.toml" --out "$tmp/r2"
 
+sed 's/^steps_per_period = .*/steps_per_period = "fast"/' "$base" > "$tmp/spp.toml"
+expect_error steps_word "simulation.steps_per_period.*auto" "$tmp/spp.toml" --out "$tmp/r2b"
+
 touch "$tmp/a_file"
 expect_error unwritable "\-\-out: cannot create" "$base" --out "$tmp/a_file/results"
 
