@@ -158,11 +158,12 @@ class BatchedContinuousLoop {
 
   // Runs every lane to the horizon (or its divergence); results[l] for lane l < cases.size().
   // block: where the steps' views go (flushed to its observer every kBatchedStepBlock steps and
-  // at the end); null when Observe is false. WantY: the views carry y.
-  template <bool Observe, bool WantY>
-  ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block) {
+  // at the end); null when Observe is false. want_y: the views carry y (a run-time flag, not a
+  // template parameter: one instantiation fewer of this loop per width and dimension to compile,
+  // for one predictable branch per observed step).
+  template <bool Observe>
+  ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block, bool want_y) {
     constexpr bool observe = Observe;
-    constexpr bool want_y = WantY;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
     const std::size_t bytes = (sizeof(*this) + ring_.size() * sizeof(Interval)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
@@ -175,7 +176,7 @@ class BatchedContinuousLoop {
       for (std::int64_t k = -k0; k < 0; ++k) {
         const double t = grid_time(origin_, static_cast<double>(k), dt_);
         if (t > horizon_) break;
-        emit<want_y>(t, static_cast<double>(k), theta_hat0_, *block);
+        emit(t, static_cast<double>(k), theta_hat0_, *block, want_y);
       }
     }
     if (k_end < 0) {
@@ -190,7 +191,7 @@ class BatchedContinuousLoop {
     first_jumps();
     rhs(origin_, 0.0, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
-    if constexpr (observe) emit<want_y>(origin_, 0.0, theta, *block);
+    if constexpr (observe) emit(origin_, 0.0, theta, *block, want_y);
     find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
@@ -233,7 +234,7 @@ class BatchedContinuousLoop {
         drop_jumps(bad);
       }
       push(theta, f1, k);
-      if constexpr (observe) emit<want_y>(t1, xk + 1.0, theta, *block);
+      if constexpr (observe) emit(t1, xk + 1.0, theta, *block, want_y);
     }
     if (k_end > 0)
       for (int l = 0; l < count_; ++l)
@@ -786,8 +787,8 @@ class BatchedContinuousLoop {
         z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800)))));
   }
 
-  template <bool WantY>
-  ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, StepBlock<N, W>& block) {
+  ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, StepBlock<N, W>& block,
+                             bool want_y) {
     double *th, *err, *verr, *y;
     block.next(t, live_, first_case_, th, err, verr, y);
     Lanes e[N];
@@ -801,7 +802,7 @@ class BatchedContinuousLoop {
       for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
       std::memcpy(verr + i * W, &s, sizeof(Lanes));
     }
-    if constexpr (WantY) {
+    if (want_y) [[unlikely]] {
       Lanes dD;
       if (sine_like_) {
         Lanes s, c;

@@ -16,22 +16,24 @@
 
 namespace esv::simd {
 
-template <class Loop, int N, int W, bool Observe, bool WantY>
+// Sampled loop: Run(loop, results, block) calls run<Observe, true>; continuous: run<Observe>
+// with want_y at run time (batched_continuous_loop.h).
+template <class Loop, int N, int W, bool Observe, class Run>
 void run_batches(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
-                 BatchObserver* obs) {
+                 BatchObserver* obs, Run run) {
   if constexpr (Observe) {
     StepBlock<N, W> block(*obs);
     for (std::size_t first = 0; first < cases.size(); first += W) {
       const std::size_t count = std::min<std::size_t>(W, cases.size() - first);
       Loop batch_loop(loop, cases.subspan(first, count), static_cast<std::int64_t>(first));
-      batch_loop.template run<true, WantY>(results + first, &block);
+      run(batch_loop, results + first, &block);
       block.flush();  // a block never spans two batches
     }
   } else {
     for (std::size_t first = 0; first < cases.size(); first += W) {
       const std::size_t count = std::min<std::size_t>(W, cases.size() - first);
       Loop batch_loop(loop, cases.subspan(first, count), static_cast<std::int64_t>(first));
-      batch_loop.template run<false, false>(results + first, nullptr);
+      run(batch_loop, results + first, nullptr);
     }
   }
 }
@@ -43,17 +45,23 @@ void run_n(const LoopSpec& loop, std::span<const Case> cases, SimResult* results
   if (loop.kind == LoopKind::SampledSquare) {
     using L = BatchedSampledLoop<N, W>;
     if (obs)
-      run_batches<L, N, W, true, true>(loop, cases, results, obs);
+      run_batches<L, N, W, true>(
+          loop, cases, results, obs,
+          [](L& l, SimResult* r, StepBlock<N, W>* b) { l.template run<true, true>(r, b); });
     else
-      run_batches<L, N, W, false, false>(loop, cases, results, obs);
+      run_batches<L, N, W, false>(
+          loop, cases, results, obs,
+          [](L& l, SimResult* r, StepBlock<N, W>* b) { l.template run<false, false>(r, b); });
   } else {
     using L = BatchedContinuousLoop<N, W>;
     if (!obs)
-      run_batches<L, N, W, false, false>(loop, cases, results, obs);
-    else if (want_y)
-      run_batches<L, N, W, true, true>(loop, cases, results, obs);
+      run_batches<L, N, W, false>(
+          loop, cases, results, obs,
+          [](L& l, SimResult* r, StepBlock<N, W>* b) { l.template run<false>(r, b, false); });
     else
-      run_batches<L, N, W, true, false>(loop, cases, results, obs);
+      run_batches<L, N, W, true>(
+          loop, cases, results, obs,
+          [want_y](L& l, SimResult* r, StepBlock<N, W>* b) { l.template run<true>(r, b, want_y); });
   }
 }
 
