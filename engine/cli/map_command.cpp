@@ -77,11 +77,15 @@ void print_line_frontier(const nlohmann::json& f, const std::string& at) {
 }  // namespace
 
 PreparedMap prepare_map(const MapCommandOptions& opt) {
-  if (opt.search >= 0)
-    throw InputError("--search", std::to_string(opt.search),
-                     "not yet: the worst-case search (engine/search/, issue 13) has not landed; "
-                     "run the map without --search");
+  if (opt.search != -1 && (opt.search < 1 || opt.search > 1000000))
+    throw InputError("--search", std::to_string(opt.search), "must be in [1, 1000000]");
   CampaignSpec spec = load_campaign(opt.file);
+  if (spec.simulation.auto_steps)
+    fmt::print(stderr,
+               "esv map: note: {}: steps_per_period = \"auto\" is chosen for one campaign, not "
+               "per grid point; the map integrates at {} steps per period (its step-halving "
+               "columns give the error)\n",
+               opt.file, spec.simulation.steps_per_period);
   if (opt.horizon != 0.0) {
     if (!(opt.horizon > 0) || !std::isfinite(opt.horizon))
       throw InputError("--horizon", fmt::format("{}", opt.horizon), "must be finite and > 0");
@@ -101,6 +105,7 @@ PreparedMap prepare_map(const MapCommandOptions& opt) {
   o.resume = opt.resume;
   o.force = opt.force;
   o.allow_large = opt.allow_large;
+  o.search_budget = opt.search > 0 ? opt.search : 0;
   o.progress = opt.progress == "always"  ? map::Progress::Always
                : opt.progress == "never" ? map::Progress::Never
                                          : map::Progress::Auto;
@@ -146,6 +151,18 @@ int report_map(const PreparedMap& p, const map::MapReport& rep) {
         "({:.3g} relative); outcome changed at {} of {} points\n",
         h["max_abs_error"].get<double>(), h["max_rel_error"].get<double>(),
         h["outcome_changed"].get<long long>(), h["points"].get<long long>());
+  if (rep.json.contains("search")) {
+    const auto& s = rep.json["search"];
+    const auto or_none = [](const nlohmann::json& v) {
+      return v.is_null() ? std::string("none") : fmt::format("{:.4g}", v.get<double>());
+    };
+    fmt::print(
+        "search ({} simulations per objective at {} certified points): worst tail / (Omega + "
+        "dOmega) = {}, worst A_i / refined UB_i = {}; points with a violation: {}\n",
+        s["budget_per_objective"].get<long long>(), s["points"].get<long long>(),
+        or_none(s["worst_tail_ratio"]), or_none(s["worst_asymptotic_ratio"]),
+        s["points_with_violation"].get<long long>());
+  }
   fmt::print("map: {}/map.csv, {}/map.json\n", p.options.out_dir, p.options.out_dir);
   return 0;
 }
@@ -165,8 +182,8 @@ void add_map_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--y", opt->y, "second axis, same form (2-D map)");
   cmd->add_option("--cases", opt->cases, "sampled cases per grid point (default 16)");
   cmd->add_option("--search", opt->search,
-                  "worst-case search of BUDGET simulations per point: not yet available (needs "
-                  "the falsifier, engine/search/)");
+                  "worst-case search at every certified point: CMA-ES (esv falsify's) on the "
+                  "tail and asymptotic objectives, BUDGET simulations each");
   cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)")
       ->check(results_path_check());
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")

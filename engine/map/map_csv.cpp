@@ -62,11 +62,30 @@ std::vector<std::string> map_columns(int n) {
                              "delay_product"};
   for (const char* f : {"delta", "Omega", "refined_ub", "T"})
     for (int i = 1; i <= n; ++i) c.push_back(fmt::format("{}_{}", f, i));
-  for (const char* f :
-       {"cases", "outside_assumptions", "outside_sigma0", "converged", "diverged", "left_box",
-        "undecided", "box_exits", "convergent", "tail_max", "tail_ratio_max", "peak_max",
-        "conservatism", "halving_case", "tail_max_dt2", "halving_error", "halving_outcome_same",
-        "reason", "sim_reason"})
+  for (const char* f : {"cases",
+                        "outside_assumptions",
+                        "outside_sigma0",
+                        "converged",
+                        "diverged",
+                        "left_box",
+                        "undecided",
+                        "box_exits",
+                        "convergent",
+                        "tail_max",
+                        "tail_ratio_max",
+                        "peak_max",
+                        "conservatism",
+                        "halving_case",
+                        "tail_max_dt2",
+                        "halving_error",
+                        "halving_outcome_same",
+                        "search_simulations",
+                        "search_tail_ratio",
+                        "search_asymptotic_ratio",
+                        "search_violation",
+                        "search_note",
+                        "reason",
+                        "sim_reason"})
     c.emplace_back(f);
   return c;
 }
@@ -101,6 +120,11 @@ std::string format_row(const MapRow& r, int n) {
   f.push_back(num(r.tail_dt2));
   f.push_back(num(r.halving_error));
   f.push_back(r.halving_same >= 0 ? std::to_string(r.halving_same) : "");
+  f.push_back(std::to_string(r.search_simulations));
+  f.push_back(num(r.search_tail));
+  f.push_back(num(r.search_asymptotic));
+  f.push_back(r.search_violation >= 0 ? std::to_string(r.search_violation) : "");
+  f.push_back(text(r.search_note));
   f.push_back(text(a.reason));
   f.push_back(text(a.sim_reason));
   std::string line;

@@ -61,6 +61,13 @@ struct MapRow {
   double tail_dt2 = NAN;       // that case's tail figure at dt/2
   double halving_error = NAN;  // |tail(dt) - tail(dt/2)|: the numerical error of tail_max
   int halving_same = -1;       // 1: the same outcome at dt/2, 0: it changed
+  // Worst-case search (`--search`, search/falsify.h) at a certified point: CMA-ES over the
+  // assumed set on the tail and asymptotic objectives. NaN / -1: not searched (search_note).
+  std::int64_t search_simulations = 0;
+  double search_tail = NAN;        // max found of max_{t >= T_i} |ϑ̃_i| / (Ω_i + ΔΩ_i)
+  double search_asymptotic = NAN;  // max found of A_i / refined UB_i
+  int search_violation = -1;       // 1: a searched case violated a bound or diverged
+  std::string search_note;         // why not searched, where it was asked for
   bool convergent() const {
     return cases > outside_assumptions && converged == cases - outside_assumptions;
   }

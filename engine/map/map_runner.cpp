@@ -20,10 +20,12 @@
 #include "map/map_csv.h"
 #include "map/map_frontier.h"
 #include "map/tail_windows.h"
+#include "mc/evaluate_case.h"
 #include "mc/interruption.h"
 #include "mc/sampler.h"
 #include "mc/sigint_guard.h"
 #include "mc/work_limits.h"
+#include "search/falsify.h"
 
 namespace esv::map {
 
@@ -59,6 +61,62 @@ void halve_worst_case(PointWork& w) {
   w.row.tail_dt2 = fine.tail;
   w.row.halving_error = std::abs(fine.tail - coarse.tail);
   w.row.halving_same = fine.outcome == coarse.outcome;
+}
+
+// The worst-case search at a finished, certified point (`--search`): CMA-ES on the tail and the
+// asymptotic objectives (search/falsify.h), no random baseline, one thread (the map runs points
+// in parallel), seeded by the point's seed. A first SIGINT stops it: the point is then not
+// written (CaseAborted), so a resume redoes it whole and the row stays reproducible.
+void search_point(PointWork& w, std::int64_t budget) {
+  if (!w.row.a.certified) {
+    w.row.search_note = "not certified: no bound to search against";
+    return;
+  }
+  CampaignContext ctx;
+  try {
+    ctx = prepare_campaign_at_step(w.spec);
+  } catch (const InputError& e) {
+    w.row.search_note = e.what();
+    return;
+  }
+  FalsifyOptions fo;
+  fo.budget = budget;
+  fo.objectives = {Objective::Tail, Objective::Asymptotic};
+  fo.seed = w.spec.sampling.seed;
+  fo.restarts = 2;
+  fo.threads = 1;
+  fo.random_baseline = false;
+  fo.stop = &SigintGuard::flag();
+  const FalsifyOutcome r = falsify(ctx, fo);
+  if (r.interrupted || SigintGuard::interrupted()) throw CaseAborted{};
+  w.row.search_simulations = r.simulations;
+  w.row.search_violation = 0;
+  for (const auto& oo : r.objectives) {
+    if (oo.objective == Objective::Tail) w.row.search_tail = oo.search.best_value;
+    if (oo.objective == Objective::Asymptotic) w.row.search_asymptotic = oo.search.best_value;
+    if (oo.search.first_violation >= 0) w.row.search_violation = 1;
+  }
+}
+
+// Over the searched rows: how many, and the worst ratios found.
+nlohmann::json search_summary(const MapCsvFile& back, std::int64_t budget) {
+  double tail = NAN, asym = NAN;
+  std::int64_t points = 0, violations = 0;
+  for (const auto& r : back.rows) {
+    if (!(r.number("search_simulations") > 0)) continue;
+    ++points;
+    violations += r.number("search_violation") == 1;
+    const double t = r.number("search_tail_ratio"), a = r.number("search_asymptotic_ratio");
+    if (std::isfinite(t) && !(t <= tail)) tail = t;
+    if (std::isfinite(a) && !(a <= asym)) asym = a;
+  }
+  nlohmann::json j = {{"budget_per_objective", budget},
+                      {"objectives", {"tail", "asymptotic"}},
+                      {"points", points},
+                      {"points_with_violation", violations}};
+  j["worst_tail_ratio"] = std::isfinite(tail) ? nlohmann::json(tail) : nlohmann::json();
+  j["worst_asymptotic_ratio"] = std::isfinite(asym) ? nlohmann::json(asym) : nlohmann::json();
+  return j;
 }
 
 // Over the written rows: the largest step-halving error of tail_max, absolute and relative, and
@@ -122,9 +180,10 @@ nlohmann::json design_json(const CampaignSpec& spec, const MapGrid& grid, const 
 }  // namespace
 
 std::string map_identity(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o) {
-  return fmt::format("campaign={} id={} design=[{}] cases={} seed={} horizon={:.17g}", spec.name,
-                     o.campaign_identity.empty() ? "-" : o.campaign_identity, grid.identity(),
-                     o.cases, spec.sampling.seed, spec.simulation.horizon);
+  return fmt::format("campaign={} id={} design=[{}] cases={} seed={} horizon={:.17g} search={}",
+                     spec.name, o.campaign_identity.empty() ? "-" : o.campaign_identity,
+                     grid.identity(), o.cases, spec.sampling.seed, spec.simulation.horizon,
+                     o.search_budget);
 }
 
 MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o) {
@@ -206,7 +265,8 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
         label += fmt::format(", {} = {:.6g}", grid.axes[1].key.path, w->row.y);
       at.push_back(label + ")");
     }
-    enforce_map_limits(spec.source_file, loops, at, o.cases, o.allow_large);
+    enforce_map_limits(spec.source_file, loops, at, o.cases,
+                       o.search_budget > 0 ? 2 * o.search_budget + 2 : 0, o.allow_large);
   }
   if (resume_bytes)
     writer.emplace(MapCsvWriter::open_resume(csv.string(), *resume_bytes));
@@ -242,7 +302,10 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       if (!assumption_violation(w.spec, drawn))
         w.cases[static_cast<std::size_t>(c)] = evaluate_map_case(w.spec, *w.row.a.loop, drawn);
       const bool last = w.left.fetch_sub(1) == 1;
-      if (last) halve_worst_case(w);  // outside the lock: a simulation at dt/2
+      if (last) {  // outside the lock: a simulation at dt/2, the search
+        halve_worst_case(w);
+        if (o.search_budget > 0) search_point(w, o.search_budget);
+      }
       const std::lock_guard lock(io);
       ++finished_tasks;
       if (last) {
@@ -309,6 +372,7 @@ nlohmann::json summarise_map(const CampaignSpec& spec, const MapGrid& grid, cons
       "sigma_i; undecided: m2 > (1+g) m1, m2 <= e0; else converged";
   j["frontier"] = map_frontiers(back, grid, o.cases);
   j["step_halving"] = halving_summary(back);
+  if (o.search_budget > 0) j["search"] = search_summary(back, o.search_budget);
   j["run"] = run;
   write_json_atomically(fs::path(o.out_dir) / "map.json", j);
   return j;

@@ -27,7 +27,8 @@ struct MapOptions {
   std::int64_t cases = 16;  // M per point
   int threads = 0;          // 0: OpenMP default
   bool resume = false, force = false;
-  bool allow_large = false;  // lift the work limits (README "Limits")
+  bool allow_large = false;        // lift the work limits (README "Limits")
+  std::int64_t search_budget = 0;  // --search: simulations per objective at certified points
   Progress progress = Progress::Auto;
   std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity
   // A distributed map (cli/mpi_map.cpp): run only these points (sorted; the others belong to

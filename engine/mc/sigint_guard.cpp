@@ -33,4 +33,6 @@ SigintGuard::~SigintGuard() {
 
 bool SigintGuard::interrupted() { return g_interrupted.load(); }
 
+const std::atomic<bool>& SigintGuard::flag() { return g_interrupted; }
+
 }  // namespace esv

@@ -3,6 +3,7 @@
 // in-flight cases throw CaseAborted at their next check and are simply not written.
 #pragma once
 
+#include <atomic>
 #include <csignal>
 
 namespace esv {
@@ -17,6 +18,8 @@ class SigintGuard {
 
   // A first SIGINT arrived since this guard was installed.
   static bool interrupted();
+  // The flag itself, for work that polls it (FalsifyOptions::stop).
+  static const std::atomic<bool>& flag();
 
  private:
   struct sigaction previous_ {};

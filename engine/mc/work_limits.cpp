@@ -104,13 +104,15 @@ void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int
 }
 
 void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
-                        const std::vector<std::string>& at, std::int64_t cases, bool allow_large) {
+                        const std::vector<std::string>& at, std::int64_t cases,
+                        std::int64_t search_per_point, bool allow_large) {
   if (allow_large) return;
   double total = 0.0;
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const CaseWorkEstimate w = estimate_case_work(*loops[k]);
     enforce_case(*loops[k], w, at[k] + ": ");
-    total += (static_cast<double>(cases) + 2.0) * w.steps;  // + the dt/2 rerun of the worst case
+    // + the dt/2 rerun of the worst case (twice the steps) and the search's simulations
+    total += (static_cast<double>(cases) + 2.0 + static_cast<double>(search_per_point)) * w.steps;
   }
   const double ids = static_cast<double>(cases) * static_cast<double>(loops.size());
   if (ids > kWorkLimits.cases_per_run)

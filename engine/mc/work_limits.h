@@ -34,8 +34,10 @@ void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int
 
 // `esv map`: `cases` sampled cases at every grid point still to run, point k simulated with
 // `loops[k]` (the points that are not simulated are left out). `at[k]` names the point in the
-// message, e.g. "point 3 (algorithm.epsilon = 0.01)". Each point also reruns one case at dt/2.
+// message, e.g. "point 3 (algorithm.epsilon = 0.01)". Each point also reruns one case at dt/2, and
+// runs `search_per_point` simulations of the worst-case search (0: none).
 void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
-                        const std::vector<std::string>& at, std::int64_t cases, bool allow_large);
+                        const std::vector<std::string>& at, std::int64_t cases,
+                        std::int64_t search_per_point, bool allow_large);
 
 }  // namespace esv

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "core/input_error.h"
@@ -35,9 +36,20 @@ std::vector<Evaluation> evaluate_all(const CampaignContext& ctx, const std::vect
                                      int threads) {
   std::vector<Evaluation> out(cases.size());
   const auto count = static_cast<std::int64_t>(cases.size());
+  // An exception may not leave an OpenMP region (std::terminate): the first one is kept and
+  // rethrown after it, e.g. CaseAborted from a second SIGINT (mc/interruption.h).
+  std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
-  for (std::int64_t k = 0; k < count; ++k)
-    out[static_cast<std::size_t>(k)] = evaluate_candidate(ctx, cases[static_cast<std::size_t>(k)]);
+  for (std::int64_t k = 0; k < count; ++k) {
+    try {
+      out[static_cast<std::size_t>(k)] =
+          evaluate_candidate(ctx, cases[static_cast<std::size_t>(k)]);
+    } catch (...) {
+#pragma omp critical(esv_falsify_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
   return out;
 }
 
@@ -76,7 +88,8 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
     families = o.families;
   }
   const auto stopped = [&]() { return o.stop && o.stop->load(); };
-  const std::int64_t planned = 2 + o.budget * (1 + static_cast<std::int64_t>(o.objectives.size()));
+  const std::int64_t planned =
+      2 + o.budget * ((o.random_baseline ? 1 : 0) + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;
@@ -91,7 +104,8 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   for (Objective obj : o.objectives) out.objectives.push_back({obj, {}, {}, 0});
 
   // Random sampling: point k uniform in the box of family k mod F, shared by every objective.
-  for (std::int64_t first = 0; first < o.budget && !stopped(); first += kRandomBatch) {
+  for (std::int64_t first = 0; o.random_baseline && first < o.budget && !stopped();
+       first += kRandomBatch) {
     const std::int64_t count = std::min(kRandomBatch, o.budget - first);
     std::vector<Case> cases;
     std::vector<DelayFamily> fam;

@@ -36,6 +36,9 @@ struct FalsifyOptions {
   // The ΔD families searched and sampled (empty: all of the loop's, SearchSpace::families()).
   std::vector<DelayFamily> families;
   int threads = 1;
+  // Random sampling of the same set with the same budget beside the search (`esv falsify`
+  // reports both); a map's per-point search (`esv map --search`) leaves it out.
+  bool random_baseline = true;
   double sigma0 = 0.3;                      // CMA-ES step of a start from a random mean (box units)
   double local_sigma0 = 0.1;                // of the start at a restart's design's best point
   const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return

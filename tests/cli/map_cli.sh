@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # esv map end to end: bad input is one line and exit 2 (unknown key with its hint, N < 2, a range
-# outside the key's values, --search before engine/search/ lands, an existing folder, work above
+# outside the key's values, a --search budget < 1, an existing folder, work above
 # the README's limits); a map killed by SIGKILL and resumed equals an uninterrupted one byte for
 # byte (map.csv) and in map.json's reproducible part, and so does one stopped by SIGINT (exit 130);
 # `esv report` on a map folder writes the page and both figures.
@@ -20,7 +20,7 @@ expect_bad "did you mean plant.output_delay?" "$c" --x plant.output_dealy=1:2:3 
 expect_bad "N = 1 must be >= 2" "$c" --x algorithm.epsilon=0.1:1:1 --out "$tmp/a"
 expect_bad "must be > 0" "$c" --x plant.output_delay=-1:2:3 --out "$tmp/a"
 expect_bad "outside 1..1 (1-based" "$c" --x "plant.input_delays[2]=1:2:3" --out "$tmp/a"
-expect_bad "not yet" "$c" --x algorithm.epsilon=0.1:1:3 --search 100 --out "$tmp/a"
+expect_bad "--search: 0: must be in [1, 1000000]" "$c" --x algorithm.epsilon=0.1:1:3 --search 0 --out "$tmp/a"
 expect_bad "malformed" "$c" --x algorithm.epsilon:0.1:1:3 --out "$tmp/a"
 [ ! -e "$tmp/a" ] || { echo "a refused map left a folder"; exit 1; }
 # Work limits, refused before any case runs and before map.csv exists: one point's steps, and
@@ -71,6 +71,29 @@ grep -q "interrupted (SIGINT)" "$tmp/int.log" || { echo "no interruption line"; 
 [ "$(rows "$tmp/int")" -lt 12 ] || { echo "the map finished before SIGINT; nothing tested"; exit 1; }
 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 2 --resume > /dev/null
 cmp "$tmp/ref/map.csv" "$tmp/int/map.csv" || { echo "map.csv differs after SIGINT + resume"; exit 1; }
+
+# --search: certified points are searched (CMA-ES on tail and asymptotic), the rest say why not,
+# and the rows are the same for any thread count.
+sargs=(--x algorithm.epsilon=0.2:3:3 --cases 2 --search 6 --progress never)
+"$esv" map "$tmp/c.toml" "${sargs[@]}" --out "$tmp/s1" --threads 1 > "$tmp/s1.log"
+"$esv" map "$tmp/c.toml" "${sargs[@]}" --out "$tmp/s2" --threads 2 > /dev/null
+cmp "$tmp/s1/map.csv" "$tmp/s2/map.csv" || { echo "searched map differs across thread counts"; exit 1; }
+grep -q "^search (6 simulations per objective at" "$tmp/s1.log" || { echo "no search line"; cat "$tmp/s1.log"; exit 1; }
+/usr/bin/python3 - "$tmp/s1" <<'PY'
+import csv, json, math, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/map.csv").read().splitlines()[1:]))
+s = json.load(open(d + "/map.json"))["search"]
+searched = [r for r in rows if int(r["search_simulations"]) > 0]
+assert s["points"] == len(searched) > 0, (s, len(searched))
+for r in rows:
+    if r["certified"] == "1":
+        assert int(r["search_simulations"]) >= 2 * 6, r["search_simulations"]
+        t = float(r["search_tail_ratio"])
+        assert math.isfinite(t) and t > 0, r["search_tail_ratio"]
+    else:
+        assert int(r["search_simulations"]) == 0 and r["search_note"], r
+PY
 
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   "$esv" report "$tmp/ref" > /dev/null
