@@ -106,6 +106,11 @@ PreparedMap prepare_map(const MapCommandOptions& opt) {
   o.force = opt.force;
   o.allow_large = opt.allow_large;
   o.search_budget = opt.search > 0 ? opt.search : 0;
+  try {
+    o.kernel = choose_kernel(opt.kernel);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--kernel", opt.kernel, e.what());
+  }
   o.progress = opt.progress == "always"  ? map::Progress::Always
                : opt.progress == "never" ? map::Progress::Never
                                          : map::Progress::Auto;
@@ -184,6 +189,9 @@ void add_map_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--search", opt->search,
                   "worst-case search at every certified point: CMA-ES (esv falsify's) on the "
                   "tail and asymptotic objectives, BUDGET simulations each");
+  cmd->add_option("--kernel", opt->kernel,
+                  "kernel of the sampled cases: auto (ESV_KERNEL if set, else the fastest for "
+                  "this CPU), scalar, batched, avx512, avx2, sse2 (esv kernels lists them)");
   cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)")
       ->check(results_path_check());
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")

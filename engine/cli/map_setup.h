@@ -14,6 +14,7 @@ struct MapCommandOptions {
   std::string file, x, y, out, progress = "auto";
   long long cases = 16;
   long long search = -1;
+  std::string kernel = "auto";
   int threads = 0;
   bool resume = false, force = false, allow_large = false;
   double horizon = 0.0;

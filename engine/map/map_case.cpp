@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "map/tail_windows.h"
+#include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 
 namespace esv::map {
@@ -51,10 +52,10 @@ MapCaseResult classify_case(const TailFigures& f, const Eigen::VectorXd& sigma) 
   return r;
 }
 
-MapCaseResult evaluate_map_case(const CampaignSpec& spec, const LoopSpec& loop, const Case& c) {
-  const double d_m = estimator_start(loop);
-  TailWindows obs(loop.n, d_m, loop.horizon);
-  const SimResult sim = simulate(loop, c, obs);
+namespace {
+
+MapCaseResult judge(const CampaignSpec& spec, const LoopSpec& loop, const Case& c,
+                    const SimResult& sim, const TailWindows& obs) {
   TailFigures f;
   f.blew_up = sim.status == SimStatus::Diverged;
   f.nonfinite = obs.saw_nonfinite();
@@ -66,6 +67,27 @@ MapCaseResult evaluate_map_case(const CampaignSpec& spec, const LoopSpec& loop, 
   MapCaseResult r = classify_case(f, spec.guarantee.sigma);
   for (Eigen::Index i = 0; i < e0.size(); ++i) r.outside_sigma0 |= e0(i) > spec.guarantee.sigma0(i);
   return r;
+}
+
+}  // namespace
+
+MapCaseResult evaluate_map_case(const CampaignSpec& spec, const LoopSpec& loop, const Case& c) {
+  TailWindows obs(loop.n, estimator_start(loop), loop.horizon);
+  const SimResult sim = simulate(loop, c, obs);
+  return judge(spec, loop, c, sim, obs);
+}
+
+std::vector<MapCaseResult> evaluate_map_cases(const CampaignSpec& spec, const LoopSpec& loop,
+                                              std::span<const Case> cases,
+                                              const BatchedKernel& kernel) {
+  std::vector<TailWindows> obs(cases.size(),
+                               TailWindows(loop.n, estimator_start(loop), loop.horizon));
+  const std::vector<SimResult> sims =
+      simulate_batched(loop, cases, std::span<TailWindows>(obs), &kernel);
+  std::vector<MapCaseResult> out;
+  for (std::size_t c = 0; c < cases.size(); ++c)
+    out.push_back(judge(spec, loop, cases[c], sims[c], obs[c]));
+  return out;
 }
 
 }  // namespace esv::map

@@ -15,11 +15,13 @@
 // classification cannot resolve λ < ln(1 + g)/w (a frontier a little beyond the true one).
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
+#include "sim/batched_kernel.h"
 #include "sim/loop_spec.h"
 
 namespace esv::map {
@@ -51,5 +53,12 @@ MapCaseResult classify_case(const TailFigures& f, const Eigen::VectorXd& sigma);
 
 // Simulates case `c` of the point's campaign `spec` on `loop` and classifies it.
 MapCaseResult evaluate_map_case(const CampaignSpec& spec, const LoopSpec& loop, const Case& c);
+
+// The same for cases of one point at once, in the SIMD lanes of `kernel` (sim/batched_kernel.h):
+// results[c] for cases[c], equal to evaluate_map_case's to rounding. For bitwise reproducible
+// rows, the caller batches cases of one batched_kernel_class in a fixed order.
+std::vector<MapCaseResult> evaluate_map_cases(const CampaignSpec& spec, const LoopSpec& loop,
+                                              std::span<const Case> cases,
+                                              const BatchedKernel& kernel);
 
 }  // namespace esv::map

@@ -26,6 +26,7 @@
 #include "mc/sigint_guard.h"
 #include "mc/work_limits.h"
 #include "search/falsify.h"
+#include "sim/batched_simulate.h"
 
 namespace esv::map {
 
@@ -180,10 +181,10 @@ nlohmann::json design_json(const CampaignSpec& spec, const MapGrid& grid, const 
 }  // namespace
 
 std::string map_identity(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o) {
-  return fmt::format("campaign={} id={} design=[{}] cases={} seed={} horizon={:.17g} search={}",
-                     spec.name, o.campaign_identity.empty() ? "-" : o.campaign_identity,
-                     grid.identity(), o.cases, spec.sampling.seed, spec.simulation.horizon,
-                     o.search_budget);
+  return fmt::format(
+      "campaign={} id={} design=[{}] cases={} seed={} horizon={:.17g} search={} kernel={}",
+      spec.name, o.campaign_identity.empty() ? "-" : o.campaign_identity, grid.identity(), o.cases,
+      spec.sampling.seed, spec.simulation.horizon, o.search_budget, o.kernel.name());
 }
 
 MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o) {
@@ -273,41 +274,75 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   else
     writer.emplace(MapCsvWriter::open_new(csv.string(), identity, n));
 
-  // Tasks: (point, case) pairs, slow points (small ε: many steps) spread by the dynamic schedule.
-  std::vector<std::pair<std::int64_t, std::int64_t>> tasks;
+  // Tasks: a point's cases inside the assumptions, one per task on the scalar path, or batches of
+  // one kernel class (sim/batched_simulate.h) in id order for the SIMD lanes, so that a case's
+  // bits do not depend on the thread count; the dynamic schedule spreads slow points (small ε).
+  struct Task {
+    std::int64_t k;
+    std::vector<std::int64_t> ids;
+  };
+  std::vector<Task> tasks;
   std::int64_t finished_points = 0;
+  const BatchedKernel* lanes = o.kernel.batched;
   for (std::int64_t k = 0; k < points; ++k) {
     PointWork& w = *work[static_cast<std::size_t>(k)];
-    if (w.cases.empty()) {  // nothing to simulate: the row is complete now
+    std::vector<std::vector<std::int64_t>> by_class(kBatchedKernelClasses);
+    std::int64_t inside = 0;
+    for (std::int64_t c = 0; c < static_cast<std::int64_t>(w.cases.size()); ++c) {
+      const Case drawn = draw_case(w.spec, c, w.row.a.epsilon);
+      if (assumption_violation(w.spec, drawn)) continue;  // stays nullopt: outside the set
+      ++inside;
+      if (lanes && w.row.a.loop->n <= kMaxBatchedDimension)
+        by_class[static_cast<std::size_t>(batched_kernel_class(*w.row.a.loop, drawn))].push_back(c);
+      else
+        tasks.push_back({k, {c}});
+    }
+    const auto chunk = static_cast<std::size_t>(lanes ? 2 * lanes->lanes : 1);
+    for (const auto& ids : by_class)
+      for (std::size_t b = 0; b < ids.size(); b += chunk)
+        tasks.push_back(
+            {k, std::vector<std::int64_t>(
+                    ids.begin() + static_cast<std::ptrdiff_t>(b),
+                    ids.begin() + static_cast<std::ptrdiff_t>(std::min(ids.size(), b + chunk)))});
+    w.left.store(inside);
+    if (inside == 0) {  // nothing to simulate: the row is complete now
       fold_cases(w.row, w.cases);
       writer->write_line(format_row(w.row, n));
       ++finished_points;
+      w.cases.clear();
     }
-    for (std::int64_t c = 0; c < static_cast<std::int64_t>(w.cases.size()); ++c)
-      tasks.emplace_back(k, c);
   }
   const bool show =
       o.progress == Progress::Always || (o.progress == Progress::Auto && isatty(STDERR_FILENO));
-  const auto total_tasks = static_cast<std::int64_t>(tasks.size());
-  std::int64_t finished_tasks = 0;
+  const auto task_count = static_cast<std::int64_t>(tasks.size());
+  std::int64_t total_tasks = 0, finished_tasks = 0;  // in cases
+  for (const Task& t : tasks) total_tasks += static_cast<std::int64_t>(t.ids.size());
   auto last_print = std::chrono::steady_clock::now();
   const SigintGuard sigint;  // first SIGINT: no new cases; second: in-flight cases stop too
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t t = 0; t < total_tasks; ++t) {
+  for (std::int64_t t = 0; t < task_count; ++t) {
     if (stop.load() || SigintGuard::interrupted()) continue;
     try {
-      const auto [k, c] = tasks[static_cast<std::size_t>(t)];
-      PointWork& w = *work[static_cast<std::size_t>(k)];
-      const Case drawn = draw_case(w.spec, c, w.row.a.epsilon);
-      if (!assumption_violation(w.spec, drawn))
-        w.cases[static_cast<std::size_t>(c)] = evaluate_map_case(w.spec, *w.row.a.loop, drawn);
-      const bool last = w.left.fetch_sub(1) == 1;
+      const Task& task = tasks[static_cast<std::size_t>(t)];
+      PointWork& w = *work[static_cast<std::size_t>(task.k)];
+      std::vector<Case> drawn;
+      for (const std::int64_t c : task.ids) drawn.push_back(draw_case(w.spec, c, w.row.a.epsilon));
+      if (drawn.size() == 1 && !(lanes && w.row.a.loop->n <= kMaxBatchedDimension)) {
+        w.cases[static_cast<std::size_t>(task.ids[0])] =
+            evaluate_map_case(w.spec, *w.row.a.loop, drawn[0]);
+      } else {
+        const auto r = evaluate_map_cases(w.spec, *w.row.a.loop, drawn, *lanes);
+        for (std::size_t j = 0; j < r.size(); ++j)
+          w.cases[static_cast<std::size_t>(task.ids[j])] = r[j];
+      }
+      const auto m = static_cast<std::int64_t>(task.ids.size());
+      const bool last = w.left.fetch_sub(m) == m;
       if (last) {  // outside the lock: a simulation at dt/2, the search
         halve_worst_case(w);
         if (o.search_budget > 0) search_point(w, o.search_budget);
       }
       const std::lock_guard lock(io);
-      ++finished_tasks;
+      finished_tasks += m;
       if (last) {
         fold_cases(w.row, w.cases);
         writer->write_line(format_row(w.row, n));

@@ -17,6 +17,7 @@
 #include "core/campaign_spec.h"
 #include "map/map_csv.h"
 #include "map/map_grid.h"
+#include "sim/batched_kernel.h"
 
 namespace esv::map {
 
@@ -29,6 +30,9 @@ struct MapOptions {
   bool resume = false, force = false;
   bool allow_large = false;        // lift the work limits (README "Limits")
   std::int64_t search_budget = 0;  // --search: simulations per objective at certified points
+  // The kernel of the sampled cases (--kernel): scalar, or SIMD lanes (values equal to rounding,
+  // so part of the identity); the step-halving rerun and the search run on the scalar loop.
+  KernelChoice kernel;
   Progress progress = Progress::Auto;
   std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity
   // A distributed map (cli/mpi_map.cpp): run only these points (sorted; the others belong to

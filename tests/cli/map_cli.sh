@@ -60,6 +60,20 @@ assert h["points"] == 12, h
 assert 0 < h["max_abs_error"] and h["max_rel_error"] < 0.05, h
 PY
 
+# The SIMD lanes (the default kernel where the CPU has them) against the scalar loop: the same
+# outcomes at every point, tail figures within 1e-10 relative (lanes agree to rounding).
+"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/scalar" --kernel scalar > /dev/null
+/usr/bin/python3 - "$tmp/ref/map.csv" "$tmp/scalar/map.csv" <<'PY'
+import csv, sys
+rows = [list(csv.DictReader(open(p).read().splitlines()[1:])) for p in sys.argv[1:3]]
+assert len(rows[0]) == len(rows[1]) == 12
+for a, b in zip(*rows):
+    for c in ("converged", "diverged", "left_box", "undecided", "convergent", "box_exits"):
+        assert a[c] == b[c], (a["point"], c, a[c], b[c])
+    ta, tb = float(a["tail_max"]), float(b["tail_max"])
+    assert abs(ta - tb) <= 1e-10 * abs(tb), (a["point"], ta, tb)
+PY
+
 # SIGINT twice: exit 130, the points done are kept, and --resume ends with the same map.csv.
 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 1 > "$tmp/int.log" 2>&1 &
 pid=$!
