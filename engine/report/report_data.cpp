@@ -13,16 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-json number(double v) { return json_number(v); }
-json numbers(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) a.push_back(number(x));
-  return a;
-}
-json numbers(const Eigen::VectorXd& v) {
-  return numbers(std::vector<double>(v.data(), v.data() + v.size()));
-}
-
 json amplitude_statuses(const std::vector<AmplitudeStatus>& v) {
   json a = json::array();
   for (AmplitudeStatus s : v) a.push_back(to_string(s));
@@ -31,20 +21,20 @@ json amplitude_statuses(const std::vector<AmplitudeStatus>& v) {
 
 json case_figures(const CaseResult& r) {
   return {{"status", to_string(r.status)},
-          {"worst_ratio", number(r.worst_ratio)},
+          {"worst_ratio", json_number(r.worst_ratio)},
           {"worst_coordinate", r.worst_coordinate + 1},
-          {"worst_time", number(r.worst_time)},
-          {"worst_theta_ratio", number(r.worst_theta_ratio)},
-          {"min_margin", number(r.min_margin)},
-          {"tail_max", numbers(r.tail_max)},
-          {"conservatism", numbers(r.conservatism)},
-          {"conservatism_refined", numbers(r.conservatism_refined)},
-          {"decay_rate", numbers(r.decay_rate)},
-          {"amplitude", numbers(r.amplitude)},
-          {"refined_ub_over_amplitude", numbers(r.refined_over_amplitude)},
-          {"omega_over_amplitude", numbers(r.omega_over_amplitude)},
+          {"worst_time", json_number(r.worst_time)},
+          {"worst_theta_ratio", json_number(r.worst_theta_ratio)},
+          {"min_margin", json_number(r.min_margin)},
+          {"tail_max", json_numbers(r.tail_max)},
+          {"conservatism", json_numbers(r.conservatism)},
+          {"conservatism_refined", json_numbers(r.conservatism_refined)},
+          {"decay_rate", json_numbers(r.decay_rate)},
+          {"amplitude", json_numbers(r.amplitude)},
+          {"refined_ub_over_amplitude", json_numbers(r.refined_over_amplitude)},
+          {"omega_over_amplitude", json_numbers(r.omega_over_amplitude)},
           {"amplitude_status", amplitude_statuses(r.amplitude_status)},
-          {"audit_error", number(r.audit_error)}};
+          {"audit_error", json_number(r.audit_error)}};
 }
 
 json drawn_json(const Case& c) {
@@ -55,10 +45,10 @@ json drawn_json(const Case& c) {
     H.push_back(row);
   }
   return {{"tag", c.tag},
-          {"theta_star", numbers(c.theta_star)},
+          {"theta_star", json_numbers(c.theta_star)},
           {"Q_star", c.Q_star},
           {"H", H},
-          {"theta_hat0", numbers(c.theta_hat0)},
+          {"theta_hat0", json_numbers(c.theta_hat0)},
           {"delay",
            {{"kind", to_string(c.delay.kind)},
             {"amplitude", c.delay.amplitude},
@@ -124,20 +114,20 @@ json guarantee_json_for_report(const CampaignContext& ctx) {
   j["epsilon_source"] = g.epsilon_source;
   j["epsilon_rule"] = g.epsilon_rule;
   j["q"] = g.q ? json(*g.q) : json(nullptr);
-  j["epsilon_star"] = g.eps_star ? number(*g.eps_star) : json(nullptr);
+  j["epsilon_star"] = g.eps_star ? json_number(*g.eps_star) : json(nullptr);
   j["epsilon_star_admissible"] =
-      g.eps_star_admissible ? number(*g.eps_star_admissible) : json(nullptr);
+      g.eps_star_admissible ? json_number(*g.eps_star_admissible) : json(nullptr);
   j["feasible"] = g.feasible;
   j["D_M"] = g.D_M;
-  j["sigma0"] = numbers(g.sigma0);
-  j["sigma"] = numbers(g.sigma);
-  j["delta"] = numbers(g.delta);
-  j["Omega"] = numbers(g.Omega);
-  j["Omega_theta"] = numbers(g.Omega_theta);
-  j["refined_ub"] = g.refined_B ? numbers(*g.refined_B) : json(nullptr);
+  j["sigma0"] = json_numbers(g.sigma0);
+  j["sigma"] = json_numbers(g.sigma);
+  j["delta"] = json_numbers(g.delta);
+  j["Omega"] = json_numbers(g.Omega);
+  j["Omega_theta"] = json_numbers(g.Omega_theta);
+  j["refined_ub"] = g.refined_B ? json_numbers(*g.refined_B) : json(nullptr);
   j["refinement_stop"] = g.refinement_stop;
-  j["finite_time_T"] = numbers(g.finite_time_T);
-  j["tail_bound"] = numbers(ctx.figures.tail_bound);
+  j["finite_time_T"] = json_numbers(g.finite_time_T);
+  j["tail_bound"] = json_numbers(ctx.figures.tail_bound);
   j["finite_time_margin"] =
       ctx.spec.guarantee.finite_time_margin > 0 ? ctx.spec.guarantee.finite_time_margin : 0.1;
   j["warnings"] = g.warnings;
@@ -169,20 +159,20 @@ json report_data_json(const ReportInputs& in, const CampaignContext& ctx,
       {"row", case_figures(traced_row)},
       {"trajectory_csv", trajectory_stem + ".csv"},
       {"zoom_csv", trajectory_stem + "_zoom.csv"},
-      {"zoom_window", {number(tr.zoom_begin), number(tr.zoom_end)}},
+      {"zoom_window", {json_number(tr.zoom_begin), json_number(tr.zoom_end)}},
       {"zoom_steps", tr.zoom_t.size()},
       {"buckets", tr.buckets.size()},
       {"bucket_width", tr.buckets.empty() ? 0.0 : tr.buckets[0].t_end - tr.buckets[0].t_begin},
       {"diverged", tr.diverged},
-      {"resimulated_worst_ratio", number(tr.worst_ratio)},
-      {"resimulated_worst_time", number(tr.worst_time)},
+      {"resimulated_worst_ratio", json_number(tr.worst_ratio)},
+      {"resimulated_worst_time", json_number(tr.worst_time)},
       {"resimulated_worst_coordinate", tr.worst_coordinate + 1},
-      {"resimulated_min_margin", number(tr.min_margin)},
+      {"resimulated_min_margin", json_number(tr.min_margin)},
       {"half_step_run", tr.half_step_run},
-      {"worst_ratio_half_step", number(tr.worst_ratio_half_step)},
-      {"min_margin_half_step", number(tr.min_margin_half_step)},
-      {"halving_max", numbers(tr.halving_max)},
-      {"halving_tail_max", numbers(tr.halving_tail_max)}};
+      {"worst_ratio_half_step", json_number(tr.worst_ratio_half_step)},
+      {"min_margin_half_step", json_number(tr.min_margin_half_step)},
+      {"halving_max", json_numbers(tr.halving_max)},
+      {"halving_tail_max", json_numbers(tr.halving_tail_max)}};
   json rr = json::array();
   for (const auto& r : reruns)
     rr.push_back({{"id", r.id},

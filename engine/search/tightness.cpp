@@ -10,26 +10,17 @@ namespace esv {
 
 namespace {
 using nlohmann::json;
-json number(double v) { return json_number(v); }
-json numbers(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) a.push_back(number(x));
-  return a;
-}
-json vec(const Eigen::VectorXd& v) {
-  return numbers(std::vector<double>(v.data(), v.data() + v.size()));
-}
 
 json case_json(const Case& c) {
   json H = json::array();
-  for (Eigen::Index i = 0; i < c.H.rows(); ++i) H.push_back(vec(c.H.row(i).transpose()));
+  for (Eigen::Index i = 0; i < c.H.rows(); ++i) H.push_back(json_numbers(c.H.row(i).transpose()));
   const auto& d = c.delay;
   return {{"id", c.id},
           {"tag", c.tag},
-          {"theta_star", vec(c.theta_star)},
+          {"theta_star", json_numbers(c.theta_star)},
           {"Q_star", c.Q_star},
           {"H", H},
-          {"theta_hat0", vec(c.theta_hat0)},
+          {"theta_hat0", json_numbers(c.theta_hat0)},
           {"delay",
            {{"kind", to_string(d.kind)},
             {"amplitude", d.amplitude},
@@ -45,7 +36,7 @@ json case_json(const Case& c) {
 
 json values_json(const Evaluation& e) {
   json v;
-  for (Objective o : all_objectives()) v[to_string(o)] = number(e.value(o));
+  for (Objective o : all_objectives()) v[to_string(o)] = json_number(e.value(o));
   return v;
 }
 
@@ -53,15 +44,19 @@ json evaluation_json(const Evaluation& e) {
   const CaseResult& r = e.result;
   json st = json::array();
   for (AmplitudeStatus s : r.amplitude_status) st.push_back(to_string(s));
-  return {{"status", to_string(r.status)},       {"values", values_json(e)},
-          {"amplitude", numbers(r.amplitude)},   {"amplitude_status", st},
-          {"tail_max", numbers(r.tail_max)},     {"worst_ratio", number(r.worst_ratio)},
-          {"decay_rate", numbers(r.decay_rate)}, {"case", case_json(r.drawn)}};
+  return {{"status", to_string(r.status)},
+          {"values", values_json(e)},
+          {"amplitude", json_numbers(r.amplitude)},
+          {"amplitude_status", st},
+          {"tail_max", json_numbers(r.tail_max)},
+          {"worst_ratio", json_number(r.worst_ratio)},
+          {"decay_rate", json_numbers(r.decay_rate)},
+          {"case", case_json(r.drawn)}};
 }
 
 json method_json(Objective o, const MethodOutcome& m) {
   json j = {{"found", m.found},
-            {"best_value", number(m.best_value)},
+            {"best_value", json_number(m.best_value)},
             {"simulations", m.simulations},
             {"first_violation_at", m.first_violation},
             {"first_falsified_at", m.first_falsified},
@@ -106,9 +101,9 @@ json tightness_bracket(Objective o, const Evaluation& e) {
     }
     out.push_back({{"coordinate", i + 1},
                    {"figure", what},
-                   {"worst_found", number(found)},
-                   {"guaranteed", number(bound)},
-                   {"ratio", number(found / bound)}});
+                   {"worst_found", json_number(found)},
+                   {"guaranteed", json_number(bound)},
+                   {"ratio", json_number(found / bound)}});
     if (o == Objective::Envelope) break;
   }
   return out;
@@ -125,11 +120,11 @@ json falsify_json(const CampaignContext& ctx, const FalsifyOutcome& r) {
   j["rho"] = ctx.loop.rho;
   j["simulations"] = r.simulations;
   j["interrupted"] = r.interrupted;
-  j["guarantee"] = {{"delta", vec(g.delta)},
-                    {"Omega", vec(g.Omega)},
-                    {"tail_bound", numbers(ctx.figures.tail_bound)},
-                    {"tail_start", numbers(ctx.figures.tail_start)},
-                    {"refined_ub", numbers(ctx.figures.refined_ub)}};
+  j["guarantee"] = {{"delta", json_numbers(g.delta)},
+                    {"Omega", json_numbers(g.Omega)},
+                    {"tail_bound", json_numbers(ctx.figures.tail_bound)},
+                    {"tail_start", json_numbers(ctx.figures.tail_start)},
+                    {"refined_ub", json_numbers(ctx.figures.refined_ub)}};
   j["paper"] = evaluation_json(r.paper);
   j["paper_centred"] = evaluation_json(r.paper_centred);
   json objs = json::array();
@@ -137,13 +132,13 @@ json falsify_json(const CampaignContext& ctx, const FalsifyOutcome& r) {
     const Objective o = oo.objective;
     json jo = {{"objective", to_string(o)},
                {"sense", minimised(o) ? "minimise" : "maximise"},
-               {"paper_value", number(r.paper.value(o))},
-               {"paper_centred_value", number(r.paper_centred.value(o))},
+               {"paper_value", json_number(r.paper.value(o))},
+               {"paper_centred_value", json_number(r.paper_centred.value(o))},
                {"cmaes_starts", oo.cmaes_starts},
                {"search", method_json(o, oo.search)},
                {"random", method_json(o, oo.random)},
-               {"search_over_random", number(oo.search.best_value / oo.random.best_value)},
-               {"search_over_paper", number(oo.search.best_value / r.paper.value(o))}};
+               {"search_over_random", json_number(oo.search.best_value / oo.random.best_value)},
+               {"search_over_paper", json_number(oo.search.best_value / r.paper.value(o))}};
     objs.push_back(jo);
   }
   j["objectives"] = objs;
