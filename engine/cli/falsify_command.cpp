@@ -1,7 +1,8 @@
 // `esv falsify FILE [--budget N] [--objective NAME|all] [--seed S] [--restarts R] [--out DIR]
 // [--threads N] [--horizon T]`: the worst-case search over the set the theorem quantifies over
 // (engine/search/), beside random sampling with the same budget and the campaign's nominal case.
-// Writes DIR (default results/<name>-falsify): falsify.json, trace.csv, and each best case as a
+// Writes DIR (default results/<name>-falsify): falsify.json, trace.csv, campaign.toml (a copy of
+// FILE, for `esv report DIR`), and each best case as a
 // counterexample file (best_<objective>_search.json, best_<objective>_random.json, paper.json)
 // that `esv simulate FILE --replay F [--horizon T]` reruns with identical figures.
 // Exit status: 0 done, 2 bad input (one line), 130 SIGINT (the best so far is written first).
@@ -167,6 +168,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   if (terminal) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_outputs(dir, ctx, o, r);
+  // The exact campaign beside the results, for `esv report DIR` and replays.
+  std::error_code ec;
+  fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
   fmt::print("{}: {} simulations in {:.1f} s on {} threads{}; results in {}\n", spec.name,
              r.simulations, wall, fo.threads, r.interrupted ? " (interrupted)" : "", dir.string());
   for (const std::string& line : falsify_summary_lines(r)) fmt::print("{}\n", line);

@@ -4,7 +4,9 @@
 // DIR/report/report_data.json and a trajectory CSV; scripts/report.py (matplotlib, Agg) then draws
 // the plots into DIR/report/ and writes DIR/report.md or DIR/report.html.
 // Exit status: 0 written, 2 bad input (missing folder or file, unusable campaign, plotting failed).
-// A map folder of `esv map` (DIR/map.json) is drawn by scripts/report_map.py (cli/map_report.h).
+// A map folder of `esv map` (DIR/map.json) is drawn by scripts/report_map.py (cli/map_report.h),
+// a falsify folder of `esv falsify` (DIR/falsify.json) by scripts/report_falsify.py
+// (cli/falsify_report.h).
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -20,6 +22,7 @@
 #include "cli/child_process.h"
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "cli/falsify_report.h"
 #include "cli/map_report.h"
 #include "core/input_error.h"
 #include "mc/evaluate_case.h"
@@ -70,7 +73,7 @@ void add_report_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<ReportCommandOptions>();
   auto* cmd = app.add_subcommand("report",
                                  "Report (Markdown or HTML, with plots) of a results "
-                                 "folder written by `esv run`");
+                                 "folder written by `esv run`, `esv map` or `esv falsify`");
   cmd->add_option("dir", opt->dir, "results folder (summary.json, cases.csv)")
       ->required()
       ->check(results_path_check());
@@ -91,6 +94,11 @@ void add_report_command(CLI::App& app, int& exit_status) {
     if (fs::is_directory(opt->dir, query)) lock.emplace(FolderLock::acquire(opt->dir, "dir"));
     if (fs::exists(fs::path(opt->dir) / "map.json")) {  // a map folder (`esv map`)
       exit_status = report_map_folder(opt->dir, opt->format, opt->python, find_report_script());
+      return;
+    }
+    if (fs::exists(fs::path(opt->dir) / "falsify.json")) {  // a falsify folder (`esv falsify`)
+      exit_status = report_falsify_folder({opt->dir, opt->format, opt->python, opt->campaign,
+                                           find_report_script(), opt->buckets});
       return;
     }
     const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);

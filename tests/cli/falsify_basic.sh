@@ -30,6 +30,20 @@ for cx in "$tmp/f/best_tail_search.json" "$tmp/f/paper.json"; do
   set -- $now
   [ "$1" = "$2" ] || fail "replay worst ratio $1 differs from the recorded $2"
 done
+# The report of a falsify folder: figures, brackets, and every traced case replayed equal.
+"$esv" report "$tmp/f" >"$tmp/rep" 2>&1 || fail "report failed: $(cat "$tmp/rep")"
+md="$tmp/f/report.md"
+[ -s "$md" ] || fail "no report.md"
+grep -q "Tightness brackets" "$md" || fail "report has no tightness brackets"
+for png in falsify_convergence falsify_delay falsify_trajectory_tail_search falsify_trajectory_paper; do
+  [ -s "$tmp/f/report/$png.png" ] || fail "no $png.png"
+done
+replays=$(grep -c "replayed" "$md"); equal=$(grep -c "replayed .* (equal)" "$md")
+[ "$replays" -ge 2 ] && [ "$replays" -eq "$equal" ] || fail "replays $replays, equal $equal"
+# A campaign that did not make the folder is refused, in one line.
+"$esv" report "$tmp/f" --campaign "$root/campaigns/paper/ex3_2_theorem1.toml" >"$tmp/out" \
+  2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "foreign campaign: exit $rc: $(cat "$tmp/err")"
 # Same bytes on one thread.
 "$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 1 --out "$tmp/g" \
   >/dev/null 2>&1 || fail "falsify on one thread failed"

@@ -1,0 +1,181 @@
+#include "cli/falsify_report.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "cli/child_process.h"
+#include "core/delay_profile.h"
+#include "core/input_error.h"
+#include "io/campaign_file.h"
+#include "io/json_number.h"
+#include "mc/counterexample.h"
+#include "mc/evaluate_case.h"
+#include "report/case_trajectory.h"
+
+namespace esv::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json read_json_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "", "missing (not a falsify folder)");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// The campaign that made the folder: --campaign, else DIR/campaign.toml (the copy `esv falsify`
+// leaves), else falsify.json's campaign_file (relative to where falsify ran).
+std::string campaign_of(const fs::path& dir, const json& j, const std::string& override_file) {
+  if (!override_file.empty()) return override_file;
+  if (fs::exists(dir / "campaign.toml")) return (dir / "campaign.toml").string();
+  if (j.contains("campaign_file") && j["campaign_file"].is_string())
+    return j["campaign_file"].get<std::string>();
+  throw InputError((dir / "falsify.json").string(), "campaign_file",
+                   "names no campaign file and DIR/campaign.toml is missing (use --campaign)");
+}
+
+// ΔD(t) of c over the last `window` seconds of the horizon, 4,000 points.
+void write_delay_csv(const fs::path& path, const CampaignContext& ctx, const Case& c,
+                     double window) {
+  const LoopSpec& loop = ctx.loop;
+  DelayProfile delay(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt,
+                     loop.file);
+  std::ofstream out(path, std::ios::trunc);
+  out << "# Delta D(t) of case " << c.id << " over the last " << fmt::format("{:.6g}", window)
+      << " s; rho = " << fmt::format("{:.17g}", loop.rho) << "\n";
+  out << "t,delta_D\n";
+  constexpr int kPoints = 4000;
+  const double t0 = loop.horizon - window;
+  for (int k = 0; k <= kPoints; ++k) {
+    const double t = t0 + window * k / kPoints;
+    out << fmt::format("{:.17g},{:.17g}\n", t, delay(t));
+  }
+  if (!out) throw InputError(path.string(), "", "cannot write");
+}
+
+struct TraceRequest {
+  std::string label, objective, method, file;
+};
+
+}  // namespace
+
+int report_falsify_folder(const FalsifyReportOptions& o) {
+  const fs::path dir(o.dir);
+  const json j = read_json_file(dir / "falsify.json");
+  if (j.value("format", "") != "esv-falsify-1")
+    throw InputError((dir / "falsify.json").string(), "format",
+                     "not an esv falsify file (expected esv-falsify-1)");
+  const std::string campaign_file = campaign_of(dir, j, o.campaign);
+  CampaignSpec spec = load_campaign(campaign_file);
+  if (spec.name != j.value("campaign", ""))
+    throw InputError(campaign_file, "name",
+                     "campaign '" + spec.name + "' did not make this folder (falsify.json: '" +
+                         j.value("campaign", "") + "')");
+  spec.simulation.horizon = j.at("horizon").get<double>();
+  const CampaignContext ctx = prepare_campaign(spec);
+
+  std::vector<TraceRequest> wanted;
+  for (const json& jo : j.at("objectives")) {
+    const std::string name = jo.at("objective").get<std::string>();
+    if (jo.contains("search") && jo["search"].contains("counterexample"))
+      wanted.push_back({name + "_search", name, "search",
+                        jo["search"]["counterexample"].get<std::string>()});
+  }
+  for (const char* paper : {"paper", "paper_centred"})
+    if (j.contains(paper) && j[paper].contains("counterexample"))
+      wanted.push_back({paper, "", paper, j[paper]["counterexample"].get<std::string>()});
+
+  const fs::path out_dir = dir / "report";
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
+
+  std::vector<Counterexample> cases;
+  for (const TraceRequest& r : wanted) cases.push_back(read_counterexample((dir / r.file).string()));
+
+  json traces = json::array();
+  const double zoom_half = std::max(1.0, 8.0 * ctx.guarantee.epsilon);
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const TraceRequest& r = wanted[k];
+    const Counterexample& cx = cases[k];
+    const CaseTrajectory tr = trace_case(ctx, cx.drawn, o.buckets, cx.worst_time, zoom_half);
+    const std::string stem = "falsify_" + r.label;
+    write_trajectory_csv((out_dir / (stem + "_trajectory.csv")).string(), tr);
+    write_zoom_csv((out_dir / (stem + "_zoom.csv")).string(), tr);
+    // ΔD over the end of the horizon: eight dither periods, or three of the case's slowest ΔD
+    // period (a switching pattern, a multisine's beat), so that its shape shows.
+    const double window = std::min(
+        ctx.loop.horizon,
+        std::max(8.0 * ctx.loop.epsilon, 3.0 * slowest_period(cx.drawn.delay)));
+    write_delay_csv(out_dir / (stem + "_delay.csv"), ctx, cx.drawn, window);
+    traces.push_back({{"label", r.label},
+                      {"objective", r.objective},
+                      {"method", r.method},
+                      {"counterexample", r.file},
+                      {"id", cx.drawn.id},
+                      {"tag", cx.drawn.tag},
+                      {"delay_kind", to_string(cx.drawn.delay.kind)},
+                      {"trajectory_csv", stem + "_trajectory.csv"},
+                      {"zoom_csv", stem + "_zoom.csv"},
+                      {"zoom_steps", tr.zoom_t.size()},
+                      {"delay_csv", stem + "_delay.csv"},
+                      {"delay_window", window},
+                      {"bucket_width", tr.horizon / std::max<std::size_t>(1, tr.buckets.size())},
+                      {"diverged", tr.diverged},
+                      // The saved row against this re-simulation: the replay must agree.
+                      {"worst_ratio_saved", json_number(cx.worst_ratio)},
+                      {"worst_ratio_replayed", json_number(tr.worst_ratio)},
+                      {"worst_ratio_half_step", json_number(tr.worst_ratio_half_step)},
+                      {"half_step_run", tr.half_step_run},
+                      {"halving_tail_max", json_numbers(tr.halving_tail_max)}});
+  }
+  json data = {{"format", "esv-falsify-report-1"},
+               {"campaign", spec.name},
+               {"campaign_file", campaign_file},
+               {"D_M", estimator_start(ctx.loop)},
+               {"rho", ctx.loop.rho},
+               {"dt", ctx.loop.dt},
+               {"traces", traces}};
+  {
+    std::ofstream out(out_dir / "falsify_data.json", std::ios::trunc);
+    out << data.dump(2) << '\n';
+    if (!out) throw InputError((out_dir / "falsify_data.json").string(), "", "cannot write");
+  }
+
+  const fs::path script = fs::path(o.report_script).parent_path() / "report_falsify.py";
+  if (!fs::exists(script)) throw InputError(script.string(), "", "falsify report script not found");
+  std::string python = o.python;
+  if (python.empty()) {
+    const char* env = std::getenv("ESV_PYTHON");
+    python = env && *env ? env : "/usr/bin/python3";
+  }
+  if (access(python.c_str(), X_OK) != 0)
+    throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
+  std::string why;
+  const int rc = run_child_process({python, script.string(), o.dir, "--format", o.format}, why);
+  const fs::path written = dir / ("report." + o.format);
+  if (rc != 0 || !fs::exists(written)) {
+    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
+               script.string(),
+               rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
+    return 2;
+  }
+  fmt::print("report: {}\n", written.string());
+  return 0;
+}
+
+}  // namespace esv::cli

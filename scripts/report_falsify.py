@@ -1,0 +1,270 @@
+#!/usr/bin/python3
+"""Report of an `esv falsify` folder: figures (matplotlib, Agg) and a Markdown or HTML page.
+
+Usage: /usr/bin/python3 scripts/report_falsify.py DIR [--format md|html]
+
+Reads DIR/falsify.json and DIR/trace.csv (written by `esv falsify`) and what `esv report DIR`
+computed in C++ beforehand: DIR/report/falsify_data.json with, per traced case (each objective's
+worst case found by the search, and the paper's nominal case), its trajectory digest, zoom and
+Delta D(t) CSVs. Writes DIR/report/falsify_convergence.png (best so far against simulations, the
+search beside random sampling, the paper's case and the bound), DIR/report/falsify_delay.png (the
+worst Delta D(t) found against +-rho), DIR/report/falsify_trajectory_<label>.png (the worst
+trajectories against their envelopes and bounds) and DIR/report.md or DIR/report.html.
+Normally run by `esv report DIR`. Errors: one line on stderr, exit status 2.
+"""
+
+import argparse
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report import Doc, ReportError, column, fmt, num, read_csv_rows, read_json  # noqa: E402
+
+# What each objective's value is, and its sense (falsify.json "sense").
+OBJECTIVE_TEXT = {
+    "asymptotic": "max_i A_i / refined UB_i (lim sup of the error against Remark 3's bound)",
+    "tail": "max_i max_{t >= T_i} |ϑ̃_i| / (Ω_i + ΔΩ_i) (the finite-time statement)",
+    "envelope": "max_i max_{t >= D_M + ε} |ϑ̃_i| / B_i(t) (the transient envelope)",
+    "decay": "min_i fitted decay rate / δ_i (smaller: slower than guaranteed)",
+}
+
+
+def read_trace(path):
+    """trace.csv -> {(objective, method): [(simulations, best)]}."""
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            rows = list(csv.DictReader(f))
+    except FileNotFoundError:
+        raise ReportError(f"{path}: missing (not a falsify folder: run `esv falsify` first)")
+    out = {}
+    for r in rows:
+        best = float(r["best"])
+        if math.isfinite(best):  # nan: no case of this method had a value yet
+            out.setdefault((r["objective"], r["method"]), []).append((int(r["simulations"]), best))
+    return out
+
+
+def plot_convergence(plt, falsify, trace, path):
+    objs = falsify["objectives"]
+    fig, axes = plt.subplots(len(objs), 1, figsize=(9, 3.2 * len(objs)), squeeze=False)
+    for k, o in enumerate(objs):
+        ax = axes[k][0]
+        name = o["objective"]
+        if not any(trace.get((name, m)) for m in ("search", "random")):
+            ax.text(0.5, 0.5, f"{name}: no case gave a value (e.g. every A_i unconverged)",
+                    ha="center", va="center", transform=ax.transAxes)
+            ax.set_axis_off()
+            continue
+        for method, colour in (("search", "tab:red"), ("random", "tab:blue")):
+            pts = trace.get((name, method), [])
+            if not pts:
+                continue
+            xs = [p[0] for p in pts]
+            ys = [p[1] for p in pts]
+            # Best so far is a step function: it holds until the next improvement.
+            ax.step(xs, ys, where="post", color=colour, lw=1.6,
+                    label=f"{method}: best {fmt(o[method].get('best_value'))} after "
+                          f"{o[method].get('simulations')} simulations")
+        paper = num(o.get("paper_value"))
+        if math.isfinite(paper):
+            ax.axhline(paper, color="black", ls="--", lw=1,
+                       label=f"paper's case (ΔD = ρ sin t): {fmt(paper)}")
+        centred = num(o.get("paper_centred_value"))
+        if math.isfinite(centred):
+            ax.axhline(centred, color="gray", ls="-.", lw=1,
+                       label=f"paper's case started at θ*: {fmt(centred)}")
+        if name != "decay":
+            ax.axhline(1.0, color="tab:green", ls=":", lw=1.4, label="the bound (1 = violated)")
+        ax.set_xscale("log")
+        ax.set_xlabel("simulations")
+        ax.set_ylabel(name)
+        ax.set_title(f"{name}: {OBJECTIVE_TEXT.get(name, '')}", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, framealpha=0.9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_delay(plt, data, folder, path):
+    rho = num(data["rho"])
+    traces = data["traces"]
+    fig, axes = plt.subplots(len(traces), 1, figsize=(10, 2.4 * len(traces)), squeeze=False)
+    for k, tr in enumerate(traces):
+        ax = axes[k][0]
+        rows = read_csv_rows(os.path.join(folder, tr["delay_csv"]))
+        t = column(rows, "t")
+        d = [v / rho if rho > 0 else 0.0 for v in column(rows, "delta_D")]
+        ax.plot(t, d, color="tab:purple", lw=1)
+        ax.axhline(1.0, color="black", ls=":", lw=1)
+        ax.axhline(-1.0, color="black", ls=":", lw=1)
+        ax.set_ylim(-1.15, 1.15)
+        ax.set_ylabel("ΔD(t) / ρ")
+        what = what_of(tr)
+        ax.set_title(f"{what}: case {tr['id']} ({tr['tag']}, {tr['delay_kind']}), "
+                     f"ρ = {fmt(rho)} s", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.set_xlabel(f"t (s): the last {fmt(num(tr['delay_window']))} s of the horizon")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+PAPER_TEXT = {"paper": "paper's nominal case", "paper_centred": "paper's case started at θ*"}
+
+
+def what_of(tr):
+    return PAPER_TEXT.get(tr["method"], f"worst {tr['objective']} case found")
+
+
+def evaluation_of(falsify, tr):
+    if tr["method"] in PAPER_TEXT:
+        return falsify[tr["method"]]
+    for o in falsify["objectives"]:
+        if o["objective"] == tr["objective"]:
+            return o["search"]["best"]
+    raise ReportError(f"falsify.json: no objective {tr['objective']}")
+
+
+def plot_trajectory(plt, falsify, data, tr, folder, path):
+    traj = read_csv_rows(os.path.join(folder, tr["trajectory_csv"]))
+    g = falsify["guarantee"]
+    n = len(g["Omega"])
+    ev = evaluation_of(falsify, tr)
+    t = [(a + b) / 2 for a, b in zip(column(traj, "t_begin"), column(traj, "t_end"))]
+    fig, axes = plt.subplots(n, 1, figsize=(10, 3.4 * n), squeeze=False)
+    for i in range(n):
+        ax = axes[i][0]
+        hi = column(traj, f"abs_max_{i + 1}")
+        lo = column(traj, f"abs_min_{i + 1}")
+        bound = column(traj, f"bound_min_{i + 1}")
+        om = num(g["Omega"][i])
+        ub = num(g["refined_ub"][i]) if g.get("refined_ub") else math.nan
+        amp = num(ev["amplitude"][i]) if ev.get("amplitude") else math.nan
+        positive = [v for v in hi + [om, ub, amp] if math.isfinite(v) and v > 0]
+        floor = min(positive) * 0.3 if positive else 1e-12
+        clip = lambda vs: [max(v, floor) if math.isfinite(v) else math.nan for v in vs]
+        ax.fill_between(t, clip(lo), clip(hi), color="tab:blue", alpha=0.3, lw=0,
+                        label=f"|ϑ̃_{i + 1}(t)|, min–max per {fmt(num(tr['bucket_width']))} s")
+        ax.plot(t, clip(hi), color="tab:blue", lw=0.8)
+        ax.plot(t, bound, color="tab:red", lw=1.4, label=f"envelope B_{i + 1}(t)")
+        ax.axhline(om, color="black", ls="--", lw=1, label=f"Ω_{i + 1} = {fmt(om)}")
+        if math.isfinite(ub):
+            ax.axhline(ub, color="tab:green", ls=":", lw=1.6, label=f"refined UB_{i + 1} = {fmt(ub)}")
+        if math.isfinite(amp):
+            ax.axhline(amp, color="tab:orange", ls="-", lw=1.2, label=f"A_{i + 1} = {fmt(amp)}")
+        T = num(g["tail_start"][i])
+        ax.axvline(T, color="gray", ls="-.", lw=1, label=f"T_{i + 1} = {fmt(T)} s")
+        ax.set_yscale("log")
+        ax.set_ylim(bottom=floor)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(f"|ϑ̃_{i + 1}|")
+        what = what_of(tr)
+        ax.set_title(f"{what}: case {tr['id']} ({tr['tag']})", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7, loc="lower left", ncol=3, framealpha=0.9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def replay_line(tr):
+    saved, again = num(tr["worst_ratio_saved"]), num(tr["worst_ratio_replayed"])
+    half = num(tr["worst_ratio_half_step"])
+    same = "equal" if saved == again else f"differs by {fmt(abs(saved - again), 3)}"
+    err = [num(v) for v in tr.get("halving_tail_max", [])]
+    err_text = (", step-halving error over the tails " + ", ".join(fmt(v, 3) for v in err)
+                if tr["half_step_run"] and err else " (sampled loop: exact between samples)")
+    return (f"`{tr['counterexample']}`: worst envelope ratio saved {fmt(saved, 10)}, replayed "
+            f"{fmt(again, 10)} ({same}); at dt/2 {fmt(half, 10)}{err_text}")
+
+
+def build_doc(falsify, data, figures):
+    doc = Doc()
+    doc.h(1, f"How tight is the theorem? {falsify['campaign']}")
+    doc.p(f"`esv falsify`: theorem {falsify['theorem']}, ε = {fmt(num(falsify['epsilon']))}, "
+          f"ρ = {fmt(num(falsify['rho']))} s, horizon {fmt(num(falsify['horizon']))} s; budget "
+          f"{falsify['budget']} simulations per method and objective, seed {falsify['seed']}, "
+          f"{falsify['restarts']} restarts; {falsify['simulations']} simulations in all"
+          + (" (**interrupted**: the best so far)" if falsify.get("interrupted") else "") + ".")
+    rows = []
+    for o in falsify["objectives"]:
+        s, r = o["search"], o["random"]
+        rows.append([o["objective"], o["sense"], fmt(num(s.get("best_value"))),
+                     fmt(num(r.get("best_value"))), fmt(num(o.get("paper_value"))),
+                     fmt(num(o.get("paper_centred_value"))),
+                     fmt(num(o.get("search_over_random")), 3), fmt(num(o.get("search_over_paper")), 3),
+                     s.get("family", "-"), s.get("first_falsified_at", -1),
+                     r.get("first_falsified_at", -1)])
+    doc.h(2, "Search against random sampling and the paper's case")
+    doc.table(["objective", "sense", "search", "random", "paper", "paper from θ*", "search / random",
+               "search / paper", "ΔD family", "search: sims to first falsification",
+               "random: sims to first falsification"], rows)
+    doc.p("A value ≥ 1 falsifies the statement (asymptotic, tail, envelope); -1: never. The paper's "
+          "case starts |ϑ̃(D_M)| at σ̄0, so its A_i may stay unconverged ('-') within the horizon.")
+    doc.h(2, "Tightness brackets: [worst found, guaranteed]")
+    brows = []
+    for o in falsify["objectives"]:
+        for b in o["search"].get("tightness", []):
+            brows.append([o["objective"], b["coordinate"], b["figure"], fmt(num(b["worst_found"]), 6),
+                          fmt(num(b["guaranteed"]), 6), fmt(num(b["ratio"]), 4)])
+    doc.table(["objective", "i", "figure", "worst found", "guaranteed", "ratio"], brows)
+    doc.p("The guarantee is at least 1/ratio times larger than anything the search reached inside "
+          "the assumptions: the conservatism that no sampling of the assumed set can beat.")
+    doc.h(2, "Figures")
+    for path, caption in figures:
+        doc.image(path, caption)
+    doc.h(2, "Replays and numerical error")
+    doc.bullets([replay_line(tr) for tr in data["traces"]])
+    return doc
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir")
+    ap.add_argument("--format", choices=["md", "html"], default="md")
+    args = ap.parse_args(argv)
+    d = args.dir
+    if not os.path.isdir(d):
+        raise ReportError(f"{d}: no such results folder")
+    falsify = read_json(os.path.join(d, "falsify.json"))
+    data = read_json(os.path.join(d, "report", "falsify_data.json"))
+    trace = read_trace(os.path.join(d, "trace.csv"))
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        raise ReportError(f"{sys.executable}: matplotlib unavailable ({e}); use /usr/bin/python3")
+    out = os.path.join(d, "report")
+    figures = []
+    plot_convergence(plt, falsify, trace, os.path.join(out, "falsify_convergence.png"))
+    figures.append(("report/falsify_convergence.png",
+                    "Best so far against simulations: the search and random sampling"))
+    if any(tr["delay_kind"] != "none" for tr in data["traces"]):
+        plot_delay(plt, data, out, os.path.join(out, "falsify_delay.png"))
+        figures.append(("report/falsify_delay.png", "The worst ΔD(t) found, against ±ρ"))
+    for tr in data["traces"]:
+        name = f"falsify_trajectory_{tr['label']}.png"
+        plot_trajectory(plt, falsify, data, tr, out, os.path.join(out, name))
+        figures.append((f"report/{name}", f"|ϑ̃_i(t)| of the {what_of(tr)} against its envelope "
+                                          "and bounds"))
+    doc = build_doc(falsify, data, figures)
+    path = os.path.join(d, f"report.{args.format}")
+    text = doc.markdown() if args.format == "md" else doc.html(f"esv falsify: {falsify['campaign']}")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except ReportError as e:
+        print(f"report_falsify.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except (KeyError, IndexError, TypeError, ValueError) as e:
+        print(f"report_falsify.py: error: unexpected input ({type(e).__name__}: {e})", file=sys.stderr)
+        sys.exit(2)
