@@ -52,8 +52,7 @@ std::string campaign_of(const fs::path& dir, const json& j, const std::string& o
 void write_delay_csv(const fs::path& path, const CampaignContext& ctx, const Case& c,
                      double window) {
   const LoopSpec& loop = ctx.loop;
-  DelayProfile delay(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt,
-                     loop.file);
+  DelayProfile delay(c.delay, loop.rho, loop.dwell_step > 0 ? loop.dwell_step : loop.dt, loop.file);
   std::ofstream out(path, std::ios::trunc);
   out << "# Delta D(t) of case " << c.id << " over the last " << fmt::format("{:.6g}", window)
       << " s; rho = " << fmt::format("{:.17g}", loop.rho) << "\n";
@@ -92,8 +91,8 @@ int report_falsify_folder(const FalsifyReportOptions& o) {
   for (const json& jo : j.at("objectives")) {
     const std::string name = jo.at("objective").get<std::string>();
     if (jo.contains("search") && jo["search"].contains("counterexample"))
-      wanted.push_back({name + "_search", name, "search",
-                        jo["search"]["counterexample"].get<std::string>()});
+      wanted.push_back(
+          {name + "_search", name, "search", jo["search"]["counterexample"].get<std::string>()});
   }
   for (const char* paper : {"paper", "paper_centred"})
     if (j.contains(paper) && j[paper].contains("counterexample"))
@@ -105,7 +104,8 @@ int report_falsify_folder(const FalsifyReportOptions& o) {
   if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
 
   std::vector<Counterexample> cases;
-  for (const TraceRequest& r : wanted) cases.push_back(read_counterexample((dir / r.file).string()));
+  for (const TraceRequest& r : wanted)
+    cases.push_back(read_counterexample((dir / r.file).string()));
 
   json traces = json::array();
   const double zoom_half = std::max(1.0, 8.0 * ctx.guarantee.epsilon);
@@ -119,8 +119,7 @@ int report_falsify_folder(const FalsifyReportOptions& o) {
     // ΔD over the end of the horizon: eight dither periods, or three of the case's slowest ΔD
     // period (a switching pattern, a multisine's beat), so that its shape shows.
     const double window = std::min(
-        ctx.loop.horizon,
-        std::max(8.0 * ctx.loop.epsilon, 3.0 * slowest_period(cx.drawn.delay)));
+        ctx.loop.horizon, std::max(8.0 * ctx.loop.epsilon, 3.0 * slowest_period(cx.drawn.delay)));
     write_delay_csv(out_dir / (stem + "_delay.csv"), ctx, cx.drawn, window);
     traces.push_back({{"label", r.label},
                       {"objective", r.objective},

@@ -21,9 +21,9 @@
 
 #include "cli/child_process.h"
 #include "cli/commands.h"
-#include "cli/path_option.h"
 #include "cli/falsify_report.h"
 #include "cli/map_report.h"
+#include "cli/path_option.h"
 #include "core/input_error.h"
 #include "mc/evaluate_case.h"
 #include "report/case_trajectory.h"
@@ -97,8 +97,8 @@ void add_report_command(CLI::App& app, int& exit_status) {
       return;
     }
     if (fs::exists(fs::path(opt->dir) / "falsify.json")) {  // a falsify folder (`esv falsify`)
-      exit_status = report_falsify_folder({opt->dir, opt->format, opt->python, opt->campaign,
-                                           find_report_script(), opt->buckets});
+      exit_status = report_falsify_folder(
+          {opt->dir, opt->format, opt->python, opt->campaign, find_report_script(), opt->buckets});
       return;
     }
     const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
