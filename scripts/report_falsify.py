@@ -204,6 +204,24 @@ def build_doc(falsify, data, figures):
                "random: sims to first falsification"], rows)
     doc.p("A value ≥ 1 falsifies the statement (asymptotic, tail, envelope); -1: never. The paper's "
           "case starts |ϑ̃(D_M)| at σ̄0, so its A_i may stay unconverged ('-') within the horizon.")
+    fr = falsify.get("falsification")
+    if fr and len(fr.get("seeds", [])) > 1:
+        doc.h(2, f"Falsification rate over {len(fr['seeds'])} seeds (ARCH-COMP style)")
+        frows = []
+        for o in fr["objectives"]:
+            if not o["applies"]:
+                continue
+            for method in ("search", "random"):
+                m = o[method]
+                lo, hi = m["rate_ci95"]
+                frows.append([o["objective"], method, f"{m['falsified']}/{m['runs']}",
+                              f"[{fmt(num(lo), 3)}, {fmt(num(hi), 3)}]",
+                              fmt(num(m["mean_simulations_to_first"])),
+                              fmt(num(m["median_simulations_to_first"]))])
+        doc.table(["objective", "method", "falsified", "95% CI (Clopper–Pearson)",
+                   "mean sims to first", "median sims to first"], frows)
+        doc.p(f"Seeds {fr['seeds'][0]}–{fr['seeds'][-1]}; {fr['definition']}. The cases and "
+              "curves below are the first seed's.")
     doc.h(2, "Tightness brackets: [worst found, guaranteed]")
     brows = []
     for o in falsify["objectives"]:

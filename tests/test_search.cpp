@@ -13,6 +13,7 @@
 #include "mc/rng.h"
 #include "mc/sampler.h"
 #include "search/cmaes.h"
+#include "search/falsification_rate.h"
 #include "search/falsify.h"
 #include "search/parameter_space.h"
 #include "sim/loop_spec.h"
@@ -257,21 +258,21 @@ TEST_CASE("falsify: a planted gap is found more often by the search than by rand
   o.restarts = 1;
   o.threads = 2;
   o.families = {DelayFamily::BangBang};
-  int search_hits = 0, random_hits = 0;
+  std::vector<FalsifyOutcome> runs;
   for (std::uint64_t seed = 1; seed <= kPlantedSeeds; ++seed) {
     o.seed = seed;
-    const FalsifyOutcome r = falsify(ctx, o);
-    const ObjectiveOutcome& oo = r.objectives.at(0);
+    runs.push_back(falsify(ctx, o));
+    const ObjectiveOutcome& oo = runs.back().objectives.at(0);
     INFO("seed " << seed << ": search " << oo.search.best_value << ", random "
                  << oo.random.best_value);
     CHECK(oo.search.simulations == o.budget);
     CHECK(oo.random.simulations == o.budget);
-    search_hits += oo.search.first_falsified >= 0;
-    random_hits += oo.random.first_falsified >= 0;
     // A falsification is a value >= 1 (A_i above the scaled bound), found at that simulation.
     if (oo.search.first_falsified >= 0) CHECK(oo.search.best_value >= 1.0);
   }
-  INFO("falsification rate over " << kPlantedSeeds << " seeds: search " << search_hits
-                                  << ", random sampling " << random_hits);
-  CHECK(search_hits > random_hits);
+  const std::vector<ObjectiveRates> rates = falsification_rates(runs);
+  std::string text;
+  for (const std::string& line : falsification_rate_lines(rates)) text += line;
+  INFO(text);
+  CHECK(rates.at(0).search.falsified > rates.at(0).random.falsified);
 }

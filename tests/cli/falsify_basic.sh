@@ -6,7 +6,7 @@ esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 file="$root/campaigns/paper/ex3_1_corollary2.toml"
-for args in "--objective nonsense" "--budget 0" "--restarts 0" "--family nonsense"; do
+for args in "--objective nonsense" "--budget 0" "--restarts 0" "--seeds 0" "--family nonsense"; do
   "$esv" falsify "$file" $args --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
   [ $rc -eq 2 ] || fail "$args: exit $rc, expected 2"
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "$args: not one line: $(cat "$tmp/err")"
@@ -44,6 +44,16 @@ replays=$(grep -c "replayed" "$md"); equal=$(grep -c "replayed .* (equal)" "$md"
 "$esv" report "$tmp/f" --campaign "$root/campaigns/paper/ex3_2_theorem1.toml" >"$tmp/out" \
   2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "foreign campaign: exit $rc: $(cat "$tmp/err")"
+# --seeds R: R independent searches; seed 1's rows are the single search's, and the rates count R.
+"$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --seeds 2 --out "$tmp/s" \
+  >"$tmp/sout" 2>&1 || fail "falsify --seeds 2 failed: $(cat "$tmp/sout")"
+[ "$(grep '^1,' "$tmp/s/seeds.csv")" = "$(grep '^1,' "$tmp/f/seeds.csv")" ] \
+  || fail "seed 1 of --seeds 2 differs from the single search"
+[ "$(grep -c '^2,tail,' "$tmp/s/seeds.csv")" -eq 2 ] || fail "seeds.csv lacks seed 2's two methods"
+grep -q "tail       falsification rate: search [0-2]/2" "$tmp/sout" || fail "no rate line: $(cat "$tmp/sout")"
+python3 -c "import json,sys; j=json.load(open(sys.argv[1]))['falsification']; \
+assert j['seeds']==[1,2] and j['objectives'][0]['search']['runs']==2" "$tmp/s/falsify.json" \
+  || fail "falsify.json falsification block"
 # Same bytes on one thread.
 "$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 1 --out "$tmp/g" \
   >/dev/null 2>&1 || fail "falsify on one thread failed"
