@@ -385,6 +385,24 @@ def build_doc(summary, data, cases, n, rel_dir):
           f"{fmt(vpi.get('upper_bound'))} counting inconclusive cases as failures "
           f"({vpi.get('failures')} of {vpi.get('trials')}).")
 
+    tight = st.get("tightness")
+    if tight:
+        doc.h(2, "Tightness bracket of this run: [worst found, guaranteed]")
+        trows = []
+        for c in tight["coordinates"]:
+            for bound in ("asymptotic", "tail", "decay"):
+                b = c.get(bound)
+                if b:
+                    trows.append([bound, c["coordinate"], b["figure"], fmt(b["worst_found"], 6),
+                                  fmt(b["guaranteed"], 6), fmt(b["ratio"]), b["case"]])
+        if tight.get("envelope"):
+            b = tight["envelope"]
+            trows.append(["envelope", "all", b["figure"], fmt(b["worst_found"], 6),
+                          fmt(b["guaranteed"], 6), fmt(b["ratio"]), b["case"]])
+        doc.table(["bound", "i", "figure", "worst found", "guaranteed", "ratio", "case"], trows)
+        doc.p("Over the sampled cases only; `esv falsify` searches the assumed set for worse "
+              "(README: \"How tight is the theorem?\").")
+
     doc.h(2, "Numerical error of the simulated figures")
     aud = (f"{audit.get('audited', 0)} case(s) rerun at dt/2 by `esv run` "
            f"(checks.audit_fraction = {fmt(camp['audit_fraction'])}); largest "

@@ -175,6 +175,24 @@ TEST_CASE("summary: counts, Clopper-Pearson, worst cases, duplicate ids", "[mc][
     CHECK(q["ci"][0].get<double>() <= q["value"].get<double>());
     CHECK(q["ci"][1].get<double>() >= q["value"].get<double>());
   }
+  // The run's tightness bracket: the largest tail max per coordinate over the judged rows, with
+  // its own case's bound, and the largest envelope ratio against 1.
+  const auto& tight = s["tightness"];
+  for (int i = 0; i < 2; ++i) {
+    const CaseResult* worst = nullptr;
+    for (const auto& r : rows)
+      if (r.status != CaseStatus::OutsideAssumptions && r.status != CaseStatus::Diverged &&
+          std::isfinite(r.tail_max[i]) && (!worst || r.tail_max[i] > worst->tail_max[i]))
+        worst = &r;
+    REQUIRE(worst);
+    const auto& b = tight["coordinates"][i]["tail"];
+    CHECK(b["worst_found"].get<double>() == worst->tail_max[i]);
+    CHECK(b["case"] == worst->id);
+    CHECK(b["ratio"].get<double>() == worst->tail_max[i] / worst->tail_bound[i]);
+    CHECK(b["worst_found"] == s["coordinates"][i]["tail_max_largest"]);
+  }
+  CHECK(tight["envelope"]["worst_found"].get<double>() <= max_ratio);
+  CHECK(tight["envelope"]["guaranteed"].get<double>() == 1.0);
   // An identical duplicate is kept once; a conflicting one throws.
   rows.push_back(rows[5]);
   CHECK(summarise_cases(spec, rows, 2).dump() == s.dump());

@@ -169,6 +169,23 @@ int report_run(const std::string& name, CaseRange range, const nlohmann::json& s
         m["pilot_cases"].get<int>(), m["pilot_worst_case"].get<std::int64_t>(), err, mar,
         100 * m["fraction"].get<double>());
   }
+  if (summary.at("statistics").contains("tightness")) {
+    // worst found / guaranteed per bound and coordinate, over the folder's cases.
+    const nlohmann::json& t = summary["statistics"]["tightness"];
+    std::string line;
+    const auto ratio = [](const nlohmann::json& b) {
+      return b["ratio"].is_number() ? fmt::format("{:.3g}", b["ratio"].get<double>())
+                                    : std::string("-");
+    };
+    for (const char* bound : {"asymptotic", "tail", "decay"}) {
+      std::string per;
+      for (const nlohmann::json& c : t["coordinates"])
+        per += (per.empty() ? "" : ", ") + (c.contains(bound) ? ratio(c[bound]) : "-");
+      line += fmt::format("{}{} [{}]", line.empty() ? "" : "; ", bound, per);
+    }
+    if (t.contains("envelope")) line += "; envelope " + ratio(t["envelope"]);
+    fmt::print("tightness (worst case of this run / guaranteed; esv falsify searches): {}\n", line);
+  }
   fmt::print("results: {}/summary.json, {}/cases.csv\n", out_dir, out_dir);
   if (interrupted) {
     fmt::print("interrupted: run again with --resume to complete the range\n");

@@ -24,6 +24,62 @@ bool judged(const CaseResult& r) {  // a trajectory whose figures mean something
          r.status == CaseStatus::Inconclusive;
 }
 
+// The tightness bracket [worst found, guaranteed] that this run's cases reached, per bound (the
+// same figures as `esv falsify`'s, search/tightness.h): random sampling's answer, which the
+// worst-case search can only raise.
+json bracket(double found, double guaranteed, std::int64_t id) {
+  return {{"worst_found", number(found)},
+          {"guaranteed", number(guaranteed)},
+          {"ratio", number(found / guaranteed)},
+          {"case", id}};
+}
+
+json sampled_tightness(const std::vector<CaseResult>& rows, int n) {
+  json coords = json::array();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const CaseResult *amp = nullptr, *tail = nullptr, *decay = nullptr;
+    for (const auto& r : rows) {
+      if (!judged(r)) continue;
+      if (r.amplitude.size() > k && std::isfinite(r.amplitude[k]) &&
+          (!amp || r.amplitude[k] > amp->amplitude[k]))
+        amp = &r;
+      if (std::isfinite(r.tail_max[k]) && (!tail || r.tail_max[k] > tail->tail_max[k])) tail = &r;
+      if (std::isfinite(r.decay_rate[k]) && r.delta[k] > 0 &&
+          (!decay || r.decay_rate[k] / r.delta[k] < decay->decay_rate[k] / decay->delta[k]))
+        decay = &r;
+    }
+    json c = {{"coordinate", i + 1}};
+    if (amp) {
+      const bool refined = amp->refined_ub.size() > k && std::isfinite(amp->refined_ub[k]);
+      c["asymptotic"] =
+          bracket(amp->amplitude[k], refined ? amp->refined_ub[k] : amp->omega[k], amp->id);
+      c["asymptotic"]["figure"] = refined ? "A_i vs refined UB_i" : "A_i vs Omega_i";
+    }
+    if (tail) {
+      c["tail"] = bracket(tail->tail_max[k], tail->tail_bound[k], tail->id);
+      c["tail"]["figure"] = "max_(t>=T_i) |vartheta_err_i| vs Omega_i + dOmega_i";
+    }
+    if (decay) {
+      c["decay"] = bracket(decay->decay_rate[k], decay->delta[k], decay->id);
+      c["decay"]["figure"] = "fitted rate_i vs delta_i (smallest)";
+    }
+    coords.push_back(c);
+  }
+  const CaseResult* env = nullptr;
+  for (const auto& r : rows)
+    if (judged(r) && std::isfinite(r.worst_ratio) && (!env || r.worst_ratio > env->worst_ratio))
+      env = &r;
+  json t = {
+      {"source", "this run's cases (sampling); `esv falsify` searches the assumed set for worse"},
+      {"coordinates", coords}};
+  if (env) {
+    t["envelope"] = bracket(env->worst_ratio, 1.0, env->id);
+    t["envelope"]["figure"] = "max_(t>=D_M) |vartheta_err_i|/B_i(t) (all i) vs 1";
+  }
+  return t;
+}
+
 json quantiles_with_ci(std::vector<double> values, const SummaryOptions& o, std::uint64_t seed,
                        std::uint32_t stream) {
   std::sort(values.begin(), values.end());
@@ -189,6 +245,7 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
     coords.push_back(c);
   }
   s["coordinates"] = coords;
+  s["tightness"] = sampled_tightness(rows, n);
   s["audit"] = {{"audited", audited},
                 {"max_error", number(audited ? max_audit : NAN)},
                 {"inconclusive", count[CaseStatus::Inconclusive]}};
