@@ -9,7 +9,7 @@
 
 #include "core/input_error.h"
 #include "mc/rng.h"
-#include "search/cmaes.h"
+#include "search/box_search.h"
 #include "sim/loop_spec.h"
 
 namespace esv {
@@ -18,8 +18,6 @@ namespace {
 
 // Counter-RNG streams of the search (mc/rng.h: new quantities get new ids).
 constexpr std::uint32_t kRandomPointStream = 0x46536d70u;  // "FSmp": the random sample
-constexpr std::uint32_t kRestartMeanStream = 0x46536d6eu;  // "FSmn": CMA-ES start means
-constexpr std::uint32_t kDesignStream = 0x46536473u;       // "FSds": each restart's design
 constexpr std::int64_t kRandomBatch = 64;                  // random points per batch
 constexpr std::int64_t kIdsPerObjective = 1'000'000'000;   // case ids: random 0.., objective o..
 
@@ -125,87 +123,27 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   }
   for (auto& oo : out.objectives) close_trace(oo.random);
 
-  // One search per objective.
+  // One search per objective (search/box_search.h).
   for (std::size_t oi = 0; oi < out.objectives.size() && !stopped(); ++oi) {
     ObjectiveOutcome& oo = out.objectives[oi];
     const Objective obj = oo.objective;
-    const std::int64_t id_base = kIdsPerObjective * static_cast<std::int64_t>(oi + 1);
-    std::int64_t used = 0;
-    for (int r = 0; r < o.restarts && !stopped(); ++r) {
-      const DelayFamily f = families[static_cast<std::size_t>(r) % families.size()];
-      const std::int64_t share =
-          o.budget / o.restarts + (r < o.budget % o.restarts ? 1 : 0);  // sums to the budget
-      const std::int64_t until = used + share;
-      const int d = space.dimension(f);
-      const std::uint64_t restart_key = o.seed ^ (0x9E3779B97F4A7C15ull * (oi + 1)) ^
-                                        (0xBF58476D1CE4E5B9ull * static_cast<std::uint64_t>(r + 1));
-      // The restart's own initial design: a quarter of its share, uniform in the box (its own
-      // stream, not the random sample's points); CMA-ES then starts at the design's best point
-      // with a small step, so the local search refines the basin the design found.
-      const std::int64_t design = std::min(share, std::max<std::int64_t>(8, share / 4));
-      Eigen::VectorXd best_u;
-      double best_score = -std::numeric_limits<double>::infinity();
-      for (std::int64_t first = used; first < used + design && !stopped(); first += kRandomBatch) {
-        const std::int64_t count = std::min(kRandomBatch, used + design - first);
-        std::vector<Case> cases;
-        std::vector<Eigen::VectorXd> points;
-        for (std::int64_t k = first; k < first + count; ++k) {
-          const CounterRng rng(restart_key, k - used, kDesignStream);
-          Eigen::VectorXd u(d);
-          for (int j = 0; j < d; ++j) u(j) = rng.uniform(static_cast<std::uint64_t>(j));
-          cases.push_back(
-              space.decode(std::span<const double>(u.data(), u.size()), f, id_base + k));
-          points.push_back(std::move(u));
-        }
-        const auto evals = evaluate_all(ctx, cases, o.threads);
-        for (std::size_t k = 0; k < evals.size(); ++k) {
-          record(oo.search, obj, evals[k], f);
-          if (evals[k].score(obj) > best_score) {
-            best_score = evals[k].score(obj);
-            best_u = points[k];
-          }
-        }
-        tick(count);
+    BoxSearchPlan plan;
+    plan.budget = o.budget;
+    plan.restarts = o.restarts;
+    plan.key = o.seed ^ (0x9E3779B97F4A7C15ull * (oi + 1));
+    plan.id_base = kIdsPerObjective * static_cast<std::int64_t>(oi + 1);
+    plan.sigma0 = o.sigma0;
+    plan.local_sigma0 = o.local_sigma0;
+    const BatchScorer score = [&](const std::vector<Case>& cases, DelayFamily f) {
+      const auto evals = evaluate_all(ctx, cases, o.threads);
+      std::vector<double> s(evals.size());
+      for (std::size_t k = 0; k < evals.size(); ++k) {
+        record(oo.search, obj, evals[k], f);
+        s[k] = evals[k].score(obj);
       }
-      used += design;
-      for (int start = 0; used < until && !stopped(); ++start) {
-        // A new CMA-ES: the first at the design's best point (step 0.1), each later one (after
-        // a stall) from a random mean (step 0.3); its own seed (objective, restart, start).
-        const std::uint64_t key =
-            restart_key ^ (0x94D049BB133111EBull * static_cast<std::uint64_t>(start + 1));
-        Eigen::VectorXd m0(d);
-        double step = o.sigma0;
-        if (start == 0 && best_u.size() == d) {
-          m0 = best_u;
-          step = o.local_sigma0;
-        } else {
-          const CounterRng mean_rng(key, 0, kRestartMeanStream);
-          for (int j = 0; j < d; ++j) m0(j) = mean_rng.uniform(static_cast<std::uint64_t>(j));
-        }
-        Cmaes es(m0, step, key);
-        ++oo.cmaes_starts;
-        while (used < until && !stopped() && !es.stalled()) {
-          const auto& xs = es.ask();
-          const std::int64_t count = std::min<std::int64_t>(es.lambda(), until - used);
-          std::vector<Case> cases;
-          for (std::int64_t k = 0; k < count; ++k) {
-            const Eigen::VectorXd& x = xs[static_cast<std::size_t>(k)];
-            cases.push_back(
-                space.decode(std::span<const double>(x.data(), x.size()), f, id_base + used + k));
-          }
-          const auto evals = evaluate_all(ctx, cases, o.threads);
-          std::vector<double> values(static_cast<std::size_t>(es.lambda()),
-                                     std::numeric_limits<double>::infinity());
-          for (std::size_t k = 0; k < evals.size(); ++k) {
-            record(oo.search, obj, evals[k], f);
-            values[k] = -evals[k].score(obj);  // CMA-ES minimises; -inf score -> +inf
-          }
-          es.tell(values);
-          used += count;
-          tick(count);
-        }
-      }
-    }
+      return s;
+    };
+    oo.cmaes_starts = box_search(space, families, plan, score, stopped, tick).cmaes_starts;
     close_trace(oo.search);
   }
   out.interrupted = stopped();
