@@ -27,12 +27,34 @@ Eigen::VectorXd read_vec(const json& j) {
 }
 }  // namespace
 
-std::string write_counterexample(const std::string& dir, const CampaignSpec& spec, double epsilon,
-                                 const CaseResult& r) {
-  const Case& c = r.drawn;
+nlohmann::json case_json(const Case& c) {
   json H = json::array();
   for (int i = 0; i < c.H.rows(); ++i) H.push_back(vec(c.H.row(i).transpose()));
   const auto& d = c.delay;
+  return {{"tag", c.tag},
+          {"theta_star", vec(c.theta_star)},
+          {"Q_star", c.Q_star},
+          {"H", H},
+          {"theta_hat0", vec(c.theta_hat0)},
+          {"delay",
+           {{"kind", to_string(d.kind)},
+            {"amplitude", d.amplitude},
+            {"nu", d.nu},
+            {"phi", d.phi},
+            {"min_dwell", d.min_dwell},
+            {"max_dwell", d.max_dwell},
+            {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
+            {"seed", d.seed},
+            {"coefficients", d.coefficients},
+            {"frequencies", d.frequencies},
+            {"phases", d.phases},
+            {"period", d.period},
+            {"breaks", d.breaks},
+            {"piece_levels", d.piece_levels}}}};
+}
+
+std::string write_counterexample(const std::string& dir, const CampaignSpec& spec, double epsilon,
+                                 const CaseResult& r) {
   json j = {{"format", "esv-counterexample-1"},
             {"campaign", spec.name},
             {"source_file", spec.source_file},
@@ -41,27 +63,7 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
             {"id", r.id},
             {"epsilon", epsilon},
             {"horizon", spec.simulation.horizon},  // the T_end it ran to: replay uses the same
-            {"case",
-             {{"tag", c.tag},
-              {"theta_star", vec(c.theta_star)},
-              {"Q_star", c.Q_star},
-              {"H", H},
-              {"theta_hat0", vec(c.theta_hat0)},
-              {"delay",
-               {{"kind", to_string(d.kind)},
-                {"amplitude", d.amplitude},
-                {"nu", d.nu},
-                {"phi", d.phi},
-                {"min_dwell", d.min_dwell},
-                {"max_dwell", d.max_dwell},
-                {"levels", d.levels == SwitchingLevels::Interval ? "interval" : "extremes"},
-                {"seed", d.seed},
-                {"coefficients", d.coefficients},
-                {"frequencies", d.frequencies},
-                {"phases", d.phases},
-                {"period", d.period},
-                {"breaks", d.breaks},
-                {"piece_levels", d.piece_levels}}}}},
+            {"case", case_json(r.drawn)},
             {"result",
              {{"status", to_string(r.status)},
               {"worst_ratio", number(r.worst_ratio)},

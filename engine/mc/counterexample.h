@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,10 @@ struct Counterexample {
   int worst_coordinate = -1;  // 0-based
   std::string note;
 };
+
+// The case block of a counterexample file (everything that defines the case but its id): also
+// what falsify.json and outside.json write for a case.
+nlohmann::json case_json(const Case& c);
 
 // Writes <dir>/case_<id>.json (dir must exist); returns the path.
 std::string write_counterexample(const std::string& dir, const CampaignSpec& spec, double epsilon,

@@ -5,33 +5,17 @@
 #include <cmath>
 
 #include "io/json_number.h"
+#include "mc/counterexample.h"
 
 namespace esv {
 
 namespace {
 using nlohmann::json;
 
-json case_json(const Case& c) {
-  json H = json::array();
-  for (Eigen::Index i = 0; i < c.H.rows(); ++i) H.push_back(json_numbers(c.H.row(i).transpose()));
-  const auto& d = c.delay;
-  return {{"id", c.id},
-          {"tag", c.tag},
-          {"theta_star", json_numbers(c.theta_star)},
-          {"Q_star", c.Q_star},
-          {"H", H},
-          {"theta_hat0", json_numbers(c.theta_hat0)},
-          {"delay",
-           {{"kind", to_string(d.kind)},
-            {"amplitude", d.amplitude},
-            {"nu", d.nu},
-            {"phi", d.phi},
-            {"coefficients", d.coefficients},
-            {"frequencies", d.frequencies},
-            {"phases", d.phases},
-            {"period", d.period},
-            {"breaks", d.breaks},
-            {"piece_levels", d.piece_levels}}}};
+json case_block(const Case& c) {
+  json j = case_json(c);  // mc/counterexample.h
+  j["id"] = c.id;
+  return j;
 }
 
 json values_json(const Evaluation& e) {
@@ -51,7 +35,7 @@ json evaluation_json(const Evaluation& e) {
           {"tail_max", json_numbers(r.tail_max)},
           {"worst_ratio", json_number(r.worst_ratio)},
           {"decay_rate", json_numbers(r.decay_rate)},
-          {"case", case_json(r.drawn)}};
+          {"case", case_block(r.drawn)}};
 }
 
 json method_json(Objective o, const MethodOutcome& m) {
