@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -27,12 +28,14 @@
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "io/json_number.h"
+#include "map/map_case.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
 #include "results/folder_lock.h"
 #include "search/falsification_rate.h"
 #include "search/falsify.h"
+#include "search/outside.h"
 #include "search/tightness.h"
 
 namespace esv::cli {
@@ -46,7 +49,9 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_falsify_sigint(int) { g_stop.store(true); }
 
 struct FalsifyCommandOptions {
-  std::string file, objective = "all", out, family;
+  std::string file, objective = "all", out, family, outside;
+  int outside_steps = 6, bisections = 3;
+  bool budget_given = false;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;
   int restarts = 3;
@@ -126,6 +131,154 @@ void write_outputs(const fs::path& dir, const CampaignContext& ctx, const Falsif
   write_seeds_csv(dir / "seeds.csv", runs, seeds);
 }
 
+json outside_json(const CampaignSpec& spec, const FalsifyCommandOptions& o, std::int64_t budget,
+                  const std::vector<OutsideSweep>& sweeps) {
+  json js = json::array();
+  for (const OutsideSweep& sw : sweeps) {
+    json steps = json::array();
+    for (const OutsideStep& st : sw.steps) {
+      json outcomes;
+      for (auto c : {map::CaseOutcome::Converged, map::CaseOutcome::Diverged,
+                     map::CaseOutcome::LeftBox, map::CaseOutcome::Undecided})
+        outcomes[map::to_string(c)] = st.outcomes[static_cast<int>(c)];
+      json j = {{"factor", st.scale},
+                {"certified", st.certified},
+                {"reason", st.reason},
+                {"simulated", st.simulated},
+                {"sim_reason", st.sim_reason},
+                {"simulations", st.simulations},
+                {"worst_break_score", json_number(st.worst_score)},
+                {"broke", st.broke},
+                {"first_break_at", st.first_break},
+                {"outcomes", outcomes}};
+      if (st.simulations > 0) {
+        j["worst_outcome"] = map::to_string(st.worst_outcome);
+        j["worst_break"] = st.worst_break;
+        j["worst_case"] = case_json(st.worst_case);
+        j["worst_case"]["id"] = st.worst_case.id;
+      }
+      steps.push_back(j);
+    }
+    js.push_back({{"bound", sw.bound.name},
+                  {"max_factor", sw.bound.factor},
+                  {"certified_up_to", json_number(sw.certified_up_to)},
+                  {"stops_certifying_at", json_number(sw.stops_certifying)},
+                  {"stop_reason", sw.stop_reason},
+                  {"breaks_at", json_number(sw.breaks_at)},
+                  {"holds_to", json_number(sw.holds_to)},
+                  {"interrupted", sw.interrupted},
+                  {"steps", steps}});
+  }
+  return {{"format", "esv-outside-1"},
+          {"campaign", spec.name},
+          {"campaign_file", o.file},
+          {"theorem", to_string(spec.guarantee.theorem)},
+          {"budget", budget},
+          {"steps", o.outside_steps},
+          {"bisections", o.bisections},
+          {"seed", o.seed},
+          {"break_score",
+           "< 1 while the loop holds (max of the last window's peak over the a priori box and "
+           "its growth 1 - m1/m2), 1..2 left the a priori box, 2 grew past the initial box, 3 "
+           "blew up (engine/search/outside.h)"},
+          {"sweeps", js}};
+}
+
+std::string factor_text(double s) { return std::isnan(s) ? "-" : fmt::format("x{:.4g}", s); }
+
+// `esv falsify FILE --outside rho=2,...`: the search beyond the assumptions (search/outside.h).
+void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const LoopSpec& loop,
+                 int threads, int& exit_status) {
+  const std::vector<OutsideFactor> bounds = parse_outside(o.outside, spec);
+  if (o.outside_steps < 2 || o.outside_steps > 100)
+    throw InputError("<command line>", "--outside-steps", "must be in [2, 100]");
+  if (o.bisections < 0 || o.bisections > 30)
+    throw InputError("<command line>", "--bisections", "must be in [0, 30]");
+  OutsideOptions oo;
+  oo.budget = o.budget_given ? o.budget : 200;
+  oo.steps = o.outside_steps;
+  oo.bisections = o.bisections;
+  oo.restarts = std::min(o.restarts, 2);
+  oo.seed = o.seed;
+  oo.threads = threads;
+  // Every simulation, before any starts: each factor searched costs at most the budget.
+  const std::int64_t simulations =
+      static_cast<std::int64_t>(bounds.size()) * (o.outside_steps + o.bisections) * oo.budget;
+  enforce_run_limits(spec, loop, simulations, o.allow_large);
+  const fs::path dir =
+      !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-outside");
+  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
+  g_stop.store(false);
+  struct sigaction sa {
+  }, previous{};
+  sa.sa_handler = on_falsify_sigint;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &previous);
+  oo.stop = &g_stop;
+  if (isatty(STDERR_FILENO))
+    oo.progress = [](const std::string& line) { fmt::print(stderr, "\r{:<70}", line); };
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<OutsideSweep> sweeps = search_outside(spec, bounds, oo);
+  sigaction(SIGINT, &previous, nullptr);
+  if (oo.progress) fmt::print(stderr, "\n");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json j = outside_json(spec, o, oo.budget, sweeps);
+  const fs::path tmp = dir / "outside.json.tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.dump(2) << '\n';
+    if (!out) throw InputError(tmp.string(), "--out", "cannot write");
+  }
+  fs::rename(tmp, dir / "outside.json");
+  std::ofstream csv(dir / "outside.csv", std::ios::trunc);
+  csv << "bound,factor,certified,simulated,simulations,worst_break_score,worst_outcome,broke,"
+         "first_break_at,broken_by\n";
+  bool interrupted = false;
+  std::int64_t total = 0;
+  for (const OutsideSweep& sw : sweeps) {
+    interrupted = interrupted || sw.interrupted;
+    for (const OutsideStep& st : sw.steps) {
+      total += st.simulations;
+      csv << sw.bound.name << ',' << fmt::format("{:.17g}", st.scale) << ',' << st.certified << ','
+          << st.simulated << ',' << st.simulations << ',' << fmt::format("{:.17g}", st.worst_score)
+          << ',' << (st.simulations > 0 ? map::to_string(st.worst_outcome) : "") << ',' << st.broke
+          << ',' << st.first_break << ',' << st.worst_break << '\n';
+    }
+  }
+  if (!csv) throw InputError((dir / "outside.csv").string(), "--out", "cannot write");
+  std::error_code ec;
+  fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
+  fmt::print(
+      "{}: beyond the assumptions, {} simulations in {:.1f} s on {} threads{}; results in "
+      "{}\n",
+      spec.name, total, wall, threads, interrupted ? " (interrupted)" : "", dir.string());
+  for (const OutsideSweep& sw : sweeps) {
+    const std::string cert =
+        std::isnan(sw.stops_certifying)
+            ? fmt::format("certifies the whole range (to x{:.4g})", sw.bound.factor)
+            : fmt::format("certifies up to {} ({}: {})", factor_text(sw.certified_up_to),
+                          factor_text(sw.stops_certifying), sw.stop_reason);
+    std::string loop_text;
+    if (std::isnan(sw.breaks_at)) {
+      loop_text = fmt::format("no break found up to {} ({} simulations per factor)",
+                              factor_text(sw.holds_to), oo.budget);
+    } else {
+      const OutsideStep* first = nullptr;
+      for (const OutsideStep& st : sw.steps)
+        if (st.broke && st.scale == sw.breaks_at) first = &st;
+      loop_text =
+          fmt::format("the real loop first broke at {} ({}, after {} simulations)",
+                      factor_text(sw.breaks_at), first ? first->worst_break : std::string("-"),
+                      first ? first->first_break : -1) +
+          (std::isnan(sw.holds_to) ? std::string()
+                                   : fmt::format("; none found at {}", factor_text(sw.holds_to)));
+    }
+    fmt::print("{} x[1, {:.4g}]: the theorem {}; {}\n", sw.bound.name, sw.bound.factor, cert,
+               loop_text);
+  }
+  exit_status = interrupted ? 130 : 0;
+}
+
 void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   FalsifyOptions fo;
   if (o.objective != "all") {
@@ -163,6 +316,13 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     spec.simulation.horizon = *o.horizon;
   }
   const CampaignContext ctx = prepare_campaign(spec);  // InputError when infeasible
+  if (!o.outside.empty()) {
+    run_outside(o, spec, ctx.loop,
+                o.threads > 0 ? o.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
+                exit_status);
+    return;
+  }
   fo.budget = o.budget;
   fo.seed = o.seed;
   fo.restarts = o.restarts;
@@ -232,7 +392,19 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   auto* cmd = app.add_subcommand(
       "falsify", "worst-case search over the assumed set: how tight is the theorem?");
   cmd->add_option("file", o->file, "campaign file (TOML)")->required();
-  cmd->add_option("--budget", o->budget, "simulations per method and objective (default 2000)");
+  cmd->add_option("--budget", o->budget,
+                  "simulations per method and objective (default 2000); with --outside, per "
+                  "factor searched (default 200)")
+      ->each([o](const std::string&) { o->budget_given = true; });
+  cmd->add_option("--outside", o->outside,
+                  "search beyond the assumptions instead: bounds inflated one at a time, e.g. "
+                  "rho=2,kappa=1.5 (rho, kappa, Q_M, sigma0, theta): where the real loop first "
+                  "breaks against where the theorem stops certifying");
+  cmd->add_option("--outside-steps", o->outside_steps,
+                  "--outside: factors on the grid from 1 to each factor (default 6)");
+  cmd->add_option("--bisections", o->bisections,
+                  "--outside: bisections between the last factor without a break and the first "
+                  "with one (default 3)");
   cmd->add_option("--objective", o->objective,
                   "asymptotic, tail, envelope, decay or all (default all)");
   cmd->add_option("--family", o->family,

@@ -68,11 +68,28 @@ double geometric(double lo, double hi, double t) { return lo * std::pow(hi / lo,
 
 }  // namespace
 
-double break_score(const map::MapCaseResult& r, const Eigen::VectorXd& sigma) {
-  if (r.outcome == map::CaseOutcome::Diverged) return 3.0;
+const char* broken_by(const map::MapCaseResult& r, const Eigen::VectorXd& sigma0) {
+  if (!std::isfinite(r.tail)) return "blew up";
+  // esv map's `diverged` also holds a case that starts near θ* and rises to its steady ripple
+  // (growing from a tiny e0): a break only once it has grown past every admissible start.
+  if (r.outcome == map::CaseOutcome::Diverged && r.tail >= sigma0.maxCoeff())
+    return "grew past the initial box";
+  if (r.outcome == map::CaseOutcome::LeftBox) return "left the a priori box";
+  return nullptr;
+}
+
+double break_score(const map::MapCaseResult& r, const Eigen::VectorXd& sigma0,
+                   const Eigen::VectorXd& sigma) {
   const double inside = r.tail / sigma.maxCoeff();  // < 1 unless some channel left its box
-  if (r.outcome == map::CaseOutcome::LeftBox) return 1.0 + std::min(inside, 1.0);
-  return std::min(inside, 1.0 - 1e-12);
+  if (const char* why = broken_by(r, sigma0)) {
+    if (why[0] == 'b') return 3.0;
+    if (why[0] == 'g') return 2.0;
+    return 1.0 + std::min(inside, 1.0 - 1e-12);
+  }
+  // Not broken yet: the nearer the box, or the faster the last window grew against the one
+  // before (1 - m1/m2 > 0: growing), the higher, so that the search climbs towards a break.
+  const double growth = r.tail_ratio > 0 ? 1.0 - 1.0 / r.tail_ratio : 0.0;
+  return std::min(std::max(inside, growth), 1.0 - 1e-12);
 }
 
 std::vector<OutsideFactor> parse_outside(const std::string& text, const CampaignSpec& spec) {
@@ -155,10 +172,12 @@ OutsideStep search_at(const CampaignSpec& base, const Guarantee& g0, const Outsi
     for (std::size_t k = 0; k < results.size(); ++k) {
       ++st.simulations;
       ++st.outcomes[static_cast<int>(results[k].outcome)];
-      v[k] = break_score(results[k], spec.guarantee.sigma);
+      v[k] = break_score(results[k], spec.guarantee.sigma0, spec.guarantee.sigma);
       if (std::isnan(st.worst_score) || v[k] > st.worst_score) {
         st.worst_score = v[k];
         st.worst_outcome = results[k].outcome;
+        const char* why = broken_by(results[k], spec.guarantee.sigma0);
+        st.worst_break = why ? why : "";
         st.worst_case = cases[k];
       }
       if (v[k] >= 1.0 && st.first_break < 0) {

@@ -12,13 +12,21 @@
 // At a factor s: the theorem's side is esv map's analysis of the inflated campaign
 // (map/map_point.h: certified, or why not: a broken assumption, Φ1/Φ2 infeasible, A5); the real
 // loop's side is a worst-case search (search/box_search.h) over the inflated set with esv map's
-// per-case classification (map/map_case.h), maximising the break score
-//     max_i m2_i / σ̄_i           the last window's peak against the a priori box (< 1 inside),
-//     + 1 once some channel has left the box (left_box), 3 for a diverged case,
-// so a score >= 1 is a broken loop. The sweep takes `steps` factors geometrically from 1 to F,
-// stops at the first that breaks, and bisects (geometrically) between it and the last that did
-// not, `bisections` times. The certification frontier is cheap (no simulation): found on a fine
-// grid of the same range. "No break" means none found with the budget, not a proof.
+// per-case classification (map/map_case.h). A case is broken when it blew up (|θ̂| > blowup or
+// non-finite), grew past the initial box (map's `diverged` with a last-window peak >= max σ̄0_i:
+// map's rule alone also calls a case diverged that starts near θ* and rises to its ripple), or
+// left the a priori box (map's `left_box`). The search maximises the break score
+//     max(tail / max_i σ̄_i, 1 - m1/m2)   below 1 while the loop holds: the last window's peak
+//                                         against the a priori box, or its growth over the
+//                                         window before (m2 > m1: growing),
+//     1 + tail / max_i σ̄_i  (< 2)        left the a priori box,
+//     2                                   grew past the initial box,
+//     3                                   blew up,
+// so a score >= 1 is a broken loop, and the search climbs towards one before it finds it. The sweep
+// takes `steps` factors geometrically from 1 to F, stops at the first that breaks, and bisects
+// (geometrically) between it and the last that did not, `bisections` times. The certification
+// frontier is cheap (no simulation): found on a fine grid of the same range. "No break" means none
+// found with the budget, not a proof.
 #pragma once
 
 #include <atomic>
@@ -55,6 +63,7 @@ struct OutsideStep {
   std::int64_t simulations = 0;
   double worst_score = NAN;  // largest break score found
   map::CaseOutcome worst_outcome = map::CaseOutcome::Converged;
+  std::string worst_break;  // how the worst case broke (empty: it did not)
   Case worst_case;
   bool broke = false;                       // worst_score >= 1
   std::int64_t first_break = -1;            // simulations up to the first broken case
@@ -87,7 +96,9 @@ std::vector<OutsideSweep> search_outside(const CampaignSpec& spec,
                                          const std::vector<OutsideFactor>& bounds,
                                          const OutsideOptions& o);
 
-// The break score of a classified case (above).
-double break_score(const map::MapCaseResult& r, const Eigen::VectorXd& sigma);
+// How a classified case broke (above), or nullptr; and its break score.
+const char* broken_by(const map::MapCaseResult& r, const Eigen::VectorXd& sigma0);
+double break_score(const map::MapCaseResult& r, const Eigen::VectorXd& sigma0,
+                   const Eigen::VectorXd& sigma);
 
 }  // namespace esv
