@@ -10,6 +10,8 @@ Delta D(t) CSVs. Writes DIR/report/falsify_convergence.png (best so far against 
 search beside random sampling, the paper's case and the bound), DIR/report/falsify_delay.png (the
 worst Delta D(t) found against +-rho), DIR/report/falsify_trajectory_<label>.png (the worst
 trajectories against their envelopes and bounds) and DIR/report.md or DIR/report.html.
+A folder of `esv falsify --outside` (DIR/outside.json) gets DIR/report/outside.png (the worst
+break score against each bound's inflation factor, the certified range shaded) and its tables.
 Normally run by `esv report DIR`. Errors: one line on stderr, exit status 2.
 """
 
@@ -239,6 +241,77 @@ def build_doc(falsify, data, figures):
     return doc
 
 
+def plot_outside(plt, outside, path):
+    sweeps = outside["sweeps"]
+    fig, axes = plt.subplots(len(sweeps), 1, figsize=(9, 3.4 * len(sweeps)), squeeze=False)
+    for k, sw in enumerate(sweeps):
+        ax = axes[k][0]
+        steps = sorted((s for s in sw["steps"] if s["simulated"]), key=lambda s: s["factor"])
+        xs = [s["factor"] for s in steps]
+        ys = [num(s["worst_break_score"]) for s in steps]
+        ax.plot(xs, ys, color="gray", lw=0.8)
+        for s, y in zip(steps, ys):
+            ax.plot([s["factor"]], [y], "o", color="tab:red" if s["broke"] else "tab:blue")
+        ax.plot([], [], "o", color="tab:blue", label="no break found (worst score)")
+        ax.plot([], [], "o", color="tab:red", label="broke")
+        ax.axhline(1.0, color="black", ls=":", lw=1, label="break score 1: broken")
+        up = num(sw["certified_up_to"])
+        if math.isfinite(up):
+            ax.axvspan(1.0, up, color="tab:green", alpha=0.15,
+                       label=f"the theorem certifies (to ×{fmt(up)})")
+        ax.set_xscale("log")
+        ax.set_xlabel(f"factor on {sw['bound']}")
+        ax.set_ylabel("worst break score")
+        ax.set_title(f"{sw['bound']} × [1, {fmt(num(sw['max_factor']))}]: first break at "
+                     f"×{fmt(num(sw['breaks_at']))}, none found at ×{fmt(num(sw['holds_to']))}",
+                     fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, framealpha=0.9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def outside_doc(outside):
+    doc = Doc()
+    doc.h(1, f"Beyond the assumptions: {outside['campaign']}")
+    doc.p(f"`esv falsify --outside`: theorem {outside['theorem']}; {outside['budget']} simulations "
+          f"per factor searched, {outside['steps']} grid factors and {outside['bisections']} "
+          f"bisections per bound, seed {outside['seed']}. Break score: {outside['break_score']}.")
+    rows = []
+    for sw in outside["sweeps"]:
+        rows.append([sw["bound"], f"×{fmt(num(sw['max_factor']))}",
+                     f"×{fmt(num(sw['certified_up_to']))}",
+                     f"×{fmt(num(sw['stops_certifying_at']))}: {sw['stop_reason'] or '-'}",
+                     f"×{fmt(num(sw['breaks_at']))}", f"×{fmt(num(sw['holds_to']))}"])
+    doc.table(["bound", "range", "theorem certifies to", "stops certifying at", "loop first broke at",
+               "no break found at"], rows)
+    doc.p("\"No break found\" is the search's answer with its budget, not a proof.")
+    for sw in outside["sweeps"]:
+        doc.h(2, f"{sw['bound']}: every factor searched")
+        doc.table(["factor", "certified", "simulations", "worst break score", "worst outcome",
+                   "broke", "how", "first break at"],
+                  [[fmt(num(s["factor"])), s["certified"], s["simulations"],
+                    fmt(num(s["worst_break_score"])), s.get("worst_outcome", "-"), s["broke"],
+                    s.get("worst_break") or "-", s["first_break_at"]]
+                   for s in sorted(sw["steps"], key=lambda s: s["factor"])])
+    doc.h(2, "Figure")
+    doc.image("report/outside.png", "Worst break score against the inflation factor")
+    return doc
+
+
+def main_outside(d, fmt_name, plt):
+    outside = read_json(os.path.join(d, "outside.json"))
+    out = os.path.join(d, "report")
+    os.makedirs(out, exist_ok=True)
+    plot_outside(plt, outside, os.path.join(out, "outside.png"))
+    doc = outside_doc(outside)
+    text = doc.markdown() if fmt_name == "md" else doc.html(f"esv outside: {outside['campaign']}")
+    with open(os.path.join(d, f"report.{fmt_name}"), "w", encoding="utf-8") as f:
+        f.write(text)
+    return 0
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
@@ -247,15 +320,17 @@ def main(argv):
     d = args.dir
     if not os.path.isdir(d):
         raise ReportError(f"{d}: no such results folder")
-    falsify = read_json(os.path.join(d, "falsify.json"))
-    data = read_json(os.path.join(d, "report", "falsify_data.json"))
-    trace = read_trace(os.path.join(d, "trace.csv"))
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError as e:
         raise ReportError(f"{sys.executable}: matplotlib unavailable ({e}); use /usr/bin/python3")
+    if os.path.exists(os.path.join(d, "outside.json")):
+        return main_outside(d, args.format, plt)
+    falsify = read_json(os.path.join(d, "falsify.json"))
+    data = read_json(os.path.join(d, "report", "falsify_data.json"))
+    trace = read_trace(os.path.join(d, "trace.csv"))
     out = os.path.join(d, "report")
     figures = []
     plot_convergence(plt, falsify, trace, os.path.join(out, "falsify_convergence.png"))

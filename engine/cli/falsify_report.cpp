@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "cli/child_process.h"
+#include "cli/report_script.h"
 #include "core/delay_profile.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
@@ -156,25 +156,14 @@ int report_falsify_folder(const FalsifyReportOptions& o) {
   }
 
   const fs::path script = fs::path(o.report_script).parent_path() / "report_falsify.py";
-  if (!fs::exists(script)) throw InputError(script.string(), "", "falsify report script not found");
-  std::string python = o.python;
-  if (python.empty()) {
-    const char* env = std::getenv("ESV_PYTHON");
-    python = env && *env ? env : "/usr/bin/python3";
-  }
-  if (access(python.c_str(), X_OK) != 0)
-    throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
-  std::string why;
-  const int rc = run_child_process({python, script.string(), o.dir, "--format", o.format}, why);
-  const fs::path written = dir / ("report." + o.format);
-  if (rc != 0 || !fs::exists(written)) {
-    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
-               script.string(),
-               rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
-    return 2;
-  }
-  fmt::print("report: {}\n", written.string());
-  return 0;
+  return run_report_script(script.string(), o.dir, o.format, o.python);
+}
+
+int report_outside_folder(const FalsifyReportOptions& o) {
+  // Nothing to re-simulate: outside.json holds every figure the page shows.
+  read_json_file(fs::path(o.dir) / "outside.json");  // a readable file, or one line and exit 2
+  const fs::path script = fs::path(o.report_script).parent_path() / "report_falsify.py";
+  return run_report_script(script.string(), o.dir, o.format, o.python);
 }
 
 }  // namespace esv::cli

@@ -19,5 +19,8 @@ struct FalsifyReportOptions {
 
 // Returns the exit status (0 written, 2 plotting failed); throws InputError on bad input.
 int report_falsify_folder(const FalsifyReportOptions& o);
+// The same for a folder of `esv falsify --outside` (DIR/outside.json): report_falsify.py draws
+// the break score and the certification against the inflation factor of each bound.
+int report_outside_folder(const FalsifyReportOptions& o);
 
 }  // namespace esv::cli

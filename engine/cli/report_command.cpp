@@ -96,6 +96,11 @@ void add_report_command(CLI::App& app, int& exit_status) {
       exit_status = report_map_folder(opt->dir, opt->format, opt->python, find_report_script());
       return;
     }
+    if (fs::exists(fs::path(opt->dir) / "outside.json")) {  // `esv falsify --outside`
+      exit_status = report_outside_folder(
+          {opt->dir, opt->format, opt->python, opt->campaign, find_report_script(), opt->buckets});
+      return;
+    }
     if (fs::exists(fs::path(opt->dir) / "falsify.json")) {  // a falsify folder (`esv falsify`)
       exit_status = report_falsify_folder(
           {opt->dir, opt->format, opt->python, opt->campaign, find_report_script(), opt->buckets});

@@ -43,6 +43,9 @@ for s in sw["steps"]:
         assert s["worst_break"] in ("blew up", "grew past the initial box", "left the a priori box")
         assert s["worst_case"]["H"][0][0] < 0, "broke with a positive curvature"
 PY
+"$esv" report "$tmp/a" >"$tmp/rep" 2>&1 || fail "report failed: $(cat "$tmp/rep")"
+grep -q "^# Beyond the assumptions" "$tmp/a/report.md" && [ -s "$tmp/a/report/outside.png" ] \
+  || fail "no outside report"
 "$esv" falsify "$file" --outside kappa=8 --budget 24 --bisections 1 --threads 1 --out "$tmp/b" >/dev/null 2>&1 \
   || fail "outside on one thread failed"
 cmp -s "$tmp/a/outside.json" "$tmp/b/outside.json" || fail "outside.json differs between 2 and 1 threads"

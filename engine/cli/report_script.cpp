@@ -1,0 +1,38 @@
+#include "cli/report_script.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "cli/child_process.h"
+#include "core/input_error.h"
+
+namespace esv::cli {
+
+namespace fs = std::filesystem;
+
+int run_report_script(const std::string& script, const std::string& dir, const std::string& format,
+                      std::string python) {
+  if (!fs::exists(script)) throw InputError(script, "", "report script not found");
+  if (python.empty()) {
+    const char* env = std::getenv("ESV_PYTHON");
+    python = env && *env ? env : "/usr/bin/python3";
+  }
+  if (access(python.c_str(), X_OK) != 0)
+    throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
+  std::string why;
+  const int rc = run_child_process({python, script, dir, "--format", format}, why);
+  const fs::path written = fs::path(dir) / ("report." + format);
+  if (rc != 0 || !fs::exists(written)) {
+    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
+               script,
+               rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
+    return 2;
+  }
+  fmt::print("report: {}\n", written.string());
+  return 0;
+}
+
+}  // namespace esv::cli
