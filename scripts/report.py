@@ -368,7 +368,9 @@ def build_doc(summary, data, cases, n, rel_dir):
         "throughput: " + (f"{fmt(summary['run'].get('cases_per_second'))} cases/s on "
                           f"{summary['run'].get('threads')} threads "
                           f"({fmt(summary['run'].get('wall_seconds'))} s, "
-                          f"{summary['run'].get('evaluated_now')} evaluated in the last run)"
+                          f"{summary['run'].get('evaluated_now')} evaluated in the last run"
+                          + (f"; kernel `{summary['run']['kernel']}`" if summary["run"].get("kernel")
+                             else "") + ")"
                           if "run" in summary else "not recorded"),
     ] + ([f"**bound_scale = {fmt(camp['bound_scale'])}** (test only): every bound below was "
           "multiplied by it before checking"] if camp["bound_scale"] != 1 else [])
