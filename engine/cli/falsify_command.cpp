@@ -51,6 +51,7 @@ extern "C" void on_falsify_sigint(int) { g_stop.store(true); }
 struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
   int outside_steps = 6, bisections = 3;
+  std::string allocation = "split";
   bool budget_given = false;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;
@@ -326,6 +327,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   fo.budget = o.budget;
   fo.seed = o.seed;
   fo.restarts = o.restarts;
+  fo.pooled = o.allocation == "pooled";
   fo.threads = o.threads > 0 ? o.threads
                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // Every simulation of the search, the random sample and the paper's case, before any starts.
@@ -396,6 +398,10 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
                   "simulations per method and objective (default 2000); with --outside, per "
                   "factor searched (default 200)")
       ->each([o](const std::string&) { o->budget_given = true; });
+  cmd->add_option("--allocation", o->allocation,
+                  "split: each restart spends its own share; pooled: every restart's design "
+                  "first, then CMA-ES from the best design points (default split)")
+      ->check(CLI::IsMember({"split", "pooled"}));
   cmd->add_option("--outside", o->outside,
                   "search beyond the assumptions instead: bounds inflated one at a time, e.g. "
                   "rho=2,kappa=1.5 (rho, kappa, Q_M, sigma0, theta): where the real loop first "

@@ -25,6 +25,11 @@ struct BoxSearchPlan {
   std::uint64_t key = 0;     // restart r's random numbers: key ^ (a constant × (r + 1))
   std::int64_t id_base = 0;  // case ids: id_base + evaluation index
   double sigma0 = 0.3, local_sigma0 = 0.1;
+  // false: each restart spends its own share (design, then CMA-ES in its family). true: every
+  // restart's design first, then the rest of the budget goes to CMA-ES from the best design
+  // point found (whatever its family), the next best after a stall, and so on: the search
+  // spends its budget where the designs found the worst cases.
+  bool pooled = false;
 };
 
 // The scores of a batch of candidates (larger: worse for the theorem; -inf: no value), all from

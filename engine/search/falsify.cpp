@@ -134,6 +134,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
     plan.id_base = kIdsPerObjective * static_cast<std::int64_t>(oi + 1);
     plan.sigma0 = o.sigma0;
     plan.local_sigma0 = o.local_sigma0;
+    plan.pooled = o.pooled;
     const BatchScorer score = [&](const std::vector<Case>& cases, DelayFamily f) {
       const auto evals = evaluate_all(ctx, cases, o.threads);
       std::vector<double> s(evals.size());

@@ -41,6 +41,7 @@ struct FalsifyOptions {
   bool random_baseline = true;
   double sigma0 = 0.3;                      // CMA-ES step of a start from a random mean (box units)
   double local_sigma0 = 0.1;                // of the start at a restart's design's best point
+  bool pooled = false;                      // search/box_search.h BoxSearchPlan::pooled
   const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return
   // Called after every batch with (simulations done, simulations planned): the progress line.
   std::function<void(std::int64_t, std::int64_t)> progress;
