@@ -48,6 +48,27 @@ using nlohmann::json;
 std::atomic<bool> g_stop{false};
 extern "C" void on_falsify_sigint(int) { g_stop.store(true); }
 
+// SIGINT during a search, for its lifetime: sets the flag that FalsifyOptions::stop and
+// OutsideOptions::stop poll, so the batch in flight finishes and the best so far is written
+// (batches are short: a second SIGINT needs no harder stop).
+class StopOnSigint {
+ public:
+  StopOnSigint() {
+    g_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_falsify_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &previous_);
+  }
+  ~StopOnSigint() { sigaction(SIGINT, &previous_, nullptr); }
+  StopOnSigint(const StopOnSigint&) = delete;
+  StopOnSigint& operator=(const StopOnSigint&) = delete;
+  const std::atomic<bool>* flag() const { return &g_stop; }
+
+ private:
+  struct sigaction previous_ {};
+};
+
 struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
   int outside_steps = 6, bisections = 3;
@@ -209,18 +230,13 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   const fs::path dir =
       !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-outside");
   const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
-  g_stop.store(false);
-  struct sigaction sa {
-  }, previous{};
-  sa.sa_handler = on_falsify_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &previous);
-  oo.stop = &g_stop;
+  std::optional<StopOnSigint> sigint(std::in_place);
+  oo.stop = sigint->flag();
   if (isatty(STDERR_FILENO))
     oo.progress = [](const std::string& line) { fmt::print(stderr, "\r{:<70}", line); };
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<OutsideSweep> sweeps = search_outside(spec, bounds, oo);
-  sigaction(SIGINT, &previous, nullptr);
+  sigint.reset();
   if (oo.progress) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json j = outside_json(spec, o, oo.budget, sweeps);
@@ -339,13 +355,8 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   // One writer per folder (results/folder_lock.h), for the whole search.
   const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
 
-  g_stop.store(false);
-  struct sigaction sa {
-  }, previous{};
-  sa.sa_handler = on_falsify_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &previous);
-  fo.stop = &g_stop;
+  std::optional<StopOnSigint> sigint(std::in_place);
+  fo.stop = sigint->flag();
   const bool terminal = isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
   // R seeds: R independent searches (and random samples), for the falsification rate. The
@@ -353,7 +364,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   // the interrupted one's best.
   std::vector<FalsifyOutcome> runs;
   std::vector<std::uint64_t> seeds;
-  for (int k = 0; k < o.seeds && !g_stop.load(); ++k) {
+  for (int k = 0; k < o.seeds && !fo.stop->load(); ++k) {
     fo.seed = o.seed + static_cast<std::uint64_t>(k);
     if (terminal)
       fo.progress = [t0, k, &o](std::int64_t done, std::int64_t planned) {
@@ -366,7 +377,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     seeds.push_back(fo.seed);
     if (runs.back().interrupted) break;
   }
-  sigaction(SIGINT, &previous, nullptr);
+  sigint.reset();
   if (terminal) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const FalsifyOutcome& r = runs.front();

@@ -1,15 +1,13 @@
 #include "search/falsify.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 
 #include "core/input_error.h"
 #include "mc/rng.h"
 #include "search/box_search.h"
+#include "search/parallel_evaluate.h"
 #include "sim/loop_spec.h"
 
 namespace esv {
@@ -32,23 +30,8 @@ bool violates(const Evaluation& e) {
 
 std::vector<Evaluation> evaluate_all(const CampaignContext& ctx, const std::vector<Case>& cases,
                                      int threads) {
-  std::vector<Evaluation> out(cases.size());
-  const auto count = static_cast<std::int64_t>(cases.size());
-  // An exception may not leave an OpenMP region (std::terminate): the first one is kept and
-  // rethrown after it, e.g. CaseAborted from a second SIGINT (mc/interruption.h).
-  std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
-  for (std::int64_t k = 0; k < count; ++k) {
-    try {
-      out[static_cast<std::size_t>(k)] =
-          evaluate_candidate(ctx, cases[static_cast<std::size_t>(k)]);
-    } catch (...) {
-#pragma omp critical(esv_falsify_failure)
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
-  return out;
+  return evaluate_in_parallel(cases, threads,
+                              [&](const Case& c) { return evaluate_candidate(ctx, c); });
 }
 
 void record(MethodOutcome& m, Objective o, const Evaluation& e, DelayFamily f) {

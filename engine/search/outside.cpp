@@ -1,7 +1,6 @@
 #include "search/outside.h"
 
 #include <fmt/core.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "core/input_error.h"
 #include "map/map_point.h"
 #include "search/box_search.h"
+#include "search/parallel_evaluate.h"
 #include "search/parameter_space.h"
 #include "sim/loop_spec.h"
 
@@ -43,25 +43,10 @@ std::optional<std::string> unusable(const CampaignSpec& spec, const std::string&
   return "unknown bound '" + name + "' (rho, kappa, Q_M, sigma0, theta)";
 }
 
-// Evaluates the cases in order on `threads` threads; the first exception is rethrown after the
-// parallel region (none may leave it).
 std::vector<map::MapCaseResult> evaluate_all(const CampaignSpec& spec, const LoopSpec& loop,
                                              const std::vector<Case>& cases, int threads) {
-  std::vector<map::MapCaseResult> out(cases.size());
-  const auto count = static_cast<std::int64_t>(cases.size());
-  std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, threads))
-  for (std::int64_t k = 0; k < count; ++k) {
-    try {
-      out[static_cast<std::size_t>(k)] =
-          map::evaluate_map_case(spec, loop, cases[static_cast<std::size_t>(k)]);
-    } catch (...) {
-#pragma omp critical(esv_outside_failure)
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
-  return out;
+  return evaluate_in_parallel(cases, threads,
+                              [&](const Case& c) { return map::evaluate_map_case(spec, loop, c); });
 }
 
 double geometric(double lo, double hi, double t) { return lo * std::pow(hi / lo, t); }
