@@ -54,6 +54,15 @@ grep -q "tail       falsification rate: search [0-2]/2" "$tmp/sout" || fail "no 
 python3 -c "import json,sys; j=json.load(open(sys.argv[1]))['falsification']; \
 assert j['seeds']==[1,2] and j['objectives'][0]['search']['runs']==2" "$tmp/s/falsify.json" \
   || fail "falsify.json falsification block"
+# SIGINT: the batch in flight finishes, the best so far is written, exit 130.
+"$esv" falsify "$file" --budget 2000 --threads 2 --out "$tmp/int" >"$tmp/iout" 2>&1 &
+pid=$!
+sleep 2
+kill -INT $pid
+wait $pid; rc=$?
+[ $rc -eq 130 ] || fail "SIGINT: exit $rc, expected 130 ($(cat "$tmp/iout"))"
+grep -q '"interrupted": true' "$tmp/int/falsify.json" || fail "SIGINT: falsify.json not marked interrupted"
+[ -s "$tmp/int/paper.json" ] || fail "SIGINT: the cases so far were not written"
 # Same bytes on one thread.
 "$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 1 --out "$tmp/g" \
   >/dev/null 2>&1 || fail "falsify on one thread failed"
