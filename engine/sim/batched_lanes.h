@@ -15,6 +15,10 @@
 #include "core/dither.h"
 #include "sim/batched_step_view.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 // A 32- or 64-byte vector returned by value makes GCC warn (-Wpsabi) that the ABI differs
 // without AVX/AVX-512; no such value crosses a non-inlined call (see above). The warning is
 // reported where templates are instantiated, at the end of the including file, so it cannot be
@@ -70,6 +74,28 @@ ESV_LANES_INLINE auto truncate_to_int(V x) {
 template <class M>
 ESV_LANES_INLINE auto to_double(M m) {
   return __builtin_convertvector(m, typename LaneTypes<lanes_of<M>>::Lanes);
+}
+
+// floor(x) per lane, as doubles. Each width is built for one target only (see above), so the
+// width says which instructions exist: AVX-512 (W = 8) and AVX (W = 4) round in one instruction;
+// the baseline (W = 2: SSE2 has no roundpd) truncates through integers and steps down where
+// that rounded up (|x| < 2^63; beyond, x is an integer already and comes back unchanged).
+template <class V>
+ESV_LANES_INLINE V floor(V x) {
+  constexpr int W = lanes_of<V>;
+#if defined(__x86_64__)
+  // AVX-512: the masked form, all lanes on (the unmasked one starts from an undefined vector,
+  // which GCC 12 reports as maybe-uninitialized).
+  if constexpr (W == 8)
+    return (V)_mm512_mask_roundscale_pd((__m512d)x, 0xff, (__m512d)x,
+                                        _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  else if constexpr (W == 4)
+    return (V)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+#endif
+  const V big = V{} + 9.2e18;  // below 2^63
+  const auto inside = x < big && x > -big;
+  const V t = to_double(truncate_to_int(select(inside, x, V{})));
+  return select(inside, select(t > x, t - 1.0, t), x);
 }
 
 // Whether any lane of mask is true (a shuffle-or reduction: cheaper than bits()).

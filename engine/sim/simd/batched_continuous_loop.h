@@ -276,8 +276,10 @@ class BatchedContinuousLoop {
       return;
     }
     const std::int64_t m_lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(lo)));
-    const LaneInts m = batch::truncate_to_int(x);
-    const Lanes s = x - batch::to_double(m);
+    // The lane's interval as a double (exact: |x| < 2^53): no integer conversion of the lanes,
+    // which AVX2 lacks for 64-bit integers (it would go lane by lane through scalar registers).
+    const Lanes m = batch::floor(x);
+    const Lanes s = x - m;
     Lanes c[4][N];
     {
       const Interval& iv = ring_[static_cast<std::size_t>(m_hi & mask_)];
@@ -286,7 +288,7 @@ class BatchedContinuousLoop {
     }
     for (std::int64_t d = m_lo; d < m_hi; ++d) {
       const Interval& iv = ring_[static_cast<std::size_t>(d & mask_)];
-      const LaneInts here = m == d;
+      const LaneInts here = m == static_cast<double>(d);
       for (int q = 0; q < 4; ++q)
         for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv.c[q][i], c[q][i]);
     }
