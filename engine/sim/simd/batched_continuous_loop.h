@@ -101,7 +101,7 @@ class BatchedContinuousLoop {
         for (int d = 0; d < N; ++d) {
           double acc = 0.0;
           for (int j = 0; j < N; ++j) acc += Ua_[j][i] * cheb[j][d];
-          dither_poly_[i][d] = acc;
+          dither_poly_[i][d] = Lanes{} + acc;
         }
     }
     constexpr double kTwoPi = 6.283185307179586476925;
@@ -142,6 +142,11 @@ class BatchedContinuousLoop {
       held_lane_[l] = c.delay.kind != DelayProfileKind::Sine;
     }
     piecewise_ = !sine_like_ && !any_sine_;
+    for (int j = 0; j < N; ++j) {
+      lag_steps_[j] = d_bar_[j] * inv_dt_;
+      lo_steps_[j] = (d_bar_[j] + rho_max_) * inv_dt_ + 1e-6;
+      hi_steps_[j] = (d_bar_[j] - rho_max_) * inv_dt_ - 1e-6;
+    }
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
     // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
     cut_rotation_ = kTwoPi * (loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
@@ -352,7 +357,7 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE Lanes output_of(const Lanes* th, Lanes s1, Lanes c1) const {
     Lanes e[N];
     for (int i = 0; i < N; ++i) {
-      Lanes p = Lanes{} + dither_poly_[i][N - 1];
+      Lanes p = dither_poly_[i][N - 1];
       for (int d = N - 2; d >= 0; --d) p = p * c1 + dither_poly_[i][d];
       e[i] = th[i] + s1 * p;  // θ - θ* = θ̂ - θ* + U^T S
     }
@@ -402,17 +407,27 @@ class BatchedContinuousLoop {
   // The phases every lane shares advance by the same angle each half step: ω_1 t (the
   // demodulation) and ω_1 (t - D̄_j) + shift (the nominal lags). A rotation per half step,
   // re-anchored by an exact sincos every kReanchor half steps. Called for h = 0, 1, 2, ...
+  // The N + 1 phases travel as kPhaseVecs vectors (one for n = 2 on AVX2): each lane of them is
+  // one phase, rotated with the others by the one angle, re-anchored by one vector sincos (the
+  // same kernel as the scalar sincos_turns).
   ESV_LANES_INLINE void shared_phases(double t, std::int64_t h) {
     if (h % kReanchor == 0) {
-      esv::sincos_turns(t * inv_eps_, phase_s_[N], phase_c_[N]);
-      for (int j = 0; j < N; ++j)
-        esv::sincos_turns((t - d_bar_[j]) * inv_eps_ + shift_turns_, phase_s_[j], phase_c_[j]);
+      alignas(64) double u[kPhaseVecs * W] = {};
+      for (int j = 0; j < N; ++j) u[j] = (t - d_bar_[j]) * inv_eps_ + shift_turns_;
+      u[N] = t * inv_eps_;
+      for (int v = 0; v < kPhaseVecs; ++v) {
+        Lanes s, c;
+        batch::sincos_turns(batch::load<Lanes>(u + v * W), s, c);
+        batch::store(phase_s_ + v * W, s);
+        batch::store(phase_c_ + v * W, c);
+      }
       return;
     }
-    for (int j = 0; j <= N; ++j) {
-      const double s = phase_s_[j], c = phase_c_[j];
-      phase_s_[j] = s * half_step_c_ + c * half_step_s_;
-      phase_c_[j] = c * half_step_c_ - s * half_step_s_;
+    for (int v = 0; v < kPhaseVecs; ++v) {
+      const Lanes s = batch::load<Lanes>(phase_s_ + v * W),
+                  c = batch::load<Lanes>(phase_c_ + v * W);
+      batch::store(phase_s_ + v * W, s * half_step_c_ + c * half_step_s_);
+      batch::store(phase_c_ + v * W, c * half_step_c_ - s * half_step_s_);
     }
   }
 
@@ -427,9 +442,9 @@ class BatchedContinuousLoop {
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
-      double lo, hi;
-      bounds(x, d_bar_[j], lo, hi);
-      const Lanes x_tau = (x - d_bar_[j] * inv_dt_) - dD * inv_dt_;
+      // bounds(x, d_bar_[j], lo, hi) with its offsets precomputed (the same margins)
+      const double lo = x - lo_steps_[j], hi = x - hi_steps_[j];
+      const Lanes x_tau = (x - lag_steps_[j]) - dD * inv_dt_;
       y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi,
                        piecewise_ ? piece_rot_[j] : nullptr);
     }
@@ -828,11 +843,15 @@ class BatchedContinuousLoop {
   // Shared by the lanes (one campaign).
   double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, output_delay_;
   double shift_turns_ = 0.0, rho_max_ = 0.0;
-  double half_step_s_ = 0.0, half_step_c_ = 1.0;      // sin, cos of ω_1 dt/2
-  double phase_s_[N + 1] = {}, phase_c_[N + 1] = {};  // lags j < N; demodulation at [N]
+  double half_step_s_ = 0.0, half_step_c_ = 1.0;          // sin, cos of ω_1 dt/2
+  static constexpr int kPhaseVecs = (N + 1 + W - 1) / W;  // vectors holding the N + 1 phases
+  alignas(64) double phase_s_[kPhaseVecs * W] = {};       // lags j < N; demodulation at [N]
+  alignas(64) double phase_c_[kPhaseVecs * W] = {};
   double d_in_[N], d_bar_[N], k_M_[N], U_[N][N];
-  double Ua_[N][N];           // U_[j][i] · a_j: U^T S with the amplitudes folded in
-  double dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from)
+  // d̄_j / dt, and the offsets of bounds(x, d̄_j): x - lo_steps_[j], x - hi_steps_[j].
+  double lag_steps_[N], lo_steps_[N], hi_steps_[N];
+  double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
+  Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
   std::int64_t first_case_;
   std::uint32_t live_ = 0;
