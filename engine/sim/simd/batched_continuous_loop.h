@@ -144,8 +144,16 @@ class BatchedContinuousLoop {
     piecewise_ = !sine_like_ && !any_sine_;
     for (int j = 0; j < N; ++j) {
       lag_steps_[j] = d_bar_[j] * inv_dt_;
-      lo_steps_[j] = (d_bar_[j] + rho_max_) * inv_dt_ + 1e-6;
-      hi_steps_[j] = (d_bar_[j] - rho_max_) * inv_dt_ - 1e-6;
+      for (int p = 0; p < 2; ++p) {
+        double lo, hi;
+        bounds(0.5 * p, d_bar_[j], lo, hi);
+        span_[p][j][0] = static_cast<std::int64_t>(std::floor(lo));
+        span_[p][j][1] = static_cast<std::int64_t>(std::floor(hi));
+        extra_[p][j] = static_cast<int>(span_[p][j][1] - span_[p][j][0]);
+        lag_frac_[p][j] =
+            Lanes{} + ((0.5 * p - lag_steps_[j]) - static_cast<double>(span_[p][j][0]));
+        pad_ = std::max(pad_, static_cast<std::size_t>(extra_[p][j]));
+      }
     }
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
     // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
@@ -157,7 +165,8 @@ class BatchedContinuousLoop {
     const std::int64_t nodes = ContinuousLoop<N>::history_nodes(loop);
     std::int64_t cap = 2;
     while (cap < nodes) cap *= 2;
-    ring_.assign(static_cast<std::size_t>(cap), Interval{});
+    pad_ = std::min(pad_, static_cast<std::size_t>(cap));
+    ring_.assign(static_cast<std::size_t>(cap) + pad_, Interval{});
     mask_ = cap - 1;
   }
 
@@ -194,7 +203,7 @@ class BatchedContinuousLoop {
     double km0[N], kmm[N], km1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     first_jumps();
-    rhs(origin_, 0.0, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
+    rhs(origin_, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
     if constexpr (observe) emit(origin_, 0.0, theta, *block, want_y);
     find_breakpoints(k_end);
@@ -208,10 +217,10 @@ class BatchedContinuousLoop {
         collect_cuts(k, tm, t1);
       if (jumped_) [[unlikely]]
         hold_pieces(0);  // ΔD at t_m of the lanes that jumped
-      rhs(tm, xk + 0.5, 2 * k + 1, fm, ym, kmm);
+      rhs(tm, 2 * k + 1, fm, ym, kmm);
       if (jumped_) [[unlikely]]
         hold_pieces(1);  // and at t_(k+1)
-      rhs(t1, xk + 1.0, 2 * k + 2, f1, y1, km1);
+      rhs(t1, 2 * k + 2, f1, y1, km1);
       if (split_mask_) [[unlikely]]
         split_lanes(k, t1, y0, ym, y1, km0, kmm, km1, theta);
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
@@ -270,35 +279,79 @@ class BatchedContinuousLoop {
       node_value_[i] = b;
       node_slope_[i] = db;
     }
+    // The first pad_ intervals again past the end, so read_lag finds its intervals one after
+    // the other without wrapping.
+    const std::size_t at = static_cast<std::size_t>(k & mask_);
+    if (at < pad_) [[unlikely]]
+      ring_[static_cast<std::size_t>(mask_ + 1) + at] = iv;
   }
 
   // θ̂ - θ* at history coordinate x (per lane; x < 0: the initial function θ̂0). Every lane's x lies
   // in [lo, hi] (scalars), so the intervals floor(lo)..floor(hi) cover all lanes.
   ESV_LANES_INLINE void read(Lanes x, double lo, double hi, Lanes* out) const {
-    const auto m_hi = static_cast<std::int64_t>(std::floor(hi));
-    if (m_hi < 0) {
+    read_span(x, static_cast<std::int64_t>(std::floor(lo)),
+              static_cast<std::int64_t>(std::floor(hi)), out);
+  }
+  // rhs's read of channel j at x = h/2 (p = h mod 2): history coordinate x - d̄_j/dt - dsteps
+  // (dsteps = ΔD/dt per lane). Its intervals are first = floor(h/2) + span_[p][j][0] and the
+  // extra_[p][j] after it (the ones bounds gives); relative to interval first the coordinate is
+  // lag_frac_[p][j] - dsteps, a small number, so the lane's interval and its fraction in it come
+  // from doubles (AVX2 has no conversion of 64-bit integers: it would go lane by lane through
+  // scalar registers) and more accurately than from the large x.
+  ESV_LANES_INLINE void read_lag(int j, std::int64_t h, Lanes dsteps, Lanes* out) const {
+    const int p = static_cast<int>(h & 1);
+    const std::int64_t first = (h >> 1) + span_[p][j][0];
+    if (first < 0) [[unlikely]] {  // some lane may still read the initial function
+      const double x = 0.5 * static_cast<double>(h);
+      read_span((x - lag_steps_[j]) - dsteps, first, first + extra_[p][j], out);
+      return;
+    }
+    const Lanes xr = lag_frac_[p][j] - dsteps;
+    const Lanes m = batch::floor(xr);
+    const Lanes s = xr - m;
+    const Interval* iv = &ring_[static_cast<std::size_t>(first & mask_)];  // pad_ follow it
+    Lanes c[4][N];
+    for (int q = 0; q < 4; ++q)
+      for (int i = 0; i < N; ++i) c[q][i] = iv->c[q][i];
+    Lanes r = Lanes{} + 1.0;
+    for (int e = 0; e < extra_[p][j]; ++e, r += 1.0) {
+      ++iv;
+      const LaneInts here = m == r;
+      for (int q = 0; q < 4; ++q)
+        for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv->c[q][i], c[q][i]);
+    }
+    for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
+  }
+
+  // The same, every lane's interval floor(x) being in first..last (first < 0: some lane may still
+  // read the initial function).
+  ESV_LANES_INLINE void read_span(Lanes x, std::int64_t first, std::int64_t last,
+                                  Lanes* out) const {
+    if (last < 0) {
       for (int i = 0; i < N; ++i) out[i] = theta_err0_[i];
       return;
     }
-    const std::int64_t m_lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(lo)));
-    // The lane's interval as a double (exact: |x| < 2^53): no integer conversion of the lanes,
-    // which AVX2 lacks for 64-bit integers (it would go lane by lane through scalar registers).
-    const Lanes m = batch::floor(x);
-    const Lanes s = x - m;
+    const std::int64_t m_lo = std::max<std::int64_t>(0, first);
+    // x from interval m_lo on, its interval and its fraction in it: all exact (x - m_lo is a
+    // multiple of ulp(x) below x, so the fraction s is x - floor(x) to the bit), doubles only
+    // (AVX2 has no conversion of 64-bit integers: it would go lane by lane through scalars).
+    const Lanes xr = x - static_cast<double>(m_lo);
+    const Lanes m = batch::floor(xr);
+    const Lanes s = xr - m;
     Lanes c[4][N];
     {
-      const Interval& iv = ring_[static_cast<std::size_t>(m_hi & mask_)];
+      const Interval& iv = ring_[static_cast<std::size_t>(m_lo & mask_)];
       for (int q = 0; q < 4; ++q)
         for (int i = 0; i < N; ++i) c[q][i] = iv.c[q][i];
     }
-    for (std::int64_t d = m_lo; d < m_hi; ++d) {
-      const Interval& iv = ring_[static_cast<std::size_t>(d & mask_)];
-      const LaneInts here = m == static_cast<double>(d);
+    for (std::int64_t r = 1; r <= last - m_lo; ++r) {
+      const Interval& iv = ring_[static_cast<std::size_t>((m_lo + r) & mask_)];
+      const LaneInts here = m == static_cast<double>(r);
       for (int q = 0; q < 4; ++q)
         for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv.c[q][i], c[q][i]);
     }
     for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
-    if (lo < 0.0) {  // some lane may still read the initial function
+    if (first < 0) {  // some lane may still read the initial function
       const LaneInts before = x < 0.0;
       for (int i = 0; i < N; ++i) out[i] = batch::select(before, theta_err0_[i], out[i]);
     }
@@ -431,10 +484,10 @@ class BatchedContinuousLoop {
     }
   }
 
-  // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
+  // dθ̂/dt at t = D_M + h dt/2 (history coordinate x = h/2): as ContinuousLoop::rhs, per lane.
   // f_i = Σ_j U_ji k_j M_j(t) y_j: the shared factors U_ji k_j M_j(t) are scalars.
   // y[j]: channel j's output y_j, km[j] = k_j M_j(t) (f = U^T [km_j y_j]).
-  ESV_LANES_INLINE void rhs(double t, double x, std::int64_t h, Lanes* f, Lanes* y, double* km) {
+  ESV_LANES_INLINE void rhs(double t, std::int64_t h, Lanes* f, Lanes* y, double* km) {
     double m[N];
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
@@ -442,11 +495,10 @@ class BatchedContinuousLoop {
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
-      // bounds(x, d_bar_[j], lo, hi) with its offsets precomputed (the same margins)
-      const double lo = x - lo_steps_[j], hi = x - hi_steps_[j];
-      const Lanes x_tau = (x - lag_steps_[j]) - dD * inv_dt_;
-      y[j] = output_at(t - d_bar_[j], phase_s_[j], phase_c_[j], dD, x_tau, lo, hi,
-                       piecewise_ ? piece_rot_[j] : nullptr);
+      Lanes th[N];
+      read_lag(j, h, dD * inv_dt_, th);  // θ̂ - θ*
+      y[j] = output_from(th, t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
+                         piecewise_ ? piece_rot_[j] : nullptr);
     }
     for (int i = 0; i < N; ++i) {
       Lanes acc = (U_[0][i] * km[0]) * y[0];
@@ -848,8 +900,15 @@ class BatchedContinuousLoop {
   alignas(64) double phase_s_[kPhaseVecs * W] = {};       // lags j < N; demodulation at [N]
   alignas(64) double phase_c_[kPhaseVecs * W] = {};
   double d_in_[N], d_bar_[N], k_M_[N], U_[N][N];
-  // d̄_j / dt, and the offsets of bounds(x, d̄_j): x - lo_steps_[j], x - hi_steps_[j].
-  double lag_steps_[N], lo_steps_[N], hi_steps_[N];
+  // read_lag: d̄_j / dt; span_[p][j]: floor(lo) - floor(x), floor(hi) - floor(x) of bounds(x, d̄_j,
+  // lo, hi) at x = h/2 for h of parity p (exact integers: x - floor(x) = p/2); extra_: their
+  // difference; lag_frac_: x - d̄_j/dt - (floor(x) + span_[p][j][0]) = p/2 - d̄_j/dt -
+  // span_[p][j][0].
+  double lag_steps_[N];
+  std::int64_t span_[2][N][2];
+  int extra_[2][N];
+  Lanes lag_frac_[2][N];
+  std::size_t pad_ = 0;      // intervals repeated past the ring's end (push)
   double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
   Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
