@@ -86,6 +86,7 @@ class BatchedContinuousLoop {
       k_M_[j] = 2.0 * loop.gains(j) / loop.amplitudes(j);
       for (int i = 0; i < N; ++i) {
         U_[j][i] = loop.U(j, i);
+        U_lanes_[j][i] = Lanes{} + loop.U(j, i);
         Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
       }
     }
@@ -105,6 +106,7 @@ class BatchedContinuousLoop {
         }
     }
     constexpr double kTwoPi = 6.283185307179586476925;
+    lag_angle_ = Lanes{} + -kTwoPi * inv_eps_;
     for (int l = 0; l < W; ++l) {
       const Case& c = cases[static_cast<std::size_t>(std::min(l, count_ - 1))];
       Q_star_[l] = c.Q_star;
@@ -313,13 +315,17 @@ class BatchedContinuousLoop {
     Lanes c[4][N];
     for (int q = 0; q < 4; ++q)
       for (int i = 0; i < N; ++i) c[q][i] = iv->c[q][i];
-    Lanes r = Lanes{} + 1.0;
-    for (int e = 0; e < extra_[p][j]; ++e, r += 1.0) {
-      ++iv;
-      const LaneInts here = m == r;
+    // The lanes in the e-th interval after first take its coefficients: straight code for the
+    // one or two that |ΔD| <= ρ < dt reaches, a loop beyond.
+    const int extra = extra_[p][j];
+    const auto take = [&](int e) {
+      const LaneInts here = m == static_cast<double>(e);
       for (int q = 0; q < 4; ++q)
-        for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv->c[q][i], c[q][i]);
-    }
+        for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv[e].c[q][i], c[q][i]);
+    };
+    if (extra >= 1) take(1);
+    if (extra >= 2) take(2);
+    for (int e = 3; e <= extra; ++e) take(e);
     for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
   }
 
@@ -389,7 +395,7 @@ class BatchedContinuousLoop {
 
   // sin, cos of the small angle -ω_1 dD (see lagged_dither).
   ESV_LANES_INLINE void lag_rotation(Lanes dD, Lanes& sp, Lanes& cp) const {
-    const Lanes phi = dD * (-6.283185307179586476925 * inv_eps_);
+    const Lanes phi = dD * lag_angle_;
     const Lanes z = phi * phi;
     sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
     cp = short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
@@ -485,7 +491,7 @@ class BatchedContinuousLoop {
   }
 
   // dθ̂/dt at t = D_M + h dt/2 (history coordinate x = h/2): as ContinuousLoop::rhs, per lane.
-  // f_i = Σ_j U_ji k_j M_j(t) y_j: the shared factors U_ji k_j M_j(t) are scalars.
+  // f_i = Σ_j U_ji v_j, v_j = k_j M_j(t) y_j (k_j M_j(t) shared by the lanes).
   // y[j]: channel j's output y_j, km[j] = k_j M_j(t) (f = U^T [km_j y_j]).
   ESV_LANES_INLINE void rhs(double t, std::int64_t h, Lanes* f, Lanes* y, double* km) {
     double m[N];
@@ -500,9 +506,11 @@ class BatchedContinuousLoop {
       y[j] = output_from(th, t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
                          piecewise_ ? piece_rot_[j] : nullptr);
     }
+    Lanes v[N];
+    for (int j = 0; j < N; ++j) v[j] = km[j] * y[j];
     for (int i = 0; i < N; ++i) {
-      Lanes acc = (U_[0][i] * km[0]) * y[0];
-      for (int j = 1; j < N; ++j) acc += (U_[j][i] * km[j]) * y[j];  // U^T v
+      Lanes acc = U_lanes_[0][i] * v[0];
+      for (int j = 1; j < N; ++j) acc += U_lanes_[j][i] * v[j];  // U^T v
       f[i] = acc;
     }
   }
@@ -910,6 +918,8 @@ class BatchedContinuousLoop {
   Lanes lag_frac_[2][N];
   std::size_t pad_ = 0;      // intervals repeated past the ring's end (push)
   double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
+  Lanes lag_angle_;          // -ω_1 = -2π/ε, broadcast (lag_rotation)
+  Lanes U_lanes_[N][N];      // U_, broadcast
   Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
   std::int64_t first_case_;
