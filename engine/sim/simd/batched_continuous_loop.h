@@ -161,6 +161,7 @@ class BatchedContinuousLoop {
     // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
     cut_rotation_ = kTwoPi * (loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
     short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
+    cos_8_ = Lanes{} + (short_cos_ ? 0.0 : 1.0 / 40320);
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
@@ -398,8 +399,9 @@ class BatchedContinuousLoop {
     const Lanes phi = dD * lag_angle_;
     const Lanes z = phi * phi;
     sp = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-    cp = short_cos_ ? 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720)))
-                    : 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320))));
+    // cos_8_ = 0 (short_cos_) gives the degree-6 polynomial to the bit (z * 0 + c = c), without
+    // a branch.
+    cp = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * cos_8_)));
   }
 
   // y at lagged times τ = tau0 - dD (per lane), θ̂ - θ* there being th. The dither term
@@ -919,6 +921,7 @@ class BatchedContinuousLoop {
   std::size_t pad_ = 0;      // intervals repeated past the ring's end (push)
   double Ua_[N][N];          // U_[j][i] · a_j: U^T S with the amplitudes folded in
   Lanes lag_angle_;          // -ω_1 = -2π/ε, broadcast (lag_rotation)
+  Lanes cos_8_;              // the φ^8 coefficient of lag_rotation's cos: 1/8!, or 0 (short_cos_)
   Lanes U_lanes_[N][N];      // U_, broadcast
   Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
