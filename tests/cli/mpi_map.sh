@@ -13,7 +13,9 @@ export OMPI_MCA_btl_vader_single_copy_mechanism=none  # containers may forbid cr
 mpi() { timeout 120 mpirun --oversubscribe "$@"; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-sed -e 's/^horizon = .*/horizon = 2000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' \
+# The horizon sets how long a row takes: long enough that the kill below lands while rank 1 is
+# still mapping (at 2000 s the faster batched kernel often finished its 6 rows first).
+sed -e 's/^horizon = .*/horizon = 5000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' \
     "$root/campaigns/paper/ex3_1_corollary2.toml" > "$tmp/c.toml"
 args=(map "$tmp/c.toml" --x algorithm.epsilon=0.2:3:12 --cases 6 --progress never)
 "$esv" "${args[@]}" --out "$tmp/one" --threads 1 > /dev/null
