@@ -6,20 +6,22 @@
 //
 // Floating-point operations (a fused multiply-add counts 2; conversions, compares and blends
 // not counted), n = 2, per case (lane):
-//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x 2 channels x 61 (ΔD rotation 6,
-//   history coordinate 2, Hermite read 13, lagged dither rotation 21 (its cos to degree 6: here
-//   2π ρ/ε = 0.031), dither sum U^T S by Chebyshev-Horner 8, Q* + ½ e^T H e 8, U^T k M y with
-//   scalar factors 3) + Simpson 10 +
-//   divergence test 3 + Hermite coefficients 20 + ΔD re-anchoring ~5 = ~282 flop (the scalar
-//   phases the lanes share are not counted);
+//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x 2 channels x 64 (ΔD rotation 6,
+//   history coordinate and fraction 3, Hermite read 12, lagged dither rotation 23 (its cos to
+//   degree 8; the φ^8 coefficient is 0 where 2π ρ/ε <= 0.035, as here, but still issued),
+//   dither sum U^T S by Chebyshev-Horner 8, Q* + ½ e^T H e 8, v = k M y and U^T v 4) +
+//   Simpson 10 + divergence test 3 + Hermite coefficients 20 + ΔD re-anchoring ~5 = ~294 flop
+//   (the phases the lanes share, one vector for all of them, are not counted);
 //   sampled event (Ex 4.2): anchors and slopes 8, θ̂ = U^T ϑ̂ 6, θ 4, |θ̂|² 3, y 11, slopes 2
 //   = ~34 flop.
-// Peak of one core of this machine, measured: 2.5 AVX-512 FMA instructions per ns (a loop of 12
-// independent zmm FMA chains; on this VM 512-bit FMAs issue once per cycle at ~2.5 GHz), i.e.
-// 40 Gflop/s in double precision. The nominal figure of the core (2 FMA units x 8 doubles x 2 at
-// 2.6 GHz) is 83 Gflop/s. The gflops counter of BM_BatchedContinuousEx32 is ~282 flop per
-// case-step over CPU time: 9.9 ns per case-step is 28.5 Gflop/s, ~71% of the measured peak (34%
-// of the nominal one).
+// Peak of one core of the AVX-512 machine, measured: 2.5 AVX-512 FMA instructions per ns (a loop of
+// 12 independent zmm FMA chains; on this VM 512-bit FMAs issue once per cycle at ~2.5 GHz), i.e. 40
+// Gflop/s in double precision. The nominal figure of the core (2 FMA units x 8 doubles x 2 at 2.6
+// GHz) is 83 Gflop/s. The gflops counter of BM_BatchedContinuousEx32 is the flop count above over
+// CPU time: there 9.9 ns per case-step (then ~282 flop) was 28.5 Gflop/s, ~71% of the measured peak
+// (34% of the nominal one). On the AVX2-only AMD EPYC (Zen 3, 2.45 GHz): 2 FMA pipes x 4 doubles x
+// 2 = 16 flop per cycle, 39 Gflop/s nominal per core; 294 flop at 15 ns per case-step is 19.6
+// Gflop/s, half of it.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -142,7 +144,7 @@ void scalar(benchmark::State& state, const Problem& p) {
   report(state, steps);
 }
 
-constexpr double kContinuousFlopPerStep = 282.0;  // n = 2, see above
+constexpr double kContinuousFlopPerStep = 294.0;  // n = 2, see above
 
 void BM_ScalarContinuousEx32(benchmark::State& s) { scalar(s, ex3_2()); }
 void BM_ScalarContinuousEx32Jumps(benchmark::State& s) { scalar(s, ex3_2_jumps()); }
