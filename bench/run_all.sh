@@ -50,7 +50,11 @@ mode=$([ $quick = 1 ] && echo quick || echo full)
 report_args=(--mode "$mode" --notes "$raw/notes.txt" --load "$raw/load.txt")
 load "start:"
 
-# 1. Google Benchmark suite
+# 1. Google Benchmark suite (scripts/setup.sh does not build it: built here on first use)
+if ! skipped bench && [ ! -x "$bench" ] && [ -f "$build/CMakeCache.txt" ]; then
+  echo "== building esv_bench (first use)"
+  cmake --build "$build" --target esv_bench >/dev/null || note "bench: building esv_bench failed"
+fi
 if skipped bench; then note "bench: skipped (--skip)"
 elif [ ! -x "$bench" ]; then note "bench: $bench not built (cmake --build --preset release --target esv_bench)"
 else

@@ -18,4 +18,6 @@ if ((${#missing[@]})); then
 fi
 [ "${1:-}" = "--deps-only" ] && exit 0
 cmake --preset release >/dev/null
-cmake --build --preset release
+# What the main job and the tests run; the benchmark binary (esv_bench) is built on demand by
+# bench/run_all.sh, so that a set-up does not pay for it (README "Set-up").
+cmake --build --preset release --target esv esv_tests

@@ -3,6 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# The benchmarks too (setup.sh leaves them to first use), so CI compiles them under -Werror.
+cmake --build --preset release --target esv_bench
 ctest --preset release
 # Optional (README "Sanitizers"): the unit tests again under ASan + UBSan.
 if [ "${ESV_CI_ASAN:-0}" = "1" ]; then bash scripts/test_asan.sh --unit; fi
