@@ -83,7 +83,7 @@ class ContinuousLoop {
   template <class... Obs>
   SimResult run(Obs&... obs) {
     constexpr bool observe = sizeof...(Obs) > 0;
-    constexpr bool want_y = (needs_output<Obs>() || ...);
+    const bool want_y = (wants_output(obs) || ...);
     SimResult result;
     result.state_bytes = sizeof(*this) + history_.bytes();
 

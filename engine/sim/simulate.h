@@ -1,62 +1,75 @@
 // simulate(loop, case, observers...): runs one case of the ES loop and streams every step to the
 // observers (callables taking a StepView; see step_view.h), storing no trajectory. Which loop:
 // loop.kind (make_loop_spec picks it from guarantee.theorem and algorithm.dither). The state is
-// templated on n, so the hot loop has fixed-size arrays, no heap traffic and inlined observers;
-// n > kMaxSimDimension runs the same template with N = kDynamicDim (sim/sim_dimension.h), n <= 32.
+// templated on n, so the hot loop has fixed-size arrays and no heap traffic; n > kMaxSimDimension
+// runs the same template with N = kDynamicDim (sim/sim_dimension.h), n <= 32.
+// The loops are compiled once, in sim/simulate_continuous.cpp and sim/simulate_sampled.cpp: the
+// observers reach them as one StepSink, one virtual call per step (~1% of a scalar step), instead
+// of every caller compiling 2 loops x 9 dimensions for its own observer types (that was a fifth
+// of a fresh build).
 #pragma once
 
-#include <fmt/core.h>
+#include <tuple>
+#include <type_traits>
 
-#include <utility>
-
-#include "core/input_error.h"
-#include "sim/continuous_loop.h"
 #include "sim/loop_spec.h"
-#include "sim/sampled_loop.h"
+#include "sim/sim_dimension.h"
 #include "sim/step_view.h"
 
 namespace esv {
 
 inline constexpr int kMaxSimDimension = 8;
 
-namespace detail {
-template <int N, class... Obs>
-SimResult simulate_n(const LoopSpec& loop, const Case& c, Obs&... obs) {
-  if (loop.kind == LoopKind::SampledSquare) return SampledLoop<N>(loop, c).run(obs...);
-  return ContinuousLoop<N>(loop, c).run(obs...);
-}
+// The observers of one run, as the loops see them.
+class StepSink {
+ public:
+  virtual void operator()(const StepView& step) = 0;
+  // Whether some observer reads StepView::y (else the continuous loop leaves it NaN).
+  virtual bool wants_output() const = 0;
 
-template <int N, class... Obs>
-SimResult dispatch(const LoopSpec& loop, const Case& c, Obs&... obs) {
-  if constexpr (N > kMaxSimDimension) {
-    if (loop.n > kMaxDynamicDim)
-      throw InputError(
-          loop.file, "algorithm.gains",
-          fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxDynamicDim));
-    return simulate_n<kDynamicDim>(loop, c, obs...);
-  } else {
-    if (loop.n == N) return simulate_n<N>(loop, c, obs...);
-    return dispatch<N + 1>(loop, c, obs...);
+ protected:
+  ~StepSink() = default;
+};
+
+// sink == nullptr: no observer (the loop then skips building StepViews: what timings run).
+SimResult simulate_with(const LoopSpec& loop, const Case& c, StepSink* sink);
+// The run-time-n variant at any n <= kMaxDynamicDim (what n > kMaxSimDimension gets): for tests
+// that compare it with the fixed-size loops, and for timing it.
+SimResult simulate_dynamic_with(const LoopSpec& loop, const Case& c, StepSink* sink);
+
+namespace detail {
+template <class... Obs>
+class ObserverPack final : public StepSink {
+ public:
+  explicit ObserverPack(Obs&... obs) : obs_(obs...) {}
+  void operator()(const StepView& step) override {
+    std::apply([&step](auto&... o) { (o(step), ...); }, obs_);
   }
-}
+  bool wants_output() const override { return (needs_output<std::remove_cv_t<Obs>>() || ...); }
+
+ private:
+  std::tuple<Obs&...> obs_;
+};
 }  // namespace detail
 
 template <class... Obs>
 SimResult simulate(const LoopSpec& loop, const Case& c, Obs&&... obs) {
-  validate(loop, c);
-  return detail::dispatch<1>(loop, c, obs...);
+  if constexpr (sizeof...(Obs) == 0) {
+    return simulate_with(loop, c, nullptr);
+  } else {
+    detail::ObserverPack<std::remove_reference_t<Obs>...> pack(obs...);
+    return simulate_with(loop, c, &pack);
+  }
 }
 
-// The run-time-n variant at any n <= kMaxDynamicDim (what n > kMaxSimDimension gets): for tests
-// that compare it with the fixed-size loops, and for timing it.
 template <class... Obs>
 SimResult simulate_dynamic(const LoopSpec& loop, const Case& c, Obs&&... obs) {
-  validate(loop, c);
-  if (loop.n > kMaxDynamicDim)
-    throw InputError(
-        loop.file, "algorithm.gains",
-        fmt::format("n = {} exceeds the simulator's limit {}", loop.n, kMaxDynamicDim));
-  return detail::simulate_n<kDynamicDim>(loop, c, obs...);
+  if constexpr (sizeof...(Obs) == 0) {
+    return simulate_dynamic_with(loop, c, nullptr);
+  } else {
+    detail::ObserverPack<std::remove_reference_t<Obs>...> pack(obs...);
+    return simulate_dynamic_with(loop, c, &pack);
+  }
 }
 
 }  // namespace esv

@@ -38,5 +38,14 @@ constexpr bool needs_output() {
     return false;
   }
 }
+// The same, asked of an observer that knows it only at run time (StepSink, sim/simulate.h).
+template <class Obs>
+bool wants_output(const Obs& obs) {
+  if constexpr (requires { obs.wants_output(); }) {
+    return obs.wants_output();
+  } else {
+    return needs_output<Obs>();
+  }
+}
 
 }  // namespace esv
