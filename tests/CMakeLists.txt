@@ -10,9 +10,9 @@ if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
   target_precompile_headers(esv_tests PRIVATE <catch2/catch.hpp>)
   set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
-# Catch's own implementation (main.cpp) is the slowest test file to compile at -O3 (27 s, 19 s at
-# -O1); the assertions themselves are inlined in the test files, which keep -O3.
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+# Catch's own implementation (main.cpp) is the slowest test file to compile at -O3 (27 s; 19 s at
+# -O1, 14 s at -O0); the assertions themselves are inlined in the test files, which keep -O3.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O0")
 # One ctest test per test file, selected by Catch's file-name tag. (catch_discover_tests breaks on
 # test names with '[' or ';', silently running nothing; "-w NoTests" makes an empty match fail.)
 foreach(source ${ESV_TEST_SOURCES})

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <set>
 
+#include "core/symmetric_eigen.h"
 #include "mc/permutation.h"
 #include "mc/sampler.h"
 #include "test_mc_specs.h"
@@ -95,7 +96,7 @@ TEST_CASE("sampler: ΔH within κ, extremes at ±κ, Haar eigenvectors, Q* ends"
   for (int id = 0; id < 32; ++id) {
     const Case c = draw_case(spec, id, 0.25);
     const Eigen::MatrixXd dH = c.H - spec.plant.H_bar;
-    const Eigen::Vector2d lam = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dH).eigenvalues();
+    const Eigen::Vector2d lam = esv::symmetric_eigenvalues(dH);
     CHECK(std::abs(std::abs(lam(0)) - kappa) < 1e-12);
     CHECK(std::abs(std::abs(lam(1)) - kappa) < 1e-12);
     patterns.insert({std::round(lam(0) / kappa), std::round(lam(1) / kappa)});
@@ -111,9 +112,9 @@ TEST_CASE("sampler: ΔH within κ, extremes at ±κ, Haar eigenvectors, Q* ends"
     const Case c = draw_case(spec, id, 0.25);
     const Eigen::MatrixXd dH = c.H - spec.plant.H_bar;
     CHECK((dH - dH.transpose()).norm() == 0.0);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(dH);
-    CHECK(es.eigenvalues().cwiseAbs().maxCoeff() <= kappa * (1 + 1e-12));
-    const double cs = es.eigenvectors()(0, 1);  // eigenvector of the larger eigenvalue
+    const esv::SymmetricEigen es = esv::symmetric_eigen(dH);
+    CHECK(es.values.cwiseAbs().maxCoeff() <= kappa * (1 + 1e-12));
+    const double cs = es.vectors(0, 1);  // eigenvector of the larger eigenvalue
     c2 += cs * cs / N;
     c4 += cs * cs * cs * cs / N;
     CHECK(std::abs(c.Q_star) <= 1.0);
@@ -132,7 +133,7 @@ TEST_CASE("sampler: non-definite H is flagged outside the assumptions", "[mc][sa
   int outside = 0, inside = 0;
   for (int id = 0; id < 400; ++id) {
     const Case c = draw_case(spec, id, 0.25);
-    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.H).eigenvalues()(0);
+    const double lmin = esv::symmetric_eigenvalues(c.H)(0);
     const auto why = assumption_violation(spec, c);
     CHECK(bool(why) == !(lmin > 0));
     (why ? outside : inside)++;

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/symmetric_eigen.h"
+
 namespace esv {
 
 namespace {
@@ -50,9 +52,9 @@ void fix_signs(Eigen::MatrixXd& U) {
   }
 }
 
-Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solve(const Eigen::MatrixXd& H_bar) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(H_bar);
-  if (solver.info() != Eigen::Success) throw std::invalid_argument("H_bar eigensolver failed");
+SymmetricEigen solve(const Eigen::MatrixXd& H_bar) {
+  SymmetricEigen solver = symmetric_eigen(H_bar);
+  if (!solver.converged) throw std::invalid_argument("H_bar eigensolver failed");
   return solver;
 }
 
@@ -92,8 +94,8 @@ Diagonalisation diagonalise(const Eigen::MatrixXd& H_bar, ChannelOrder order) {
     return d;
   }
   const auto solver = solve(H_bar);
-  const Eigen::MatrixXd V = solver.eigenvectors().transpose();  // rows, ascending h̄
-  const Eigen::VectorXd& lambda = solver.eigenvalues();
+  const Eigen::MatrixXd V = solver.vectors.transpose();  // rows, ascending h̄
+  const Eigen::VectorXd& lambda = solver.values;
   d.U.resize(n, n);
   d.h_bar.resize(n);
   if (order == ChannelOrder::Aligned) {
@@ -129,8 +131,8 @@ Diagonalisation diagonalise_with(const Eigen::MatrixXd& H_bar, const Eigen::Matr
     throw std::invalid_argument(fmt::format("is not orthogonal: max |U U^T - I| = {:.3g} > {:g}",
                                             r_orth, kExplicitUTolerance));
   const auto solver = solve(H_bar);
-  const Eigen::MatrixXd V = solver.eigenvectors().transpose();
-  const Eigen::VectorXd& lambda = solver.eigenvalues();
+  const Eigen::MatrixXd V = solver.vectors.transpose();
+  const Eigen::VectorXd& lambda = solver.values;
   const double scale = lambda.cwiseAbs().maxCoeff();
   Eigen::MatrixXd D = Ug * H_bar * Ug.transpose();
   D.diagonal().setZero();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/diagonalisation.h"
+#include "core/symmetric_eigen.h"
 #include "mc/permutation.h"
 #include "mc/rng.h"
 
@@ -241,8 +242,7 @@ std::optional<std::string> assumption_violation(const CampaignSpec& spec, const 
   const bool maximum = is_one_dimensional(spec.guarantee.theorem)
                            ? spec.plant.extremum == Extremum::Maximum
                            : plant_diagonalisation(spec.plant).h_bar.maxCoeff() < 0;
-  const Eigen::VectorXd h =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.H, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::VectorXd h = symmetric_eigenvalues(c.H);
   if (!maximum && !(h.minCoeff() > 0))
     return "H not positive definite (smallest eigenvalue " + std::to_string(h.minCoeff()) + ")";
   if (maximum && !(h.maxCoeff() < 0))

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/symmetric_eigen.h"
 #include "mc/rng.h"
 
 namespace esv {
@@ -112,9 +113,9 @@ void Cmaes::tell(const std::vector<double>& values) {
 void Cmaes::decompose() {
   eigen_generation_ = generation_;
   C_ = 0.5 * (C_ + C_.transpose());
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C_);
-  B_ = es.eigenvectors();
-  D_ = es.eigenvalues().cwiseMax(1e-300).cwiseSqrt();
+  const SymmetricEigen es = symmetric_eigen(C_);
+  B_ = es.vectors;
+  D_ = es.values.cwiseMax(1e-300).cwiseSqrt();
 }
 
 }  // namespace esv

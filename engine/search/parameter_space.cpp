@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/delay_profile.h"
+#include "core/symmetric_eigen.h"
 #include "mc/sampler.h"
 
 namespace esv {
@@ -194,8 +195,7 @@ std::optional<std::string> outside_theorem(const CampaignSpec& spec, const Guara
   } else {
     const Eigen::MatrixXd dH = c.H - p.H_bar;
     if (!((dH - dH.transpose()).cwiseAbs().maxCoeff() <= 0.0)) return "Delta H not symmetric";
-    const Eigen::VectorXd ev =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dH, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::VectorXd ev = symmetric_eigenvalues(dH);
     if (!(ev.cwiseAbs().maxCoeff() <= p.kappa * (1 + 1e-12) + 1e-15))
       return "||Delta H||_2 above kappa (A4)";
   }
