@@ -3,6 +3,7 @@
 
 #include "core/input_error.h"
 #include "sim/simulate.h"
+#include "sim/work_estimate.h"
 #include "sim_test_cases.h"
 
 namespace {
@@ -81,7 +82,11 @@ TEST_CASE("continuous loop: memory does not grow with the horizon", "[sim]") {
   const auto long_run = esv::simulate(esv::make_loop_spec(s, 0.25), esv::nominal_case(s));
   CHECK(long_run.steps > 9 * short_run.steps);
   CHECK(long_run.state_bytes == short_run.state_bytes);
-  CHECK(long_run.state_bytes < 100000);
+  // The loop itself and its ring of Hermite intervals, the size work_estimate.cpp predicts for
+  // the limits (a history growing with the horizon would hold 32 bytes per step: 8 MB here).
+  const esv::LoopSpec loop = esv::make_loop_spec(s, 0.25);
+  CHECK(static_cast<double>(long_run.state_bytes) ==
+        esv::estimate_case_work(loop).history_bytes + sizeof(esv::ContinuousLoop<2>));
 }
 
 namespace {

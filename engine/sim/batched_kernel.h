@@ -52,24 +52,6 @@ KernelChoice choose_kernel(std::string_view request);
 // which one auto picks.
 std::string describe_kernels();
 
-// t0 + x·dt rounded twice, as the scalar loop computes its step times: a build with FMA may
-// fuse a multiply-add, and the times the observers see must equal the scalar path's exactly.
-[[gnu::always_inline]] inline double rounded_product(double a, double b) {
-  double p = a * b;
-#if defined(__x86_64__) || defined(__i386__)
-  asm("" : "+x"(p));  // the product is rounded before any sum
-#elif defined(__aarch64__)
-  asm("" : "+w"(p));
-#else
-  volatile double v = p;
-  p = v;
-#endif
-  return p;
-}
-[[gnu::always_inline]] inline double grid_time(double t0, double x, double dt) {
-  return t0 + rounded_product(x, dt);
-}
-
 // Largest |ω_1 ΔD| of the Taylor lag rotation (lagged_dither); the kernel takes it for a batch
 // whose every lane has 2π ρ_l / ε within it (same expression: batched_kernel_class relies on it).
 inline constexpr double kBatchedSmallLag = 0.1;

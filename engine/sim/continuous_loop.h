@@ -6,7 +6,9 @@
 // Every delay is at least min D_j^in + D - ρ > dt, so dθ̂/dt over a step is a known function of
 // stored history: Simpson's rule on it plus cubic-Hermite history (θ̂ and dθ̂/dt at the nodes) is
 // an explicit 4th-order scheme. The grid is t_k = D_M + k·dt (never accumulated), so the switch-on
-// D_M (eq67), where dθ̂/dt jumps, is a node and costs no order.
+// D_M (eq67), where dθ̂/dt jumps, is a node and costs no order. The grid, the breakpoints, the
+// jump tracking and the cut rule (sim/step_grid.h, sim/step_cuts.h) and the history ring
+// (sim/hermite_ring.h) are the batched kernel's own code, called for one case.
 #pragma once
 
 #include <algorithm>
@@ -20,6 +22,8 @@
 #include "sim/history_buffer.h"
 #include "sim/loop_spec.h"
 #include "sim/sim_dimension.h"
+#include "sim/step_cuts.h"
+#include "sim/step_grid.h"
 #include "sim/step_view.h"
 
 namespace esv {
@@ -41,6 +45,7 @@ class ContinuousLoop {
         inv_eps_(1.0 / loop.epsilon),
         origin_(estimator_start(loop)),
         horizon_(loop.horizon),
+        grid_{origin_, dt_, inv_dt_, horizon_},
         blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star),
         history_(history_nodes(loop), loop.dt, c.theta_hat0.data(), loop.n) {
@@ -88,12 +93,10 @@ class ContinuousLoop {
     result.state_bytes = sizeof(*this) + history_.bytes();
 
     // Before D_M: θ̂ = θ̂0, nothing to integrate; observers still see the plant's output.
-    auto k0 = static_cast<std::int64_t>(std::floor(origin_ * inv_dt_));
-    while (k0 > 0 && origin_ - static_cast<double>(k0) * dt_ < 0) --k0;
-    const auto k_end = static_cast<std::int64_t>(std::floor((horizon_ - origin_) * inv_dt_ + 1e-9));
+    const std::int64_t k0 = grid_.nodes_before(), k_end = grid_.steps();
     if constexpr (observe) {
       for (std::int64_t k = -k0; k < 0; ++k) {
-        const double t = origin_ + static_cast<double>(k) * dt_;
+        const double t = grid_.time(static_cast<double>(k));
         if (t > horizon_) break;
         emit(t, static_cast<double>(k), theta_hat0_, want_y, obs...);
       }
@@ -104,7 +107,7 @@ class ContinuousLoop {
     }
 
     // f = U^T v: v_j = k_j M_j y_j, channel j's part, kept for the split steps (split_step).
-    double theta[C], f0[C], fm[C], f1[C], v0[C], vm[C], v1[C];
+    double theta[C], f0[C] = {}, fm[C], f1[C], v0[C], vm[C], v1[C];
     for (int i = 0; i < n(); ++i) theta[i] = theta_hat0_[i];
     {
       const std::int64_t m0[1] = {0};
@@ -115,18 +118,15 @@ class ContinuousLoop {
     history_.push(theta, f0);
     if constexpr (observe) emit(origin_, 0.0, theta, want_y, obs...);
 
-    // First-generation breakpoints (DDE): where τ_j(t) passes D_M, dθ̂(τ_j)/dt jumps from 0, so
-    // dθ̂/dt has a kink; Simpson across it costs orders. Those steps are split at the kink.
-    Breakpoint breaks[C];
-    const int n_breaks = find_breakpoints(breaks, k_end);
-    int next_break = 0;
-    // Jumps of a square or switching ΔD: channel j's dθ̂/dt jumps at (profile jump) + D_j^in.
+    // First-generation breakpoints and the jumps of a square or switching ΔD (sim/step_cuts.h):
+    // the steps that contain one are split there (split_step).
+    CaseBreakpoints<C> breaks = find_breakpoints<C>(
+        grid_, k_end, n(), d_bar_, out_profile_.bound(), [this](int j, double t) {
+          // τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in)
+          return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_;
+        });
     double jump_at[C];  // profile time of each channel's next jump
-    double next_jump = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n(); ++j) {
-      jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
-      next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
-    }
+    for (int j = 0; j < n(); ++j) jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
@@ -140,23 +140,16 @@ class ContinuousLoop {
           vm[i] = vs[0][i], v1[i] = vs[1][i];
         }
       }
-      const double t1 = origin_ + (xk + 1.0) * dt_;
-      if ((next_break < n_breaks && breaks[next_break].k == k) || next_jump < t1) [[unlikely]] {
-        Cut cuts[kMaxCuts];
-        int n_cuts = 0;
-        while (next_break < n_breaks && breaks[next_break].k == k) {
-          if (n_cuts < kMaxCuts) cuts[n_cuts++] = Cut{breaks[next_break].t, breaks[next_break].j};
-          ++next_break;
-        }
-        next_jump = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < n(); ++j) {
-          while (jump_at[j] + d_in_[j] < t1) {
-            if (n_cuts < kMaxCuts) cuts[n_cuts++] = Cut{jump_at[j] + d_in_[j], j};
-            jump_at[j] = break_profile_.next_jump_after(jump_at[j]);
-          }
-          next_jump = std::min(next_jump, jump_at[j] + d_in_[j]);
-        }
-        split_step(origin_ + xk * dt_, t1, cuts, n_cuts, v0, vm, v1, theta);
+      const double t1 = grid_.time(xk + 1.0);
+      bool jump_due = false;
+      for (int j = 0; j < n(); ++j) jump_due |= jump_in_step(jump_at[j], t1, d_in_[j]);
+      if (breaks.in_step(k) || jump_due) [[unlikely]] {
+        StepCuts<C> cuts;  // the breakpoints, then each channel's jumps (as the batched lanes)
+        cuts.add_breakpoints(breaks, k);
+        for (int j = 0; j < n(); ++j)
+          take_jumps(break_profile_, jump_at[j], t1, d_in_[j],
+                     [&](double jump, double) { cuts.add(j, jump + d_in_[j]); });
+        split_step(grid_.time(xk), t1, cuts, v0, vm, v1, theta);
       } else {
         for (int i = 0; i < n(); ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       }
@@ -178,10 +171,7 @@ class ContinuousLoop {
     return result;
   }
 
-  static std::int64_t history_nodes(const LoopSpec& loop) {
-    const double deepest = loop.input_delays.maxCoeff() + loop.output_delay + loop.rho;
-    return static_cast<std::int64_t>(std::ceil(deepest / loop.dt)) + 4;
-  }
+  static std::int64_t history_nodes(const LoopSpec& loop) { return esv::history_nodes(loop); }
 
  private:
   template <class T>
@@ -227,7 +217,7 @@ class ContinuousLoop {
     double t[S], x[S], dm[S][C];
     for (int s = 0; s < S; ++s) {
       x[s] = 0.5 * static_cast<double>(ms[s]);
-      t[s] = origin_ + x[s] * dt_;
+      t[s] = grid_.time(x[s]);
       demod_.at(ms[s], sw_[s], cw_[s]);
       harmonics(sw_[s], cw_[s], dm[s]);  // sin(ω_j t)
     }
@@ -293,50 +283,6 @@ class ContinuousLoop {
     }
   }
 
-  struct Breakpoint {
-    std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
-    double t;
-    int j;  // the channel whose read-back passes D_M there
-  };
-
-  // g_j(t) = τ_j(t) - D_M, τ_j(t) = t - D̄_j - ΔD(t - D_j^in).
-  double crossing(int j, double t) {
-    return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_;
-  }
-
-  // The first time each channel's read-back τ_j passes D_M (strictly inside a step), by
-  // bisection to rounding. Sorted by time. Later crossings (a ΔD that moves faster than time
-  // itself, e.g. a switching jump) are not split: there the audit is what tells the error.
-  int find_breakpoints(Breakpoint* out, std::int64_t k_end) {
-    int nb = 0;
-    const double reach = out_profile_.bound();
-    for (int j = 0; j < n(); ++j) {
-      auto k = std::max<std::int64_t>(
-          0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
-      const auto k_stop = std::min<std::int64_t>(
-          k_end, static_cast<std::int64_t>(std::ceil((d_bar_[j] + reach) * inv_dt_)) + 2);
-      for (; k < k_stop; ++k) {
-        const double ta = origin_ + static_cast<double>(k) * dt_;
-        const double tb = origin_ + static_cast<double>(k + 1) * dt_;
-        if (crossing(j, tb) < 0.0) continue;
-        if (crossing(j, ta) >= 0.0) break;  // crossed exactly at a node: no kink inside
-        double lo = ta, hi = tb;
-        for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (crossing(j, mid) < 0.0 ? lo : hi) = mid;
-        }
-        const double tc = 0.5 * (lo + hi);
-        if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc, j};
-        break;
-      }
-    }
-    nb = std::min(nb, n());
-    for (int a = 1; a < nb && a < n(); ++a)  // insertion sort by time (nb <= N is tiny)
-      for (int b = a; b > 0 && b < n() && out[b].t < out[b - 1].t; --b)
-        std::swap(out[b], out[b - 1]);
-    return nb;
-  }
-
   // A step [a0, b1] cut at kinks or jumps of dθ̂/dt. Each belongs to one channel j (its read-back
   // passes D_M, or its ΔD(t - D_j^in) jumps), and only that channel's part v_j of f = U^T v is not
   // smooth there: the step integrates each v_j on its own, by Simpson on the step from the
@@ -344,38 +290,29 @@ class ContinuousLoop {
   // its smooth pieces otherwise, v_j at the interior points by channel_direct. At each cut c the
   // pieces end at c ∓ δ (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own
   // limit of a jump. Cost: 4 one-channel evaluations per cut instead of 4 whole right-hand sides.
-  struct Cut {
-    double t;
-    int j;
-  };
-  static constexpr int kMaxCuts = 4 * C;
+  // Which cuts are kept: StepCuts::kept (sim/step_cuts.h), as on the batched lanes.
   static double simpson(double lo, double hi, double flo, double fmid, double fhi) {
     return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
   }
-  void split_step(double a0, double b1, Cut* cuts, int n_cuts, const double* v_start,
+  void split_step(double a0, double b1, const StepCuts<C>& cuts, const double* v_start,
                   const double* v_mid, const double* v_end, double* theta) {
-    const double delta = 1e-9 * dt_;
-    for (int p = 1; p < n_cuts && p < kMaxCuts; ++p)  // insertion sort (n_cuts <= kMaxCuts)
-      for (int q = p; q > 0 && q < kMaxCuts && cuts[q].t < cuts[q - 1].t; --q)
-        std::swap(cuts[q], cuts[q - 1]);
+    const double delta = cut_gap(dt_);
     double integral[C];
     for (int j = 0; j < n(); ++j) {
+      double kept[StepCuts<C>::kMax];
+      const int m = cuts.kept(j, a0, b1, delta, kept);
       double a = a0, va = v_start[j], sum = 0.0;
-      bool cut = false;
-      for (int p = 0; p < n_cuts && p < kMaxCuts; ++p) {
-        if (cuts[p].j != j) continue;
-        const double cl = cuts[p].t - delta, cr = cuts[p].t + delta;
-        if (cl <= a + delta || cr >= b1 - delta) continue;  // at an end or on the previous cut
+      for (int p = 0; p < m; ++p) {
+        const double cl = kept[p] - delta, cr = kept[p] + delta;
         const double vl = channel_direct(j, cl);
         sum += simpson(a, cl, va, channel_direct(j, 0.5 * (a + cl)), vl);
         const double vr = channel_direct(j, cr);
         sum += delta * (vl + vr);
         a = cr;
         va = vr;
-        cut = true;
       }
-      integral[j] = cut ? sum + simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1)), v_end[j])
-                        : simpson(a0, b1, v_start[j], v_mid[j], v_end[j]);
+      integral[j] = m > 0 ? sum + simpson(a, b1, va, channel_direct(j, 0.5 * (a + b1)), v_end[j])
+                          : simpson(a0, b1, v_start[j], v_mid[j], v_end[j]);
     }
     for (int i = 0; i < n(); ++i) {
       double acc = 0.0;
@@ -396,7 +333,7 @@ class ContinuousLoop {
 
   template <class... Obs>
   void emit(double t, double x, const double* theta, bool want_y, Obs&... obs) {
-    double err[C], verr[C];
+    double err[C] = {}, verr[C] = {};  // (zeroed: GCC cannot tell that n() >= 1)
     for (int i = 0; i < n(); ++i) err[i] = theta[i] - theta_star_[i];
     for (int i = 0; i < n(); ++i) {
       double s = 0.0;
@@ -413,7 +350,9 @@ class ContinuousLoop {
     (obs(view), ...);
   }
 
-  double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, Q_star_;
+  double dt_, inv_dt_, inv_eps_, origin_, horizon_;
+  StepGrid grid_;  // t_k = D_M + k·dt (sim/step_grid.h)
+  double blowup2_, Q_star_;
   double shift_turns_ = 0.0, output_delay_ = 0.0;
   double d_in_[C], d_bar_[C], a_[C], k_M_[C], theta_star_[C], theta_hat0_[C];
   double U_[C][C], H_[C][C];

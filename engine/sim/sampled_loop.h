@@ -14,6 +14,7 @@
 
 #include "core/dither.h"
 #include "sim/loop_spec.h"
+#include "sim/sample_schedule.h"
 #include "sim/sim_dimension.h"
 #include "sim/step_view.h"
 
@@ -31,21 +32,13 @@ class SampledLoop {
       return N;
   }
   SampledLoop(const LoopSpec& loop, const Case& c)
-      : h_(sample_period(loop)),
+      : schedule_(loop, loop.n),
+        h_(schedule_.h),
         horizon_(loop.horizon),
         blowup2_(loop.blowup * loop.blowup),
         Q_star_(c.Q_star) {
     if constexpr (N == kDynamicDim) n_ = loop.n;
-    const double d_max = estimator_start(loop);
-    std::int64_t deepest = 0;
     for (int i = 0; i < n(); ++i) {
-      const double r = loop.input_delays(i) / h_;
-      // Tolerance: D_i that is a whole number of sample periods up to rounding counts as one.
-      lag_[i] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(r - 1e-9)));
-      offset_[i] = std::max(0.0, static_cast<double>(lag_[i]) * h_ - loop.input_delays(i));
-      first_[i] = std::max<std::int64_t>(
-          0, static_cast<std::int64_t>(std::ceil((d_max - loop.input_delays(i)) / h_ - 1e-9)));
-      deepest = std::max(deepest, lag_[i]);
       gain_[i] = loop.gains(i) / loop.amplitudes(i);  // k_i M_i = (k_i/a_i) sq
       a_[i] = loop.amplitudes(i);
       theta_star_[i] = c.theta_star(i);
@@ -54,10 +47,8 @@ class SampledLoop {
         H_[i][j] = c.H(i, j);
       }
     }
-    std::int64_t cap = 2;
-    while (cap < deepest + 2) cap *= 2;
-    pending_.resize(static_cast<std::size_t>(cap));
-    mask_ = cap - 1;
+    pending_.resize(static_cast<std::size_t>(schedule_.ring_size));
+    mask_ = schedule_.ring_size - 1;
     for (int i = 0; i < n(); ++i) {  // ϑ̂0 = U θ̂0
       double s = 0.0;
       for (int j = 0; j < n(); ++j) s += U_[i][j] * c.theta_hat0(j);
@@ -70,16 +61,18 @@ class SampledLoop {
   SimResult run(Obs&... obs) {
     SimResult result;
     result.state_bytes = sizeof(*this) + pending_.size() * sizeof(Slopes);
-    const auto p_end = static_cast<std::int64_t>(std::floor(horizon_ / h_ + 1e-9));
-    for (std::int64_t p = 0; p <= p_end; ++p) {
-      const double t = static_cast<double>(p) * h_;
+    const std::int64_t* lag = schedule_.lag;
+    const std::int64_t* first = schedule_.first;
+    const double* offset = schedule_.offset;
+    for (std::int64_t p = 0; p <= schedule_.last; ++p) {
+      const double t = schedule_.time(p);
       double vth[C], theta_hat[C], theta[C];
       for (int i = 0; i < n(); ++i) {
         // Channel i's latest update at or before s_p is m = p - lag_i, at t_m^i = s_p - offset.
-        const std::int64_t m = p - lag_[i];
+        const std::int64_t m = p - lag[i];
         anchor_[i] += slope_[i] * h_;  // slope held on [t_(m-1)^i, t_m^i); 0 before any update
-        if (lag_[i] > 0) slope_[i] = m >= first_[i] ? pending_[m & mask_].v[i] : 0.0;
-        vth[i] = anchor_[i] + slope_[i] * offset_[i];
+        if (lag[i] > 0) slope_[i] = m >= first[i] ? pending_[m & mask_].v[i] : 0.0;
+        vth[i] = anchor_[i] + slope_[i] * offset[i];
       }
       double sq[C];
       for (int i = 0; i < n(); ++i) sq[i] = square_at_sample(p, i + 1, n());
@@ -104,7 +97,7 @@ class SampledLoop {
       Slopes& out = pending_[p & mask_];
       for (int i = 0; i < n(); ++i) out.v[i] = gain_[i] * sq[i] * y;  // k_i M_i(s_p) y(s_p)
       for (int i = 0; i < n(); ++i)
-        if (lag_[i] == 0) slope_[i] = p >= first_[i] ? out.v[i] : 0.0;  // D_i = 0: update now
+        if (lag[i] == 0) slope_[i] = p >= first[i] ? out.v[i] : 0.0;  // D_i = 0: update now
       result.steps = p + 1;
       result.time = t;
       if (!(norm2 <= blowup2_)) {
@@ -132,9 +125,9 @@ class SampledLoop {
   struct Slopes {
     double v[C];
   };
+  SampleSchedule<C> schedule_;  // samples, update lags and offsets (sim/sample_schedule.h)
   double h_, horizon_, blowup2_, Q_star_;
-  std::int64_t lag_[C], first_[C];
-  double offset_[C], gain_[C], a_[C], theta_star_[C];
+  double gain_[C], a_[C], theta_star_[C];
   double U_[C][C], H_[C][C];
   double anchor_[C], slope_[C];
   std::vector<Slopes> pending_;

@@ -23,11 +23,12 @@ CaseWorkEstimate estimate_case_work(const LoopSpec& loop) {
     return w;
   }
   w.steps = std::ceil(loop.horizon / step);
-  // The ring covers the deepest delay (continuous_loop.h history_nodes, sampled_loop.h pending
-  // slopes), rounded up to a power of two; a node holds a value and a slope per coordinate.
+  // The ring covers the deepest delay (hermite_ring.h history_nodes, sample_schedule.h pending
+  // slopes), rounded up to a power of two; an interval holds four Hermite coefficients per
+  // coordinate.
   const double deepest = (loop.input_delays.size() ? loop.input_delays.maxCoeff() : 0.0) +
                          loop.output_delay + loop.rho;
-  w.history_bytes = next_power_of_two(std::ceil(deepest / step) + 4) * 2.0 * n * sizeof(double);
+  w.history_bytes = next_power_of_two(std::ceil(deepest / step) + 4) * 4.0 * n * sizeof(double);
   w.recording_bytes = w.steps * (n + 1) * sizeof(double);
   // t, θ̂_i, θ̃_i, ϑ̃_i, y at up to 24 characters each (17 significant digits, sign, exponent).
   w.csv_row_bytes = (2 + 3 * n) * 24.0;

@@ -6,12 +6,14 @@
 //   y(t) = Q* + ½ (θ(t - D - ΔD(t)) - θ*)^T H (θ(t - D - ΔD(t)) - θ*)          (eq1)
 //   dθ̂/dt = U^T [k_j M_j(t) y(t - D_j^in)]_j,  t >= D_M (eq67);  0 before
 // Simpson's rule over the step plus cubic-Hermite history, on the grid t_k = D_M + k dt, as the
-// scalar loop; the differences from it are rounding only:
-// - the history ring stores each interval's Hermite polynomial of θ̂ - θ* (the plant needs only
-//   θ - θ*) in power form (c0..c3 per lane), so a read is three fused multiply-adds per
-//   component; lanes whose lagged time falls in
-//   different intervals (ΔD differs per lane) pick theirs by a masked blend over the few
-//   intervals that |ΔD| <= ρ can reach;
+// scalar loop. The grid and its step times (sim/step_grid.h), the breakpoints, the jump tracking
+// and the cut rule (sim/step_cuts.h, called per lane) and the history ring with its Hermite
+// coefficients (sim/hermite_ring.h) are the scalar loop's own code; the differences from it are
+// rounding only:
+// - the history ring holds θ̂ - θ* (the plant needs only θ - θ*) on the lanes, so a read is three
+//   fused multiply-adds per component; lanes whose lagged time falls in different intervals (ΔD
+//   differs per lane) pick theirs by a masked blend over the few intervals that |ΔD| <= ρ can
+//   reach;
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
 //   scalar rotations by ω_1 dt/2 per half step, re-anchored exactly every kReanchor half steps;
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
@@ -51,9 +53,11 @@
 #include "sim/batched_kernel.h"
 #include "sim/batched_lanes.h"
 #include "sim/batched_step_view.h"
-#include "sim/continuous_loop.h"
+#include "sim/hermite_ring.h"
 #include "sim/loop_spec.h"
 #include "sim/simd/step_block.h"
+#include "sim/step_cuts.h"
+#include "sim/step_grid.h"
 #include "sim/step_view.h"
 
 namespace esv {
@@ -75,6 +79,7 @@ class BatchedContinuousLoop {
         inv_eps_(1.0 / loop.epsilon),
         origin_(estimator_start(loop)),
         horizon_(loop.horizon),
+        grid_{origin_, dt_, inv_dt_, horizon_},
         blowup2_(loop.blowup * loop.blowup),
         output_delay_(loop.output_delay),
         count_(static_cast<int>(cases.size())),
@@ -165,12 +170,7 @@ class BatchedContinuousLoop {
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
     // One half step of the ΔD rotation, per lane.
     batch::sincos_turns(nu_turns_ * (0.5 * dt_), rot_ds_, rot_dc_);
-    const std::int64_t nodes = ContinuousLoop<N>::history_nodes(loop);
-    std::int64_t cap = 2;
-    while (cap < nodes) cap *= 2;
-    pad_ = std::min(pad_, static_cast<std::size_t>(cap));
-    ring_.assign(static_cast<std::size_t>(cap) + pad_, Interval{});
-    mask_ = cap - 1;
+    ring_ = Ring(history_nodes(loop), pad_);
   }
 
   // Runs every lane to the horizon (or its divergence); results[l] for lane l < cases.size().
@@ -182,16 +182,13 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block, bool want_y) {
     constexpr bool observe = Observe;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
-    const std::size_t bytes = (sizeof(*this) + ring_.size() * sizeof(Interval)) / W;
+    const std::size_t bytes = (sizeof(*this) + ring_.bytes()) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
 
-    auto k0 = static_cast<std::int64_t>(std::floor(origin_ * inv_dt_));
-    while (k0 > 0 && origin_ - rounded_product(static_cast<double>(k0), dt_) < 0) --k0;
-    const auto k_end =
-        static_cast<std::int64_t>(std::floor(rounded_product(horizon_ - origin_, inv_dt_) + 1e-9));
+    const std::int64_t k0 = grid_.nodes_before(), k_end = grid_.steps();
     if constexpr (observe) {
       for (std::int64_t k = -k0; k < 0; ++k) {
-        const double t = grid_time(origin_, static_cast<double>(k), dt_);
+        const double t = grid_.time(static_cast<double>(k));
         if (t > horizon_) break;
         emit(t, static_cast<double>(k), theta_hat0_, *block, want_y);
       }
@@ -207,14 +204,18 @@ class BatchedContinuousLoop {
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     first_jumps();
     rhs(origin_, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
-    for (int i = 0; i < N; ++i) node_value_[i] = theta_err0_[i], node_slope_[i] = dt_ * f0[i];
+    {
+      Lanes scaled[N];
+      for (int i = 0; i < N; ++i) scaled[i] = dt_ * f0[i];
+      ring_.start(theta_err0_, scaled, N);
+    }
     if constexpr (observe) emit(origin_, 0.0, theta, *block, want_y);
     find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
-      const double tm = grid_time(origin_, xk + 0.5, dt_), t1 = grid_time(origin_, xk + 1.0, dt_);
+      const double tm = grid_.time(xk + 0.5), t1 = grid_.time(xk + 1.0);
       const bool split = k == next_split_k_ || jump_due(t1);
       if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
         collect_cuts(k, tm, t1);
@@ -255,38 +256,27 @@ class BatchedContinuousLoop {
     }
     if (k_end > 0)
       for (int l = 0; l < count_; ++l)
-        if ((live_ >> l) & 1u)
-          results[l].time = grid_time(origin_, static_cast<double>(k_end), dt_);
+        if ((live_ >> l) & 1u) results[l].time = grid_.time(static_cast<double>(k_end));
     for (int l = 0; l < count_; ++l)
       if ((live_ >> l) & 1u) results[l].steps = k_end;
   }
 
  private:
-  // Interval k of the history, between nodes k and k+1, as θ̂(t_k + s dt) - θ* = c0 + s(c1 +
-  // s(c2 + s c3)), s ∈ [0, 1]: the cubic Hermite through (θ̂_k, θ̂'_k), (θ̂_k+1, θ̂'_k+1), offset
-  // by the lane's θ* (the plant only ever needs θ - θ*).
-  struct Interval {
-    Lanes c[4][N];
+  // The history: interval k, between nodes k and k+1, is θ̂(t_k + s dt) - θ* in power form
+  // (sim/hermite_ring.h), offset by the lane's θ* (the plant only ever needs θ - θ*). The first
+  // pad_ intervals are repeated past the end, so read_lag finds its intervals one after the other
+  // without wrapping.
+  struct RingLanes {
+    using type = Lanes;
   };
+  using Ring = HermiteRing<RingLanes, N>;
+  using Interval = typename Ring::Interval;
 
-  ESV_LANES_INLINE void push(const Lanes* value, const Lanes* slope, std::int64_t k) {
-    Interval& iv = ring_[static_cast<std::size_t>(k & mask_)];
-    for (int i = 0; i < N; ++i) {
-      const Lanes a = node_value_[i], b = value[i] - theta_star_[i];
-      const Lanes da = node_slope_[i], db = dt_ * slope[i];
-      const Lanes d = b - a;
-      iv.c[0][i] = a;
-      iv.c[1][i] = da;
-      iv.c[2][i] = 3.0 * d - (2.0 * da + db);
-      iv.c[3][i] = (da + db) - 2.0 * d;
-      node_value_[i] = b;
-      node_slope_[i] = db;
-    }
-    // The first pad_ intervals again past the end, so read_lag finds its intervals one after
-    // the other without wrapping.
-    const std::size_t at = static_cast<std::size_t>(k & mask_);
-    if (at < pad_) [[unlikely]]
-      ring_[static_cast<std::size_t>(mask_ + 1) + at] = iv;
+  // Node k + 1 (θ̂ and dθ̂/dt there), closing interval k.
+  ESV_LANES_INLINE void push(const Lanes* value, const Lanes* slope, std::int64_t) {
+    Lanes offset[N], scaled[N];
+    for (int i = 0; i < N; ++i) offset[i] = value[i] - theta_star_[i], scaled[i] = dt_ * slope[i];
+    ring_.push(offset, scaled, N);
   }
 
   // θ̂ - θ* at history coordinate x (per lane; x < 0: the initial function θ̂0). Every lane's x lies
@@ -312,7 +302,7 @@ class BatchedContinuousLoop {
     const Lanes xr = lag_frac_[p][j] - dsteps;
     const Lanes m = batch::floor(xr);
     const Lanes s = xr - m;
-    const Interval* iv = &ring_[static_cast<std::size_t>(first & mask_)];  // pad_ follow it
+    const Interval* iv = ring_.from(first);  // pad_ follow it
     Lanes c[4][N];
     for (int q = 0; q < 4; ++q)
       for (int i = 0; i < N; ++i) c[q][i] = iv->c[q][i];
@@ -327,7 +317,7 @@ class BatchedContinuousLoop {
     if (extra >= 1) take(1);
     if (extra >= 2) take(2);
     for (int e = 3; e <= extra; ++e) take(e);
-    for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
+    for (int i = 0; i < N; ++i) out[i] = Ring::hermite(c, i, s);
   }
 
   // The same, every lane's interval floor(x) being in first..last (first < 0: some lane may still
@@ -347,17 +337,17 @@ class BatchedContinuousLoop {
     const Lanes s = xr - m;
     Lanes c[4][N];
     {
-      const Interval& iv = ring_[static_cast<std::size_t>(m_lo & mask_)];
+      const Interval& iv = ring_.interval(m_lo);
       for (int q = 0; q < 4; ++q)
         for (int i = 0; i < N; ++i) c[q][i] = iv.c[q][i];
     }
     for (std::int64_t r = 1; r <= last - m_lo; ++r) {
-      const Interval& iv = ring_[static_cast<std::size_t>((m_lo + r) & mask_)];
+      const Interval& iv = ring_.interval(m_lo + r);
       const LaneInts here = m == static_cast<double>(r);
       for (int q = 0; q < 4; ++q)
         for (int i = 0; i < N; ++i) c[q][i] = batch::select(here, iv.c[q][i], c[q][i]);
     }
-    for (int i = 0; i < N; ++i) out[i] = c[0][i] + s * (c[1][i] + s * (c[2][i] + s * c[3][i]));
+    for (int i = 0; i < N; ++i) out[i] = Ring::hermite(c, i, s);
     if (first < 0) {  // some lane may still read the initial function
       const LaneInts before = x < 0.0;
       for (int i = 0; i < N; ++i) out[i] = batch::select(before, theta_err0_[i], out[i]);
@@ -517,55 +507,26 @@ class BatchedContinuousLoop {
     }
   }
 
-  // First-generation breakpoints, per lane, exactly as ContinuousLoop::find_breakpoints: where
-  // channel j's read-back τ_j(t) = t - D̄_j - ΔD(t - D_j^in) first passes D_M strictly inside a
-  // step (bisection to rounding), sorted by time.
-  double crossing(int l, int j, double t) {
-    return t - d_bar_[j] - out_profile_[l](t - d_in_[j]) - origin_;
-  }
+  // First-generation breakpoints, per lane, by the scalar loop's own search (sim/step_cuts.h):
+  // where channel j's read-back τ_j(t) = t - D̄_j - ΔD(t - D_j^in) first passes D_M strictly
+  // inside a step, sorted by time.
   void find_breakpoints(std::int64_t k_end) {
     for (int l = 0; l < W; ++l) {
-      n_breaks_[l] = 0;
-      next_break_[l] = 0;
+      breaks_[l] = CaseBreakpoints<N>{};
       if (l >= count_) continue;  // unseen lanes repeat the last case: no split needed
-      Breakpoint* out = breaks_[l];
-      int nb = 0;
-      const double reach = out_profile_[l].bound();
-      for (int j = 0; j < N; ++j) {
-        auto k = std::max<std::int64_t>(
-            0, static_cast<std::int64_t>(std::floor((d_bar_[j] - reach) * inv_dt_)) - 2);
-        const auto k_stop = std::min<std::int64_t>(
-            k_end, static_cast<std::int64_t>(std::ceil((d_bar_[j] + reach) * inv_dt_)) + 2);
-        for (; k < k_stop; ++k) {
-          const double ta = grid_time(origin_, static_cast<double>(k), dt_);
-          const double tb = grid_time(origin_, static_cast<double>(k + 1), dt_);
-          if (crossing(l, j, tb) < 0.0) continue;
-          if (crossing(l, j, ta) >= 0.0) break;  // crossed exactly at a node: no kink inside
-          double lo = ta, hi = tb;
-          for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (crossing(l, j, mid) < 0.0 ? lo : hi) = mid;
-          }
-          const double tc = 0.5 * (lo + hi);
-          if (tc - ta > 1e-9 * dt_ && tb - tc > 1e-9 * dt_) out[nb++] = Breakpoint{k, tc, j};
-          break;
-        }
-      }
-      nb = std::min(nb, N);
-      for (int a = 1; a < nb && a < N; ++a)  // insertion sort by time (nb <= N is tiny)
-        for (int b = a; b > 0 && b < N && out[b].t < out[b - 1].t; --b)
-          std::swap(out[b], out[b - 1]);
-      n_breaks_[l] = nb;
+      DelayProfile& profile = out_profile_[l];
+      breaks_[l] = esv::find_breakpoints<N>(
+          grid_, k_end, N, d_bar_, profile.bound(),
+          [&](int j, double t) { return t - d_bar_[j] - profile(t - d_in_[j]) - origin_; });
     }
     update_next_split();
   }
   void update_next_split() {
     next_split_k_ = -1;
-    for (int l = 0; l < W; ++l)
-      if (next_break_[l] < n_breaks_[l]) {
-        const std::int64_t k = breaks_[l][next_break_[l]].k;
-        if (next_split_k_ < 0 || k < next_split_k_) next_split_k_ = k;
-      }
+    for (int l = 0; l < W; ++l) {
+      const std::int64_t k = breaks_[l].next_step();
+      if (k >= 0 && (next_split_k_ < 0 || k < next_split_k_)) next_split_k_ = k;
+    }
   }
 
   // Square, switching (and constant, none) ΔD: channel j of lane l sees the value held_[j][l]
@@ -600,7 +561,7 @@ class BatchedContinuousLoop {
   // times as collect_cuts makes, so a due jump is never skipped.
   ESV_LANES_INLINE bool jump_due(double t1) const {
     bool due = false;
-    for (int j = 0; j < N; ++j) due |= next_jump_[j] <= t1 - d_in_[j];
+    for (int j = 0; j < N; ++j) due |= jump_in_step(next_jump_[j], t1, d_in_[j]);
     return due;
   }
   // ΔD of channel j, lane l, at profile time s inside the step collect_cuts took: the value
@@ -631,13 +592,13 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void collect_cuts(std::int64_t k, double tm, double t1) {
     split_mask_ = 0;
     jumped_ = false;
-    const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
+    const double t0 = grid_.time(static_cast<double>(k));
     const double t_mid = 0.5 * (t0 + t1);  // where lanes without a cut evaluate, unseen
     double stage_s[2][N];                  // profile times of the stages, as rhs computes them
     std::uint32_t due[N], any_due = 0;
     for (int j = 0; j < N; ++j) {
       stage_s[0][j] = tm - d_in_[j], stage_s[1][j] = t1 - d_in_[j];
-      due[j] = batch::bits(batch::load<Lanes>(jump_at_[j]) <= stage_s[1][j]);
+      due[j] = batch::bits(jump_in_step(batch::load<Lanes>(jump_at_[j]), t1, d_in_[j]));
       any_due |= due[j];
       stage_moved_[j] = false;
       std::memset(complex_[j], 0, sizeof complex_[j]);
@@ -656,7 +617,7 @@ class BatchedContinuousLoop {
     const bool breaks = k == next_split_k_;
     if (breaks)
       for (int l = 0; l < count_; ++l)
-        if (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) any_due |= 1u << l;
+        if (breaks_[l].in_step(k)) any_due |= 1u << l;
     any_due &= live_;
     for (std::uint32_t rest = any_due; rest; rest &= rest - 1) {
       const int l = __builtin_ctz(rest);
@@ -667,22 +628,16 @@ class BatchedContinuousLoop {
   }
   void collect_lane(int l, std::int64_t k, double t0, double t1, const double (&stage_s)[2][N],
                     const std::uint32_t* due) {
-    const double delta = 1e-9 * dt_;
-    // At most kMaxCuts cuts per lane and step, taken in ContinuousLoop::run's order (the
-    // breakpoints, then each channel's jumps): the same cuts as the scalar loop makes.
-    double cuts[N][kMaxCuts];
-    int n_cuts[N] = {}, total = 0;
-    while (next_break_[l] < n_breaks_[l] && breaks_[l][next_break_[l]].k == k) {
-      const Breakpoint& b = breaks_[l][next_break_[l]];
-      if (total < kMaxCuts) cuts[b.j][n_cuts[b.j]++] = b.t, ++total;
-      ++next_break_[l];
-    }
+    const double delta = cut_gap(dt_);
+    // The cuts (sim/step_cuts.h) in ContinuousLoop::run's order: the breakpoints, then each
+    // channel's jumps, so the same ones as the scalar loop makes.
+    StepCuts<N> cuts;
+    cuts.add_breakpoints(breaks_[l], k);
     for (int j = 0; j < N; ++j) {
       if (!((due[j] >> l) & 1u)) continue;
       DelayProfile& profile = profile_[j][l];
       int n = 0;
-      while (jump_at_[j][l] <= stage_s[1][j]) {
-        const double jump = jump_at_[j][l], next = profile.next_jump_after(jump);
+      take_jumps(profile, jump_at_[j][l], t1, d_in_[j], [&](double jump, double next) {
         const double after = profile(next < std::numeric_limits<double>::infinity()
                                          ? 0.5 * (jump + next)
                                          : jump + 1.0);  // inside the new piece
@@ -690,10 +645,9 @@ class BatchedContinuousLoop {
           jump_t_[j][n][l] = jump, jump_after_[j][n][l] = after, ++n;
         else
           jump_overflow_[j][l] = true;  // too many to keep: held_at asks the profile
-        if (total < kMaxCuts) cuts[j][n_cuts[j]++] = jump + d_in_[j], ++total;
+        cuts.add(j, jump + d_in_[j]);
         held_[j][l] = after;
-        jump_at_[j][l] = next;
-      }
+      });
       n_jumps_[j][l] = n;
       if (piecewise_) {
         stage_value_[0][j][l] = held_at(j, l, stage_s[0][j]);
@@ -703,17 +657,9 @@ class BatchedContinuousLoop {
       }
     }
     for (int j = 0; j < N; ++j) {
-      double* c = cuts[j];
-      for (int p = 1; p < n_cuts[j]; ++p)  // insertion sort (n_cuts <= kMaxCuts)
-        for (int q = p; q > 0 && c[q] < c[q - 1]; --q) std::swap(c[q], c[q - 1]);
-      double a = t0;
-      int m = 0;
-      for (int p = 0; p < n_cuts[j]; ++p) {
-        const double cl = c[p] - delta, cr = c[p] + delta;
-        if (cl <= a + delta || cr >= t1 - delta) continue;  // at an end or on the previous cut
-        kept_[j][m++][l] = c[p];
-        a = cr;
-      }
+      double kept[kMaxCuts];
+      const int m = cuts.kept(j, t0, t1, delta, kept);
+      for (int r = 0; r < m; ++r) kept_[j][r][l] = kept[r];
       n_kept_[j][l] = m;
       if (!m) continue;
       split_mask_ |= 1u << l;
@@ -729,7 +675,7 @@ class BatchedContinuousLoop {
   // r-th cut of channel j, masked to the lanes that have one, so the evaluations (channel_at)
   // serve all cut lanes at once and a lane's values never depend on its batch mates. θ̂ at the
   // step's end for the caller to put in place of plain Simpson: split_theta_ on those lanes.
-  static constexpr int kMaxCuts = 4 * N;
+  static constexpr int kMaxCuts = StepCuts<N>::kMax;
   ESV_LANES_INLINE static Lanes simpson(Lanes lo, Lanes hi, Lanes flo, Lanes fmid, Lanes fhi) {
     return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
   }
@@ -741,8 +687,8 @@ class BatchedContinuousLoop {
                                     const Lanes* y_mid, const Lanes* y_end, const double* km_start,
                                     const double* km_mid, const double* km_end,
                                     const Lanes* theta) {
-    const double t0 = grid_time(origin_, static_cast<double>(k), dt_);
-    const double delta = 1e-9 * dt_;
+    const double t0 = grid_.time(static_cast<double>(k));
+    const double delta = cut_gap(dt_);
     const Lanes a0 = Lanes{} + t0, b1 = Lanes{} + t1;
     const double t_mid = 0.5 * (t0 + t1);  // where masked-out lanes evaluate, unseen
     Lanes integral[N];
@@ -903,7 +849,9 @@ class BatchedContinuousLoop {
   }
 
   // Shared by the lanes (one campaign).
-  double dt_, inv_dt_, inv_eps_, origin_, horizon_, blowup2_, output_delay_;
+  double dt_, inv_dt_, inv_eps_, origin_, horizon_;
+  StepGrid grid_;  // t_k = D_M + k·dt (sim/step_grid.h), as the scalar loop
+  double blowup2_, output_delay_;
   double shift_turns_ = 0.0, rho_max_ = 0.0;
   double half_step_s_ = 0.0, half_step_c_ = 1.0;          // sin, cos of ω_1 dt/2
   static constexpr int kPhaseVecs = (N + 1 + W - 1) / W;  // vectors holding the N + 1 phases
@@ -938,17 +886,8 @@ class BatchedContinuousLoop {
   Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
-  Lanes node_value_[N], node_slope_[N];  // newest node, awaiting the next to close its interval
-  std::vector<Interval> ring_;
-  std::int64_t mask_ = 0;
-  // First-generation breakpoints per lane (see find_breakpoints).
-  struct Breakpoint {
-    std::int64_t k;  // the step [t_k, t_(k+1)] that contains it
-    double t;
-    int j;  // the channel whose read-back passes D_M there
-  };
-  Breakpoint breaks_[W][N];
-  int n_breaks_[W] = {}, next_break_[W] = {};
+  Ring ring_;
+  CaseBreakpoints<N> breaks_[W];    // first-generation breakpoints per lane (find_breakpoints)
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
   Lanes split_theta_[N];            // their θ̂ at its end

@@ -18,6 +18,7 @@
 #include "sim/batched_lanes.h"
 #include "sim/batched_step_view.h"
 #include "sim/loop_spec.h"
+#include "sim/sample_schedule.h"
 #include "sim/simd/step_block.h"
 #include "sim/step_view.h"
 
@@ -30,20 +31,14 @@ class BatchedSampledLoop {
 
  public:
   BatchedSampledLoop(const LoopSpec& loop, std::span<const Case> cases, std::int64_t first_case)
-      : h_(sample_period(loop)),
+      : schedule_(loop, N),
+        h_(schedule_.h),
         horizon_(loop.horizon),
         blowup2_(loop.blowup * loop.blowup),
         count_(static_cast<int>(cases.size())),
         first_case_(first_case) {
-    const double d_max = estimator_start(loop);
-    std::int64_t deepest = 0;
     for (int i = 0; i < N; ++i) {
-      const double r = loop.input_delays(i) / h_;
-      lag_[i] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(r - 1e-9)));
-      offset_[i] = std::max(0.0, static_cast<double>(lag_[i]) * h_ - loop.input_delays(i));
-      first_[i] = std::max<std::int64_t>(
-          0, static_cast<std::int64_t>(std::ceil((d_max - loop.input_delays(i)) / h_ - 1e-9)));
-      deepest = std::max(deepest, lag_[i]);
+      lag_[i] = schedule_.lag[i], first_[i] = schedule_.first[i], offset_[i] = schedule_.offset[i];
       gain_[i] = loop.gains(i) / loop.amplitudes(i);
       a_[i] = loop.amplitudes(i);
       for (int j = 0; j < N; ++j) U_[i][j] = loop.U(i, j);
@@ -62,10 +57,8 @@ class BatchedSampledLoop {
       }
     }
     for (int i = 0; i < N; ++i) slope_[i] = Lanes{};
-    std::int64_t cap = 2;
-    while (cap < deepest + 2) cap *= 2;
-    pending_.assign(static_cast<std::size_t>(cap), Slopes{});
-    mask_ = cap - 1;
+    pending_.assign(static_cast<std::size_t>(schedule_.ring_size), Slopes{});
+    mask_ = schedule_.ring_size - 1;
   }
 
   // As BatchedContinuousLoop::run (the views always carry y(s_p) here).
@@ -74,9 +67,9 @@ class BatchedSampledLoop {
     std::uint32_t live = count_ >= 32 ? ~0u : (1u << count_) - 1u;
     const std::size_t bytes = (sizeof(*this) + pending_.size() * sizeof(Slopes)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
-    const auto p_end = static_cast<std::int64_t>(std::floor(horizon_ / h_ + 1e-9));
+    const std::int64_t p_end = schedule_.last;
     for (std::int64_t p = 0; p <= p_end; ++p) {
-      const double t = static_cast<double>(p) * h_;
+      const double t = schedule_.time(p);
       Lanes vth[N], theta_hat[N], theta[N];
       for (int i = 0; i < N; ++i) {
         const std::int64_t m = p - lag_[i];
@@ -139,7 +132,7 @@ class BatchedSampledLoop {
     for (int l = 0; l < count_; ++l)
       if ((live >> l) & 1u) {
         results[l].steps = p_end + 1;
-        results[l].time = static_cast<double>(p_end) * h_;
+        results[l].time = schedule_.time(p_end);
       }
   }
 
@@ -147,10 +140,11 @@ class BatchedSampledLoop {
   struct Slopes {
     Lanes v[N];
   };
+  SampleSchedule<N> schedule_;  // the scalar loop's schedule (sim/sample_schedule.h)
   double h_, horizon_, blowup2_;
   int count_;
   std::int64_t first_case_;
-  std::int64_t lag_[N], first_[N];
+  std::int64_t lag_[N], first_[N];  // schedule_'s, next to the loop's other per-channel data
   double offset_[N], gain_[N], a_[N], U_[N][N];
   Lanes Q_star_, theta_star_[N], H_[N][N];
   Lanes anchor_[N], slope_[N];
