@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "core/input_error.h"
+#include "sim/continuous_loop.h"
 #include "sim/simulate.h"
 #include "sim/work_estimate.h"
 #include "sim_test_cases.h"
