@@ -52,24 +52,28 @@ class ObserverPack final : public StepSink {
 };
 }  // namespace detail
 
+namespace detail {
+// Runs `run` (simulate_with or simulate_dynamic_with) with the observers packed as one StepSink.
+template <class... Obs>
+SimResult with_observers(SimResult (*run)(const LoopSpec&, const Case&, StepSink*),
+                         const LoopSpec& loop, const Case& c, Obs&... obs) {
+  if constexpr (sizeof...(Obs) == 0) {
+    return run(loop, c, nullptr);
+  } else {
+    ObserverPack<Obs...> pack(obs...);
+    return run(loop, c, &pack);
+  }
+}
+}  // namespace detail
+
 template <class... Obs>
 SimResult simulate(const LoopSpec& loop, const Case& c, Obs&&... obs) {
-  if constexpr (sizeof...(Obs) == 0) {
-    return simulate_with(loop, c, nullptr);
-  } else {
-    detail::ObserverPack<std::remove_reference_t<Obs>...> pack(obs...);
-    return simulate_with(loop, c, &pack);
-  }
+  return detail::with_observers(simulate_with, loop, c, obs...);
 }
 
 template <class... Obs>
 SimResult simulate_dynamic(const LoopSpec& loop, const Case& c, Obs&&... obs) {
-  if constexpr (sizeof...(Obs) == 0) {
-    return simulate_dynamic_with(loop, c, nullptr);
-  } else {
-    detail::ObserverPack<std::remove_reference_t<Obs>...> pack(obs...);
-    return simulate_dynamic_with(loop, c, &pack);
-  }
+  return detail::with_observers(simulate_dynamic_with, loop, c, obs...);
 }
 
 }  // namespace esv
