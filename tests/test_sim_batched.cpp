@@ -162,6 +162,60 @@ TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles", 
   for (const auto isa : isas()) worst_lane(loop, cases, isa);
 }
 
+TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input delays differ by whole "
+          "half steps", "[sim][batched]") {
+  // The shared path (one output evaluation per stage, the other channels reading it later) and
+  // the per-channel one must both give simulate()'s lanes: a lag off by one half step, or the
+  // wrong first channel, moves y_j by ~ω a dt/2 and fails the 1e-12 comparison.
+  esv::CampaignSpec spec = esv::test::example_3_2(20.0);
+  const auto run = [&](const Eigen::Vector2d& delays) {
+    spec.plant.input_delays = delays;
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    auto cases = lane_cases(spec, 6);
+    cases[1].delay.kind = esv::DelayProfileKind::Square;
+    cases[1].delay.nu = 4.0;
+    cases[3].delay.kind = esv::DelayProfileKind::None;
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
+    return esv::shared_output(loop);
+  };
+  const double dt = esv::make_loop_spec(spec, *spec.algorithm.epsilon).dt;
+  {
+    const auto plan = run(Eigen::Vector2d(0.5, 1.0));  // the file's: 0.5 s = 512 half steps
+    CHECK(plan.shared);
+    CHECK(plan.first == 0);
+    CHECK(plan.lag == std::vector<std::int64_t>{0, std::llround(1.0 / dt)});
+  }
+  {
+    const auto plan = run(Eigen::Vector2d(1.0, 0.5));  // the first channel is the later one
+    CHECK(plan.shared);
+    CHECK(plan.first == 1);
+    CHECK(plan.lag == std::vector<std::int64_t>{std::llround(1.0 / dt), 0});
+  }
+  {
+    const auto plan = run(Eigen::Vector2d(0.7, 0.7));  // equal delays: lag 0
+    CHECK(plan.shared);
+    CHECK(plan.lag == std::vector<std::int64_t>{0, 0});
+  }
+  CHECK_FALSE(run(Eigen::Vector2d(0.5, 1.0 + dt / 3)).shared);  // each channel its own
+  // n = 3 with a wide and a narrow lag.
+  esv::CampaignSpec c = esv::test::example_3_2(12.0);
+  c.plant.n = 3;
+  c.plant.H_bar = Eigen::Matrix3d{{3.0, 0.5, 0.2}, {0.5, 2.0, 0.1}, {0.2, 0.1, 1.5}};
+  c.plant.input_delays = Eigen::Vector3d(0.75, 0.5, 0.5);
+  c.algorithm.gains = Eigen::Vector3d::Constant(-0.003);
+  c.algorithm.amplitudes = Eigen::Vector3d(0.3, 0.25, 0.2);
+  c.simulation.theta_star = Eigen::Vector3d(0.1, -0.1, 0.2);
+  c.simulation.theta_hat0 = Eigen::Vector3d(0.5, -0.5, 0.3);
+  const double dt3 = esv::make_loop_spec(c, *c.algorithm.epsilon).dt;  // ε/192: not binary
+  c.plant.input_delays(2) += 0.5 * dt3;                                 // one half step
+  const esv::LoopSpec loop3 = esv::make_loop_spec(c, *c.algorithm.epsilon);
+  const auto plan3 = esv::shared_output(loop3);
+  REQUIRE(plan3.shared);
+  CHECK(plan3.first == 1);
+  CHECK(plan3.lag[2] == 1);
+  for (const auto isa : isas()) worst_lane(loop3, lane_cases(c, 5), isa);
+}
+
 // Square and switching ΔD lanes, each with its own jump times: ν, φ, amplitude per lane
 // (lane_cases) and, for switching, seed, dwell range and level mode.
 std::vector<esv::Case> jump_cases(const esv::CampaignSpec& spec, int count) {

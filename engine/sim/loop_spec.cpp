@@ -2,7 +2,9 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/diagonalisation.h"
 #include "core/input_error.h"
@@ -84,6 +86,28 @@ double estimator_start(const LoopSpec& loop) {
   const double din = loop.input_delays.size() ? loop.input_delays.maxCoeff() : 0.0;
   if (loop.kind == LoopKind::SampledSquare) return din;
   return din + loop.output_delay + loop.rho;
+}
+
+SharedOutput shared_output(const LoopSpec& loop) {
+  SharedOutput out;
+  const Eigen::Index n = loop.input_delays.size();
+  if (loop.kind != LoopKind::ContinuousSine || n < 2 || !(loop.dt > 0)) return out;
+  Eigen::Index first = 0;
+  loop.input_delays.minCoeff(&first);
+  out.first = static_cast<int>(first);
+  out.lag.assign(static_cast<std::size_t>(n), 0);
+  // The stage times themselves carry the rounding of t (a few ulps of the horizon).
+  const double slack = 4 * std::numeric_limits<double>::epsilon() *
+                       std::max(std::abs(loop.horizon), loop.input_delays.cwiseAbs().maxCoeff());
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double gap = loop.input_delays(j) - loop.input_delays(first);
+    const double whole = std::nearbyint(gap * 2.0 / loop.dt);
+    if (!(std::abs(gap - whole * 0.5 * loop.dt) <= slack)) return SharedOutput{};
+    out.lag[static_cast<std::size_t>(j)] = static_cast<std::int64_t>(whole);
+    out.deepest = std::max(out.deepest, static_cast<std::int64_t>(whole));
+  }
+  out.shared = true;
+  return out;
 }
 
 double smallest_delay(const LoopSpec& loop) {

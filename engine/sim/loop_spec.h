@@ -4,7 +4,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
@@ -53,6 +55,19 @@ double estimator_start(const LoopSpec& loop);
 
 // Smallest delay any stage of a continuous step reads through: min D_i^in + D - ρ.
 double smallest_delay(const LoopSpec& loop);
+
+// Channel j of a continuous loop sees y_j(t) = y(t - D_j^in), y the measured output (eq1 with
+// its delay D + ΔD): one function of the profile time for every channel. Where the input delays
+// differ from the shortest (channel `first`) by whole half steps (lag[j] of them, to a few ulps
+// of the horizon: the stage times' own rounding), y can be evaluated once per half step
+// and shared (the batched kernel's outputs ring); else shared is false. n = 1: never shared.
+struct SharedOutput {
+  bool shared = false;
+  int first = 0;
+  std::vector<std::int64_t> lag;  // per channel, in half steps (0 for first)
+  std::int64_t deepest = 0;       // max of lag
+};
+SharedOutput shared_output(const LoopSpec& loop);
 
 // The sampled loop's sample period ε / 2^n.
 inline double sample_period(const LoopSpec& loop) {

@@ -162,6 +162,7 @@ class BatchedContinuousLoop {
         pad_ = std::max(pad_, static_cast<std::size_t>(extra_[p][j]));
       }
     }
+    share_outputs(loop);
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
     // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
     cut_rotation_ = kTwoPi * (loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
@@ -182,7 +183,7 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block, bool want_y) {
     constexpr bool observe = Observe;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
-    const std::size_t bytes = (sizeof(*this) + ring_.bytes()) / W;
+    const std::size_t bytes = (sizeof(*this) + ring_.bytes() + outputs_.size() * sizeof(OutputSlot)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
 
     const std::int64_t k0 = grid_.nodes_before(), k_end = grid_.steps();
@@ -203,6 +204,7 @@ class BatchedContinuousLoop {
     double km0[N], kmm[N], km1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     first_jumps();
+    if (shared_output_) prefill_outputs();
     rhs(origin_, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
     {
       Lanes scaled[N];
@@ -492,11 +494,21 @@ class BatchedContinuousLoop {
     for (int j = 0; j < N; ++j) km[j] = k_M_[j] * m[j];
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
+      if (shared_output_ && j != first_channel_) {  // taken from outputs_ below
+        y[j] = Lanes{};
+        continue;
+      }
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       Lanes th[N];
       read_lag(j, h, dD * inv_dt_, th);  // θ̂ - θ*
       y[j] = output_from(th, t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
                          piecewise_ ? piece_rot_[j] : nullptr);
+    }
+    if (shared_output_) {
+      outputs_[static_cast<std::size_t>(h & outputs_mask_)].y = y[first_channel_];
+      for (int j = 0; j < N; ++j)
+        if (j != first_channel_)
+          y[j] = outputs_[static_cast<std::size_t>((h - output_lag_[j]) & outputs_mask_)].y;
     }
     Lanes v[N];
     for (int j = 0; j < N; ++j) v[j] = km[j] * y[j];
@@ -504,6 +516,42 @@ class BatchedContinuousLoop {
       Lanes acc = U_lanes_[0][i] * v[0];
       for (int j = 1; j < N; ++j) acc += U_lanes_[j][i] * v[j];  // U^T v
       f[i] = acc;
+    }
+  }
+
+  // Channel j's y_j(t) = y(t - D_j^in) (sim/loop_spec.h shared_output): where the input delays
+  // differ by whole half steps, y is evaluated once per half step, for the channel with the
+  // shortest input delay (the newest profile time), and the other channels take it from
+  // outputs_, output_lag_[j] half steps later: one output evaluation per stage instead of N.
+  // Else every channel evaluates its own.
+  void share_outputs(const LoopSpec& loop) {
+    const SharedOutput plan = shared_output(loop);
+    if (!plan.shared || static_cast<int>(plan.lag.size()) != N) return;
+    for (int j = 0; j < N; ++j) output_lag_[j] = plan.lag[static_cast<std::size_t>(j)];
+    std::size_t size = 1;
+    while (size < static_cast<std::size_t>(plan.deepest) + 1) size *= 2;
+    outputs_.assign(size, OutputSlot{});
+    outputs_mask_ = static_cast<std::int64_t>(size) - 1;
+    deepest_lag_ = plan.deepest;
+    first_channel_ = plan.first;
+    shared_output_ = true;
+  }
+  // y(s) at the half steps before the first stage that the later channels read at their start
+  // (s = t_h - D_first^in, h < 0): θ̂ there is still θ̂0 (the read-back lies before D_M), the
+  // dither and ΔD are evaluated directly.
+  void prefill_outputs() {
+    for (std::int64_t h = -deepest_lag_; h < 0; ++h) {
+      const double s = grid_.time(0.5 * static_cast<double>(h)) - d_in_[first_channel_];
+      Lanes dD;
+      for (int l = 0; l < W; ++l) dD[l] = out_profile_[l](s);
+      const Lanes tau = (s - output_delay_) - dD;  // the read-back time
+      const Lanes x = (tau - origin_) * inv_dt_;
+      Lanes th[N], s1, c1;
+      double lo = x[0], hi = x[0];
+      for (int l = 1; l < W; ++l) lo = std::min(lo, x[l]), hi = std::max(hi, x[l]);
+      read(x, lo, hi, th);
+      batch::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
+      outputs_[static_cast<std::size_t>(h & outputs_mask_)].y = output_of(th, s1, c1);
     }
   }
 
@@ -887,6 +935,16 @@ class BatchedContinuousLoop {
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
   Ring ring_;
+  // share_outputs: y(s) per half step, ring-indexed by h; channel j reads it output_lag_[j]
+  // half steps after first_channel_ wrote it.
+  bool shared_output_ = false;
+  int first_channel_ = 0;
+  std::int64_t output_lag_[N] = {};
+  std::int64_t outputs_mask_ = 0, deepest_lag_ = 0;
+  struct OutputSlot {
+    Lanes y;
+  };
+  std::vector<OutputSlot> outputs_;
   CaseBreakpoints<N> breaks_[W];    // first-generation breakpoints per lane (find_breakpoints)
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
