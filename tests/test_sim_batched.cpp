@@ -160,6 +160,20 @@ TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles", 
   // Sine-like kinds only (constant, none, sine): the rotation path.
   cases.erase(cases.begin() + 1, cases.begin() + 3);
   for (const auto isa : isas()) worst_lane(loop, cases, isa);
+  // No sine lane (constant, none): ΔD held, its lag rotation taken once; a class of its own.
+  std::vector<esv::Case> held;
+  for (const auto& c : cases)
+    if (c.delay.kind != esv::DelayProfileKind::Sine) held.push_back(c);
+  REQUIRE(held.size() == 2);
+  for (const auto isa : isas()) worst_lane(loop, held, isa);
+  const esv::Case& sine = cases[0];
+  REQUIRE(sine.delay.kind == esv::DelayProfileKind::Sine);
+  CHECK(esv::batched_kernel_class(loop, held[0]) == esv::batched_kernel_class(loop, held[1]));
+  CHECK(esv::batched_kernel_class(loop, held[0]) != esv::batched_kernel_class(loop, sine));
+  esv::Case square = sine;
+  square.delay.kind = esv::DelayProfileKind::Square;
+  CHECK(esv::batched_kernel_class(loop, held[0]) != esv::batched_kernel_class(loop, square));
+  CHECK(esv::batched_kernel_class(loop, sine) != esv::batched_kernel_class(loop, square));
 }
 
 TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input delays differ by whole "
@@ -268,6 +282,23 @@ TEST_CASE("batched continuous loop: several jumps in one step match simulate()",
     if (c % 4 == 3) d.nu = pi / (loop.dt / 12.3);
   }
   for (const auto isa : isas()) worst_lane(loop, cases, isa);
+}
+
+TEST_CASE("batched continuous loop: cut steps at coarse steps match simulate()", "[sim][batched]") {
+  // Jumps in most steps at 8 steps per period (the campaigns' "auto" step): channel_at rotates
+  // the phases from the nearest stage (2π (dt/4 + ρ)/ε = 0.13 here); at 4 steps per period with
+  // μ = 0.08 (0.73) the angle bound kCutRotation is exceeded and it takes full sines. Both
+  // against simulate(), 1e-12.
+  for (const int steps : {8, 4}) {
+    INFO("steps per period " << steps);
+    esv::CampaignSpec spec = esv::test::example_3_2(40.0);
+    spec.simulation.steps_per_period = steps;
+    if (steps == 4) spec.plant.mu = 0.08;
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    auto cases = jump_cases(spec, 6);
+    for (std::size_t c = 0; c < cases.size(); ++c) cases[c].delay.nu = 20.0 + 7.0 * c;
+    for (const auto isa : isas()) worst_lane(loop, cases, isa);
+  }
 }
 
 TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend on its mates",

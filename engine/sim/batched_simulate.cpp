@@ -32,11 +32,13 @@ const BatchedKernel& default_batched_kernel() {
 
 int batched_kernel_class(const LoopSpec& loop, const Case& c) {
   if (loop.kind == LoopKind::SampledSquare) return 0;
-  const bool sine_like = c.delay.kind == DelayProfileKind::None ||
-                         c.delay.kind == DelayProfileKind::Constant ||
-                         c.delay.kind == DelayProfileKind::Sine;
+  const DelayProfileKind kind = c.delay.kind;
+  const int path = kind == DelayProfileKind::Sine ? 1
+                   : kind == DelayProfileKind::None || kind == DelayProfileKind::Constant
+                       ? 2   // held, no jumps
+                       : 0;  // held with jumps: square, switching
   const double rho = std::max(0.0, DelayProfile(c.delay, loop.rho, loop.dt, loop.file).bound());
-  return (sine_like ? 1 : 0) + (batched_small_lag(rho, 1.0 / loop.epsilon) ? 2 : 0);
+  return path + (batched_small_lag(rho, 1.0 / loop.epsilon) ? 3 : 0);
 }
 
 std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<const Case> cases,
