@@ -285,10 +285,9 @@ TEST_CASE("batched continuous loop: several jumps in one step match simulate()",
 }
 
 TEST_CASE("batched continuous loop: cut steps at coarse steps match simulate()", "[sim][batched]") {
-  // Jumps in most steps at 8 steps per period (the campaigns' "auto" step): channel_at rotates
-  // the phases from the nearest stage (2π (dt/4 + ρ)/ε = 0.13 here); at 4 steps per period with
-  // μ = 0.08 (0.73) the angle bound kCutRotation is exceeded and it takes full sines. Both
-  // against simulate(), 1e-12.
+  // Jumps in most steps at 8 steps per period (the campaigns' "auto" step) and at 4 with a large
+  // ρ (μ = 0.08): there 2π (dt + ρ)/ε exceeds kCutRotation, so channel_at takes full sines, not
+  // the small rotations from the step's end of 64 steps per period. Against simulate(), 1e-12.
   for (const int steps : {8, 4}) {
     INFO("steps per period " << steps);
     esv::CampaignSpec spec = esv::test::example_3_2(40.0);

@@ -35,7 +35,7 @@
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
 // the same bisection, the same cuts and the same composite Simpson as ContinuousLoop::split_step
 // (on the lanes, all cut lanes of the step at once, only the channel that has the cut evaluated
-// again, its phases by small rotations from the nearest stage (channel_at); the other lanes take
+// again, its phases by small rotations from the step's end (channel_at); the other lanes take
 // the plain step). Simpson across a kink instead differs by ~1e-12 of θ̂; across a jump it is
 // first order.
 #pragma once
@@ -68,7 +68,7 @@ class BatchedContinuousLoop {
   using LaneInts = typename batch::LaneTypes<W>::LaneInts;
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kShortCosLag = 0.035;  // see lagged_dither
-  static constexpr double kCutRotation = 0.45;   // see channel_at
+  static constexpr double kCutRotation = 0.1;    // see channel_at
 
  public:
   // cases: 1..W cases (already validated against loop); lane l simulates cases[l], as case
@@ -167,7 +167,7 @@ class BatchedContinuousLoop {
     share_outputs(loop);
     small_lag_ = batched_small_lag(rho_max_, inv_eps_);
     // The campaign's ρ, not the batch's: a lane's path must not depend on its batch mates.
-    cut_rotation_ = kTwoPi * (0.25 * loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
+    cut_rotation_ = kTwoPi * (loop.dt + loop.rho) * inv_eps_ <= kCutRotation;
     short_cos_ = kTwoPi * loop.rho * inv_eps_ <= kShortCosLag;  // the campaign's, not the batch's
     cos_8_ = Lanes{} + (short_cos_ ? 0.0 : 1.0 / 40320);
     esv::sincos_turns(0.5 * dt_ * inv_eps_, half_step_s_, half_step_c_);
@@ -223,13 +223,9 @@ class BatchedContinuousLoop {
       const bool split = k == next_split_k_ || jump_due(t1);
       if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
         collect_cuts(k, tm, t1);
-      if (split_mask_) [[unlikely]]
-        keep_phases(0);  // at t_k, for channel_at
       if (jumped_) [[unlikely]]
         hold_pieces(0);  // ΔD at t_m of the lanes that jumped
       rhs(tm, 2 * k + 1, fm, ym, kmm);
-      if (split_mask_) [[unlikely]]
-        keep_phases(1);  // at t_m
       if (jumped_) [[unlikely]]
         hold_pieces(1);  // and at t_(k+1)
       rhs(t1, 2 * k + 2, f1, y1, km1);
@@ -825,19 +821,11 @@ class BatchedContinuousLoop {
     }
   }
 
-  // The shared phases at t_k (stage 0) and t_m (stage 1) of a step that split_lanes takes;
-  // those at t_(k+1) stay in phase_s_, phase_c_ (rhs left them there).
-  ESV_LANES_INLINE void keep_phases(int stage) {
-    std::memcpy(kept_s_[stage], phase_s_, sizeof phase_s_);
-    std::memcpy(kept_c_[stage], phase_c_, sizeof phase_c_);
-  }
-
   // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, ΔD = dD, as
   // ContinuousLoop::channel_direct computes it for one case. The demodulation at t and the dither
-  // at τ = t - D̄_j - ΔD are the shared phases at the stage nearest t (t_k, t_m or t_(k+1):
-  // keep_phases, rhs) rotated by the small angles ω_1 (t_s - t) and ω_1 (t_s - t + ΔD),
-  // |angle| <= 2π (dt/4 + ρ)/ε <= kCutRotation (Taylor to degree 13 and 14: the first omitted
-  // terms are below 5e-18); else full sines.
+  // at τ = t - D̄_j - ΔD are the shared phases at t1 (rhs left them there) rotated back by the
+  // small angles ω_1 (t1 - t) and ω_1 (t1 - t + ΔD), |angle| <= 2π (dt + ρ)/ε <= kCutRotation
+  // (Taylor to degree 9 and 10: the first omitted terms are below 3e-19); else full sines.
   ESV_LANES_INLINE Lanes channel_at(int j, Lanes t, Lanes dD, std::int64_t k, double t1) const {
     constexpr double kTwoPi = 6.283185307179586476925;
     const Lanes x = (t - origin_) * inv_dt_;
@@ -849,23 +837,14 @@ class BatchedContinuousLoop {
     read(x - delay * inv_dt_, lo, hi, th);  // θ̂ - θ*
     Lanes s1, c1;
     if (cut_rotation_) {
-      const double t0 = grid_.time(static_cast<double>(k)), tm = grid_.time(k + 0.5);
-      // The nearest stage per lane: its time and shared phases (demodulation [N], lag j).
-      const LaneInts early = t < 0.5 * (t0 + tm), late = t >= 0.5 * (tm + t1);
-      const auto pick = [&](double at0, double atm, double at1) {
-        return batch::select(early, Lanes{} + at0, batch::select(late, Lanes{} + at1, Lanes{} + atm));
-      };
-      const Lanes u = pick(t0, tm, t1) - t, scale = Lanes{} - kTwoPi * inv_eps_;
-      const Lanes s0 = pick(kept_s_[0][N], kept_s_[1][N], phase_s_[N]),
-                  c0 = pick(kept_c_[0][N], kept_c_[1][N], phase_c_[N]);
+      const Lanes u = t1 - t, scale = Lanes{} - kTwoPi * inv_eps_;
       Lanes sp, cp;
       small_rotation(u * scale, sp, cp);
+      const double s0 = phase_s_[N], c0 = phase_c_[N];
       esv::harmonics_sin<N>(s0 * cp + c0 * sp, c0 * cp - s0 * sp, dm);
       small_rotation((u + dD) * scale, sp, cp);
-      const Lanes sj = pick(kept_s_[0][j], kept_s_[1][j], phase_s_[j]),
-                  cj = pick(kept_c_[0][j], kept_c_[1][j], phase_c_[j]);
-      s1 = sj * cp + cj * sp;
-      c1 = cj * cp - sj * sp;
+      s1 = phase_s_[j] * cp + phase_c_[j] * sp;
+      c1 = phase_c_[j] * cp - phase_s_[j] * sp;
     } else {
       Lanes sw, cw;
       batch::sincos_turns(t * inv_eps_, sw, cw);
@@ -875,21 +854,12 @@ class BatchedContinuousLoop {
     return k_M_[j] * dm[j] * output_of(th, s1, c1);
   }
 
-  // sin, cos of a small angle φ (|φ| <= kCutRotation), Taylor to degree 13 and 14.
+  // sin, cos of a small angle φ (|φ| <= kCutRotation), Taylor to degree 9 and 10.
   ESV_LANES_INLINE static void small_rotation(Lanes phi, Lanes& s, Lanes& c) {
     const Lanes z = phi * phi;
-    s = phi + phi * z *
-                  (-1.0 / 6 +
-                   z * (1.0 / 120 +
-                        z * (-1.0 / 5040 +
-                             z * (1.0 / 362880 + z * (-1.0 / 39916800 + z * (1.0 / 6227020800))))));
+    s = phi + phi * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880))));
     c = 1.0 +
-        z * (-0.5 +
-             z * (1.0 / 24 +
-                  z * (-1.0 / 720 +
-                       z * (1.0 / 40320 +
-                            z * (-1.0 / 3628800 +
-                                 z * (1.0 / 479001600 + z * (-1.0 / 87178291200)))))));
+        z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800)))));
   }
 
   ESV_LANES_INLINE void emit(double t, double x, const Lanes* theta, StepBlock<N, W>& block,
@@ -937,8 +907,6 @@ class BatchedContinuousLoop {
   static constexpr int kPhaseVecs = (N + 1 + W - 1) / W;  // vectors holding the N + 1 phases
   alignas(64) double phase_s_[kPhaseVecs * W] = {};       // lags j < N; demodulation at [N]
   alignas(64) double phase_c_[kPhaseVecs * W] = {};
-  alignas(64) double kept_s_[2][kPhaseVecs * W] = {};    // at t_k and t_m (keep_phases)
-  alignas(64) double kept_c_[2][kPhaseVecs * W] = {};
   double d_in_[N], d_bar_[N], k_M_[N], U_[N][N];
   // read_lag: d̄_j / dt; span_[p][j]: floor(lo) - floor(x), floor(hi) - floor(x) of bounds(x, d̄_j,
   // lo, hi) at x = h/2 for h of parity p (exact integers: x - floor(x) = p/2); extra_: their
