@@ -6,22 +6,25 @@
 //
 // Floating-point operations (a fused multiply-add counts 2; conversions, compares and blends
 // not counted), n = 2, per case (lane):
-//   continuous step (Ex 3.2, sine ΔD, small-lag path): 2 stages x 2 channels x 64 (ΔD rotation 6,
-//   history coordinate and fraction 3, Hermite read 12, lagged dither rotation 23 (its cos to
-//   degree 8; the φ^8 coefficient is 0 where 2π ρ/ε <= 0.035, as here, but still issued),
-//   dither sum U^T S by Chebyshev-Horner 8, Q* + ½ e^T H e 8, v = k M y and U^T v 4) +
-//   Simpson 10 + divergence test 3 + Hermite coefficients 20 + ΔD re-anchoring ~5 = ~294 flop
-//   (the phases the lanes share, one vector for all of them, are not counted);
+//   continuous step (Ex 3.2, sine ΔD, small-lag path; its input delays 0.5 s apart, a whole
+//   number of half steps, so y is evaluated once per stage and the second channel reads it from
+//   the outputs ring, sim/loop_spec.h shared_output): 2 stages x (one output evaluation: ΔD
+//   rotation 6, history coordinate and fraction 3, Hermite read 12, lagged dither rotation 23
+//   (its cos to degree 8; the φ^8 coefficient is 0 where 2π ρ/ε <= 0.035, as here, but still
+//   issued), dither sum U^T S by Chebyshev-Horner 8, Q* + ½ e^T H e 8; v = k M y and U^T v for
+//   both channels 8) + Simpson 10 + divergence test 3 + Hermite coefficients 20 + ΔD
+//   re-anchoring ~5 = ~174 flop (294 when each channel evaluated its own output; the phases the
+//   lanes share, one vector for all of them, are not counted);
 //   sampled event (Ex 4.2): anchors and slopes 8, θ̂ = U^T ϑ̂ 6, θ 4, |θ̂|² 3, y 11, slopes 2
 //   = ~34 flop.
 // Peak of one core of the AVX-512 machine, measured: 2.5 AVX-512 FMA instructions per ns (a loop of
 // 12 independent zmm FMA chains; on this VM 512-bit FMAs issue once per cycle at ~2.5 GHz), i.e. 40
 // Gflop/s in double precision. The nominal figure of the core (2 FMA units x 8 doubles x 2 at 2.6
-// GHz) is 83 Gflop/s. The gflops counter of BM_BatchedContinuousEx32 is the flop count above over
-// CPU time: there 9.9 ns per case-step (then ~282 flop) was 28.5 Gflop/s, ~71% of the measured peak
-// (34% of the nominal one). On the AVX2-only AMD EPYC (Zen 3, 2.45 GHz): 2 FMA pipes x 4 doubles x
-// 2 = 16 flop per cycle, 39 Gflop/s nominal per core; 294 flop at 15 ns per case-step is 19.6
-// Gflop/s, half of it.
+// GHz) is 83 Gflop/s. There 9.9 ns per case-step (then ~282 flop, before the outputs ring) was
+// 28.5 Gflop/s, ~71% of the measured peak (34% of the nominal one). On the AVX2-only AMD EPYC
+// (Zen 3, 2.45 GHz): 2 FMA pipes x 4 doubles x 2 = 16 flop per cycle, 39 Gflop/s nominal per core;
+// 174 flop at 15 ns per case-step is 11.6 Gflop/s, 30% of it. The gflops counter of
+// BM_BatchedContinuousEx32 is the flop count above over CPU time.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -144,7 +147,7 @@ void scalar(benchmark::State& state, const Problem& p) {
   report(state, steps);
 }
 
-constexpr double kContinuousFlopPerStep = 294.0;  // n = 2, see above
+constexpr double kContinuousFlopPerStep = 174.0;  // n = 2, see above
 
 void BM_ScalarContinuousEx32(benchmark::State& s) { scalar(s, ex3_2()); }
 void BM_ScalarContinuousEx32Jumps(benchmark::State& s) { scalar(s, ex3_2_jumps()); }

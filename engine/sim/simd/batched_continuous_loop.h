@@ -14,6 +14,10 @@
 //   fused multiply-adds per component; lanes whose lagged time falls in different intervals (ΔD
 //   differs per lane) pick theirs by a masked blend over the few intervals that |ΔD| <= ρ can
 //   reach;
+// - channel j's output is y(t - D_j^in), one function of the profile time for all channels: where
+//   the input delays differ by whole half steps (sim/loop_spec.h shared_output) it is evaluated
+//   once per stage, for the channel with the shortest input delay, and read back by the others
+//   from a ring (outputs_) later; the scalar loop evaluates each channel;
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
 //   scalar rotations by ω_1 dt/2 per half step, re-anchored exactly every kReanchor half steps;
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
@@ -28,8 +32,8 @@
 // - U^T S with the amplitudes folded in, as sin(ω_1 τ) times a polynomial in cos(ω_1 τ)
 //   (Chebyshev; see output_from), and U^T [k_j M_j y_j] with the shared factors as scalars.
 // Speed: the kernel is bound by the issue rate of 512-bit floating-point operations (one per
-// cycle on the benchmark machine), so what counts is their number per step (~282 flop per lane
-// for n = 2, bench/bm_batched.cpp) and that GCC unrolls the channel loop.
+// cycle on the benchmark machine), so what counts is their number per step (~174 flop per lane
+// for n = 2 with the outputs ring, bench/bm_batched.cpp) and that GCC unrolls the channel loop.
 // The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
 // first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
 // square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
