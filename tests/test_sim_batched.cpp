@@ -12,6 +12,7 @@
 #include "io/campaign_file.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
+#include "sim/work_estimate.h"
 #include "sim_test_cases.h"
 #include "test_kernels.h"
 
@@ -198,6 +199,9 @@ TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input del
     CHECK(plan.shared);
     CHECK(plan.first == 0);
     CHECK(plan.lag == std::vector<std::int64_t>{0, std::llround(1.0 / dt)});
+    // The work estimate counts the ring: 513 half steps of y, a power of two, per lane.
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    CHECK(esv::estimate_case_work(loop).outputs_bytes == 1024 * sizeof(double));
   }
   {
     const auto plan = run(Eigen::Vector2d(1.0, 0.5));  // the first channel is the later one

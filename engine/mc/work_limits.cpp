@@ -36,12 +36,13 @@ void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w, const std::st
                     at, loop.horizon,
                     loop.kind == LoopKind::SampledSquare ? sample_period(loop) : loop.dt, w.steps,
                     kWorkLimits.steps_per_case, step_key(loop), kLift));
-  if (!(w.history_bytes <= kWorkLimits.history_bytes))
+  const double history = w.history_bytes + w.outputs_bytes;
+  if (!(history <= kWorkLimits.history_bytes))
     throw InputError(
         loop.file, step_key(loop),
         fmt::format("{}the delay history at this step needs {} per case, above the "
                     "limit of {}{}",
-                    at, bytes_text(w.history_bytes), bytes_text(kWorkLimits.history_bytes), kLift));
+                    at, bytes_text(history), bytes_text(kWorkLimits.history_bytes), kLift));
 }
 
 }  // namespace

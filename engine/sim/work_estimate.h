@@ -13,6 +13,7 @@ namespace esv {
 struct CaseWorkEstimate {
   double steps = 0;            // integration steps (continuous) or samples (sampled-data)
   double history_bytes = 0;    // the delay history ring of one case
+  double outputs_bytes = 0;    // the batched kernel's outputs ring, per lane (0: not shared)
   double recording_bytes = 0;  // one double per coordinate and step, plus the time (audit)
   double csv_row_bytes = 0;    // one trajectory.csv row of `esv simulate`
 };
