@@ -124,6 +124,19 @@ double worst_lane(const esv::LoopSpec& loop, const std::vector<esv::Case>& cases
 
 std::vector<const esv::BatchedKernel*> isas() { return esv::test::test_kernels(); }
 
+// Example 3.2 grown to n = 3 (continuous, sine dither) with the given input delays.
+esv::CampaignSpec example_3_2_n3(double horizon, const Eigen::Vector3d& input_delays) {
+  esv::CampaignSpec c = esv::test::example_3_2(horizon);
+  c.plant.n = 3;
+  c.plant.H_bar = Eigen::Matrix3d{{3.0, 0.5, 0.2}, {0.5, 2.0, 0.1}, {0.2, 0.1, 1.5}};
+  c.plant.input_delays = input_delays;
+  c.algorithm.gains = Eigen::Vector3d::Constant(-0.003);
+  c.algorithm.amplitudes = Eigen::Vector3d(0.3, 0.25, 0.2);
+  c.simulation.theta_star = Eigen::Vector3d(0.1, -0.1, 0.2);
+  c.simulation.theta_hat0 = Eigen::Vector3d(0.5, -0.5, 0.3);
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("batched continuous loop matches simulate() lane by lane: Example 3.2 file",
@@ -216,14 +229,7 @@ TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input del
   }
   CHECK_FALSE(run(Eigen::Vector2d(0.5, 1.0 + dt / 3)).shared);  // each channel its own
   // n = 3 with a wide and a narrow lag.
-  esv::CampaignSpec c = esv::test::example_3_2(12.0);
-  c.plant.n = 3;
-  c.plant.H_bar = Eigen::Matrix3d{{3.0, 0.5, 0.2}, {0.5, 2.0, 0.1}, {0.2, 0.1, 1.5}};
-  c.plant.input_delays = Eigen::Vector3d(0.75, 0.5, 0.5);
-  c.algorithm.gains = Eigen::Vector3d::Constant(-0.003);
-  c.algorithm.amplitudes = Eigen::Vector3d(0.3, 0.25, 0.2);
-  c.simulation.theta_star = Eigen::Vector3d(0.1, -0.1, 0.2);
-  c.simulation.theta_hat0 = Eigen::Vector3d(0.5, -0.5, 0.3);
+  esv::CampaignSpec c = example_3_2_n3(12.0, Eigen::Vector3d(0.75, 0.5, 0.5));
   const double dt3 = esv::make_loop_spec(c, *c.algorithm.epsilon).dt;  // ε/192: not binary
   c.plant.input_delays(2) += 0.5 * dt3;                                 // one half step
   const esv::LoopSpec loop3 = esv::make_loop_spec(c, *c.algorithm.epsilon);
@@ -430,14 +436,7 @@ TEST_CASE("batched: the bare kernel gives the observed kernel's results", "[sim]
 }
 
 TEST_CASE("batched loops match simulate() at n = 3 (continuous and sampled)", "[sim][batched]") {
-  esv::CampaignSpec c = esv::test::example_3_2(15.0);
-  c.plant.n = 3;
-  c.plant.H_bar = Eigen::Matrix3d{{3.0, 0.5, 0.2}, {0.5, 2.0, 0.1}, {0.2, 0.1, 1.5}};
-  c.plant.input_delays = Eigen::Vector3d(0.5, 0.8, 1.0);
-  c.algorithm.gains = Eigen::Vector3d::Constant(-0.003);
-  c.algorithm.amplitudes = Eigen::Vector3d(0.3, 0.25, 0.2);
-  c.simulation.theta_star = Eigen::Vector3d(0.1, -0.1, 0.2);
-  c.simulation.theta_hat0 = Eigen::Vector3d(0.5, -0.5, 0.3);
+  const esv::CampaignSpec c = example_3_2_n3(15.0, Eigen::Vector3d(0.5, 0.8, 1.0));
   esv::CampaignSpec s = esv::test::example_4_2(100.0);
   s.plant.n = 3;
   s.plant.H_bar = c.plant.H_bar;
