@@ -73,6 +73,17 @@ class BatchedContinuousLoop {
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kShortCosLag = 0.035;  // see lagged_dither
   static constexpr double kCutRotation = 0.1;    // see channel_at
+  // The outputs ring (share_outputs): y per half step; run() passes rhs its plan in locals.
+  struct OutputSlot {
+    Lanes y;
+  };
+  struct SharedOutputs {  // run()'s copy of the plan
+    bool on;
+    int first;
+    OutputSlot* ring;
+    std::int64_t mask;
+    std::int64_t lag[N];
+  };
 
  public:
   // cases: 1..W cases (already validated against loop); lane l simulates cases[l], as case
@@ -211,7 +222,11 @@ class BatchedContinuousLoop {
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     first_jumps();
     if (shared_output_) prefill_outputs();
-    rhs(origin_, 0, f0, y0, km0);  // right limit at D_M: the estimator is on
+    // The ring's plan in locals for the loop (members would be reloaded at every stage: the
+    // stages store through this).
+    SharedOutputs outputs{shared_output_, first_channel_, outputs_.data(), outputs_mask_, {}};
+    for (int j = 0; j < N; ++j) outputs.lag[j] = output_lag_[j];
+    rhs(origin_, 0, f0, y0, km0, outputs);  // right limit at D_M: the estimator is on
     {
       Lanes scaled[N];
       for (int i = 0; i < N; ++i) scaled[i] = dt_ * f0[i];
@@ -229,10 +244,10 @@ class BatchedContinuousLoop {
         collect_cuts(k, tm, t1);
       if (jumped_) [[unlikely]]
         hold_pieces(0);  // ΔD at t_m of the lanes that jumped
-      rhs(tm, 2 * k + 1, fm, ym, kmm);
+      rhs(tm, 2 * k + 1, fm, ym, kmm, outputs);
       if (jumped_) [[unlikely]]
         hold_pieces(1);  // and at t_(k+1)
-      rhs(t1, 2 * k + 2, f1, y1, km1);
+      rhs(t1, 2 * k + 2, f1, y1, km1, outputs);
       if (split_mask_) [[unlikely]]
         split_lanes(k, t1, y0, ym, y1, km0, kmm, km1, theta);
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
@@ -493,28 +508,30 @@ class BatchedContinuousLoop {
   // dθ̂/dt at t = D_M + h dt/2 (history coordinate x = h/2): as ContinuousLoop::rhs, per lane.
   // f_i = Σ_j U_ji v_j, v_j = k_j M_j(t) y_j (k_j M_j(t) shared by the lanes).
   // y[j]: channel j's output y_j, km[j] = k_j M_j(t) (f = U^T [km_j y_j]).
-  ESV_LANES_INLINE void rhs(double t, std::int64_t h, Lanes* f, Lanes* y, double* km) {
+  ESV_LANES_INLINE void rhs(double t, std::int64_t h, Lanes* f, Lanes* y, double* km,
+                           const SharedOutputs& outputs) {
     double m[N];
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
     for (int j = 0; j < N; ++j) km[j] = k_M_[j] * m[j];
+    Lanes newest = {};  // the first channel's y (shared outputs)
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
-      if (shared_output_ && j != first_channel_) {  // taken from outputs_ below
+      if (outputs.on && j != outputs.first) {  // taken from the ring below
         y[j] = Lanes{};
         continue;
       }
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       Lanes th[N];
       read_lag(j, h, dD * inv_dt_, th);  // θ̂ - θ*
-      y[j] = output_from(th, t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
-                         piecewise_ ? piece_rot_[j] : nullptr);
+      y[j] = newest = output_from(th, t - d_bar_[j], phase_s_[j], phase_c_[j], dD,
+                                  piecewise_ ? piece_rot_[j] : nullptr);
     }
-    if (shared_output_) {
-      outputs_[static_cast<std::size_t>(h & outputs_mask_)].y = y[first_channel_];
+    if (outputs.on) {
+      outputs.ring[h & outputs.mask].y = newest;
+#pragma GCC unroll 4
       for (int j = 0; j < N; ++j)
-        if (j != first_channel_)
-          y[j] = outputs_[static_cast<std::size_t>((h - output_lag_[j]) & outputs_mask_)].y;
+        if (j != outputs.first) y[j] = outputs.ring[(h - outputs.lag[j]) & outputs.mask].y;
     }
     Lanes v[N];
     for (int j = 0; j < N; ++j) v[j] = km[j] * y[j];
@@ -947,9 +964,6 @@ class BatchedContinuousLoop {
   int first_channel_ = 0;
   std::int64_t output_lag_[N] = {};
   std::int64_t outputs_mask_ = 0, deepest_lag_ = 0;
-  struct OutputSlot {
-    Lanes y;
-  };
   std::vector<OutputSlot> outputs_;
   CaseBreakpoints<N> breaks_[W];    // first-generation breakpoints per lane (find_breakpoints)
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
