@@ -190,8 +190,10 @@ TEST_CASE("batched continuous loop: mixed ΔD kinds use the per-lane profiles", 
   CHECK(esv::batched_kernel_class(loop, sine) != esv::batched_kernel_class(loop, square));
 }
 
-TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input delays differ by whole "
-          "half steps", "[sim][batched]") {
+TEST_CASE(
+    "batched continuous loop: channels share y(t - D_j^in) where input delays differ by whole "
+    "half steps",
+    "[sim][batched]") {
   // The shared path (one output evaluation per stage, the other channels reading it later) and
   // the per-channel one must both give simulate()'s lanes: a lag off by one half step, or the
   // wrong first channel, moves y_j by ~ω a dt/2 and fails the 1e-12 comparison.
@@ -231,7 +233,7 @@ TEST_CASE("batched continuous loop: channels share y(t - D_j^in) where input del
   // n = 3 with a wide and a narrow lag.
   esv::CampaignSpec c = example_3_2_n3(12.0, Eigen::Vector3d(0.75, 0.5, 0.5));
   const double dt3 = esv::make_loop_spec(c, *c.algorithm.epsilon).dt;  // ε/192: not binary
-  c.plant.input_delays(2) += 0.5 * dt3;                                 // one half step
+  c.plant.input_delays(2) += 0.5 * dt3;                                // one half step
   const esv::LoopSpec loop3 = esv::make_loop_spec(c, *c.algorithm.epsilon);
   const auto plan3 = esv::shared_output(loop3);
   REQUIRE(plan3.shared);

@@ -200,7 +200,8 @@ class BatchedContinuousLoop {
   ESV_LANES_INLINE void run(SimResult* results, StepBlock<N, W>* block, bool want_y) {
     constexpr bool observe = Observe;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
-    const std::size_t bytes = (sizeof(*this) + ring_.bytes() + outputs_.size() * sizeof(OutputSlot)) / W;
+    const std::size_t bytes =
+        (sizeof(*this) + ring_.bytes() + outputs_.size() * sizeof(OutputSlot)) / W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
 
     const std::int64_t k0 = grid_.nodes_before(), k_end = grid_.steps();
@@ -509,7 +510,7 @@ class BatchedContinuousLoop {
   // f_i = Σ_j U_ji v_j, v_j = k_j M_j(t) y_j (k_j M_j(t) shared by the lanes).
   // y[j]: channel j's output y_j, km[j] = k_j M_j(t) (f = U^T [km_j y_j]).
   ESV_LANES_INLINE void rhs(double t, std::int64_t h, Lanes* f, Lanes* y, double* km,
-                           const SharedOutputs& outputs) {
+                            const SharedOutputs& outputs) {
     double m[N];
     shared_phases(t, h);
     esv::harmonics_sin<N>(phase_s_[N], phase_c_[N], m);  // M_j(t) a_j/2: shared by all lanes
