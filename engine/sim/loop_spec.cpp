@@ -106,6 +106,8 @@ SharedOutput shared_output(const LoopSpec& loop) {
     out.lag[static_cast<std::size_t>(j)] = static_cast<std::int64_t>(whole);
     out.deepest = std::max(out.deepest, static_cast<std::int64_t>(whole));
   }
+  out.slots = 1;
+  while (out.slots <= out.deepest) out.slots *= 2;
   out.shared = true;
   return out;
 }

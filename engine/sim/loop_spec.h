@@ -66,6 +66,7 @@ struct SharedOutput {
   int first = 0;
   std::vector<std::int64_t> lag;  // per channel, in half steps (0 for first)
   std::int64_t deepest = 0;       // max of lag
+  std::int64_t slots = 0;         // the ring's length: the least power of two > deepest
 };
 SharedOutput shared_output(const LoopSpec& loop);
 

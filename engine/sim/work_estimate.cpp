@@ -32,7 +32,7 @@ CaseWorkEstimate estimate_case_work(const LoopSpec& loop) {
   // The batched kernel's outputs ring (sim/loop_spec.h shared_output): one y per half step over
   // the spread of the input delays, per lane.
   if (const SharedOutput shared = shared_output(loop); shared.shared)
-    w.outputs_bytes = next_power_of_two(static_cast<double>(shared.deepest) + 1) * sizeof(double);
+    w.outputs_bytes = static_cast<double>(shared.slots) * sizeof(double);
   w.recording_bytes = w.steps * (n + 1) * sizeof(double);
   // t, θ̂_i, θ̃_i, ϑ̃_i, y at up to 24 characters each (17 significant digits, sign, exponent).
   w.csv_row_bytes = (2 + 3 * n) * 24.0;

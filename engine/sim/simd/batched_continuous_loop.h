@@ -73,16 +73,17 @@ class BatchedContinuousLoop {
   static constexpr std::int64_t kReanchor = 32;  // half steps between exact phase evaluations
   static constexpr double kShortCosLag = 0.035;  // see lagged_dither
   static constexpr double kCutRotation = 0.1;    // see channel_at
-  // The outputs ring (share_outputs): y per half step; run() passes rhs its plan in locals.
+  // The outputs ring (share_outputs): y per half step; run() passes rhs its plan in a local.
   struct OutputSlot {
     Lanes y;
   };
-  struct SharedOutputs {  // run()'s copy of the plan
-    bool on;
-    int first;
-    OutputSlot* ring;
-    std::int64_t mask;
-    std::int64_t lag[N];
+  struct SharedOutputs {
+    bool on = false;
+    int first = 0;               // the channel that evaluates y
+    OutputSlot* ring = nullptr;  // run()'s outputs_: ring[h & mask] is y at half step h
+    std::int64_t mask = 0;
+    std::int64_t lag[N] = {};  // channel j reads y lag[j] half steps after first wrote it
+    std::int64_t deepest = 0;  // max of lag
   };
 
  public:
@@ -222,11 +223,11 @@ class BatchedContinuousLoop {
     double km0[N], kmm[N], km1[N];
     for (int i = 0; i < N; ++i) theta[i] = theta_hat0_[i];
     first_jumps();
-    if (shared_output_) prefill_outputs();
-    // The ring's plan in locals for the loop (members would be reloaded at every stage: the
+    if (shared_.on) prefill_outputs();
+    // The ring's plan in a local for the loop (a member would be reloaded at every stage: the
     // stages store through this).
-    SharedOutputs outputs{shared_output_, first_channel_, outputs_.data(), outputs_mask_, {}};
-    for (int j = 0; j < N; ++j) outputs.lag[j] = output_lag_[j];
+    SharedOutputs outputs = shared_;
+    outputs.ring = outputs_.data();
     rhs(origin_, 0, f0, y0, km0, outputs);  // right limit at D_M: the estimator is on
     {
       Lanes scaled[N];
@@ -546,26 +547,24 @@ class BatchedContinuousLoop {
   // Channel j's y_j(t) = y(t - D_j^in) (sim/loop_spec.h shared_output): where the input delays
   // differ by whole half steps, y is evaluated once per half step, for the channel with the
   // shortest input delay (the newest profile time), and the other channels take it from
-  // outputs_, output_lag_[j] half steps later: one output evaluation per stage instead of N.
+  // outputs_, lag[j] half steps later: one output evaluation per stage instead of N.
   // Else every channel evaluates its own.
   void share_outputs(const LoopSpec& loop) {
     const SharedOutput plan = shared_output(loop);
     if (!plan.shared || static_cast<int>(plan.lag.size()) != N) return;
-    for (int j = 0; j < N; ++j) output_lag_[j] = plan.lag[static_cast<std::size_t>(j)];
-    std::size_t size = 1;
-    while (size < static_cast<std::size_t>(plan.deepest) + 1) size *= 2;
-    outputs_.assign(size, OutputSlot{});
-    outputs_mask_ = static_cast<std::int64_t>(size) - 1;
-    deepest_lag_ = plan.deepest;
-    first_channel_ = plan.first;
-    shared_output_ = true;
+    for (int j = 0; j < N; ++j) shared_.lag[j] = plan.lag[static_cast<std::size_t>(j)];
+    outputs_.assign(static_cast<std::size_t>(plan.slots), OutputSlot{});
+    shared_.mask = plan.slots - 1;
+    shared_.deepest = plan.deepest;
+    shared_.first = plan.first;
+    shared_.on = true;
   }
   // y(s) at the half steps before the first stage that the later channels read at their start
   // (s = t_h - D_first^in, h < 0): θ̂ there is still θ̂0 (the read-back lies before D_M), the
   // dither and ΔD are evaluated directly.
   void prefill_outputs() {
-    for (std::int64_t h = -deepest_lag_; h < 0; ++h) {
-      const double s = grid_.time(0.5 * static_cast<double>(h)) - d_in_[first_channel_];
+    for (std::int64_t h = -shared_.deepest; h < 0; ++h) {
+      const double s = grid_.time(0.5 * static_cast<double>(h)) - d_in_[shared_.first];
       Lanes dD;
       for (int l = 0; l < W; ++l) dD[l] = out_profile_[l](s);
       const Lanes tau = (s - output_delay_) - dD;  // the read-back time
@@ -575,7 +574,7 @@ class BatchedContinuousLoop {
       for (int l = 1; l < W; ++l) lo = std::min(lo, x[l]), hi = std::max(hi, x[l]);
       read(x, lo, hi, th);
       batch::sincos_turns(tau * inv_eps_ + shift_turns_, s1, c1);
-      outputs_[static_cast<std::size_t>(h & outputs_mask_)].y = output_of(th, s1, c1);
+      outputs_[static_cast<std::size_t>(h & shared_.mask)].y = output_of(th, s1, c1);
     }
   }
 
@@ -959,12 +958,7 @@ class BatchedContinuousLoop {
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
   Ring ring_;
-  // share_outputs: y(s) per half step, ring-indexed by h; channel j reads it output_lag_[j]
-  // half steps after first_channel_ wrote it.
-  bool shared_output_ = false;
-  int first_channel_ = 0;
-  std::int64_t output_lag_[N] = {};
-  std::int64_t outputs_mask_ = 0, deepest_lag_ = 0;
+  SharedOutputs shared_;  // share_outputs; its ring is outputs_
   std::vector<OutputSlot> outputs_;
   CaseBreakpoints<N> breaks_[W];    // first-generation breakpoints per lane (find_breakpoints)
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
