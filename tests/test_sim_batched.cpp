@@ -280,9 +280,9 @@ TEST_CASE("batched continuous loop: square and switching ΔD on the lanes match 
 }
 
 TEST_CASE("batched continuous loop: several jumps in one step match simulate()", "[sim][batched]") {
-  // Square ΔD faster than the step: 2-3 jumps per step (several cuts per channel: the per-lane
-  // path of split_lanes) and ~12 (more than the kernel keeps per channel: the profile is asked
-  // directly), beside slow square lanes (one cut: the lane-wide path) in the same batch.
+  // Square ΔD faster than the step: 2-3 jumps per step (several rounds of jump_integral) and ~12
+  // (more than StepJumps keeps per channel: the step is cut instead, the lane on its own, the
+  // profile asked directly), beside slow square lanes (one jump: one round) in the same batch.
   const esv::CampaignSpec spec = esv::test::example_3_2(6.0);
   const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
   auto cases = jump_cases(spec, 8);
@@ -297,9 +297,11 @@ TEST_CASE("batched continuous loop: several jumps in one step match simulate()",
 }
 
 TEST_CASE("batched continuous loop: cut steps at coarse steps match simulate()", "[sim][batched]") {
-  // Jumps in most steps at 8 steps per period (the campaigns' "auto" step) and at 4 with a large
-  // ρ (μ = 0.08): there 2π (dt + ρ)/ε exceeds kCutRotation, so channel_at takes full sines, not
-  // the small rotations from the step's end of 64 steps per period. Against simulate(), 1e-12.
+  // Jumps in most steps (jump_integral) at 8 steps per period (the campaigns' "auto" step) and at
+  // 4 with a large ρ (μ = 0.08: the lagged dither by full sines, not the small rotation); the
+  // first breakpoints there are cut with channel_at's full sines (2π (dt + ρ)/ε exceeds
+  // kCutRotation), not the small rotations from the step's end of 64 steps per period. Against
+  // simulate(), 1e-12.
   for (const int steps : {8, 4}) {
     INFO("steps per period " << steps);
     esv::CampaignSpec spec = esv::test::example_3_2(40.0);
@@ -331,11 +333,11 @@ TEST_CASE("batched continuous loop: a square/switching lane's bits do not depend
     const auto full = run(all);
     const auto alone = run({all[3]});
     const auto pair = run({all[6], all[3]});
-    // A mate with several jumps per step (its cuts take the per-lane pieces of split_lanes).
-    // Checked by mutation: with the cut path chosen per batch (all[3]'s 67 one-cut channel-steps go
-    // through the per-lane pieces) and the lane-wide path scaled by 1 + 1e-13, this fails (3696
-    // values differ). At 1 + 1e-14, and at rounding level, every bit of θ̂ stays the same, since a
-    // step's integral is ~1e-5 of θ̂. So the check catches path differences of 1e-13 and more.
+    // A mate with several jumps per step: jump_integral takes more rounds than all[3] needs.
+    // Checked by mutation: with the rounds past a lane's own jumps added instead of masked off,
+    // this fails (beside_fast differs). Earlier, with the cut path chosen per batch and one path
+    // scaled by 1 + 1e-13, it failed too (3696 values), and at 1 + 1e-14 every bit of θ̂ stayed
+    // the same (a step's integral is ~1e-5 of θ̂): it catches path differences of 1e-13 and more.
     esv::Case fast = all[2];
     fast.delay.kind = esv::DelayProfileKind::Square;
     fast.delay.nu = 3.14159265358979323846 / (loop.dt / 2.6);

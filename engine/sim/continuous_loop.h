@@ -126,7 +126,11 @@ class ContinuousLoop {
           return t - d_bar_[j] - break_profile_(t - d_in_[j]) - origin_;
         });
     double jump_at[C];  // profile time of each channel's next jump
-    for (int j = 0; j < n(); ++j) jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
+    double held[C];     // and the value of its ΔD after the last jump taken
+    for (int j = 0; j < n(); ++j) {
+      jump_at[j] = break_profile_.next_jump_after(origin_ - d_in_[j]);
+      held[j] = break_profile_(origin_ - d_in_[j]);
+    }
 
     const double w = dt_ / 6.0;
     for (std::int64_t k = 0; k < k_end; ++k) {
@@ -145,11 +149,20 @@ class ContinuousLoop {
       for (int j = 0; j < n(); ++j) jump_due |= jump_in_step(jump_at[j], t1, d_in_[j]);
       if (breaks.in_step(k) || jump_due) [[unlikely]] {
         StepCuts<C> cuts;  // the breakpoints, then each channel's jumps (as the batched lanes)
+        StepJumps<C> jumps[C];
+        const std::uint32_t broken = breaks.channels_in_step(k);
         cuts.add_breakpoints(breaks, k);
-        for (int j = 0; j < n(); ++j)
-          take_jumps(break_profile_, jump_at[j], t1, d_in_[j],
-                     [&](double jump, double) { cuts.add(j, jump + d_in_[j]); });
-        split_step(grid_.time(xk), t1, cuts, v0, vm, v1, theta);
+        for (int j = 0; j < n(); ++j) {
+          jumps[j].before = held[j];
+          take_jumps(break_profile_, jump_at[j], t1, d_in_[j], [&](double jump, double next) {
+            // The new value, from inside its piece (as the batched lanes take it).
+            held[j] = break_profile_(
+                next < std::numeric_limits<double>::infinity() ? 0.5 * (jump + next) : jump + 1.0);
+            jumps[j].add(jump, held[j]);
+            cuts.add(j, jump + d_in_[j]);
+          });
+        }
+        split_step(xk, t1, cuts, broken, jumps, v0, vm, v1, theta);
       } else {
         for (int i = 0; i < n(); ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       }
@@ -283,22 +296,32 @@ class ContinuousLoop {
     }
   }
 
-  // A step [a0, b1] cut at kinks or jumps of dθ̂/dt. Each belongs to one channel j (its read-back
+  // A step [a0, b1] with kinks or jumps of dθ̂/dt. Each belongs to one channel j (its read-back
   // passes D_M, or its ΔD(t - D_j^in) jumps), and only that channel's part v_j of f = U^T v is not
-  // smooth there: the step integrates each v_j on its own, by Simpson on the step from the
-  // stage values (v_start, v_mid, v_end) where channel j has no cut, and by composite Simpson on
-  // its smooth pieces otherwise, v_j at the interior points by channel_direct. At each cut c the
-  // pieces end at c ∓ δ (δ = 1e-9 dt; the gap by the trapezoid rule), so each side sees its own
-  // limit of a jump. Cost: 4 one-channel evaluations per cut instead of 4 whole right-hand sides.
-  // Which cuts are kept: StepCuts::kept (sim/step_cuts.h), as on the batched lanes.
+  // smooth there: the step integrates each v_j on its own (sim/step_cuts.h):
+  // - no kink or jump of channel j: Simpson on the step from the stage values;
+  // - jumps of a held ΔD only (no breakpoint of j in the step, at most StepJumps::kMax):
+  //   jump_integral, from values at the stages only;
+  // - else composite Simpson on its smooth pieces between the cuts, v_j at the interior points by
+  //   channel_direct; at each cut c the pieces end at c ∓ δ (δ = 1e-9 dt; the gap by the
+  //   trapezoid rule), so each side sees its own limit of a jump. Which cuts are kept:
+  //   StepCuts::kept, as on the batched lanes.
   static double simpson(double lo, double hi, double flo, double fmid, double fhi) {
     return (hi - lo) / 6.0 * (flo + 4.0 * fmid + fhi);
   }
-  void split_step(double a0, double b1, const StepCuts<C>& cuts, const double* v_start,
-                  const double* v_mid, const double* v_end, double* theta) {
+  void split_step(double xk, double b1, const StepCuts<C>& cuts, std::uint32_t broken,
+                  const StepJumps<C>* jumps, const double* v_start, const double* v_mid,
+                  const double* v_end, double* theta) {
+    const double a0 = grid_.time(xk), tm = grid_.time(xk + 0.5);
     const double delta = cut_gap(dt_);
     double integral[C];
     for (int j = 0; j < n(); ++j) {
+      const StepJumps<C>& J = jumps[j];
+      if (!((broken >> j) & 1u) && !J.overflow) {
+        integral[j] = J.count ? jump_integral(j, a0, tm, b1, J, v_start[j], v_mid[j], v_end[j])
+                              : simpson(a0, b1, v_start[j], v_mid[j], v_end[j]);
+        continue;
+      }
       double kept[StepCuts<C>::kMax];
       const int m = cuts.kept(j, a0, b1, delta, kept);
       double a = a0, va = v_start[j], sum = 0.0;
@@ -321,14 +344,45 @@ class ContinuousLoop {
     }
   }
 
-  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at any t, plainly (full sines, no rotors).
-  double channel_direct(int j, double t) {
+  // ∫ v_j over the step [t0, t1] whose held ΔD jumps at J.at (jump_tail_weights): Simpson on v_j
+  // at ΔD = J.before, plus each jump's difference v_r - v_(r-1) from t_c to t1, all from values at
+  // the stages t0, tm, t1. The stage values v_start, v_mid, v_end are reused where their ΔD is the
+  // one needed (t0: before; t1: after the last jump; tm: after the jumps at or before it).
+  double jump_integral(int j, double t0, double tm, double t1, const StepJumps<C>& J,
+                       double v_start, double v_mid, double v_end) {
+    const double h = t1 - t0, s1 = t1 - d_in_[j];
+    const int q = J.taken_by(tm - d_in_[j]);
+    double prev0 = v_start;
+    double prevm = q == 0 ? v_mid : channel_with(j, tm, J.before);
+    double prev1 = channel_with(j, t1, J.before);
+    const double base = simpson(t0, t1, prev0, prevm, prev1);
+    double tail = 0.0;
+    for (int r = 1; r <= J.count; ++r) {
+      const double level = J.after[r - 1];
+      const double cur0 = channel_with(j, t0, level);
+      const double curm = q == r ? v_mid : channel_with(j, tm, level);
+      const double cur1 = r == J.count ? v_end : channel_with(j, t1, level);
+      double w0, wm, w1;
+      jump_tail_weights((s1 - J.at[r - 1]) / h, w0, wm, w1);
+      tail += w0 * (cur0 - prev0) + wm * (curm - prevm) + w1 * (cur1 - prev1);
+      prev0 = cur0, prevm = curm, prev1 = cur1;
+    }
+    return base + h * tail;
+  }
+
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at t with ΔD = dD, plainly (full sines).
+  double channel_with(int j, double t, double dD) {
     double sw, cw, dm[C];
     sincos_turns(t * inv_eps_, sw, cw);
     harmonics(sw, cw, dm);
     const double x = (t - origin_) * inv_dt_;
-    const double delay = d_bar_[j] + break_profile_(t - d_in_[j]);
+    const double delay = d_bar_[j] + dD;
     return k_M_[j] * dm[j] * output_at(t - delay, x - delay * inv_dt_);
+  }
+
+  // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at any t, plainly (full sines, no rotors).
+  double channel_direct(int j, double t) {
+    return channel_with(j, t, break_profile_(t - d_in_[j]));
   }
 
   template <class... Obs>

@@ -4,10 +4,11 @@
 // - first-generation breakpoints (DDE): where channel j's read-back τ_j(t) = t - D̄_j -
 //   ΔD(t - D_j^in) passes D_M (eq67), dθ̂(τ_j)/dt jumps from 0, so dθ̂/dt has a kink there;
 // - jumps of a square or switching ΔD: channel j sees the profile's jump s at time s + D_j^in.
-// Simpson across either costs orders; a step that contains one is integrated channel by channel
-// on the smooth pieces between its cuts (ContinuousLoop::split_step, BatchedContinuousLoop::
-// split_lanes), each cut c leaving the gap [c - δ, c + δ], δ = cut_gap(dt), so that each side
-// sees its own limit of a jump.
+// Simpson across either costs orders. A step that contains a jump of a held ΔD and no
+// breakpoint of that channel integrates the channel's part by jump_tail_weights (below) from
+// stage values only; a step with a breakpoint integrates the channel on the smooth pieces between
+// its cuts (ContinuousLoop::split_step, BatchedContinuousLoop::split_lanes), each cut c leaving
+// the gap [c - δ, c + δ], δ = cut_gap(dt), so that each side sees its own limit of a jump.
 // Every function here is always inlined: the batched kernels call them from code built for AVX2
 // or AVX-512, and no copy of them may be left for the linker to share with baseline code
 // (tests/kernel_objects.sh).
@@ -44,7 +45,30 @@ struct CaseBreakpoints {
   }
   // The step of the next one, or -1 when none is left.
   [[gnu::always_inline]] std::int64_t next_step() const { return next < count ? at[next].k : -1; }
+  // Bit j set iff a breakpoint of channel j not yet taken lies in step k.
+  [[gnu::always_inline]] std::uint32_t channels_in_step(std::int64_t k) const {
+    std::uint32_t out = 0;
+    for (int b = next; b < count && at[b].k == k; ++b) out |= 1u << at[b].j;
+    return out;
+  }
 };
+
+// A held ΔD (square, switching) that jumps inside a step: channel j's part v of dθ̂/dt is v_0
+// (ΔD at its value before the step) up to the first jump, v_r after jump r, and each v_r is a
+// smooth function of t over the whole step (only ΔD differs between them). So
+//   ∫ v = S[v_0] + Σ_r ∫_(c_r)^(t1) (v_r - v_(r-1)),
+// S Simpson's rule on the step, and each difference, small (|ΔD jump| <= 2ρ), integrated as its
+// quadratic interpolant at the stages t0, tm, t1: no evaluation off the stages, where the
+// dither phases are shared, and no gap at the jump. Both parts are of the scheme's order
+// (tests: jump order). The weights of the three stage values in ∫_c^(t1) of that interpolant,
+// over the step length, with w = (t1 - c) / (t1 - t0) in [0, 1]:
+template <class T>
+[[gnu::always_inline]] inline void jump_tail_weights(T w, T& w0, T& wm, T& w1) {
+  const T w2 = w * w, w3 = w2 * w;
+  w0 = (2.0 / 3.0) * w3 - 0.5 * w2;
+  wm = 2.0 * w2 - (4.0 / 3.0) * w3;
+  w1 = w - 1.5 * w2 + (2.0 / 3.0) * w3;
+}
 
 // The first time each channel j < n passes D_M strictly inside a step of the grid (steps
 // 0..k_end-1), by bisection to rounding. crossing(j, t) = τ_j(t) - D_M (increasing where it
@@ -104,6 +128,31 @@ template <class OnJump>
     jump_at = next;
   }
 }
+
+// One channel's jumps of a held ΔD seen within one step (profile times, in order) and the
+// value after each, for jump_tail_weights; past kMax the channel's step is cut instead
+// (`overflow`).
+template <int C>
+struct StepJumps {
+  static constexpr int kMax = 4 * C;
+  double before = 0.0;  // ΔD before the step's first jump
+  double at[kMax], after[kMax];
+  int count = 0;
+  bool overflow = false;
+  [[gnu::always_inline]] void add(double jump, double value) {
+    if (count < kMax)
+      at[count] = jump, after[count] = value, ++count;
+    else
+      overflow = true;
+  }
+  // How many of them lie at or before profile time s (the value held at s is after[that - 1]).
+  [[gnu::always_inline]] int taken_by(double s) const {
+    int q = 0;
+    for (int r = 0; r < count; ++r)
+      if (at[r] <= s) q = r + 1;
+    return q;
+  }
+};
 
 // The cuts of one step of one case, at most kMax (C: the channel capacity): kept sorted by
 // time as they come (stable: equal times keep their order), each with its channel.

@@ -34,14 +34,17 @@
 // Speed: the kernel is bound by the issue rate of 512-bit floating-point operations (one per
 // cycle on the benchmark machine), so what counts is their number per step (~174 flop per lane
 // for n = 2 with the outputs ring, bench/bm_batched.cpp) and that GCC unrolls the channel loop.
-// The scheme is the scalar loop's, kinks and jumps included: a step that contains a lane's
-// first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt jumps from 0) or a jump of its
-// square/switching ΔD seen by channel j ((profile jump) + D_j^in) is cut there for that lane, with
-// the same bisection, the same cuts and the same composite Simpson as ContinuousLoop::split_step
-// (on the lanes, all cut lanes of the step at once, only the channel that has the cut evaluated
-// again, its phases by small rotations from the step's end (channel_at); the other lanes take
-// the plain step). Simpson across a kink instead differs by ~1e-12 of θ̂; across a jump it is
-// first order.
+// The scheme is the scalar loop's, kinks and jumps included (sim/step_cuts.h):
+// - a step where a lane's square/switching ΔD, seen by channel j ((profile jump) + D_j^in), jumps
+//   integrates that channel's part by the jump-tail rule of ContinuousLoop::jump_integral, from
+//   values at the stages only: the step's shared phases, the lagged read of rhs, at the ΔD
+//   before and after each jump (jump_integral; all such lanes at once, round by round);
+// - a step that contains a lane's first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt
+//   jumps from 0) is cut there for that lane, with the same bisection, the same cuts and the
+//   same composite Simpson as ContinuousLoop::split_step (the lane on its own: channel_at, its
+//   phases by small rotations from the step's end or full sines).
+// The other lanes take the plain step. Simpson across a kink instead differs by ~1e-12 of θ̂;
+// across a jump it is first order.
 #pragma once
 
 #include <algorithm>
@@ -673,6 +676,7 @@ class BatchedContinuousLoop {
       any_due |= due[j];
       stage_moved_[j] = false;
       std::memset(complex_[j], 0, sizeof complex_[j]);
+      std::memset(jump_lane_[j], 0, sizeof jump_lane_[j]);
       std::memcpy(before_[j], held_[j], sizeof before_[j]);
       std::memset(n_kept_[j], 0, sizeof n_kept_[j]);
       std::memset(n_jumps_[j], 0, sizeof n_jumps_[j]);
@@ -703,6 +707,7 @@ class BatchedContinuousLoop {
     // The cuts (sim/step_cuts.h) in ContinuousLoop::run's order: the breakpoints, then each
     // channel's jumps, so the same ones as the scalar loop makes.
     StepCuts<N> cuts;
+    const std::uint32_t broken = breaks_[l].channels_in_step(k);
     cuts.add_breakpoints(breaks_[l], k);
     for (int j = 0; j < N; ++j) {
       if (!((due[j] >> l) & 1u)) continue;
@@ -720,6 +725,10 @@ class BatchedContinuousLoop {
         held_[j][l] = after;
       });
       n_jumps_[j][l] = n;
+      int q = 0;  // the jumps the midpoint stage sees (held_at)
+      for (int i = 0; i < n; ++i)
+        if (jump_t_[j][i][l] <= stage_s[0][j]) q = i + 1;
+      mid_jumps_[j][l] = q;
       if (piecewise_) {
         stage_value_[0][j][l] = held_at(j, l, stage_s[0][j]);
         stage_value_[1][j][l] = held_[j][l];
@@ -728,14 +737,19 @@ class BatchedContinuousLoop {
       }
     }
     for (int j = 0; j < N; ++j) {
+      // Jumps of a held ΔD only: the jump-tail rule (split_lanes, lane-wide).
+      if (!((broken >> j) & 1u) && !jump_overflow_[j][l]) {
+        if (n_jumps_[j][l] > 0) jump_lane_[j][l] = 1, split_mask_ |= 1u << l;
+        continue;
+      }
+      // A breakpoint of channel j, or more jumps than kept: the cuts, the lane on its own.
       double kept[kMaxCuts];
       const int m = cuts.kept(j, t0, t1, delta, kept);
       for (int r = 0; r < m; ++r) kept_[j][r][l] = kept[r];
       n_kept_[j][l] = m;
       if (!m) continue;
       split_mask_ |= 1u << l;
-      // Not one cut with at most one jump of a held ΔD: split_lanes takes the lane on its own.
-      if (m > 1 || !held_lane_[l] || n_jumps_[j][l] > 1 || jump_overflow_[j][l]) complex_[j][l] = 1;
+      complex_[j][l] = 1;
     }
   }
 
@@ -762,31 +776,30 @@ class BatchedContinuousLoop {
     const double delta = cut_gap(dt_);
     const Lanes a0 = Lanes{} + t0, b1 = Lanes{} + t1;
     const double t_mid = 0.5 * (t0 + t1);  // where masked-out lanes evaluate, unseen
+    // The stages for jump_integral: times, k_j M_j, and each channel's nominal lagged dither phase
+    // (rhs left it at t1; a half step back is tm, another t0).
+    StageValues stage;
+    stage.t[0] = t0, stage.t[1] = grid_.time(static_cast<double>(k) + 0.5), stage.t[2] = t1;
+    for (int j = 0; j < N; ++j) {
+      stage.km[0][j] = km_start[j], stage.km[1][j] = km_mid[j], stage.km[2][j] = km_end[j];
+      stage.s[2][j] = phase_s_[j], stage.c[2][j] = phase_c_[j];
+      for (int p = 2; p > 0; --p) {
+        stage.s[p - 1][j] = stage.s[p][j] * half_step_c_ - stage.c[p][j] * half_step_s_;
+        stage.c[p - 1][j] = stage.c[p][j] * half_step_c_ + stage.s[p][j] * half_step_s_;
+      }
+    }
     Lanes integral[N];
     for (int j = 0; j < N; ++j) {
-      const Lanes v_start = km_start[j] * y_start[j], v_end = km_end[j] * y_end[j];
-      const Lanes plain = simpson(a0, b1, v_start, km_mid[j] * y_mid[j], v_end);
+      const Lanes v_start = km_start[j] * y_start[j], v_mid = km_mid[j] * y_mid[j],
+                  v_end = km_end[j] * y_end[j];
+      const Lanes plain = simpson(a0, b1, v_start, v_mid, v_end);
       const LaneInts n = batch::load<LaneInts>(n_kept_[j]),
-                     complex = batch::load<LaneInts>(complex_[j]) != 0;
-      const LaneInts one = n == 1 && !complex;
+                     complex = batch::load<LaneInts>(complex_[j]) != 0,
+                     jumped = batch::load<LaneInts>(jump_lane_[j]) != 0;
       integral[j] = plain;
-      if (batch::any(one)) {
-        // One cut c; ΔD = B before the lane's jump J (if any, else J = +inf), A after it. The
-        // same operations, in the same order, as the per-lane pieces below with one cut.
-        const Lanes J = batch::load<Lanes>(jump_t_[j][0]),
-                    A = batch::load<Lanes>(jump_after_[j][0]);
-        const Lanes B = batch::load<Lanes>(before_[j]);
-        const auto held = [&](Lanes t) { return batch::select(t - d_in_[j] >= J, A, B); };
-        const Lanes c = batch::load<Lanes>(kept_[j][0]);
-        const Lanes cl = c - delta, cr = c + delta, ml = 0.5 * (a0 + cl), mt = 0.5 * (cr + b1);
-        const Lanes vl = channel_at(j, cl, held(cl), k, t1);
-        const Lanes vm = channel_at(j, ml, held(ml), k, t1);
-        const Lanes vr = channel_at(j, cr, held(cr), k, t1);
-        const Lanes vt = channel_at(j, mt, held(mt), k, t1);
-        Lanes sum = Lanes{} + simpson(a0, cl, v_start, vm, vl);
-        sum += delta * (vl + vr);
-        integral[j] = batch::select(one, sum + simpson(cr, b1, vr, vt, v_end), integral[j]);
-      }
+      if (batch::any(jumped))
+        integral[j] =
+            batch::select(jumped, jump_integral(j, k, stage, v_start, v_mid, v_end), integral[j]);
       if (!batch::any(complex)) continue;
       // Per lane and round r: the piece start a, the cut's sides cl, cr, the piece's midpoint
       // ml; at [rounds]: the last piece's start and midpoint. ΔD of channel j at each evaluation
@@ -840,6 +853,64 @@ class BatchedContinuousLoop {
       for (int j = 0; j < N; ++j) acc += U_[j][i] * integral[j];  // U^T v
       split_theta_[i] = theta[i] + acc;
     }
+  }
+
+  // ∫ of channel j's part v_j over step k on the lanes of jump_lane_[j] (a held ΔD that jumps in
+  // the step, no breakpoint of j there), as ContinuousLoop::jump_integral: Simpson on v_j at
+  // ΔD = before_, plus each jump's difference v_r - v_(r-1) from the jump to t1 by
+  // jump_tail_weights (sim/step_cuts.h), from values at the stages only (stage_v: the shared
+  // phases, the lagged read of rhs, no sincos). Round r takes every lane's r-th jump; a lane's
+  // rounds past its own jumps add nothing, and each value is taken the same way whatever its
+  // batch mates need, so a lane's bits are its own.
+  struct StageValues {
+    double t[3], km[3][N], s[3][N], c[3][N];  // t0, tm, t1; k_j M_j; sin, cos of the nominal lag
+  };
+  ESV_LANES_INLINE Lanes jump_integral(int j, std::int64_t k, const StageValues& st, Lanes v_start,
+                                       Lanes v_mid, Lanes v_end) const {
+    const double h = st.t[2] - st.t[0], s1 = st.t[2] - d_in_[j];
+    const auto stage_v = [&](int p, Lanes level) {  // v_j at stage p with ΔD = level
+      Lanes th[N];
+      read_lag(j, 2 * k + p, level * inv_dt_, th);  // θ̂ - θ*
+      return st.km[p][j] * output_from(th, st.t[p] - d_bar_[j], st.s[p][j], st.c[p][j], level);
+    };
+    LaneInts jumps = {}, on_lane = {};
+    int rounds = 0;
+    for (int l = 0; l < W; ++l) {
+      jumps[l] = n_jumps_[j][l];
+      on_lane[l] = jump_lane_[j][l] != 0 ? -1 : 0;
+      if (jump_lane_[j][l]) rounds = std::max(rounds, n_jumps_[j][l]);
+    }
+    const LaneInts q = batch::load<LaneInts>(mid_jumps_[j]);  // the level v_mid holds
+    const LaneInts q0 = q == 0;
+    const Lanes before = batch::load<Lanes>(before_[j]),
+                first = batch::load<Lanes>(jump_after_[j][0]);
+    // At tm the stage holds one of ΔD = before, first (or a later one): the other one once.
+    const Lanes other = stage_v(1, batch::select(q0, first, before));
+    Lanes prev0 = v_start, prevm = batch::select(q0, v_mid, other), prev1 = stage_v(2, before);
+    const Lanes base = simpson(Lanes{} + st.t[0], Lanes{} + st.t[2], prev0, prevm, prev1);
+    Lanes tail = {};
+    for (int r = 1; r <= rounds; ++r) {
+      const Lanes level = batch::load<Lanes>(jump_after_[j][r - 1]);
+      const LaneInts on = on_lane & (jumps >= static_cast<std::int64_t>(r));
+      const LaneInts last = jumps == static_cast<std::int64_t>(r);
+      const Lanes cur0 = stage_v(0, level);
+      Lanes curm;
+      if (r == 1 && !batch::any(on & (q >= 2))) {
+        curm = batch::select(q == 1, v_mid, other);
+      } else {
+        const Lanes fresh = stage_v(1, level);
+        curm = batch::select(q == static_cast<std::int64_t>(r), v_mid,
+                             r == 1 ? batch::select(q0, other, fresh) : fresh);
+      }
+      const Lanes cur1 =
+          batch::any(on & !last) ? batch::select(last, v_end, stage_v(2, level)) : v_end;
+      Lanes w0, wm, w1;
+      jump_tail_weights((s1 - batch::load<Lanes>(jump_t_[j][r - 1])) / h, w0, wm, w1);
+      tail = batch::select(
+          on, tail + (w0 * (cur0 - prev0) + wm * (curm - prevm) + w1 * (cur1 - prev1)), tail);
+      prev0 = cur0, prevm = curm, prev1 = cur1;
+    }
+    return base + h * tail;
   }
 
   // Channel j's part k_j M_j(t) y_j(t) of dθ̂/dt at per-lane times t inside step k, ΔD = dD, as
@@ -973,7 +1044,7 @@ class BatchedContinuousLoop {
   double next_jump_[N];                    // min over live lanes of jump_at_[j]
   // The step collect_cuts took: per channel and lane, the held ΔD before it, its jumps and the
   // values after them; the stage values for rhs; the kept cuts.
-  static constexpr int kMaxJumps = 4 * N;
+  static constexpr int kMaxJumps = StepJumps<N>::kMax;
   alignas(64) double before_[N][W] = {};
   alignas(64) double jump_t_[N][kMaxJumps][W] = {}, jump_after_[N][kMaxJumps][W] = {};
   int n_jumps_[N][W] = {};
@@ -981,6 +1052,9 @@ class BatchedContinuousLoop {
   // Lanes whose channel-j cuts in the step are more than one cut, or one with several jumps, a
   // sine ΔD or more jumps than kept (split_lanes: per-lane pieces); the others at most one cut.
   alignas(64) std::int64_t complex_[N][W] = {};
+  // Lanes whose channel-j jumps in the step take jump_integral; mid_jumps_: how many of them the
+  // midpoint stage sees.
+  alignas(64) std::int64_t jump_lane_[N][W] = {}, mid_jumps_[N][W] = {};
   alignas(64) double stage_value_[2][N][W];
   bool stage_moved_[N] = {};
   bool jumped_ = false;  // some lane of a piecewise batch jumped in the step
