@@ -83,3 +83,22 @@ TEST_CASE("continuous loop: jumps of square and switching ΔD are cut out, order
     CHECK(e2 < 1e-6);  // unsplit: 5e-5 .. 2e-4
   }
 }
+
+TEST_CASE("continuous loop: a square ΔD in resonance with the dither, accurate at 8 steps",
+          "[sim]") {
+  // ΔD jumps every ε/2, at the same dither phase each time, so each jump step's error adds up
+  // instead of averaging out. The jump-tail rule (sim/step_cuts.h) puts only the small
+  // difference across the jump on partial steps: 4.4e-6 here, against a 64-step run. Cutting the
+  // step at the jump (Simpson on each side, the breakpoints' rule) gave 6.1e-5 (checked by
+  // forcing that path in split_step).
+  auto spec = esv::test::example_3_2(300.0);
+  spec.simulation.delay.kind = esv::DelayProfileKind::Square;
+  spec.simulation.delay.amplitude = 1.0;
+  spec.simulation.delay.nu = 2.0 * 3.14159265358979323846 / 0.25;  // ω_1
+  spec.simulation.delay.phi = 0.3;
+  const double coarse_dt = 0.25 / (2 * 8);
+  const double e = max_diff(run_at(spec, 8, coarse_dt), run_at(spec, 64, coarse_dt));
+  INFO("error at 8 steps per period " << e);
+  CHECK(e > 0.0);
+  CHECK(e < 1e-5);
+}
