@@ -667,7 +667,6 @@ class BatchedContinuousLoop {
     split_mask_ = 0;
     jumped_ = false;
     const double t0 = grid_.time(static_cast<double>(k));
-    const double t_mid = 0.5 * (t0 + t1);  // where lanes without a cut evaluate, unseen
     double stage_s[2][N];                  // profile times of the stages, as rhs computes them
     std::uint32_t due[N], any_due = 0;
     for (int j = 0; j < N; ++j) {
@@ -678,12 +677,8 @@ class BatchedContinuousLoop {
       std::memset(complex_[j], 0, sizeof complex_[j]);
       std::memset(jump_lane_[j], 0, sizeof jump_lane_[j]);
       std::memcpy(before_[j], held_[j], sizeof before_[j]);
-      std::memset(n_kept_[j], 0, sizeof n_kept_[j]);
-      std::memset(n_jumps_[j], 0, sizeof n_jumps_[j]);
-      std::memset(jump_overflow_[j], 0, sizeof jump_overflow_[j]);
-      const Lanes inf = Lanes{} + std::numeric_limits<double>::infinity(), mid = Lanes{} + t_mid;
-      std::memcpy(jump_t_[j][0], &inf, sizeof inf);
-      std::memcpy(kept_[j][0], &mid, sizeof mid);
+      // (n_jumps_, jump_overflow_, n_kept_: set by collect_lane for each lane it visits, and read
+      // only for those)
       if (piecewise_) {
         std::memcpy(stage_value_[0][j], &piece_value_[j], sizeof(Lanes));
         std::memcpy(stage_value_[1][j], &piece_value_[j], sizeof(Lanes));
@@ -706,10 +701,11 @@ class BatchedContinuousLoop {
     const double delta = cut_gap(dt_);
     // The cuts (sim/step_cuts.h) in ContinuousLoop::run's order: the breakpoints, then each
     // channel's jumps, so the same ones as the scalar loop makes.
-    StepCuts<N> cuts;
     const std::uint32_t broken = breaks_[l].channels_in_step(k);
-    cuts.add_breakpoints(breaks_[l], k);
+    bool cut = broken != 0;  // some channel takes the cuts
     for (int j = 0; j < N; ++j) {
+      n_jumps_[j][l] = 0;
+      jump_overflow_[j][l] = false;
       if (!((due[j] >> l) & 1u)) continue;
       DelayProfile& profile = profile_[j][l];
       int n = 0;
@@ -720,8 +716,7 @@ class BatchedContinuousLoop {
         if (n < kMaxJumps)
           jump_t_[j][n][l] = jump, jump_after_[j][n][l] = after, ++n;
         else
-          jump_overflow_[j][l] = true;  // too many to keep: held_at asks the profile
-        cuts.add(j, jump + d_in_[j]);
+          jump_overflow_[j][l] = cut = true;  // too many to keep: held_at asks the profile
         held_[j][l] = after;
       });
       n_jumps_[j][l] = n;
@@ -735,6 +730,15 @@ class BatchedContinuousLoop {
         stage_moved_[j] = true;
         jumped_ = true;
       }
+    }
+    // The cuts (sim/step_cuts.h) only where some channel takes them, in ContinuousLoop::run's
+    // order: the breakpoints, then each channel's jumps (StepCuts keeps the first kMax, and no
+    // more than kMaxJumps of one channel, so the jumps kept here are all it can take).
+    StepCuts<N> cuts;
+    if (cut) {
+      cuts.add_breakpoints(breaks_[l], k);
+      for (int j = 0; j < N; ++j)
+        for (int r = 0; r < n_jumps_[j][l]; ++r) cuts.add(j, jump_t_[j][r][l] + d_in_[j]);
     }
     for (int j = 0; j < N; ++j) {
       // Jumps of a held ΔD only: the jump-tail rule (split_lanes, lane-wide).
@@ -873,13 +877,10 @@ class BatchedContinuousLoop {
       read_lag(j, 2 * k + p, level * inv_dt_, th);  // θ̂ - θ*
       return st.km[p][j] * output_from(th, st.t[p] - d_bar_[j], st.s[p][j], st.c[p][j], level);
     };
-    LaneInts jumps = {}, on_lane = {};
+    const LaneInts on_lane = batch::load<LaneInts>(jump_lane_[j]) != 0;
+    const LaneInts jumps = batch::select(on_lane, batch::load<LaneInts>(n_jumps_[j]), LaneInts{});
     int rounds = 0;
-    for (int l = 0; l < W; ++l) {
-      jumps[l] = n_jumps_[j][l];
-      on_lane[l] = jump_lane_[j][l] != 0 ? -1 : 0;
-      if (jump_lane_[j][l]) rounds = std::max(rounds, n_jumps_[j][l]);
-    }
+    for (int l = 0; l < W; ++l) rounds = std::max(rounds, static_cast<int>(jumps[l]));
     const LaneInts q = batch::load<LaneInts>(mid_jumps_[j]);  // the level v_mid holds
     const LaneInts q0 = q == 0;
     const Lanes before = batch::load<Lanes>(before_[j]),
@@ -1047,7 +1048,7 @@ class BatchedContinuousLoop {
   static constexpr int kMaxJumps = StepJumps<N>::kMax;
   alignas(64) double before_[N][W] = {};
   alignas(64) double jump_t_[N][kMaxJumps][W] = {}, jump_after_[N][kMaxJumps][W] = {};
-  int n_jumps_[N][W] = {};
+  alignas(64) std::int64_t n_jumps_[N][W] = {};
   bool jump_overflow_[N][W] = {};
   // Lanes whose channel-j cuts in the step are more than one cut, or one with several jumps, a
   // sine ΔD or more jumps than kept (split_lanes: per-lane pieces); the others at most one cut.
