@@ -667,7 +667,7 @@ class BatchedContinuousLoop {
     split_mask_ = 0;
     jumped_ = false;
     const double t0 = grid_.time(static_cast<double>(k));
-    double stage_s[2][N];                  // profile times of the stages, as rhs computes them
+    double stage_s[2][N];  // profile times of the stages, as rhs computes them
     std::uint32_t due[N], any_due = 0;
     for (int j = 0; j < N; ++j) {
       stage_s[0][j] = tm - d_in_[j], stage_s[1][j] = t1 - d_in_[j];
