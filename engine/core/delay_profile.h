@@ -51,7 +51,16 @@ class DelayProfile {
   // Lets the simulator split its steps there instead of integrating across a jump.
   // Non-const for the switching cache, as operator().
   double next_jump_after(double s);
-  double bound() const { return bound_; }  // sup |ΔD| this profile can reach (<= ρ)
+  // The value on the piece (jump, next) that follows a jump from `before` (next: the jump after
+  // it, +inf when none): a square wave flips its sign (exactly: its values are ±level, and
+  // next_jump_after takes its half periods one by one); any other kind is evaluated inside the
+  // piece.
+  double value_after_jump(double jump, double next, double before) {
+    if (kind_ == DelayProfileKind::Square) return -before;
+    return (*this)(next < kNoJump ? 0.5 * (jump + next) : jump + 1.0);
+  }
+  static constexpr double kNoJump = __builtin_inf();  // next_jump_after when none follows
+  double bound() const { return bound_; }             // sup |ΔD| this profile can reach (<= ρ)
   // Sine profile ρA sin(2π(ν_turns t + φ_turns)): lets a caller on a uniform grid step it by
   // rotation instead of evaluating a sine per call.
   double level() const { return level_; }

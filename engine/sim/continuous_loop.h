@@ -154,13 +154,11 @@ class ContinuousLoop {
         cuts.add_breakpoints(breaks, k);
         for (int j = 0; j < n(); ++j) {
           jumps[j].before = held[j];
-          take_jumps(break_profile_, jump_at[j], t1, d_in_[j], [&](double jump, double next) {
-            // The new value, from inside its piece (as the batched lanes take it).
-            held[j] = break_profile_(
-                next < std::numeric_limits<double>::infinity() ? 0.5 * (jump + next) : jump + 1.0);
-            jumps[j].add(jump, held[j]);
-            cuts.add(j, jump + d_in_[j]);
-          });
+          take_jumps(break_profile_, jump_at[j], held[j], t1, d_in_[j],
+                     [&](double jump, double after) {
+                       jumps[j].add(jump, after);
+                       cuts.add(j, jump + d_in_[j]);
+                     });
         }
         split_step(xk, t1, cuts, broken, jumps, v0, vm, v1, theta);
       } else {

@@ -116,15 +116,17 @@ template <class T>
   return jump <= t1 - d_in;
 }
 
-// Takes channel j's profile jumps seen within the step ending at t1: on_jump(jump, next) for
-// each (profile times: this jump and the one after it, +inf when none), in order; `jump_at`
-// (the channel's next jump not yet taken) ends past the step.
+// Takes channel j's profile jumps seen within the step ending at t1: on_jump(jump, value) for
+// each (its profile time and the value after it), in order; `jump_at` (the channel's next jump
+// not yet taken) ends past the step and `held` (the value after the last jump taken) at the
+// value after the step's last.
 template <class OnJump>
-[[gnu::always_inline]] inline void take_jumps(DelayProfile& profile, double& jump_at, double t1,
-                                              double d_in, OnJump&& on_jump) {
+[[gnu::always_inline]] inline void take_jumps(DelayProfile& profile, double& jump_at, double& held,
+                                              double t1, double d_in, OnJump&& on_jump) {
   while (jump_in_step(jump_at, t1, d_in)) {
     const double jump = jump_at, next = profile.next_jump_after(jump);
-    on_jump(jump, next);
+    held = profile.value_after_jump(jump, next, held);
+    on_jump(jump, held);
     jump_at = next;
   }
 }

@@ -23,9 +23,9 @@
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
 //   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); the piecewise
 //   constant kinds (square, switching) hold each lane's DelayProfile value until its next jump
-//   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps, twice per jump
-//   (collect_cuts); a batch that mixes sine lanes with square or switching ones evaluates
-//   DelayProfile per lane and stage;
+//   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps (collect_cuts:
+//   the next jump, and the new value but for a square wave); a batch that mixes sine lanes with
+//   square or switching ones evaluates DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
 //   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step;
@@ -606,8 +606,8 @@ class BatchedContinuousLoop {
   // Square, switching (and constant, none) ΔD: channel j of lane l sees the value held_[j][l]
   // until its next jump jump_at_[j][l] (profile time: t - D_j^in), where dθ̂/dt jumps. The jumps
   // come from DelayProfile::next_jump_after, as ContinuousLoop::run tracks them, and each new
-  // value from one DelayProfile call inside its piece: ΔD is constant between jumps, so this is
-  // DelayProfile's value at every t, as the scalar loop gets it by calling it at every stage.
+  // value from DelayProfile::value_after_jump (take_jumps): ΔD is constant between jumps, so this
+  // is DelayProfile's value at every t, as the scalar loop gets it by calling it at every stage.
   void first_jumps() {
     constexpr double inf = std::numeric_limits<double>::infinity();
     for (int j = 0; j < N; ++j) {
@@ -709,16 +709,13 @@ class BatchedContinuousLoop {
       if (!((due[j] >> l) & 1u)) continue;
       DelayProfile& profile = profile_[j][l];
       int n = 0;
-      take_jumps(profile, jump_at_[j][l], t1, d_in_[j], [&](double jump, double next) {
-        const double after = profile(next < std::numeric_limits<double>::infinity()
-                                         ? 0.5 * (jump + next)
-                                         : jump + 1.0);  // inside the new piece
-        if (n < kMaxJumps)
-          jump_t_[j][n][l] = jump, jump_after_[j][n][l] = after, ++n;
-        else
-          jump_overflow_[j][l] = cut = true;  // too many to keep: held_at asks the profile
-        held_[j][l] = after;
-      });
+      take_jumps(
+          profile, jump_at_[j][l], held_[j][l], t1, d_in_[j], [&](double jump, double after) {
+            if (n < kMaxJumps)
+              jump_t_[j][n][l] = jump, jump_after_[j][n][l] = after, ++n;
+            else
+              jump_overflow_[j][l] = cut = true;  // too many to keep: held_at asks the profile
+          });
       n_jumps_[j][l] = n;
       int q = 0;  // the jumps the midpoint stage sees (held_at)
       for (int i = 0; i < n; ++i)
