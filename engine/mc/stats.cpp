@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -107,16 +108,22 @@ std::vector<Interval> bootstrap_quantile_cis(std::vector<double> values, std::sp
   std::sort(values.begin(), values.end());
   const std::size_t m = values.size();
   std::vector<std::vector<double>> stat(ps.size(), std::vector<double>(replicates));
+  // A resample, sorted: how often each index of the sorted values is drawn, then the values in
+  // order that many times each (the sort of the drawn values, in linear time).
   std::vector<double> sample(m);
+  std::vector<std::uint32_t> drawn(m);
   for (int r = 0; r < replicates; ++r) {
     const CounterRng rng(seed, r, Stream::Bootstrap, stream_offset);
+    std::fill(drawn.begin(), drawn.end(), 0u);
     for (std::size_t j = 0; j < m; j += 4) {
       const auto w = rng.block(j / 4);
       for (std::size_t l = 0; l < 4 && j + l < m; ++l)
-        sample[j + l] = values[std::min(
+        ++drawn[std::min(
             m - 1, static_cast<std::size_t>(to_unit_interval(w[l]) * static_cast<double>(m)))];
     }
-    std::sort(sample.begin(), sample.end());
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::uint32_t c = 0; c < drawn[i]; ++c) sample[at++] = values[i];
     for (std::size_t q = 0; q < ps.size(); ++q) stat[q][r] = quantile_sorted(sample, ps[q]);
   }
   const double tail = 0.5 * (1.0 - confidence);
