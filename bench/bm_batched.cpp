@@ -87,7 +87,7 @@ const Problem& ex3_2_jumps() {
 }
 // Jumps as often as the campaigns draw them (sampler.cpp: square ν up to twice the highest dither
 // resonance, switching dwell from ε/10): square at ω_2 (a jump every ε/4 = 32 steps at 64 steps per
-// period), switching dwell in [ε/10, ε]. Most steps of some lane are cut: the cost of the splits.
+// period), switching dwell in [ε/10, ε]. Most steps of some lane jump: the cost of the jump steps.
 const Problem& ex3_2_fast_jumps() {
   static const Problem p = [] {
     Problem q = problem("ex3_2_theorem1.toml", 200.0, esv::batch::kMaxLanes);

@@ -66,7 +66,7 @@ BENCHMARK(BM_Ex32BatchWithChecks)->Unit(benchmark::kMillisecond);
 // batch) through the bare kernel, through the kernel emitting views to an empty observer, and
 // through evaluate_batch (lane-wide checks, judged). Time per batch; rate per case. Sine: the
 // smooth kernel; square, as the campaign draws it (ν at or near a dither resonance or
-// log-uniform): the cost of the jump cuts.
+// log-uniform): the cost of the jump steps.
 esv::CampaignSpec ex3_2_only(esv::DelayProfileKind kind) {
   auto spec = ex3_2();
   spec.sampling.profiles = {kind};
