@@ -98,21 +98,6 @@ ESV_LANES_INLINE V floor(V x) {
   return select(inside, select(t > x, t - 1.0, t), x);
 }
 
-// Whether any lane of mask is true (a shuffle-or reduction: cheaper than bits()).
-template <class M>
-ESV_LANES_INLINE bool any(M m) {
-  constexpr int W = lanes_of<M>;
-  M a = m;
-  if constexpr (W == 8) a |= __builtin_shufflevector(a, a, 4, 5, 6, 7, 0, 1, 2, 3);
-  if constexpr (W >= 4) {
-    if constexpr (W == 8)
-      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
-    else
-      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1);
-  }
-  return (a[0] | a[1]) != 0;
-}
-
 // The smallest lane of x (x not NaN), by a shuffle-min reduction.
 template <class V>
 ESV_LANES_INLINE double min_lane(V x) {
@@ -133,12 +118,43 @@ ESV_LANES_INLINE double min_lane(V x) {
   return std::min(m[0], m[1]);
 }
 
-// Bit l set iff lane l of mask is true.
+// Bit l set iff lane l of mask is true. mask: each lane all ones or zero (a comparison, as every
+// caller's): x86 reads the lanes' sign bits in one instruction (AVX-512, the W = 8 width: its
+// mask register; AVX and SSE2: movmskpd), other targets lane by lane.
 template <class M>
 ESV_LANES_INLINE std::uint32_t bits(M mask) {
+  constexpr int W = lanes_of<M>;
+#if defined(__x86_64__)
+  if constexpr (W == 8)
+    return _mm512_movepi64_mask((__m512i)mask);
+  else if constexpr (W == 4)
+    return static_cast<std::uint32_t>(_mm256_movemask_pd((__m256d)mask));
+  else
+    return static_cast<std::uint32_t>(_mm_movemask_pd((__m128d)mask));
+#else
   std::uint32_t b = 0;
-  for (int l = 0; l < lanes_of<M>; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
+  for (int l = 0; l < W; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
   return b;
+#endif
+}
+
+// Whether any lane of mask (as for bits) is true.
+template <class M>
+ESV_LANES_INLINE bool any(M m) {
+#if defined(__x86_64__)
+  return bits(m) != 0;
+#else
+  constexpr int W = lanes_of<M>;
+  M a = m;
+  if constexpr (W == 8) a |= __builtin_shufflevector(a, a, 4, 5, 6, 7, 0, 1, 2, 3);
+  if constexpr (W >= 4) {
+    if constexpr (W == 8)
+      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
+    else
+      a |= __builtin_shufflevector(a, a, 2, 3, 0, 1);
+  }
+  return (a[0] | a[1]) != 0;
+#endif
 }
 
 // sin(2π u), cos(2π u) per lane: the same reduction and fdlibm kernels as sincos_turns
