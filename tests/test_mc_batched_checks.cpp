@@ -142,8 +142,10 @@ TEST_CASE("batched checks: the kernel's views give the scalar CaseChecks' record
 
 TEST_CASE("batched checks: NaN, inf, dying lanes and steps before D_M, bit for bit",
           "[mc][batchchecks]") {
-  // A synthetic view sequence with what the kernel rarely shows: non-finite errors, a lane that
-  // dies mid-run (its values garbage afterwards), jumps of the time step, and a partial batch.
+  // A synthetic view sequence with what the kernel rarely shows: non-finite errors, lanes that
+  // die mid-run (their values garbage afterwards: NaN, or larger than any before, which the
+  // maxima must not take: checked by mutation, a maximum taken on dead lanes fails this),
+  // jumps of the time step, and a partial batch.
   const auto spec = ex3_2_lanes();
   const auto ctx = prepare_campaign(spec);
   constexpr int W = Both::kL, n = 2;
@@ -183,6 +185,8 @@ TEST_CASE("batched checks: NaN, inf, dying lanes and steps before D_M, bit for b
         }
         for (int j = 0; j < n * W; ++j)
           verr[j] = (j % W == 3 && !((live >> 3) & 1u)) ? NAN : scale * u(rng);
+        if (!(live & 1u) && count > 0)  // lane 0 dead: larger than anything it showed alive
+          for (int i = 0; i < n; ++i) err[i * W] = th[i * W] = verr[i * W] = 5.0 + u(rng);
         if (crossed(200.0, step)) verr[0 * W + 4] = NAN;  // before the tail: envelope, decay
         if (crossed(600.0, step)) verr[1 * W + 5] = NAN;  // in the tail
         if (crossed(700.0, step)) verr[0 * W + 6] = INFINITY;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#if defined(__x86_64__)
+#include <immintrin.h>  // here, not under a target pragma: each intrinsic keeps its own target
+#endif
 
 #include "mc/interruption.h"
 #include "sim/batched_kernel.h"
@@ -83,7 +86,6 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
 #if defined(__x86_64__)
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma")
-#include <immintrin.h>
 #define ESV_STEP BatchedChecksStepAvx512
 #define ESV_STEP_W 8
 #define ESV_STEP_AVX512

@@ -1,9 +1,9 @@
-// The body of BatchedCaseChecks' check_block (the block steps_[0, steps_count_), in place), included once per lane width ESV_STEP_W by
-// batched_case_checks.cpp, each under the #pragma GCC target of the kernel of that width
-// (ESV_STEP = BatchedChecksStepAvx512: 8 lanes, ...Avx2: 4, ...Baseline: 2). Its vector helpers
-// and types are defined here too, so that each copy is lowered for its own instruction set. Only
-// compares, selects, masks and sign clearing: exact in any instruction set, so every copy gives
-// the same bits.
+// The body of BatchedCaseChecks' check_block (the block steps_[0, steps_count_), in place),
+// included once per lane width ESV_STEP_W by batched_case_checks.cpp, each under the #pragma GCC
+// target of the kernel of that width (ESV_STEP = BatchedChecksStepAvx512: 8 lanes, ...Avx2: 4,
+// ...Baseline: 2). Its vector helpers and types are defined here too, so that each copy is lowered
+// for its own instruction set. Only compares, selects, masks and sign clearing: exact in any
+// instruction set, so every copy gives the same bits.
 struct ESV_STEP {
   static constexpr int W = ESV_STEP_W;
   typedef double Lanes __attribute__((vector_size(W * sizeof(double)), aligned(W * 8)));
@@ -29,28 +29,23 @@ struct ESV_STEP {
   static Lanes select(LaneInts mask, Lanes if_true, Lanes if_false) {
     return mask ? if_true : if_false;
   }
-  static bool any(LaneInts m) {
-    LaneInts a = m;
-#if ESV_STEP_W == 8
-    a |= __builtin_shufflevector(a, a, 4, 5, 6, 7, 0, 1, 2, 3);
-    a |= __builtin_shufflevector(a, a, 2, 3, 0, 1, 6, 7, 4, 5);
-#elif ESV_STEP_W == 4
-    a |= __builtin_shufflevector(a, a, 2, 3, 0, 1);
-#endif
-    return (a[0] | a[1]) != 0;
-  }
-  // Bit l set iff lane l of m is true; AVX-512 reads it off the sign bits in one instruction
-  // (the shuffle reduction of any() was the longest chain of the step).
+  // Bit l set iff lane l of m (a mask: each lane all ones or zero) is true; x86 reads it off the
+  // sign bits in one instruction (AVX-512: its mask register; AVX2, SSE2: movmskpd; the shuffle
+  // reduction it replaced was the longest chain of the step).
   static std::uint32_t bits(LaneInts m) {
 #ifdef ESV_STEP_AVX512
     return _mm512_movepi64_mask(__builtin_bit_cast(__m512i, m));
+#elif defined(__x86_64__) && ESV_STEP_W == 4
+    return static_cast<std::uint32_t>(_mm256_movemask_pd(__builtin_bit_cast(__m256d, m)));
+#elif defined(__x86_64__) && ESV_STEP_W == 2
+    return static_cast<std::uint32_t>(_mm_movemask_pd(__builtin_bit_cast(__m128d, m)));
 #else
-    if (!any(m)) return 0;
     std::uint32_t b = 0;
     for (int l = 0; l < W; ++l) b |= (m[l] != 0 ? 1u : 0u) << l;
     return b;
 #endif
   }
+  static bool any(LaneInts m) { return bits(m) != 0; }
   // m = (a > m) ? a : m on the lanes of `live` (bits `live_bits`), for m never NaN: DecayFit's
   // window maximum, and TailMax's for an a that is not NaN. AVX-512's masked max gives the same
   // bits: it returns its second operand m when a is NaN and when a == m (never ±0 apart here:
@@ -61,6 +56,15 @@ struct ESV_STEP {
     return __builtin_bit_cast(
         Lanes, _mm512_mask_max_pd(__builtin_bit_cast(__m512d, m), static_cast<__mmask8>(live_bits),
                                   __builtin_bit_cast(__m512d, a), __builtin_bit_cast(__m512d, m)));
+#elif defined(__x86_64__) && ESV_STEP_W == 4
+    // maxpd(x, m) = (x > m) ? x : m, on x = a where live, m elsewhere: the same bits.
+    (void)live_bits;
+    return __builtin_bit_cast(Lanes, _mm256_max_pd(__builtin_bit_cast(__m256d, select(live, a, m)),
+                                                   __builtin_bit_cast(__m256d, m)));
+#elif defined(__x86_64__) && ESV_STEP_W == 2
+    (void)live_bits;
+    return __builtin_bit_cast(Lanes, _mm_max_pd(__builtin_bit_cast(__m128d, select(live, a, m)),
+                                                __builtin_bit_cast(__m128d, m)));
 #else
     (void)live_bits;
     return select(live & (a > m), a, m);
