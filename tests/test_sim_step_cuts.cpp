@@ -1,7 +1,7 @@
 // The scheme's pieces that the scalar loop and every batched lane share (sim/step_grid.h,
 // sim/step_cuts.h, sim/hermite_ring.h): the grid's rounding, the breakpoint search at a known
-// crossing, the cut rule, the ring's padding; and the step times of both paths, bit for bit, on an
-// awkward grid.
+// crossing, the cut rule, the jump-tail weights, the ring's padding; and the step times of both
+// paths, bit for bit, on an awkward grid.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -94,6 +94,41 @@ TEST_CASE("cuts: sorted per channel, those at an end or on the previous cut drop
   CHECK(full.count() == esv::StepCuts<1>::kMax);
   REQUIRE(full.kept(0, t0, t1, delta, kept) == esv::StepCuts<1>::kMax);
   CHECK(kept[0] == t1 - esv::StepCuts<1>::kMax * 1e-3 * dt);
+}
+
+TEST_CASE("jump-tail weights: the stage values' share of the tail, exact on quadratics", "[sim]") {
+  // On the step s in [0, 1] with stages at 0, 1/2, 1: w0 p(0) + wm p(1/2) + w1 p(1) must be the
+  // integral of p over the tail [1 - w, 1] for every quadratic p, Simpson's weights at w = 1.
+  const auto tail = [](int power, double w) {
+    return (1.0 - std::pow(1.0 - w, power + 1)) / (power + 1);
+  };
+  for (const double w : {0.0, 1e-9, 0.1, 0.37, 0.5, 0.93, 1.0}) {
+    INFO("w " << w);
+    double w0, wm, w1;
+    esv::jump_tail_weights(w, w0, wm, w1);
+    for (int power = 0; power <= 2; ++power) {
+      const double got = w0 * std::pow(0.0, power) + wm * std::pow(0.5, power) + w1;
+      CHECK(got == Approx(tail(power, w)).margin(1e-15));
+    }
+    if (w == 1.0) CHECK((w0 == Approx(1.0 / 6) && wm == Approx(2.0 / 3) && w1 == Approx(1.0 / 6)));
+    // Not exact on a cubic (the interpolant is quadratic), but at w = 1 (Simpson) and on tails
+    // too short to tell: the rule's local error is of the difference's third derivative.
+    const double cubic = wm * 0.125 + w1;
+    if (w >= 0.1 && w < 1.0) CHECK(std::abs(cubic - tail(3, w)) > 1e-6);
+  }
+  // The jumps of a step in order; the value held at s after the last at or before it.
+  esv::StepJumps<1> jumps;
+  jumps.before = 0.5;
+  jumps.add(1.0, -0.5);
+  jumps.add(2.0, 0.25);
+  CHECK(jumps.taken_by(0.9) == 0);
+  CHECK(jumps.taken_by(1.0) == 1);
+  CHECK(jumps.taken_by(5.0) == 2);
+  for (int c = 2; c < esv::StepJumps<1>::kMax; ++c) jumps.add(3.0 + c, 0.0);
+  CHECK_FALSE(jumps.overflow);
+  jumps.add(100.0, 0.0);  // one more than it keeps: the step takes the cuts instead
+  CHECK(jumps.overflow);
+  CHECK(jumps.count == esv::StepJumps<1>::kMax);
 }
 
 TEST_CASE("hermite ring: exact on a cubic, the padding repeats the first intervals", "[sim]") {

@@ -699,8 +699,8 @@ class BatchedContinuousLoop {
   void collect_lane(int l, std::int64_t k, double t0, double t1, const double (&stage_s)[2][N],
                     const std::uint32_t* due) {
     const double delta = cut_gap(dt_);
-    // The cuts (sim/step_cuts.h) in ContinuousLoop::run's order: the breakpoints, then each
-    // channel's jumps, so the same ones as the scalar loop makes.
+    // Each channel's jumps in the step and the values after them (as ContinuousLoop::run takes
+    // them), and the breakpoints: which channels take the cuts.
     const std::uint32_t broken = breaks_[l].channels_in_step(k);
     bool cut = broken != 0;  // some channel takes the cuts
     for (int j = 0; j < N; ++j) {
@@ -1047,8 +1047,8 @@ class BatchedContinuousLoop {
   alignas(64) double jump_t_[N][kMaxJumps][W] = {}, jump_after_[N][kMaxJumps][W] = {};
   alignas(64) std::int64_t n_jumps_[N][W] = {};
   bool jump_overflow_[N][W] = {};
-  // Lanes whose channel-j cuts in the step are more than one cut, or one with several jumps, a
-  // sine ΔD or more jumps than kept (split_lanes: per-lane pieces); the others at most one cut.
+  // Lanes whose channel j takes the cuts in the step (a breakpoint of j there, or more jumps than
+  // kept): split_lanes integrates them on their pieces, each lane on its own.
   alignas(64) std::int64_t complex_[N][W] = {};
   // Lanes whose channel-j jumps in the step take jump_integral; mid_jumps_: how many of them the
   // midpoint stage sees.
