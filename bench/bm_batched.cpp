@@ -29,12 +29,17 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
+#include "mc/batch_case_checks.h"
+#include "mc/batch_evaluate.h"
+#include "mc/evaluate_case.h"
+#include "mc/sampler.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 
@@ -135,6 +140,71 @@ void batched(benchmark::State& state, const Problem& p, const esv::BatchedKernel
   report(state, steps, flop_per_step);
 }
 
+// The kernel with an observer that reads nothing: against BM_BatchedContinuousEx32, what handing
+// every step to the observers costs (sim/simd/step_block.h).
+struct IgnoringObserver final : esv::BatchObserver {
+  double last_t = 0.0;
+  void observe(std::span<const esv::BatchedStepView> steps) override { last_t = steps.back().t; }
+};
+void observed(benchmark::State& state, const Problem& p, const esv::BatchedKernel* kernel) {
+  if (!kernel->supported()) {
+    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
+    return;
+  }
+  IgnoringObserver obs;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const auto r =
+        esv::simulate_batched_view(p.loop, std::span<const esv::Case>(p.cases), obs, kernel);
+    benchmark::DoNotOptimize(r.data());
+    for (const auto& x : r) steps += x.steps;
+  }
+  report(state, steps);
+}
+
+// One chunk of the committed Example 3.2 campaign as `esv run` evaluates it (mc/batch_evaluate.h:
+// kernel, checks, judgement; 1,500 s at 64 steps per period): its first kMaxLanes cases of one ΔD
+// profile that are inside the hypothesis and not audited (the runner keeps a chunk to one kernel
+// class). ns per case-step: the campaign's cost per simulated step, checks included.
+struct CampaignChunk {
+  esv::CampaignContext ctx;
+  std::vector<esv::Case> cases;
+  std::int64_t case_steps = 0;
+};
+const CampaignChunk& campaign_chunk(esv::DelayProfileKind kind) {
+  static std::map<esv::DelayProfileKind, CampaignChunk> made;  // node-based: references stay
+  if (auto it = made.find(kind); it != made.end()) return it->second;
+  const esv::CampaignSpec spec =
+      esv::load_campaign(ESV_SOURCE_DIR "/campaigns/paper/ex3_2_theorem1.toml");
+  CampaignChunk chunk{esv::prepare_campaign(spec), {}, 0};
+  for (std::int64_t id = 0;
+       id < spec.sampling.cases && static_cast<int>(chunk.cases.size()) < esv::batch::kMaxLanes;
+       ++id) {
+    const esv::Case c = esv::draw_case(spec, id, chunk.ctx.guarantee.epsilon);
+    if (c.delay.kind == kind && !esv::is_audited(spec, id) &&
+        !esv::outside_hypothesis(chunk.ctx, c))
+      chunk.cases.push_back(c);
+  }
+  chunk.case_steps = static_cast<std::int64_t>(chunk.cases.size()) *
+                     static_cast<std::int64_t>(chunk.ctx.loop.horizon / chunk.ctx.loop.dt);
+  return made.emplace(kind, std::move(chunk)).first->second;
+}
+void campaign(benchmark::State& state, esv::DelayProfileKind kind,
+              const esv::BatchedKernel* kernel) {
+  if (!kernel->supported()) {
+    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
+    return;
+  }
+  const CampaignChunk& chunk = campaign_chunk(kind);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const auto r = esv::evaluate_batch(chunk.ctx, std::span<const esv::Case>(chunk.cases), kernel);
+    benchmark::DoNotOptimize(r.data());
+    steps += chunk.case_steps;
+  }
+  report(state, steps);
+}
+
 void scalar(benchmark::State& state, const Problem& p) {
   std::int64_t steps = 0;
   for (auto _ : state) {
@@ -170,6 +240,17 @@ const int kRegistered = [] {
     add("BM_BatchedContinuousEx32Jumps", ex3_2_jumps, 0.0);
     add("BM_BatchedContinuousEx32FastJumps", ex3_2_fast_jumps, 0.0);
     add("BM_BatchedSampledEx42", ex4_2, 0.0);
+    benchmark::RegisterBenchmark(("BM_BatchedObservedEx32" + suffix).c_str(),
+                                 [k](benchmark::State& s) { observed(s, ex3_2(), k); })
+        ->Unit(benchmark::kMillisecond);
+    for (const auto& [kind, label] : {std::pair{esv::DelayProfileKind::None, "none"},
+                                      {esv::DelayProfileKind::Constant, "constant"},
+                                      {esv::DelayProfileKind::Sine, "sine"},
+                                      {esv::DelayProfileKind::Square, "square"},
+                                      {esv::DelayProfileKind::Switching, "switching"}})
+      benchmark::RegisterBenchmark((std::string("BM_CampaignChunkEx32/") + label + suffix).c_str(),
+                                   [k, kind = kind](benchmark::State& s) { campaign(s, kind, k); })
+          ->Unit(benchmark::kMillisecond);
   }
   return 0;
 }();

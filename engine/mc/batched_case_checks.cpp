@@ -122,8 +122,13 @@ void BatchedCaseChecks::observe(std::span<const BatchedStepView> steps) {
     const std::int64_t first = steps[at].first_case;
     if (first != batch_first_) [[unlikely]]
       begin_batch(first, steps[at].n, steps[at].lanes);
+    // A batch's steps never resume after another batch's (observe()), so a span that ends in
+    // the batch it starts in is that batch's (the kernels' blocks always are).
     std::size_t end = at + 1;
-    while (end < steps.size() && steps[end].first_case == first) ++end;
+    if (steps.back().first_case == first)
+      end = steps.size();
+    else
+      while (end < steps.size() && steps[end].first_case == first) ++end;
     steps_ = steps.data() + at;
     steps_count_ = static_cast<int>(end - at);
     check_block();
@@ -285,8 +290,13 @@ void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) 
     const std::int64_t first = steps[at].first_case;
     if (first != batch_first_) [[unlikely]]
       begin_batch(first, steps[at].n, steps[at].lanes);
+    // A batch's steps never resume after another batch's (observe()), so a span that ends in
+    // the batch it starts in is that batch's (the kernels' blocks always are).
     std::size_t end = at + 1;
-    while (end < steps.size() && steps[end].first_case == first) ++end;
+    if (steps.back().first_case == first)
+      end = steps.size();
+    else
+      while (end < steps.size() && steps[end].first_case == first) ++end;
     compare(steps.subspan(at, end - at));
     at = end;
   }

@@ -46,7 +46,7 @@ class BatchedCaseChecks final : public BatchObserver {
   // the block in place (no copy), built for the instruction set of the kernel's width (AVX-512
   // for 8 lanes, AVX2 for 4, the baseline for 2), with the batch's running state in registers
   // over the block. Steps of several batches may share a block (each run of one batch is checked
-  // in turn).
+  // in turn); a batch's steps never resume after another batch's have come.
   void observe(std::span<const BatchedStepView> steps) override;
   void operator()(const BatchedStepView& b) { observe(std::span<const BatchedStepView>(&b, 1)); }
   int lanes() const { return lanes_; }

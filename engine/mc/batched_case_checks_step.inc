@@ -178,7 +178,53 @@ struct ESV_STEP {
       return bits(live & ~ok);
     };
 
-    int j = 0;
+    // The whole block at once, where every step of it would take the tight loop below with the
+    // same branches: one liveness, every step past env_start, each start (tails, θ, decay) on the
+    // same side for the first and the last step (the times increase), the decay steps in the
+    // current window, and every live lane passing the quick test at every step. The maxima of a
+    // block are then the maxima of its steps' maxima, and max is exact (the values are absolute
+    // and, having passed the quick test, not NaN on live lanes), so the records get the same bits
+    // as step by step. Otherwise (or when a step fails the quick test) the block goes step by step.
+    const auto whole_block = [&] {
+      const double t0 = views[0].t, t1 = views[steps - 1].t;
+      if (!(t0 >= env_start)) return false;
+      const auto same_side = [&](double start) { return (t0 >= start) == (t1 >= start); };
+      if (!same_side(theta_start) || !same_side(decay_start)) return false;
+      for (int i = 0; i < N; ++i)
+        if (!same_side(tail_start[i])) return false;
+      if (t0 >= decay_start &&
+          !(row_valid && s.locator.same_window(t0) && s.locator.same_window(t1)))
+        return false;
+      LaneInts ok = ~LaneInts{};
+      Lanes ve_max[N], te_max[N];
+      for (int i = 0; i < N; ++i) ve_max[i] = te_max[i] = Lanes{};
+      bool one_liveness = true;
+      for (int k = 0; k < steps; ++k) {
+        const BatchedStepView& b = views[k];
+        one_liveness = one_liveness && b.live == view_live;
+        for (int i = 0; i < N; ++i) {
+          const Lanes ve = abs(load(b.vartheta_err + i * W)), te = abs(load(b.theta_err + i * W));
+          ok &= (ve <= quick_v[i]) & (te <= lim_t[i]);
+          ve_max[i] = raise(ve_max[i], ve, live, live_bits);
+          te_max[i] = raise(te_max[i], te, live, live_bits);
+        }
+      }
+      if (!one_liveness || bits(live & ~ok)) return false;
+      const LaneInts counted = live * static_cast<std::int64_t>(steps);  // -steps on live lanes
+      env_samples -= counted;
+      for (int i = 0; i < N; ++i)
+        if (t0 >= tail_start[i]) {
+          tail_samples[i] -= counted;
+          tail_max[i] = raise(tail_max[i], ve_max[i], live, live_bits);
+        }
+      if (t0 >= theta_start)
+        for (int i = 0; i < N; ++i) theta_max[i] = raise(theta_max[i], te_max[i], live, live_bits);
+      if (t0 >= decay_start)
+        for (int i = 0; i < N; ++i) row[i] = raise(row[i], ve_max[i], live, live_bits);
+      return true;
+    };
+
+    int j = steps > 0 && whole_block() ? steps : 0;
     while (j < steps) {
       Lanes ve[N], te[N];
       for (; j < steps; ++j) {  // the tight loop: no calls

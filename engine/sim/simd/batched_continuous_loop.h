@@ -983,9 +983,7 @@ class BatchedContinuousLoop {
       esv::sincos_turns((t - output_delay_) * inv_eps_ + shift_turns_, s0, c0);
       const Lanes yl = output_at(t - output_delay_, s0, c0, dD, x - delay * inv_dt_, lo, hi);
       std::memcpy(y, &yl, sizeof(Lanes));
-    } else {
-      for (int l = 0; l < W; ++l) y[l] = std::numeric_limits<double>::quiet_NaN();
-    }
+    }  // else y stays NaN (StepBlock)
   }
 
   // Shared by the lanes (one campaign).
