@@ -405,3 +405,55 @@ TEST_CASE("batched checks: a new least margin at a small ratio near the floor ta
     CHECK(r.min_margin == Approx(bound[lane](0, t_last) - late_value).epsilon(1e-9));
   }
 }
+
+TEST_CASE("batched audit comparer: each lane's max difference is TrajectoryComparer's, bit for bit",
+          "[mc][batchchecks]") {
+  // The dt/2 rerun's views go to the lane-wide comparer and, lane by lane, to the scalar one; the
+  // coarse recordings are the scalar loop's. 11 cases: full batches (the comparer's unrolled path)
+  // and a partial one (its general path) for every width. A short horizon: nothing here needs the
+  // tails.
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  LoopSpec coarse_loop = ctx.loop, fine_loop = ctx.audit_loop;
+  coarse_loop.horizon = fine_loop.horizon = 40.0;
+  const double tol = 1e-9 * coarse_loop.dt;
+  std::vector<Case> cases;
+  for (std::int64_t id = 0; cases.size() < 11; ++id) {
+    const Case c = draw_case(spec, id, ctx.guarantee.epsilon);
+    if (!outside_hypothesis(ctx, c)) cases.push_back(c);
+  }
+  std::vector<AuditRecorder> coarse;
+  for (const Case& c : cases) {
+    AuditRecorder r{2, {}, {}};
+    simulate(coarse_loop, c, r);
+    coarse.push_back(std::move(r));
+  }
+  struct BothComparers final : BatchObserver {
+    BatchedTrajectoryComparer& lanes;
+    PerCaseObservers<2, TrajectoryComparer> scalar;
+    BothComparers(BatchedTrajectoryComparer& l, std::span<TrajectoryComparer> s)
+        : lanes(l), scalar(s) {}
+    void observe(std::span<const BatchedStepView> steps) override {
+      lanes.observe(steps);
+      scalar.observe(steps);
+    }
+  };
+  for (const BatchedKernel* kernel : test::test_kernels()) {
+    INFO("kernel " << kernel->name);
+    std::vector<BatchedTrajectoryComparer::Coarse> spans;
+    std::vector<TrajectoryComparer> scalar;
+    for (const AuditRecorder& r : coarse) {
+      spans.push_back({std::span<const double>(r.t), &r.v});
+      scalar.push_back(TrajectoryComparer{r, tol});
+    }
+    BatchedTrajectoryComparer lanes(2, kernel->lanes, std::move(spans), tol);
+    BothComparers both(lanes, std::span<TrajectoryComparer>(scalar));
+    simulate_batched_view(fine_loop, std::span<const Case>(cases), both, kernel);
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+      INFO("case " << c);
+      CHECK(same_bits(lanes.max_diff(c), scalar[c].max_diff));
+      CHECK(scalar[c].max_diff > 0.0);  // the runs differ: something was compared
+      CHECK(scalar[c].max_diff < 1e-6);
+    }
+  }
+}

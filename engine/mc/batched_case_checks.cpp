@@ -302,6 +302,48 @@ void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) 
   }
 }
 
+namespace {
+
+// One matched step of a full batch (every lane live, every recording long enough): the general
+// loop of compare() with its lane and coordinate loops unrolled (the same maxima, the same order).
+template <int N, int L>
+void compare_all_lanes(const double* fine, const double* const* values, std::size_t k, double* m) {
+  for (int l = 0; l < L; ++l) {
+    const double* v = values[l] + k * N;
+    for (int i = 0; i < N; ++i) m[l] = std::max(m[l], std::abs(fine[i * L + l] - v[i]));
+  }
+}
+using CompareAllLanes = void (*)(const double*, const double* const*, std::size_t, double*);
+template <int L>
+CompareAllLanes compare_all_lanes_of(int n) {
+  switch (n) {
+    case 1:
+      return compare_all_lanes<1, L>;
+    case 2:
+      return compare_all_lanes<2, L>;
+    case 3:
+      return compare_all_lanes<3, L>;
+    case 4:
+      return compare_all_lanes<4, L>;
+    default:
+      return nullptr;
+  }
+}
+CompareAllLanes compare_all_lanes_of(int n, int lanes) {
+  switch (lanes) {
+    case 2:
+      return compare_all_lanes_of<2>(n);
+    case 4:
+      return compare_all_lanes_of<4>(n);
+    case 8:
+      return compare_all_lanes_of<8>(n);
+    default:
+      return nullptr;
+  }
+}
+
+}  // namespace
+
 void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) {
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
   std::size_t& k = k_[static_cast<std::size_t>(batch_first_ / lanes_)];
@@ -317,11 +359,20 @@ void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) 
     m[l] = max_diff_[first + static_cast<std::size_t>(l)];
   }
   const auto n = static_cast<std::size_t>(n_);
+  // The full batch's fast path: all lanes_ lanes hold a case, live, with recordings this long.
+  const CompareAllLanes all_lanes = lanes == lanes_ ? compare_all_lanes_of(n_, lanes_) : nullptr;
+  const std::uint32_t all_live = (1u << lanes_) - 1u;
+  std::size_t shortest = grid_.size();
+  for (int l = 0; l < lanes; ++l) shortest = std::min(shortest, length[l]);
   for (const BatchedStepView& b : steps) {
     const double t = b.t;
     while (k < grid_.size() && grid_[k] < t - tol_) ++k;
     if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
     const double* fine = b.vartheta_err;
+    if (all_lanes && (b.live & all_live) == all_live && k < shortest) {
+      all_lanes(fine, values, k, m);
+      continue;
+    }
     for (int l = 0; l < lanes; ++l) {
       if (!((b.live >> l) & 1u) || !(k < length[l])) continue;
       const double* v = values[l] + k * n;
