@@ -206,12 +206,24 @@ void BatchedCaseChecks::open_windows(Batch& s, std::size_t k) {
 
 void BatchedCaseChecks::record(Batch& s) {
   const int steps = steps_count_;
-  for (int j = 0; j < steps; ++j) s.times.push_back(steps_[j].t);
+  std::uint32_t always = ~0u;  // the lanes live at every step of the block
+  for (int j = 0; j < steps; ++j) {
+    s.times.push_back(steps_[j].t);
+    always &= steps_[j].live;
+  }
   for (int l = 0; l < s.count; ++l) {  // the lanes live at each step, as set_live() marks them
     const std::size_t c = s.first + static_cast<std::size_t>(l);
     if (!checks_[c].audited) continue;
     std::vector<double>& v = values_[c];
     std::size_t at = v.size();
+    if ((always >> l) & 1u) {  // the common case: every step, no test per step
+      v.resize(at + static_cast<std::size_t>(steps * n_));
+      s.recorded[l] += steps;
+      double* out = v.data() + at;
+      for (int j = 0; j < steps; ++j)
+        for (int i = 0; i < n_; ++i) *out++ = steps_[j].vartheta_err[i * lanes_ + l];
+      continue;
+    }
     int live = 0;
     for (int j = 0; j < steps; ++j) live += (steps_[j].live >> l) & 1u;
     v.resize(at + static_cast<std::size_t>(live * n_));
