@@ -210,7 +210,8 @@ struct ESV_STEP {
         }
       }
       if (!one_liveness || bits(live & ~ok)) return false;
-      const LaneInts counted = live * static_cast<std::int64_t>(steps);  // -steps on live lanes
+      // -steps on the live lanes (live: all ones there), 0 elsewhere, as `-= live` per step counts
+      const LaneInts counted = live & (LaneInts{} - static_cast<std::int64_t>(steps));
       env_samples -= counted;
       for (int i = 0; i < N; ++i)
         if (t0 >= tail_start[i]) {
