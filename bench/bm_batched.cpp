@@ -240,7 +240,7 @@ const int kRegistered = [] {
     add("BM_BatchedContinuousEx32Jumps", ex3_2_jumps, 0.0);
     add("BM_BatchedContinuousEx32FastJumps", ex3_2_fast_jumps, 0.0);
     add("BM_BatchedSampledEx42", ex4_2, 0.0);
-    benchmark::RegisterBenchmark(("BM_BatchedObservedEx32" + suffix).c_str(),
+    benchmark::RegisterBenchmark(("BM_BatchedContinuousObservedEx32" + suffix).c_str(),
                                  [k](benchmark::State& s) { observed(s, ex3_2(), k); })
         ->Unit(benchmark::kMillisecond);
     for (const auto& [kind, label] : {std::pair{esv::DelayProfileKind::None, "none"},
@@ -248,8 +248,9 @@ const int kRegistered = [] {
                                       {esv::DelayProfileKind::Sine, "sine"},
                                       {esv::DelayProfileKind::Square, "square"},
                                       {esv::DelayProfileKind::Switching, "switching"}})
-      benchmark::RegisterBenchmark((std::string("BM_CampaignChunkEx32/") + label + suffix).c_str(),
-                                   [k, kind = kind](benchmark::State& s) { campaign(s, kind, k); })
+      benchmark::RegisterBenchmark(
+          (std::string("BM_BatchedContinuousCampaignEx32/") + label + suffix).c_str(),
+          [k, kind = kind](benchmark::State& s) { campaign(s, kind, k); })
           ->Unit(benchmark::kMillisecond);
   }
   return 0;
