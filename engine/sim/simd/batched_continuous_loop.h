@@ -241,10 +241,13 @@ class BatchedContinuousLoop {
     find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
+    // Without a square or switching lane every jump_at_ is +inf (first_jumps): no jump is ever
+    // due, so the test per step is left out (a local: a member would be reloaded every step).
+    const bool jumps = has_jumps_;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
       const double tm = grid_.time(xk + 0.5), t1 = grid_.time(xk + 1.0);
-      const bool split = k == next_split_k_ || jump_due(t1);
+      const bool split = k == next_split_k_ || (jumps && jump_due(t1));
       if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
         collect_cuts(k, tm, t1);
       if (jumped_) [[unlikely]]
