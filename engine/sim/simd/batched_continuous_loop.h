@@ -250,13 +250,15 @@ class BatchedContinuousLoop {
       const bool split = k == next_split_k_ || (jumps && jump_due(t1));
       if (split) [[unlikely]]  // the lanes with a breakpoint or jump in this step
         collect_cuts(k, tm, t1);
-      if (jumped_) [[unlikely]]
+      // (jumped_ and split_mask_ are set by collect_cuts only: tested after split, which is in a
+      // register, so that a plain step reads neither)
+      if (split && jumped_) [[unlikely]]
         hold_pieces(0);  // ΔD at t_m of the lanes that jumped
       rhs(tm, 2 * k + 1, fm, ym, kmm, outputs);
-      if (jumped_) [[unlikely]]
+      if (split && jumped_) [[unlikely]]
         hold_pieces(1);  // and at t_(k+1)
       rhs(t1, 2 * k + 2, f1, y1, km1, outputs);
-      if (split_mask_) [[unlikely]]
+      if (split && split_mask_) [[unlikely]]
         split_lanes(k, t1, y0, ym, y1, km0, kmm, km1, theta);
       for (int i = 0; i < N; ++i) theta[i] += w * (f0[i] + 4.0 * fm[i] + f1[i]);  // Simpson
       if (split) [[unlikely]] {
