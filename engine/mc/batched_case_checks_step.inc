@@ -70,6 +70,25 @@ struct ESV_STEP {
     return select(live & (a > m), a, m);
 #endif
   }
+  // (a > m) ? a : m on every lane (maxpd; the generic form elsewhere): raise() without the mask,
+  // for a block's own maxima, whose dead lanes raise() masks off when they are taken.
+  static Lanes larger(Lanes a, Lanes m) {
+#ifdef ESV_STEP_AVX512
+    // the masked form, all lanes on (GCC 12 reports the unmasked one's undefined start vector
+    // as maybe-uninitialized)
+    return __builtin_bit_cast(
+        Lanes, _mm512_mask_max_pd(__builtin_bit_cast(__m512d, m), static_cast<__mmask8>(0xff),
+                                  __builtin_bit_cast(__m512d, a), __builtin_bit_cast(__m512d, m)));
+#elif defined(__x86_64__) && ESV_STEP_W == 4
+    return __builtin_bit_cast(
+        Lanes, _mm256_max_pd(__builtin_bit_cast(__m256d, a), __builtin_bit_cast(__m256d, m)));
+#elif defined(__x86_64__) && ESV_STEP_W == 2
+    return __builtin_bit_cast(
+        Lanes, _mm_max_pd(__builtin_bit_cast(__m128d, a), __builtin_bit_cast(__m128d, m)));
+#else
+    return select(a > m, a, m);
+#endif
+  }
   // The lanes of `live` failing ve_i <= quick_v_i or te_i <= lim_t_i for some i: a superset of
   // those failing the floor test (quick_v <= lim_v and, for ve <= quick_v, floor_v - ve >=
   // min_margin: refresh()), and only live lanes whose ve, te are not NaN pass it.
@@ -205,8 +224,8 @@ struct ESV_STEP {
         for (int i = 0; i < N; ++i) {
           const Lanes ve = abs(load(b.vartheta_err + i * W)), te = abs(load(b.theta_err + i * W));
           ok &= (ve <= quick_v[i]) & (te <= lim_t[i]);
-          ve_max[i] = raise(ve_max[i], ve, live, live_bits);
-          te_max[i] = raise(te_max[i], te, live, live_bits);
+          ve_max[i] = larger(ve, ve_max[i]);  // dead lanes: masked off below
+          te_max[i] = larger(te, te_max[i]);
         }
       }
       if (!one_liveness || bits(live & ~ok)) return false;
