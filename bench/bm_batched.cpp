@@ -116,6 +116,13 @@ const Problem& ex4_2() {
   return p;
 }
 
+// Skips the benchmark (with the reason) where the CPU cannot run this implementation.
+bool skipped_here(benchmark::State& state, const esv::BatchedKernel* kernel) {
+  if (kernel->supported()) return false;
+  state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
+  return true;
+}
+
 void report(benchmark::State& state, std::int64_t case_steps, double flop_per_step = 0.0) {
   state.counters["ns_per_case_step"] = benchmark::Counter(
       static_cast<double>(case_steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -127,10 +134,7 @@ void report(benchmark::State& state, std::int64_t case_steps, double flop_per_st
 // One batched implementation (sim/batched_kernel.h); skipped where the CPU cannot run it.
 void batched(benchmark::State& state, const Problem& p, const esv::BatchedKernel* kernel,
              double flop_per_step = 0.0) {
-  if (!kernel->supported()) {
-    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
-    return;
-  }
+  if (skipped_here(state, kernel)) return;
   std::int64_t steps = 0;
   for (auto _ : state) {
     const auto r = esv::simulate_batched(p.loop, std::span<const esv::Case>(p.cases), kernel);
@@ -147,10 +151,7 @@ struct IgnoringObserver final : esv::BatchObserver {
   void observe(std::span<const esv::BatchedStepView> steps) override { last_t = steps.back().t; }
 };
 void observed(benchmark::State& state, const Problem& p, const esv::BatchedKernel* kernel) {
-  if (!kernel->supported()) {
-    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
-    return;
-  }
+  if (skipped_here(state, kernel)) return;
   IgnoringObserver obs;
   std::int64_t steps = 0;
   for (auto _ : state) {
@@ -191,10 +192,7 @@ const CampaignChunk& campaign_chunk(esv::DelayProfileKind kind) {
 }
 void campaign(benchmark::State& state, esv::DelayProfileKind kind,
               const esv::BatchedKernel* kernel) {
-  if (!kernel->supported()) {
-    state.SkipWithError((std::string("this CPU cannot run ") + kernel->name).c_str());
-    return;
-  }
+  if (skipped_here(state, kernel)) return;
   const CampaignChunk& chunk = campaign_chunk(kind);
   std::int64_t steps = 0;
   for (auto _ : state) {

@@ -115,6 +115,21 @@ bool BatchedCaseChecks::step_supported(int lanes) {
   return false;
 }
 
+namespace {
+
+// End of the run of steps of one batch that starts at steps[at]. A batch's steps never resume
+// after another batch's (observe()), so a span that ends in the batch it starts in is that
+// batch's (the kernels' blocks always are): no scan.
+std::size_t batch_run_end(std::span<const BatchedStepView> steps, std::size_t at) {
+  const std::int64_t first = steps[at].first_case;
+  if (steps.back().first_case == first) return steps.size();
+  std::size_t end = at + 1;
+  while (end < steps.size() && steps[end].first_case == first) ++end;
+  return end;
+}
+
+}  // namespace
+
 void BatchedCaseChecks::observe(std::span<const BatchedStepView> steps) {
   throw_if_cases_aborted();  // a second SIGINT (interruption.h): once per block
   std::size_t at = 0;
@@ -122,13 +137,7 @@ void BatchedCaseChecks::observe(std::span<const BatchedStepView> steps) {
     const std::int64_t first = steps[at].first_case;
     if (first != batch_first_) [[unlikely]]
       begin_batch(first, steps[at].n, steps[at].lanes);
-    // A batch's steps never resume after another batch's (observe()), so a span that ends in
-    // the batch it starts in is that batch's (the kernels' blocks always are).
-    std::size_t end = at + 1;
-    if (steps.back().first_case == first)
-      end = steps.size();
-    else
-      while (end < steps.size() && steps[end].first_case == first) ++end;
+    const std::size_t end = batch_run_end(steps, at);
     steps_ = steps.data() + at;
     steps_count_ = static_cast<int>(end - at);
     check_block();
@@ -302,13 +311,7 @@ void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) 
     const std::int64_t first = steps[at].first_case;
     if (first != batch_first_) [[unlikely]]
       begin_batch(first, steps[at].n, steps[at].lanes);
-    // A batch's steps never resume after another batch's (observe()), so a span that ends in
-    // the batch it starts in is that batch's (the kernels' blocks always are).
-    std::size_t end = at + 1;
-    if (steps.back().first_case == first)
-      end = steps.size();
-    else
-      while (end < steps.size() && steps[end].first_case == first) ++end;
+    const std::size_t end = batch_run_end(steps, at);
     compare(steps.subspan(at, end - at));
     at = end;
   }
