@@ -969,7 +969,7 @@ class BatchedContinuousLoop {
     }
     for (int i = 0; i < N; ++i) {
       Lanes s = Lanes{};
-      for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
+      for (int j = 0; j < N; ++j) s += U_lanes_[i][j] * e[j];  // (no broadcast per step)
       std::memcpy(verr + i * W, &s, sizeof(Lanes));
     }
     if (want_y) [[unlikely]] {
