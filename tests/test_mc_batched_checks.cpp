@@ -136,7 +136,9 @@ TEST_CASE("batched checks: the kernel's views give the scalar CaseChecks' record
     CHECK(audited > 0);
     // The quick path did the work: far fewer exact lane-steps than steps checked, but some.
     CHECK(lanes.exact_steps() > 0);
-    CHECK(lanes.exact_steps() < samples / 20);  // about 1.3% here
+    // 0.004% here with the window floors (EnvelopeCheck::advance_floor), 1.3% with the constant
+    // floor alone: the transient's steps no longer take the exact path
+    CHECK(lanes.exact_steps() < samples / 2000);
   }
 }
 
@@ -454,6 +456,39 @@ TEST_CASE("batched audit comparer: each lane's max difference is TrajectoryCompa
       CHECK(same_bits(lanes.max_diff(c), scalar[c].max_diff));
       CHECK(scalar[c].max_diff > 0.0);  // the runs differ: something was compared
       CHECK(scalar[c].max_diff < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("case envelope: each window's lower bound is below B at every step of the window",
+          "[mc][batchchecks]") {
+  // EnvelopeCheck's window floors (the floor test's exactness rests on them), for the Ex 3.2
+  // guarantee and windows of 1024 steps as make_case_checks takes them: against B as the
+  // checks compute it (CaseEnvelope, advanced step by step), across the windows' joins
+  // (D_M + ε, D_M + D_iM + ε fall inside the first windows), and tight where B decays.
+  const auto spec = ex3_2_lanes();
+  const auto ctx = prepare_campaign(spec);
+  const Guarantee& g = ctx.guarantee;
+  const double dt = ctx.loop.dt, w = 1024 * dt;
+  for (std::int64_t id = 0; id < 3; ++id) {
+    const Case c = draw_case(spec, id, g.epsilon);
+    const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
+    const CaseEnvelope stepwise(g, initial, dt);
+    for (int i = 0; i < g.n; ++i) {
+      INFO("case " << id << ", coordinate " << i);
+      double worst_gap = 0;  // the largest B(t) / bound - 1 in the third window
+      bool below = true;
+      for (std::int64_t k = 0; g.D_M + static_cast<double>(k) * dt <= 400.0; ++k) {
+        const double t = g.D_M + static_cast<double>(k) * dt;
+        const double m = std::floor((t - g.D_M) / w);
+        const double bound = stepwise.lower_bound(i, g.D_M + m * w, g.D_M + (m + 1) * w);
+        const double b = stepwise(i, t);
+        below = below && bound <= b;
+        if (t > g.D_M + g.D_iM(i) + g.epsilon + w) worst_gap = std::max(worst_gap, b / bound - 1);
+      }
+      CHECK(below);
+      CHECK(worst_gap > 0);
+      CHECK(worst_gap < std::expm1(g.delta(i) * w) + 1e-8);  // B's decay over one window
     }
   }
 }

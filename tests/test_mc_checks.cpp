@@ -166,3 +166,65 @@ TEST_CASE("envelope check: the floor shortcut leaves the record bitwise unchange
   CHECK(a.samples == b.samples);
   CHECK(calls_floor < calls_plain / 2);  // the shortcut did skip most steps
 }
+
+namespace {
+// B_i(t) of the floor tests: constant to t = 10, then decaying slowly to its floor; lower_bound
+// as CaseEnvelope's (the least over [a, b], the decreasing part at b), or, with `wrong`, the
+// value at a (the largest: a floor above B for most of each window).
+struct WindowedShape {
+  int* calls;
+  bool wrong = false;
+  static double shape(int i, double t) {
+    return t < 10 ? 1.0 + 0.1 * i : 0.9 * std::exp(-0.01 * (t - 10)) + 0.05 + 0.01 * i;
+  }
+  double operator()(int i, double t) const {
+    ++*calls;
+    return shape(i, t);
+  }
+  double lower_bound(int i, double a, double b) const {
+    const double at = wrong ? a : b;
+    return a < 10 ? std::min(shape(i, a), shape(i, std::max(at, 10.0))) : shape(i, at);
+  }
+};
+}  // namespace
+
+TEST_CASE("envelope check: window floors leave the record bitwise unchanged, skip the transient",
+          "[mc][checks]") {
+  // The error decays faster than B: with the constant floor (B's limit) nearly every step of
+  // the long transient takes the exact path; with window floors almost none does, and the
+  // record is the same bit for bit. A window floor above B (the value at the window's start
+  // instead of its end) is caught: the record differs.
+  int calls_plain = 0, calls_const = 0, calls_window = 0, calls_wrong = 0;
+  const Eigen::MatrixXd U = rotation(0.4);
+  const std::vector<double> floor{0.05, 0.06};
+  EnvelopeCheck plain(2, WindowedShape{&calls_plain}, U, 1.0, 0.9);
+  EnvelopeCheck fixed(2, WindowedShape{&calls_const}, U, 1.0, 0.9, floor);
+  EnvelopeCheck window(2, WindowedShape{&calls_window}, U, 1.0, 0.9, floor, 2.0);
+  EnvelopeCheck wrong(2, WindowedShape{&calls_wrong, true}, U, 1.0, 0.9, floor, 2.0);
+  const auto traj = [](double t) {
+    Eigen::VectorXd v(2);
+    // (ratio ~0.95 at t ~ 1: the least margin is set early, so later steps change nothing)
+    v << 0.88 * std::exp(-0.03 * t) * std::cos(3 * t),
+        -0.7 * std::exp(-0.025 * t) + 0.01 * std::cos(25 * t);
+    // Late, near the end of the window [149, 151] (where B_2(149) > B_2(t) by ~1.6%): a new worst
+    // ratio of coordinate 2 (0.705 against ~0.697) at a margin far above the least one.
+    if (std::abs(t - 150.99) < 1e-9) v(1) = 0.705 * 0.9 * WindowedShape::shape(1, t);
+    return v;
+  };
+  for (auto* c : {&plain, &fixed, &window, &wrong}) drive(*c, U, 0.0, 400.0, 0.01, traj);
+  const auto same = [](const EnvelopeRecord& a, const EnvelopeRecord& b) {
+    return a.worst_ratio == b.worst_ratio && a.worst_time == b.worst_time &&
+           a.worst_ratio_by_coordinate == b.worst_ratio_by_coordinate &&
+           a.worst_time_by_coordinate == b.worst_time_by_coordinate &&
+           a.worst_theta_ratio == b.worst_theta_ratio && a.worst_theta_time == b.worst_theta_time &&
+           a.min_margin == b.min_margin && a.samples == b.samples;
+  };
+  CHECK(same(plain.record(), fixed.record()));
+  CHECK(same(plain.record(), window.record()));
+  CHECK(plain.record().worst_time_by_coordinate[1] == Approx(150.99));
+  CHECK_FALSE(same(plain.record(), wrong.record()));
+  const int windows = 2 * 200;           // a lower_bound per coordinate and 2-s window
+  CHECK(calls_const > calls_plain / 3);  // the constant floor: the transient takes update()
+  CHECK(calls_window - windows < calls_const / 20);  // the window floors skip the transient
+  CHECK(window.floor_until() > 400.0);
+}

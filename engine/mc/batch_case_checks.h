@@ -44,6 +44,10 @@ class CaseEnvelope {
     return w.factor * w.xi + w.omega;
   }
   double initial(int i) const { return initial_(i); }
+  // A lower bound of B_i(t) over t in [a, b], t >= D_M, shaved as the constant floor
+  // (make_case_checks) to stay below rounding: the least of the windows [a, b] meets, the third
+  // (decreasing) taken at b.
+  double lower_bound(int i, double a, double b) const;
 
  private:
   struct Third {

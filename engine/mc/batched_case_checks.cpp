@@ -71,6 +71,9 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
       }
     }
     for (int l = 0; l < s.count; ++l)
+      s.floor_until =
+          std::min(s.floor_until, checks_[at + static_cast<std::size_t>(l)].env.floor_until());
+    for (int l = 0; l < s.count; ++l)
       if (checks_[at + static_cast<std::size_t>(l)].audited) {
         s.records = true;
         if (expected_steps > 0)
@@ -185,6 +188,18 @@ void BatchedCaseChecks::refresh(Batch& s, int l) {
     s.quick_v[i][l] = quick_limit(s.lim_v[i][l], s.floor_v[i][l], rec.min_margin);
   }
   s.min_margin[l] = rec.min_margin;
+}
+
+void BatchedCaseChecks::advance_floors(Batch& s, double t) {
+  s.floor_until = std::numeric_limits<double>::infinity();
+  for (int l = 0; l < s.count; ++l) {
+    auto& env = checks_[s.first + static_cast<std::size_t>(l)].env;
+    if (t >= env.floor_until()) {
+      env.advance_floor(t);
+      refresh(s, l);
+    }
+    s.floor_until = std::min(s.floor_until, env.floor_until());
+  }
 }
 
 void BatchedCaseChecks::set_live(Batch& s, std::uint32_t live) {

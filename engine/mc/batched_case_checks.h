@@ -84,6 +84,9 @@ class BatchedCaseChecks final : public BatchObserver {
     // quick_v_i <= lim_v_i with floor_v_i - a >= min_margin for every a <= quick_v_i (the
     // subtraction is monotone), so |ϑ̃_i| <= quick_v_i is both ϑ tests in one compare (NaN: none).
     alignas(64) double quick_v[kMaxN][kMaxW] = {};
+    // The least of the lanes' EnvelopeCheck::floor_until(): from there, a step takes the general
+    // path, which moves the lanes' floors on (advance_floors).
+    double floor_until = std::numeric_limits<double>::infinity();
     alignas(64) double tail_max[kMaxN][kMaxW] = {}, theta_max[kMaxN][kMaxW] = {};
     alignas(64) std::int64_t live_mask[kMaxW] = {}, env_samples[kMaxW] = {};
     alignas(64) std::int64_t tail_samples[kMaxN][kMaxW] = {};
@@ -105,6 +108,9 @@ class BatchedCaseChecks final : public BatchObserver {
   [[gnu::noinline]] void open_windows(Batch& s, std::size_t k);
   [[gnu::noinline]] void record(Batch& s);  // the block's steps, for the audit
   void refresh(Batch& s, int lane);         // the lane's floor-test thresholds from its record
+  // The lanes' floors for the window holding t (EnvelopeCheck::advance_floor), their thresholds,
+  // and s.floor_until.
+  [[gnu::noinline]] void advance_floors(Batch& s, double t);
 
   std::span<CaseChecks> checks_;
   int lanes_ = 0;

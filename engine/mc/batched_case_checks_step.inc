@@ -171,6 +171,7 @@ struct ESV_STEP {
     if (s.windows_open > 0) get_row();
     const double env_start = c.env_start_, theta_start = c.theta_start_;
     const double decay_start = c.decay_start_;
+    double floor_until = s.floor_until;  // a step from there moves the floors on
     double tail_start[N];
     for (int i = 0; i < N; ++i) tail_start[i] = c.tail_start_[i];
 
@@ -206,7 +207,7 @@ struct ESV_STEP {
     // as step by step. Otherwise (or when a step fails the quick test) the block goes step by step.
     const auto whole_block = [&] {
       const double t0 = views[0].t, t1 = views[steps - 1].t;
-      if (!(t0 >= env_start)) return false;
+      if (!(t0 >= env_start) || !(t1 < floor_until)) return false;
       const auto same_side = [&](double start) { return (t0 >= start) == (t1 >= start); };
       if (!same_side(theta_start) || !same_side(decay_start)) return false;
       for (int i = 0; i < N; ++i)
@@ -250,7 +251,7 @@ struct ESV_STEP {
       for (; j < steps; ++j) {  // the tight loop: no calls
         const BatchedStepView& b = views[j];
         const double t = b.t;
-        if (b.live != view_live || !(t >= env_start)) break;
+        if (b.live != view_live || !(t >= env_start) || !(t < floor_until)) break;
         if (t >= decay_start && !(row_valid && s.locator.same_window(t))) break;
         for (int i = 0; i < N; ++i) {
           ve[i] = abs(load(b.vartheta_err + i * W));
@@ -277,6 +278,11 @@ struct ESV_STEP {
       }
       if (t >= env_start) {
         env_samples -= live;
+        if (t >= floor_until) {  // the window's floors (EnvelopeCheck::operator() does the same)
+          c.advance_floors(s, t);
+          thresholds();
+          floor_until = s.floor_until;
+        }
         if (const std::uint32_t lanes = floor_fail(ve, te)) {
           c.exact(s, lanes, b);
           thresholds();

@@ -55,8 +55,12 @@ inline double bound_ratio(double value, double bound) {
 template <class Envelope>
 class EnvelopeCheck {
  public:
+  // floor_window > 0 (seconds), with an Envelope that has lower_bound(i, a, b) (a lower bound
+  // of B_i over [a, b]): the floor of each window [t_start + m w, t_start + (m + 1) w] is the
+  // larger of that bound and the constant floor, so that the floor test also holds during the
+  // transient, where B_i is far above its floor (advance_floor).
   EnvelopeCheck(int n, Envelope envelope, Eigen::MatrixXd U, double t_start,
-                double bound_scale = 1.0, std::vector<double> floor = {})
+                double bound_scale = 1.0, std::vector<double> floor = {}, double floor_window = 0)
       : n_(n),
         envelope_(std::move(envelope)),
         absU_(U.cwiseAbs()),
@@ -68,10 +72,14 @@ class EnvelopeCheck {
     rec_.worst_time_by_coordinate.assign(n, std::numeric_limits<double>::quiet_NaN());
     if (!floor_.empty()) {
       if (static_cast<int>(floor_.size()) != n) floor_.clear();  // unusable: check every step
-      theta_floor_.assign(n, 0.0);
       for (double& f : floor_) f *= scale_;
-      for (int i = 0; i < static_cast<int>(floor_.size()); ++i)
-        for (int j = 0; j < n; ++j) theta_floor_[i] += absU_(j, i) * floor_[j];
+      base_floor_ = floor_;
+      set_theta_floor();
+      if constexpr (requires(const Envelope& e) { e.lower_bound(0, 0.0, 0.0); })
+        if (!floor_.empty() && floor_window > 0 && std::isfinite(floor_window)) {
+          floor_window_ = floor_window;
+          floor_until_ = t_start_;  // the first step takes its window's floor
+        }
     }
   }
 
@@ -79,9 +87,40 @@ class EnvelopeCheck {
                   const double* vartheta_err, double /*y*/) {
     if (t < t_start_) return;
     ++rec_.samples;
-    if (!floor_.empty() && cannot_change(theta_err, vartheta_err)) return;
+    if (floor_.empty()) return update(t, theta_err, vartheta_err);
+    if (t >= floor_until_) advance_floor(t);
+    if (cannot_change(theta_err, vartheta_err)) return;
     update(t, theta_err, vartheta_err);
   }
+
+  // The floors of the window holding t (t >= t_start, t >= floor_until()): each B_i is at least
+  // max(constant floor, scale lower_bound(i, a, b)) there, so the floor test stays exact. Once
+  // every window bound is within 1e-6 of the constant floor, the constant floor stays
+  // (floor_until() = +inf). The window is a function of t alone, whatever the calls before.
+  void advance_floor(double t) {
+    if constexpr (requires(const Envelope& e) { e.lower_bound(0, 0.0, 0.0); }) {
+      if (!(t >= floor_until_) || !std::isfinite(t)) return;
+      double m = std::floor((t - t_start_) / floor_window_);
+      const auto edge = [&](double k) { return t_start_ + k * floor_window_; };
+      while (m > 0 && edge(m) > t) --m;  // rounding: t in [edge(m), edge(m + 1))
+      while (edge(m + 1) <= t) ++m;
+      const double a = edge(m), b = edge(m + 1);
+      bool settled = true;
+      for (int i = 0; i < n_; ++i) {
+        const double bound = scale_ * envelope_.lower_bound(i, a, b);
+        const double base = base_floor_[static_cast<std::size_t>(i)];
+        floor_[static_cast<std::size_t>(i)] = bound > base ? bound : base;
+        if (!(bound <= base * (1 + 1e-6))) settled = false;
+      }
+      if (settled) floor_ = base_floor_;
+      set_theta_floor();
+      floor_until_ = settled ? std::numeric_limits<double>::infinity() : b;
+    } else {
+      (void)t;
+    }
+  }
+  // The time from which advance_floor() must be called before the floor test (+inf: never).
+  double floor_until() const { return floor_until_; }
 
   // The exact path of one step at t >= t_start (envelope evaluated, record updated), without the
   // sample count or the floor test: for a caller that did both itself, lane-wide
@@ -117,7 +156,8 @@ class EnvelopeCheck {
   const EnvelopeRecord& record() const { return rec_; }
   void add_samples(std::int64_t count) { rec_.samples += count; }
   double t_start() const { return t_start_; }
-  // The scaled floor of B_i and of the θ box (empty: no floor, every step takes update()).
+  // The scaled floor of B_i and of the θ box (empty: no floor, every step takes update()): the
+  // current window's (advance_floor).
   const std::vector<double>& floor() const { return floor_; }
   const std::vector<double>& theta_floor() const { return theta_floor_; }
 
@@ -144,11 +184,20 @@ class EnvelopeCheck {
       rec_.worst_time = t;
     }
   }
+  void set_theta_floor() {
+    theta_floor_.assign(static_cast<std::size_t>(n_), 0.0);
+    for (int i = 0; i < static_cast<int>(floor_.size()); ++i)
+      for (int j = 0; j < n_; ++j)
+        theta_floor_[static_cast<std::size_t>(i)] +=
+            absU_(j, i) * floor_[static_cast<std::size_t>(j)];
+  }
   int n_;
   Envelope envelope_;
   Eigen::MatrixXd absU_;
   double t_start_, scale_;
-  std::vector<double> bound_, floor_, theta_floor_;
+  std::vector<double> bound_, floor_, theta_floor_, base_floor_;
+  double floor_window_ = 0;
+  double floor_until_ = std::numeric_limits<double>::infinity();
   EnvelopeRecord rec_;
 };
 

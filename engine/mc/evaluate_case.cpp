@@ -94,6 +94,18 @@ CaseEnvelope::CaseEnvelope(const Guarantee& g, Eigen::VectorXd initial, double d
   }
 }
 
+double CaseEnvelope::lower_bound(int i, double a, double b) const {
+  const Guarantee& g = *g_;
+  const double x = initial_(i), first_end = g.D_M + g.epsilon;
+  const double second_end = g.D_M + g.D_iM(i) + g.epsilon;
+  double low = std::numeric_limits<double>::infinity();
+  if (a <= first_end) low = std::min(low, g.envelope(i, g.D_M, x));
+  if (a <= second_end && b > first_end)
+    low = std::min(low, g.envelope(i, std::max(a, g.D_M + 1.000001 * g.epsilon), x));
+  if (b > second_end) low = std::min(low, g.envelope(i, b, x));
+  return (1 - 1e-9) * low;
+}
+
 std::optional<CaseResult> outside_hypothesis(const CampaignContext& ctx, const Case& c) {
   const Guarantee& g = ctx.guarantee;
   const Eigen::VectorXd initial = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
@@ -117,8 +129,13 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
   for (int i = 0; i < n; ++i)
     floor[i] = (1 - 1e-9) * std::min({envelope(i, g.D_M), envelope(i, g.D_M + 1.000001 * g.epsilon),
                                       g.Omega(i)});
+  // Tighter floors per window of kFloorWindowSteps steps (CaseEnvelope::lower_bound) while B_i
+  // decays: during the transient |ϑ̃| is far above the constant floor's reach, and every step
+  // took the exact path (one envelope evaluation per window instead).
+  constexpr double kFloorWindowSteps = 1024;
   CaseChecks checks{
-      EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M, ctx.spec.checks.bound_scale, floor),
+      EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M, ctx.spec.checks.bound_scale, floor,
+                                  kFloorWindowSteps * ctx.loop.dt),
       TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false, std::nullopt};
   checks.audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
   if (checks.audited) checks.coarse.emplace(AuditRecorder{n, {}, {}});
