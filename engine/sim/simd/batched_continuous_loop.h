@@ -967,11 +967,12 @@ class BatchedContinuousLoop {
       std::memcpy(th + i * W, &theta[i], sizeof(Lanes));
       std::memcpy(err + i * W, &e[i], sizeof(Lanes));
     }
-    for (int i = 0; i < N; ++i) {
-      Lanes s = Lanes{};
-      for (int j = 0; j < N; ++j) s += U_lanes_[i][j] * e[j];  // (no broadcast per step)
-      std::memcpy(verr + i * W, &s, sizeof(Lanes));
-    }
+    if (verr)  // (null: U = I, the view's ϑ̃ is its θ̃)
+      for (int i = 0; i < N; ++i) {
+        Lanes s = Lanes{};
+        for (int j = 0; j < N; ++j) s += U_lanes_[i][j] * e[j];  // (no broadcast per step)
+        std::memcpy(verr + i * W, &s, sizeof(Lanes));
+      }
     if (want_y) [[unlikely]] {
       Lanes dD;
       if (sine_like_) {

@@ -121,11 +121,12 @@ class BatchedSampledLoop {
           std::memcpy(th + i * W, &theta_hat[i], sizeof(Lanes));
           std::memcpy(err + i * W, &e[i], sizeof(Lanes));
         }
-        for (int i = 0; i < N; ++i) {
-          Lanes s = Lanes{};
-          for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
-          std::memcpy(verr + i * W, &s, sizeof(Lanes));
-        }
+        if (verr)  // (null: U = I, the view's ϑ̃ is its θ̃)
+          for (int i = 0; i < N; ++i) {
+            Lanes s = Lanes{};
+            for (int j = 0; j < N; ++j) s += U_[i][j] * e[j];
+            std::memcpy(verr + i * W, &s, sizeof(Lanes));
+          }
         std::memcpy(yl, &y, sizeof(Lanes));
       }
     }
