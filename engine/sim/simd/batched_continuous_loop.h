@@ -38,7 +38,10 @@
 // - a step where a lane's square/switching ΔD, seen by channel j ((profile jump) + D_j^in), jumps
 //   integrates that channel's part by the jump-tail rule of ContinuousLoop::jump_integral, from
 //   values at the stages only: the step's shared phases, the lagged read of rhs, at the ΔD
-//   before and after each jump (jump_integral; all such lanes at once, round by round);
+//   before and after each jump (jump_integral; all such lanes at once, round by round); with
+//   shared outputs, a later channel whose lag is a whole number of steps takes the first
+//   round's values at those levels from the first channel's same jump, lag steps before (the
+//   same y at the same profile time), lane by lane where the levels agree;
 // - a step that contains a lane's first-generation breakpoint (τ_j(t) = D_M, where dθ̂(τ_j)/dt
 //   jumps from 0) is cut there for that lane, with the same bisection, the same cuts and the
 //   same composite Simpson as ContinuousLoop::split_step (the lane on its own: channel_at, its
@@ -205,7 +208,9 @@ class BatchedContinuousLoop {
     constexpr bool observe = Observe;
     live_ = count_ >= 32 ? ~0u : (1u << count_) - 1u;
     const std::size_t bytes =
-        (sizeof(*this) + ring_.bytes() + outputs_.size() * sizeof(OutputSlot)) / W;
+        (sizeof(*this) + ring_.bytes() + outputs_.size() * sizeof(OutputSlot) +
+         jump_slots_.size() * sizeof(JumpSlot)) /
+        W;
     for (int l = 0; l < count_; ++l) results[l] = SimResult{SimStatus::Completed, 0.0, 0, bytes};
 
     const std::int64_t k0 = grid_.nodes_before(), k_end = grid_.steps();
@@ -566,6 +571,21 @@ class BatchedContinuousLoop {
     shared_.deepest = plan.deepest;
     shared_.first = plan.first;
     shared_.on = true;
+    // Square and switching lanes only (the held ΔD that jumps): the later channels whose lag is
+    // a whole number of steps take the first channel's jump-step values (jump_integral).
+    if (!has_jumps_) return;
+    std::int64_t deepest = 0;
+    for (int j = 0; j < N; ++j)
+      if (j != shared_.first && shared_.lag[j] > 0 && shared_.lag[j] % 2 == 0) {
+        jump_lag_[j] = static_cast<int>(shared_.lag[j] / 2);
+        deepest = std::max<std::int64_t>(deepest, jump_lag_[j]);
+      }
+    if (deepest == 0) return;
+    std::int64_t slots = 1;
+    while (slots <= deepest) slots *= 2;
+    jump_slots_.assign(static_cast<std::size_t>(slots), JumpSlot{});
+    jump_slot_mask_ = slots - 1;
+    jump_slots_on_ = true;
   }
   // y(s) at the half steps before the first stage that the later channels read at their start
   // (s = t_h - D_first^in, h < 0): θ̂ there is still θ̂0 (the read-back lies before D_M), the
@@ -872,13 +892,14 @@ class BatchedContinuousLoop {
     double t[3], km[3][N], s[3][N], c[3][N];  // t0, tm, t1; k_j M_j; sin, cos of the nominal lag
   };
   ESV_LANES_INLINE Lanes jump_integral(int j, std::int64_t k, const StageValues& st, Lanes v_start,
-                                       Lanes v_mid, Lanes v_end) const {
+                                       Lanes v_mid, Lanes v_end) {
     const double h = st.t[2] - st.t[0], s1 = st.t[2] - d_in_[j];
-    const auto stage_v = [&](int p, Lanes level) {  // v_j at stage p with ΔD = level
+    const auto stage_y = [&](int p, Lanes level) {  // y_j at stage p with ΔD = level
       Lanes th[N];
       read_lag(j, 2 * k + p, level * inv_dt_, th);  // θ̂ - θ*
-      return st.km[p][j] * output_from(th, st.t[p] - d_bar_[j], st.s[p][j], st.c[p][j], level);
+      return output_from(th, st.t[p] - d_bar_[j], st.s[p][j], st.c[p][j], level);
     };
+    const auto stage_v = [&](int p, Lanes level) { return st.km[p][j] * stage_y(p, level); };
     const LaneInts on_lane = batch::load<LaneInts>(jump_lane_[j]) != 0;
     const LaneInts jumps = batch::select(on_lane, batch::load<LaneInts>(n_jumps_[j]), LaneInts{});
     int rounds = 0;
@@ -887,16 +908,51 @@ class BatchedContinuousLoop {
     const LaneInts q0 = q == 0;
     const Lanes before = batch::load<Lanes>(before_[j]),
                 first = batch::load<Lanes>(jump_after_[j][0]);
+    // The three first-round values at other levels than the stages': the channel evaluating the
+    // shared output keeps them (jump_reuse_), and a later channel whose lag is a whole number of
+    // steps takes them L steps later, lane by lane where the lane's level is the same (the same
+    // y of the same profile time); the others it evaluates.
+    const Lanes other_level = batch::select(q0, first, before);
+    Lanes y_other, y_prev1, y_cur0;
+    const int lag = jump_lag_[j];
+    if (lag > 0 && k >= lag) {
+      const JumpSlot& from = jump_slots_[static_cast<std::size_t>((k - lag) & jump_slot_mask_)];
+      const bool fresh = from.step == k - lag;
+      const LaneInts has = fresh ? batch::load<LaneInts>(from.has) != 0 : LaneInts{};
+      const LaneInts m_other = has & (batch::load<Lanes>(from.level[0]) == other_level),
+                     m_prev1 = has & (batch::load<Lanes>(from.level[1]) == before),
+                     m_cur0 = has & (batch::load<Lanes>(from.level[2]) == first);
+      const auto take = [&](int p, Lanes level, LaneInts match, const Lanes& kept) {
+        if (!batch::any(on_lane & ~match)) return kept;  // every lane of the step has it
+        return batch::select(match, kept, stage_y(p, level));
+      };
+      y_other = take(1, other_level, m_other, from.y[0]);
+      y_prev1 = take(2, before, m_prev1, from.y[1]);
+      y_cur0 = take(0, first, m_cur0, from.y[2]);
+    } else {
+      y_other = stage_y(1, other_level);
+      y_prev1 = stage_y(2, before);
+      y_cur0 = stage_y(0, first);
+    }
+    if (jump_slots_on_ && j == shared_.first) {
+      JumpSlot& to = jump_slots_[static_cast<std::size_t>(k & jump_slot_mask_)];
+      to.step = k;
+      batch::store(to.has, batch::select(on_lane, LaneInts{} + 1, LaneInts{}));
+      batch::store(to.level[0], other_level);
+      batch::store(to.level[1], before);
+      batch::store(to.level[2], first);
+      to.y[0] = y_other, to.y[1] = y_prev1, to.y[2] = y_cur0;
+    }
     // At tm the stage holds one of ΔD = before, first (or a later one): the other one once.
-    const Lanes other = stage_v(1, batch::select(q0, first, before));
-    Lanes prev0 = v_start, prevm = batch::select(q0, v_mid, other), prev1 = stage_v(2, before);
+    const Lanes other = st.km[1][j] * y_other;
+    Lanes prev0 = v_start, prevm = batch::select(q0, v_mid, other), prev1 = st.km[2][j] * y_prev1;
     const Lanes base = simpson(Lanes{} + st.t[0], Lanes{} + st.t[2], prev0, prevm, prev1);
     Lanes tail = {};
     for (int r = 1; r <= rounds; ++r) {
       const Lanes level = batch::load<Lanes>(jump_after_[j][r - 1]);
       const LaneInts on = on_lane & (jumps >= static_cast<std::int64_t>(r));
       const LaneInts last = jumps == static_cast<std::int64_t>(r);
-      const Lanes cur0 = stage_v(0, level);
+      const Lanes cur0 = r == 1 ? st.km[0][j] * y_cur0 : stage_v(0, level);
       Lanes curm;
       if (r == 1 && !batch::any(on & (q >= 2))) {
         curm = batch::select(q == 1, v_mid, other);
@@ -1033,6 +1089,19 @@ class BatchedContinuousLoop {
   Ring ring_;
   SharedOutputs shared_;  // share_outputs; its ring is outputs_
   std::vector<OutputSlot> outputs_;
+  // Jump steps of the channel that evaluates the shared output: the y values jump_integral took
+  // at other levels than the stages' (0: the midpoint, 1: the end at ΔD before the jump, 2: the
+  // start after it), per lane with the level, for the channels jump_lag_[j] steps later.
+  struct JumpSlot {
+    std::int64_t step = -1;
+    alignas(64) std::int64_t has[W] = {};
+    alignas(64) double level[3][W] = {};
+    Lanes y[3] = {};
+  };
+  std::vector<JumpSlot> jump_slots_;
+  std::int64_t jump_slot_mask_ = 0;
+  bool jump_slots_on_ = false;
+  int jump_lag_[N] = {};            // channel j's lag behind shared_.first in whole steps (0: none)
   CaseBreakpoints<N> breaks_[W];    // first-generation breakpoints per lane (find_breakpoints)
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
