@@ -334,39 +334,76 @@ void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) 
 
 namespace {
 
-// One matched step of a full batch (every lane live, every recording long enough): the general
-// loop of compare() with its lane and coordinate loops unrolled (the same maxima, the same order).
+// What compare() passes its pass over a run of steps (one batch's).
+struct ComparePass {
+  std::span<const double> grid;  // the coarse times
+  double tol;
+  int lanes;                    // lanes holding a case (<= the width)
+  const std::size_t* length;    // per lane: its recording's steps
+  const double* const* values;  // per lane: its recording, [k * n + i]
+  std::size_t shortest;         // the least length
+};
+
+// TrajectoryComparer per lane over the steps, its index k_l = min(k, length_l) (the same coarse
+// step), for n = N and width L known at compile time: the maxima stay in registers, and a step of
+// a full batch (every lane holding a case, live, with a recording this long) takes the unrolled
+// lanes. max is exact, so the maxima are those of the step-by-step loop, bit for bit (NaN
+// differences are skipped by both: (m < d) ? d : m).
 template <int N, int L>
-void compare_all_lanes(const double* fine, const double* const* values, std::size_t k, double* m) {
-  for (int l = 0; l < L; ++l) {
-    const double* v = values[l] + k * N;
-    for (int i = 0; i < N; ++i) m[l] = std::max(m[l], std::abs(fine[i * L + l] - v[i]));
+void compare_pass(const ComparePass& c, std::span<const BatchedStepView> steps, std::size_t& k_io,
+                  double* m_io) {
+  double m[L];
+  for (int l = 0; l < L; ++l) m[l] = l < c.lanes ? m_io[l] : 0.0;
+  std::size_t k = k_io;
+  const std::size_t size = c.grid.size();
+  const std::uint32_t all_live = (1u << L) - 1u;
+  const bool full = c.lanes == L;
+  for (const BatchedStepView& b : steps) {
+    const double t = b.t;
+    while (k < size && c.grid[k] < t - c.tol) ++k;
+    if (!(k < size && std::abs(c.grid[k] - t) <= c.tol)) continue;
+    const double* fine = b.vartheta_err;
+    if (full && (b.live & all_live) == all_live && k < c.shortest) {
+      for (int l = 0; l < L; ++l) {
+        const double* v = c.values[l] + k * N;
+        for (int i = 0; i < N; ++i) m[l] = std::max(m[l], std::abs(fine[i * L + l] - v[i]));
+      }
+      continue;
+    }
+    for (int l = 0; l < c.lanes; ++l) {
+      if (!((b.live >> l) & 1u) || !(k < c.length[l])) continue;
+      const double* v = c.values[l] + k * N;
+      for (int i = 0; i < N; ++i) m[l] = std::max(m[l], std::abs(fine[i * L + l] - v[i]));
+    }
   }
+  k_io = k;
+  for (int l = 0; l < c.lanes; ++l) m_io[l] = m[l];
 }
-using CompareAllLanes = void (*)(const double*, const double* const*, std::size_t, double*);
+using ComparePassFn = void (*)(const ComparePass&, std::span<const BatchedStepView>, std::size_t&,
+                               double*);
 template <int L>
-CompareAllLanes compare_all_lanes_of(int n) {
+ComparePassFn compare_pass_of(int n) {
   switch (n) {
     case 1:
-      return compare_all_lanes<1, L>;
+      return compare_pass<1, L>;
     case 2:
-      return compare_all_lanes<2, L>;
+      return compare_pass<2, L>;
     case 3:
-      return compare_all_lanes<3, L>;
+      return compare_pass<3, L>;
     case 4:
-      return compare_all_lanes<4, L>;
+      return compare_pass<4, L>;
     default:
       return nullptr;
   }
 }
-CompareAllLanes compare_all_lanes_of(int n, int lanes) {
+ComparePassFn compare_pass_of(int n, int lanes) {
   switch (lanes) {
     case 2:
-      return compare_all_lanes_of<2>(n);
+      return compare_pass_of<2>(n);
     case 4:
-      return compare_all_lanes_of<4>(n);
+      return compare_pass_of<4>(n);
     case 8:
-      return compare_all_lanes_of<8>(n);
+      return compare_pass_of<8>(n);
     default:
       return nullptr;
   }
@@ -388,26 +425,23 @@ void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) 
     values[l] = c.v->data();
     m[l] = max_diff_[first + static_cast<std::size_t>(l)];
   }
-  const auto n = static_cast<std::size_t>(n_);
-  // The full batch's fast path: all lanes_ lanes hold a case, live, with recordings this long.
-  const CompareAllLanes all_lanes = lanes == lanes_ ? compare_all_lanes_of(n_, lanes_) : nullptr;
-  const std::uint32_t all_live = (1u << lanes_) - 1u;
   std::size_t shortest = grid_.size();
   for (int l = 0; l < lanes; ++l) shortest = std::min(shortest, length[l]);
-  for (const BatchedStepView& b : steps) {
-    const double t = b.t;
-    while (k < grid_.size() && grid_[k] < t - tol_) ++k;
-    if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
-    const double* fine = b.vartheta_err;
-    if (all_lanes && (b.live & all_live) == all_live && k < shortest) {
-      all_lanes(fine, values, k, m);
-      continue;
-    }
-    for (int l = 0; l < lanes; ++l) {
-      if (!((b.live >> l) & 1u) || !(k < length[l])) continue;
-      const double* v = values[l] + k * n;
-      for (std::size_t i = 0; i < n; ++i)
-        m[l] = std::max(m[l], std::abs(fine[i * lanes_ + l] - v[i]));
+  if (const ComparePassFn pass = compare_pass_of(n_, lanes_)) {
+    pass(ComparePass{grid_, tol_, lanes, length, values, shortest}, steps, k, m);
+  } else {  // n above the unrolled ones: the same loop with n at run time
+    const auto n = static_cast<std::size_t>(n_);
+    for (const BatchedStepView& b : steps) {
+      const double t = b.t;
+      while (k < grid_.size() && grid_[k] < t - tol_) ++k;
+      if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
+      const double* fine = b.vartheta_err;
+      for (int l = 0; l < lanes; ++l) {
+        if (!((b.live >> l) & 1u) || !(k < length[l])) continue;
+        const double* v = values[l] + k * n;
+        for (std::size_t i = 0; i < n; ++i)
+          m[l] = std::max(m[l], std::abs(fine[i * lanes_ + l] - v[i]));
+      }
     }
   }
   for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];
