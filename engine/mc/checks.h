@@ -52,6 +52,8 @@ inline double bound_ratio(double value, double bound) {
 // a step whose |ϑ̃_i| and |θ̃_i| are so small that neither the worst ratio nor the smallest margin
 // could change is recorded without evaluating the envelope: the record is bitwise the same as
 // without the floor, and most steps of a long tail cost a few comparisons instead of n exp().
+// With floor_window (and Envelope::lower_bound) the floor is taken per window of that length,
+// so that the same holds while B_i is still far above its limit (the transient).
 template <class Envelope>
 class EnvelopeCheck {
  public:
