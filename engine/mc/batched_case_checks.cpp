@@ -292,46 +292,6 @@ std::span<const double> BatchedCaseChecks::recorded_times(std::size_t c) const {
   return std::span<const double>(s.times.data(), static_cast<std::size_t>(s.recorded[c % lanes_]));
 }
 
-BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, int lanes, std::vector<Coarse> coarse,
-                                                     double tol)
-    : n_(n),
-      lanes_(lanes),
-      coarse_(std::move(coarse)),
-      tol_(tol),
-      k_((coarse_.size() + lanes - 1) / lanes, 0),
-      max_diff_(coarse_.size(), 0.0) {
-  if (lanes < 1 || lanes > kMaxW)
-    throw std::invalid_argument("BatchedTrajectoryComparer: lanes outside [1, 8]");
-  for (const Coarse& c : coarse_)
-    if (c.t.size() > grid_.size()) grid_ = c.t;
-  for (const Coarse& c : coarse_) {
-    if (c.v->size() != c.t.size() * static_cast<std::size_t>(n))
-      throw std::logic_error("BatchedTrajectoryComparer: recording of the wrong length");
-    if (!std::equal(c.t.begin(), c.t.end(), grid_.begin()))
-      throw std::logic_error("BatchedTrajectoryComparer: coarse recordings on different grids");
-  }
-}
-
-void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n, int lanes) {
-  if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
-      static_cast<std::size_t>(first_case) >= coarse_.size())
-    throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
-  batch_first_ = first_case;
-}
-
-void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) {
-  throw_if_cases_aborted();
-  std::size_t at = 0;
-  while (at < steps.size()) {  // each run of steps of one batch
-    const std::int64_t first = steps[at].first_case;
-    if (first != batch_first_) [[unlikely]]
-      begin_batch(first, steps[at].n, steps[at].lanes);
-    const std::size_t end = batch_run_end(steps, at);
-    compare(steps.subspan(at, end - at));
-    at = end;
-  }
-}
-
 namespace {
 
 // What compare() passes its pass over a run of steps (one batch's).
@@ -411,6 +371,48 @@ ComparePassFn compare_pass_of(int n, int lanes) {
 
 }  // namespace
 
+BatchedTrajectoryComparer::BatchedTrajectoryComparer(int n, int lanes, std::vector<Coarse> coarse,
+                                                     double tol)
+    : n_(n),
+      lanes_(lanes),
+      coarse_(std::move(coarse)),
+      tol_(tol),
+      k_((coarse_.size() + std::max(lanes, 1) - 1) / std::max(lanes, 1), 0),
+      max_diff_(coarse_.size(), 0.0) {
+  if (!compare_pass_of(n, lanes))
+    throw std::invalid_argument("BatchedTrajectoryComparer: n = " + std::to_string(n) +
+                                " or lanes = " + std::to_string(lanes) +
+                                " is not a batched kernel's (n <= 4; 2, 4 or 8 lanes)");
+  for (const Coarse& c : coarse_)
+    if (c.t.size() > grid_.size()) grid_ = c.t;
+  for (const Coarse& c : coarse_) {
+    if (c.v->size() != c.t.size() * static_cast<std::size_t>(n))
+      throw std::logic_error("BatchedTrajectoryComparer: recording of the wrong length");
+    if (!std::equal(c.t.begin(), c.t.end(), grid_.begin()))
+      throw std::logic_error("BatchedTrajectoryComparer: coarse recordings on different grids");
+  }
+}
+
+void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n, int lanes) {
+  if (n != n_ || lanes != lanes_ || first_case < 0 || first_case % lanes_ != 0 ||
+      static_cast<std::size_t>(first_case) >= coarse_.size())
+    throw std::logic_error("BatchedTrajectoryComparer: a view of no batch of these recordings");
+  batch_first_ = first_case;
+}
+
+void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) {
+  throw_if_cases_aborted();
+  std::size_t at = 0;
+  while (at < steps.size()) {  // each run of steps of one batch
+    const std::int64_t first = steps[at].first_case;
+    if (first != batch_first_) [[unlikely]]
+      begin_batch(first, steps[at].n, steps[at].lanes);
+    const std::size_t end = batch_run_end(steps, at);
+    compare(steps.subspan(at, end - at));
+    at = end;
+  }
+}
+
 void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) {
   // TrajectoryComparer per lane, with its index k_l = min(k, length_l): the same coarse step.
   std::size_t& k = k_[static_cast<std::size_t>(batch_first_ / lanes_)];
@@ -427,23 +429,9 @@ void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) 
   }
   std::size_t shortest = grid_.size();
   for (int l = 0; l < lanes; ++l) shortest = std::min(shortest, length[l]);
-  if (const ComparePassFn pass = compare_pass_of(n_, lanes_)) {
-    pass(ComparePass{grid_, tol_, lanes, length, values, shortest}, steps, k, m);
-  } else {  // n above the unrolled ones: the same loop with n at run time
-    const auto n = static_cast<std::size_t>(n_);
-    for (const BatchedStepView& b : steps) {
-      const double t = b.t;
-      while (k < grid_.size() && grid_[k] < t - tol_) ++k;
-      if (!(k < grid_.size() && std::abs(grid_[k] - t) <= tol_)) continue;
-      const double* fine = b.vartheta_err;
-      for (int l = 0; l < lanes; ++l) {
-        if (!((b.live >> l) & 1u) || !(k < length[l])) continue;
-        const double* v = values[l] + k * n;
-        for (std::size_t i = 0; i < n; ++i)
-          m[l] = std::max(m[l], std::abs(fine[i * lanes_ + l] - v[i]));
-      }
-    }
-  }
+  // (n and the width were checked by the constructor)
+  compare_pass_of(n_, lanes_)(ComparePass{grid_, tol_, lanes, length, values, shortest}, steps, k,
+                              m);
   for (int l = 0; l < lanes; ++l) max_diff_[first + static_cast<std::size_t>(l)] = m[l];
 }
 
