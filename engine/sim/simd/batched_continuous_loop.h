@@ -114,6 +114,7 @@ class BatchedContinuousLoop {
       for (int i = 0; i < N; ++i) {
         U_[j][i] = loop.U(j, i);
         U_lanes_[j][i] = Lanes{} + loop.U(j, i);
+        u_identity_ = u_identity_ && loop.U(j, i) == (i == j ? 1.0 : 0.0);
         Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
       }
     }
@@ -532,10 +533,7 @@ class BatchedContinuousLoop {
     Lanes newest = {};  // the first channel's y (shared outputs)
 #pragma GCC unroll 4
     for (int j = 0; j < N; ++j) {
-      if (outputs.on && j != outputs.first) {  // taken from the ring below
-        y[j] = Lanes{};
-        continue;
-      }
+      if (outputs.on && j != outputs.first) continue;  // taken from the ring below
       const Lanes dD = channel_delay(j, h, t - d_in_[j]);
       Lanes th[N];
       read_lag(j, h, dD * inv_dt_, th);  // θ̂ - θ*
@@ -544,12 +542,16 @@ class BatchedContinuousLoop {
     }
     if (outputs.on) {
       outputs.ring[h & outputs.mask].y = newest;
+      // (lag[first] = 0: the first channel reads back what it just wrote, without a test)
 #pragma GCC unroll 4
-      for (int j = 0; j < N; ++j)
-        if (j != outputs.first) y[j] = outputs.ring[(h - outputs.lag[j]) & outputs.mask].y;
+      for (int j = 0; j < N; ++j) y[j] = outputs.ring[(h - outputs.lag[j]) & outputs.mask].y;
     }
     Lanes v[N];
     for (int j = 0; j < N; ++j) v[j] = km[j] * y[j];
+    if (u_identity_) {  // U^T v = v bit for bit on live lanes (finite v: 1 v_i + 0 v_j = v_i)
+      for (int i = 0; i < N; ++i) f[i] = v[i];
+      return;
+    }
     for (int i = 0; i < N; ++i) {
       Lanes acc = U_lanes_[0][i] * v[0];
       for (int j = 1; j < N; ++j) acc += U_lanes_[j][i] * v[j];  // U^T v
@@ -1071,6 +1073,7 @@ class BatchedContinuousLoop {
   Lanes lag_angle_;          // -ω_1 = -2π/ε, broadcast (lag_rotation)
   Lanes cos_8_;              // the φ^8 coefficient of lag_rotation's cos: 1/8!, or 0 (short_cos_)
   Lanes U_lanes_[N][N];      // U_, broadcast
+  bool u_identity_ = true;   // U is the identity (rhs: U^T v = v)
   Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
   std::int64_t first_case_;
