@@ -70,6 +70,16 @@ struct SharedOutput {
 };
 SharedOutput shared_output(const LoopSpec& loop);
 
+// U is exactly the identity (every diagonal H̄): then ϑ̃ = θ̃ and U^T v = v bit for bit for
+// finite values (1 x + 0 y = x), which the batched kernels use to skip those products.
+inline bool u_is_identity(const LoopSpec& loop) {
+  if (loop.U.rows() != loop.U.cols()) return false;
+  for (Eigen::Index i = 0; i < loop.U.rows(); ++i)
+    for (Eigen::Index j = 0; j < loop.U.cols(); ++j)
+      if (loop.U(i, j) != (i == j ? 1.0 : 0.0)) return false;
+  return true;
+}
+
 // The sampled loop's sample period ε / 2^n.
 inline double sample_period(const LoopSpec& loop) {
   return loop.epsilon / static_cast<double>(1 << loop.n);

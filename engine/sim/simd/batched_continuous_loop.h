@@ -104,6 +104,7 @@ class BatchedContinuousLoop {
         grid_{origin_, dt_, inv_dt_, horizon_},
         blowup2_(loop.blowup * loop.blowup),
         output_delay_(loop.output_delay),
+        u_identity_(u_is_identity(loop)),
         count_(static_cast<int>(cases.size())),
         first_case_(first_case) {
     shift_turns_ = loop.phase_shifted ? (loop.input_delays(0) + loop.output_delay) * inv_eps_ : 0;
@@ -114,7 +115,6 @@ class BatchedContinuousLoop {
       for (int i = 0; i < N; ++i) {
         U_[j][i] = loop.U(j, i);
         U_lanes_[j][i] = Lanes{} + loop.U(j, i);
-        u_identity_ = u_identity_ && loop.U(j, i) == (i == j ? 1.0 : 0.0);
         Ua_[j][i] = loop.U(j, i) * loop.amplitudes(j);
       }
     }
@@ -1073,7 +1073,7 @@ class BatchedContinuousLoop {
   Lanes lag_angle_;          // -ω_1 = -2π/ε, broadcast (lag_rotation)
   Lanes cos_8_;              // the φ^8 coefficient of lag_rotation's cos: 1/8!, or 0 (short_cos_)
   Lanes U_lanes_[N][N];      // U_, broadcast
-  bool u_identity_ = true;   // U is the identity (rhs: U^T v = v)
+  bool u_identity_;          // U is the identity (rhs: U^T v = v; sim/loop_spec.h)
   Lanes dither_poly_[N][N];  // P_i(c) = Σ_d dither_poly_[i][d] c^d (see output_from), broadcast
   int count_;
   std::int64_t first_case_;

@@ -22,10 +22,7 @@ template <class Loop, int N, int W, bool Observe, class Run>
 void run_batches(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
                  BatchObserver* obs, Run run) {
   if constexpr (Observe) {
-    bool identity = loop.U.rows() == N && loop.U.cols() == N;
-    for (int i = 0; i < N && identity; ++i)
-      for (int j = 0; j < N; ++j) identity = identity && loop.U(i, j) == (i == j ? 1.0 : 0.0);
-    StepBlock<N, W> block(*obs, identity);
+    StepBlock<N, W> block(*obs, u_is_identity(loop));
     for (std::size_t first = 0; first < cases.size(); first += W) {
       const std::size_t count = std::min<std::size_t>(W, cases.size() - first);
       Loop batch_loop(loop, cases.subspan(first, count), static_cast<std::int64_t>(first));
