@@ -223,7 +223,7 @@ TEST_CASE("envelope check: window floors leave the record bitwise unchanged, ski
   CHECK(same(plain.record(), window.record()));
   CHECK(plain.record().worst_time_by_coordinate[1] == Approx(150.99));
   CHECK_FALSE(same(plain.record(), wrong.record()));
-  const int windows = 2 * 200;           // a lower_bound per coordinate and 2-s window
+  const int windows = 2 * 200;           // slack: one call per coordinate and 2-s window
   CHECK(calls_const > calls_plain / 3);  // the constant floor: the transient takes update()
   CHECK(calls_window - windows < calls_const / 20);  // the window floors skip the transient
   CHECK(window.floor_until() > 400.0);

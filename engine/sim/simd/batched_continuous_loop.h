@@ -911,7 +911,7 @@ class BatchedContinuousLoop {
     const Lanes before = batch::load<Lanes>(before_[j]),
                 first = batch::load<Lanes>(jump_after_[j][0]);
     // The three first-round values at other levels than the stages': the channel evaluating the
-    // shared output keeps them (jump_reuse_), and a later channel whose lag is a whole number of
+    // shared output keeps them (jump_slots_), and a later channel whose lag is a whole number of
     // steps takes them L steps later, lane by lane where the lane's level is the same (the same
     // y of the same profile time); the others it evaluates.
     const Lanes other_level = batch::select(q0, first, before);
