@@ -77,6 +77,9 @@ endif()
 file(GLOB_RECURSE ESV_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 list(FILTER ESV_ENGINE_SOURCES EXCLUDE REGEX "/engine/cli/")
 add_library(esv_engine STATIC ${ESV_ENGINE_SOURCES})
+# The 8-lane check kernel (engine/sim/simd/kernel_generic8.cpp): its speed does not matter, its
+# build time does (-O1 after the release -O3).
+set_source_files_properties(engine/sim/simd/kernel_generic8.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 target_include_directories(esv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine)
 target_link_libraries(esv_engine
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json Random123::Random123 OpenMP::OpenMP_CXX

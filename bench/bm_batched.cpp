@@ -227,6 +227,7 @@ BENCHMARK(BM_ScalarSampledEx42)->Unit(benchmark::kMillisecond);
 // BM_Batched<Problem>/<kernel> for every implementation built in (avx512, avx2, sse2).
 const int kRegistered = [] {
   for (const esv::BatchedKernel* k : esv::batched_kernels()) {
+    if (k->checks_only) continue;  // generic8: a check of the 8-lane logic, not a contender
     const std::string suffix = std::string("/") + k->name;
     const auto add = [&](const char* name, const Problem& (*problem)(), double flop) {
       benchmark::RegisterBenchmark((name + suffix).c_str(), [k, problem,

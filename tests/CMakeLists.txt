@@ -23,19 +23,27 @@ endforeach()
 # Every batched implementation built in, forced by ESV_KERNEL (tests/kernel_forced.sh; skipped
 # where the CPU cannot run it): the lane-vs-scalar tests, the batched evaluator, and
 # `esv run`'s bitwise reproducibility over thread counts. (The plain unit.test_sim_batched and
-# unit.test_mc_batched_checks already loop over every implementation the CPU runs.)
+# unit.test_mc_batched_checks already loop over every implementation the CPU runs.) generic8,
+# AVX-512's 8 lanes in baseline code (engine/sim/simd/kernel_generic8.cpp), runs everywhere:
+# the 8-lane logic is tested on CPUs without AVX-512. It is ~7x slower than sse2, so its
+# evaluator test leaves out the 1-vs-2-thread campaign case (18 s there), which its run_threads
+# test covers.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set(ESV_KERNELS avx512 avx2 sse2)
+  set(ESV_KERNELS avx512 avx2 sse2 generic8)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-  set(ESV_KERNELS neon)
+  set(ESV_KERNELS neon generic8)
 else()
-  set(ESV_KERNELS)
+  set(ESV_KERNELS generic8)
 endif()
 foreach(kernel ${ESV_KERNELS})
   foreach(stem test_sim_batched test_mc_batch)
+    set(spec "[#${stem}]")
+    if(kernel STREQUAL "generic8" AND stem STREQUAL "test_mc_batch")
+      set(spec "[#${stem}]~run_campaign_batched*")
+    endif()
     add_test(NAME kernel.${kernel}.${stem}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel_forced.sh ${kernel} $<TARGET_FILE:esv>
-                     $<TARGET_FILE:esv_tests> "-#" "[#${stem}]" -w NoTests
+                     $<TARGET_FILE:esv_tests> "-#" "${spec}" -w NoTests
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(kernel.${kernel}.${stem} PROPERTIES
                          SKIP_REGULAR_EXPRESSION "not supported by this CPU")

@@ -40,6 +40,8 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
   if (!step_supported(lanes))
     throw std::invalid_argument("BatchedCaseChecks: no checks for " + std::to_string(lanes) +
                                 " lanes on this CPU");
+  if (const BatchedKernel* k = find_batched_kernel("avx512"); lanes == 8 && k)
+    avx512_step_ = k->supported();
   if (checks.empty()) return;
   const CaseChecks& first = checks.front();
   n_ = first.tail.size();
@@ -111,10 +113,17 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
 #include "mc/batched_case_checks_step.inc"
 #undef ESV_STEP_W
 #undef ESV_STEP
+// 8 lanes in baseline code, for the generic8 kernel where the CPU lacks AVX-512: the same bits
+// as the AVX-512 step (compares, selects and masks only).
+#define ESV_STEP BatchedChecksStepGeneric8
+#define ESV_STEP_W 8
+#include "mc/batched_case_checks_step.inc"
+#undef ESV_STEP_W
+#undef ESV_STEP
 
 bool BatchedCaseChecks::step_supported(int lanes) {
   for (const BatchedKernel* k : batched_kernels())
-    if (k->lanes == lanes) return k->supported();
+    if (k->lanes == lanes && k->supported()) return true;
   return false;
 }
 
@@ -154,10 +163,17 @@ void BatchedCaseChecks::check_block() {
   switch (lanes_) {
 #if defined(__x86_64__)
     case 8:
-      BatchedChecksStepAvx512::run(*this);
+      if (avx512_step_)
+        BatchedChecksStepAvx512::run(*this);
+      else
+        BatchedChecksStepGeneric8::run(*this);
       break;
     case 4:
       BatchedChecksStepAvx2::run(*this);
+      break;
+#else
+    case 8:
+      BatchedChecksStepGeneric8::run(*this);
       break;
 #endif
     default:

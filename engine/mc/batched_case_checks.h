@@ -70,6 +70,7 @@ class BatchedCaseChecks final : public BatchObserver {
   friend struct BatchedChecksStepAvx512;
   friend struct BatchedChecksStepAvx2;
   friend struct BatchedChecksStepBaseline;
+  friend struct BatchedChecksStepGeneric8;
   [[gnu::noinline]] void check_block();
   static bool step_supported(int lanes);  // a kernel of that width runs on this CPU
   [[gnu::noinline]] void begin_batch(std::int64_t first_case, int n, int lanes);
@@ -114,6 +115,7 @@ class BatchedCaseChecks final : public BatchObserver {
 
   std::span<CaseChecks> checks_;
   int lanes_ = 0;
+  bool avx512_step_ = false;  // 8 lanes: the AVX-512 step where the CPU runs it, else generic8's
   int n_ = 0;
   double env_start_ = 0, theta_start_ = 0, decay_start_ = 0;
   double tail_start_[kMaxN] = {};

@@ -18,6 +18,7 @@ constexpr std::array kAll = {
     &simd::kKernelAvx2,
 #endif
     &simd::kKernelBaseline,
+    &simd::kKernelGeneric8,
 };
 
 // What auto picks: the first of these the CPU runs, else the scalar loops. Measured on an AMD
@@ -44,7 +45,7 @@ const BatchedKernel* find_batched_kernel(std::string_view name) {
 
 const BatchedKernel& widest_batched_kernel() {
   for (const BatchedKernel* k : kAll)
-    if (k->supported()) return *k;
+    if (!k->checks_only && k->supported()) return *k;
   return simd::kKernelBaseline;
 }
 

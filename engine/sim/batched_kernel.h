@@ -20,7 +20,8 @@ namespace esv {
 inline constexpr int kMaxBatchedDimension = 4;
 
 struct BatchedKernel {
-  const char* name;     // "avx512", "avx2", "sse2", "neon": what --kernel and ESV_KERNEL take
+  const char* name;     // "avx512", "avx2", "sse2", "neon", "generic8": what --kernel and
+                        // ESV_KERNEL take
   const char* isa;      // the instruction set it is built for, in words
   int lanes;            // cases per batch (the native vector of doubles)
   bool (*supported)();  // whether the running CPU executes it
@@ -28,13 +29,16 @@ struct BatchedKernel {
   // time; results[c] belongs to cases[c]. obs (may be null) sees every step of every batch.
   void (*run)(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,
               BatchObserver* obs);
+  // Built to check another implementation's logic, not for speed (generic8: AVX-512's 8 lanes in
+  // baseline code): auto and "batched" never pick it, and the benchmarks leave it out.
+  bool checks_only = false;
 };
 
-// The implementations built into this executable, widest first (whether or not the CPU runs
-// them), and the one of a name (null if none).
+// The implementations built into this executable, widest first, then the checks-only ones
+// (whether or not the CPU runs them), and the one of a name (null if none).
 std::span<const BatchedKernel* const> batched_kernels();
 const BatchedKernel* find_batched_kernel(std::string_view name);
-// The widest implementation the CPU runs (every build has a baseline one).
+// The widest implementation the CPU runs, checks-only ones aside (every build has a baseline one).
 const BatchedKernel& widest_batched_kernel();
 
 // The simulation kernel of a run: the scalar loops (simulate.h) or one batched implementation.

@@ -1,10 +1,11 @@
 // Lanes<W>: W doubles processed as one value, one simulated case per lane (structure of arrays),
 // for W = 2 (SSE2, NEON), 4 (AVX2) or 8 (AVX-512): GCC vector extensions of the target's native
 // width, so the kernels never rely on the auto-vectoriser and never split a vector wider than
-// the registers over the stack. Included only by the per-instruction-set kernel translation units
-// (sim/simd/), after their `#pragma GCC target`, so that every helper here is lowered for that
-// target; every helper is always_inline (a vector value never crosses a call), and each width
-// belongs to one target only, so no instantiation is ever built for two instruction sets.
+// the registers over the stack (but for kernel_generic8.cpp: AVX-512's 8 lanes in baseline code,
+// slow, which runs that width's logic on any CPU). Included only by the per-instruction-set
+// kernel translation units (sim/simd/), after their `#pragma GCC target`, so that every helper
+// here is lowered for that target; every helper is always_inline (a vector value never crosses a
+// call), and each unit's copy lives in its own inline namespace (sim/simd/kernel_target.h).
 #pragma once
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 
 #include "core/dither.h"
 #include "sim/batched_step_view.h"
+#include "sim/simd/kernel_target.h"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -24,7 +26,7 @@
 // reported where templates are instantiated, at the end of the including file, so it cannot be
 // pushed/popped around these headers: it stays off in files that include them.
 #pragma GCC diagnostic ignored "-Wpsabi"
-namespace esv::batch {
+namespace esv::batch::inline ESV_KERNEL_NAMESPACE {
 
 // The alignment is explicit: GCC otherwise aligns a wide vector to 16 bytes in code built
 // without the wide registers, so one class would get two layouts.
@@ -76,20 +78,22 @@ ESV_LANES_INLINE auto to_double(M m) {
   return __builtin_convertvector(m, typename LaneTypes<lanes_of<M>>::Lanes);
 }
 
-// floor(x) per lane, as doubles. Each width is built for one target only (see above), so the
-// width says which instructions exist: AVX-512 (W = 8) and AVX (W = 4) round in one instruction;
-// the baseline (W = 2: SSE2 has no roundpd) truncates through integers and steps down where
-// that rounded up (|x| < 2^63; beyond, x is an integer already and comes back unchanged).
+// floor(x) per lane, as doubles. AVX-512 (W = 8 where ESV_KERNEL_AVX512) and AVX (W = 4, built
+// only for AVX2) round in one instruction; elsewhere (SSE2 has no roundpd) it truncates through
+// integers and steps down where that rounded up (|x| < 2^63; beyond, x is an integer already and
+// comes back unchanged).
 template <class V>
 ESV_LANES_INLINE V floor(V x) {
   constexpr int W = lanes_of<V>;
 #if defined(__x86_64__)
   // AVX-512: the masked form, all lanes on (the unmasked one starts from an undefined vector,
   // which GCC 12 reports as maybe-uninitialized).
+#if ESV_KERNEL_AVX512
   if constexpr (W == 8)
     return (V)_mm512_mask_roundscale_pd((__m512d)x, 0xff, (__m512d)x,
                                         _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
-  else if constexpr (W == 4)
+#endif
+  if constexpr (W == 4)
     return (V)_mm256_round_pd((__m256d)x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 #endif
   const V big = V{} + 9.2e18;  // below 2^63
@@ -119,23 +123,23 @@ ESV_LANES_INLINE double min_lane(V x) {
 }
 
 // Bit l set iff lane l of mask is true. mask: each lane all ones or zero (a comparison, as every
-// caller's): x86 reads the lanes' sign bits in one instruction (AVX-512, the W = 8 width: its
-// mask register; AVX and SSE2: movmskpd), other targets lane by lane.
+// caller's): x86 reads the lanes' sign bits in one instruction (AVX-512: its mask register; AVX
+// and SSE2: movmskpd), other targets and generic8 lane by lane.
 template <class M>
 ESV_LANES_INLINE std::uint32_t bits(M mask) {
   constexpr int W = lanes_of<M>;
 #if defined(__x86_64__)
-  if constexpr (W == 8)
-    return _mm512_movepi64_mask((__m512i)mask);
-  else if constexpr (W == 4)
+#if ESV_KERNEL_AVX512
+  if constexpr (W == 8) return _mm512_movepi64_mask((__m512i)mask);
+#endif
+  if constexpr (W == 4)
     return static_cast<std::uint32_t>(_mm256_movemask_pd((__m256d)mask));
-  else
+  else if constexpr (W == 2)
     return static_cast<std::uint32_t>(_mm_movemask_pd((__m128d)mask));
-#else
+#endif
   std::uint32_t b = 0;
   for (int l = 0; l < W; ++l) b |= (mask[l] != 0 ? 1u : 0u) << l;
   return b;
-#endif
 }
 
 // Whether any lane of mask (as for bits) is true.
@@ -171,4 +175,4 @@ ESV_LANES_INLINE void sincos_turns(V u, V& s, V& c) {
   c = select(((q + 1) & 2) != 0, -c0, c0);
 }
 
-}  // namespace esv::batch
+}  // namespace esv::batch::inline ESV_KERNEL_NAMESPACE

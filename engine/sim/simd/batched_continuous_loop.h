@@ -65,12 +65,13 @@
 #include "sim/batched_step_view.h"
 #include "sim/hermite_ring.h"
 #include "sim/loop_spec.h"
+#include "sim/simd/kernel_target.h"
 #include "sim/simd/step_block.h"
 #include "sim/step_cuts.h"
 #include "sim/step_grid.h"
 #include "sim/step_view.h"
 
-namespace esv {
+namespace esv::inline ESV_KERNEL_NAMESPACE {
 
 template <int N, int W>
 class BatchedContinuousLoop {
@@ -1136,4 +1137,4 @@ class BatchedContinuousLoop {
   alignas(64) std::int64_t n_kept_[N][W] = {};
 };
 
-}  // namespace esv
+}  // namespace esv::inline ESV_KERNEL_NAMESPACE

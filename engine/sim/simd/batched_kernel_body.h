@@ -1,7 +1,8 @@
 // The body of one batched-kernel implementation of lane width W: included once by each
 // sim/simd/kernel_*.cpp, after that file's `#pragma GCC target` (so every vector operation here
-// and in the loops is lowered for that target), and by no other translation unit. Each width
-// belongs to one target only, so no template instantiation is built for two instruction sets.
+// and in the loops is lowered for that target), and by no other translation unit. Each unit's
+// instantiations live in its own inline namespace (sim/simd/kernel_target.h), so none is shared
+// between two instruction sets, even of the same width.
 #pragma once
 
 #include <algorithm>
@@ -12,9 +13,10 @@
 #include "sim/batched_kernel.h"
 #include "sim/simd/batched_continuous_loop.h"
 #include "sim/simd/batched_sampled_loop.h"
+#include "sim/simd/kernel_target.h"
 #include "sim/simd/step_block.h"
 
-namespace esv::simd {
+namespace esv::simd::inline ESV_KERNEL_NAMESPACE {
 
 // Sampled loop: Run(loop, results, block) calls run<Observe, true>; continuous: run<Observe>
 // with want_y at run time (batched_continuous_loop.h).
@@ -82,4 +84,4 @@ void run_batched(const LoopSpec& loop, std::span<const Case> cases, SimResult* r
   }
 }
 
-}  // namespace esv::simd
+}  // namespace esv::simd::inline ESV_KERNEL_NAMESPACE

@@ -19,10 +19,11 @@
 #include "sim/batched_step_view.h"
 #include "sim/loop_spec.h"
 #include "sim/sample_schedule.h"
+#include "sim/simd/kernel_target.h"
 #include "sim/simd/step_block.h"
 #include "sim/step_view.h"
 
-namespace esv {
+namespace esv::inline ESV_KERNEL_NAMESPACE {
 
 template <int N, int W>
 class BatchedSampledLoop {
@@ -153,4 +154,4 @@ class BatchedSampledLoop {
   std::int64_t mask_ = 0;
 };
 
-}  // namespace esv
+}  // namespace esv::inline ESV_KERNEL_NAMESPACE

@@ -5,6 +5,8 @@
 #if defined(__x86_64__)
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#define ESV_KERNEL_NAMESPACE isa_avx2
+#define ESV_KERNEL_AVX512 0
 #include "sim/simd/batched_kernel_body.h"
 namespace esv::simd {
 void run_avx2(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,

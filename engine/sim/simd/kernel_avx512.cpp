@@ -5,6 +5,8 @@
 #if defined(__x86_64__)
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq,avx512vl,avx512bw,fma")
+#define ESV_KERNEL_NAMESPACE isa_avx512
+#define ESV_KERNEL_AVX512 1
 #include "sim/simd/batched_kernel_body.h"
 namespace esv::simd {
 void run_avx512(const LoopSpec& loop, std::span<const Case> cases, SimResult* results,

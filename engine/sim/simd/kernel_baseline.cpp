@@ -1,8 +1,11 @@
 // The baseline implementation of the batched kernels, 2 lanes per 128-bit register: SSE2 on
 // x86-64, NEON on AArch64 (both are part of the architecture: every CPU of it runs this).
-#include "sim/simd/batched_kernel_body.h"
 #include "sim/simd/kernel_prelude.h"
 #include "sim/simd/kernels.h"
+
+#define ESV_KERNEL_NAMESPACE isa_baseline
+#define ESV_KERNEL_AVX512 0
+#include "sim/simd/batched_kernel_body.h"
 
 namespace esv::simd {
 namespace {

@@ -8,8 +8,9 @@
 #include <span>
 
 #include "sim/batched_step_view.h"
+#include "sim/simd/kernel_target.h"
 
-namespace esv {
+namespace esv::inline ESV_KERNEL_NAMESPACE {
 
 template <int N, int W>
 class StepBlock {
@@ -58,4 +59,4 @@ class StepBlock {
   alignas(64) double data_[kBatchedStepBlock][(3 * N + 1) * W];
 };
 
-}  // namespace esv
+}  // namespace esv::inline ESV_KERNEL_NAMESPACE
