@@ -189,9 +189,10 @@ void add_map_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--search", opt->search,
                   "worst-case search at every certified point: CMA-ES (esv falsify's) on the "
                   "tail and asymptotic objectives, BUDGET simulations each");
-  cmd->add_option("--kernel", opt->kernel,
-                  "kernel of the sampled cases: auto (ESV_KERNEL if set, else the fastest for "
-                  "this CPU), scalar, batched, avx512, avx2, sse2 (esv kernels lists them)");
+  cmd->add_option(
+      "--kernel", opt->kernel,
+      "kernel of the sampled cases: auto (ESV_KERNEL if set, else the fastest for "
+      "this CPU), scalar, batched, avx512, avx2, sse2, generic8 (esv kernels lists them)");
   cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)")
       ->check(results_path_check());
   cmd->add_option("--threads", opt->threads, "worker threads (default: all cores)")

@@ -64,8 +64,9 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--kernel", opt->kernel,
                   "simulation kernel: auto (ESV_KERNEL if set, else the fastest for this CPU), "
                   "scalar (one case at a time), batched (the widest SIMD lanes this CPU runs) or "
-                  "one implementation: avx512 (8 lanes), avx2 (4), sse2 (2); `esv kernels` lists "
-                  "them. Lanes agree with scalar to 1e-12 relative, not bitwise; each is bitwise "
+                  "one implementation: avx512 (8 lanes), avx2 (4), sse2 (2), generic8 (AVX-512's 8 "
+                  "lanes in baseline code, slow: a check); `esv kernels` lists them. Lanes agree "
+                  "with scalar to 1e-12 relative, not bitwise; each is bitwise "
                   "reproducible for any thread count and split");
   cmd->add_flag("--allow-large", opt->allow_large,
                 "run even when the estimated work, memory or disk use is above the documented "

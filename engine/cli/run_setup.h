@@ -23,7 +23,7 @@ struct RunCommandOptions {
   std::string progress = "auto";
   // choose_kernel (sim/batched_kernel.h): "auto" (ESV_KERNEL when set, else the fastest path for
   // the CPU), "scalar" (evaluate_case per id), "batched" (evaluate_batch on the widest lanes the
-  // CPU runs) or an implementation's name (avx512, avx2, sse2).
+  // CPU runs) or an implementation's name (avx512, avx2, sse2, generic8).
   std::string kernel = "auto";
   bool allow_large = false;  // lift the work, memory and disk limits (mc/work_limits.h)
 };

@@ -418,9 +418,10 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
                   "steps_per_period and dt)");
   cmd->add_option("--grid", o->grid,
                   "write rows at D_M + m*G only (G a whole number of steps; overrides --stride)");
-  cmd->add_option("--kernel", o->kernel,
-                  "which path simulates the written trajectory: scalar (default), auto, batched "
-                  "(the widest SIMD lanes this CPU runs) or avx512, avx2, sse2 (`esv kernels`)");
+  cmd->add_option(
+      "--kernel", o->kernel,
+      "which path simulates the written trajectory: scalar (default), auto, batched "
+      "(the widest SIMD lanes this CPU runs) or avx512, avx2, sse2, generic8 (`esv kernels`)");
   cmd->add_option("--time-kernel", o->time_kernel,
                   "also time the bare kernels on the nominal case: simulate_batched on K copies "
                   "and scalar simulate; per-case times into trajectory.json (kernel_timing)");
