@@ -1,9 +1,10 @@
 // The body of BatchedCaseChecks' check_block (the block steps_[0, steps_count_), in place),
 // included once per lane width ESV_STEP_W by batched_case_checks.cpp, each under the #pragma GCC
 // target of the kernel of that width (ESV_STEP = BatchedChecksStepAvx512: 8 lanes, ...Avx2: 4,
-// ...Baseline: 2; ...Generic8: 8 lanes in baseline code). Its vector helpers and types are defined here too, so that each copy is lowered
-// for its own instruction set. Only compares, selects, masks and sign clearing: exact in any
-// instruction set, so every copy gives the same bits.
+// ...Baseline: 2; ...Generic8: 8 lanes in baseline code). Its vector helpers and types are
+// defined here too, so that each copy is lowered for its own instruction set. Only compares,
+// selects, masks and sign clearing: exact in any instruction set, so every copy gives the same
+// bits.
 struct ESV_STEP {
   static constexpr int W = ESV_STEP_W;
   typedef double Lanes __attribute__((vector_size(W * sizeof(double)), aligned(W * 8)));

@@ -3,7 +3,8 @@
 // include the kernel bodies), chosen at run time from what the CPU supports (as simdjson picks
 // among haswell/westmere/fallback). Every implementation runs the same source: the width-generic
 // BatchedContinuousLoop<N, W> and BatchedSampledLoop<N, W> with W the target's native vector of
-// doubles (AVX-512: 8, AVX2 + FMA: 4, SSE2 or NEON: 2).
+// doubles (AVX-512: 8, AVX2 + FMA: 4, SSE2 or NEON: 2), and generic8, a check: W = 8 built for
+// the baseline (sim/simd/kernel_generic8.cpp).
 #pragma once
 
 #include <span>
