@@ -29,6 +29,13 @@ for k in $(awk 'NR > 1 && $1 != "scalar" && $1 != "auto" {print $1}' <<<"$list")
     expect_refused "--kernel $k (unsupported)" env -u ESV_KERNEL "$esv" run "$camp" --kernel "$k" --out "$tmp/r"
   fi
 done
+# A checks-only implementation (generic8: AVX-512's 8 lanes in baseline code) is listed and runs
+# when named (above), but neither auto nor batched picks it.
+grep -Eq '^generic8 +8 .* yes( |$)' <<<"$list" || { echo "generic8 not listed as runnable: $list"; exit 1; }
+[ "$(awk '/^auto picks:/ {print $3}' <<<"$list")" != generic8 ] || { echo "auto picks generic8"; exit 1; }
+env -u ESV_KERNEL "$esv" simulate "$camp" --horizon 5 --kernel batched --out "$tmp/s_batched" > "$tmp/out"
+grep -q ' kernel)' "$tmp/out" && ! grep -q ', generic8 kernel)' "$tmp/out" ||
+  { echo "simulate --kernel batched:"; cat "$tmp/out"; exit 1; }
 sed -e 's/^cases = .*/cases = 2/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' "$camp" > "$tmp/c.toml"
 env ESV_KERNEL=scalar "$esv" run "$tmp/c.toml" --out "$tmp/sc" --progress never > "$tmp/out"
 grep -q '^kernel: scalar$' "$tmp/out" || { echo "esv run did not say scalar:"; cat "$tmp/out"; exit 1; }
