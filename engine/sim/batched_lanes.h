@@ -84,8 +84,8 @@ ESV_LANES_INLINE auto to_double(M m) {
 // comes back unchanged).
 template <class V>
 ESV_LANES_INLINE V floor(V x) {
-  constexpr int W = lanes_of<V>;
 #if defined(__x86_64__)
+  constexpr int W = lanes_of<V>;
   // AVX-512: the masked form, all lanes on (the unmasked one starts from an undefined vector,
   // which GCC 12 reports as maybe-uninitialized).
 #if ESV_KERNEL_AVX512
