@@ -7,7 +7,10 @@ TEST_CASE("sincos_turns matches libm to 2e-16 across many periods", "[dither]") 
   const double two_pi = 2 * std::acos(-1.0);
   double worst = 0;
   for (int i = -200000; i < 200000; ++i) {
-    const double u = i * 0.0137 + 1e-3 * std::sin(i);
+    // One rounding, whatever the build: with FMA contraction (AArch64 by default, x86 with FMA)
+    // GCC may evaluate a plain i * 0.0137 + ... differently for its two uses below, which moves
+    // the reference by 2π · 4.5e-13 near u = -2270.5 (seen under qemu-aarch64).
+    const double u = std::fma(i, 0.0137, 1e-3 * std::sin(i));
     double s, c;
     esv::sincos_turns(u, s, c);
     // libm on 2π·(u - round u): the same reduced angle, so the comparison is fair at large u.
