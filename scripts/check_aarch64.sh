@@ -10,17 +10,7 @@
 #   bash scripts/check_aarch64.sh [--all]   (--all: every unit test, ~25 min under qemu)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-packages=(g++-aarch64-linux-gnu qemu-user)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "check_aarch64: installing ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+bash scripts/install_packages.sh check_aarch64 g++-aarch64-linux-gnu qemu-user
 cmake --preset release > /dev/null  # the generated headers (build/release/generated)
 out=build/aarch64
 rm -rf "$out"; mkdir -p "$out/obj"

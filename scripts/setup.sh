@@ -6,16 +6,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev libfmt-dev catch2 libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev librandom123-dev
           python3-matplotlib libopenmpi-dev openmpi-bin r-base-core r-cran-desolve)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "setup: installing ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+bash scripts/install_packages.sh setup "${packages[@]}"
 [ "${1:-}" = "--deps-only" ] && exit 0
 cmake --preset release >/dev/null
 # What the main job and the tests run; the benchmark binary (esv_bench) is built on demand by
