@@ -232,15 +232,13 @@ TEST_CASE("progress line format", "[mc][runner]") {
   CHECK(format_progress(0, 100000, 10.0, 0) == "0/100000 cases, 10.0/s, ETA 2h46m, 0 violations");
 }
 
-// The child half of the SIGKILL test: runs a slow campaign into $ESV_MC_KILL_DIR until killed.
+// The child half of the SIGKILL test: runs a campaign into $ESV_MC_KILL_DIR, held after 20 rows
+// (ESV_TEST_HOLD, set by the parent) until it is killed.
 TEST_CASE("runner: SIGKILL child (run by the test below)", "[.mc-kill-child]") {
   const char* dir = std::getenv("ESV_MC_KILL_DIR");
   if (!dir) return;  // selected by the file tag in ctest: only the parent test below runs it
   const auto spec = runner_spec();
-  const auto eval = [&](const Case& c) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    return test::fake_evaluate(spec, c, false);
-  };
+  const auto eval = [&](const Case& c) { return test::fake_evaluate(spec, c, false); };
   run_campaign(spec, {0, 120}, eval, options(dir, 2));
 }
 
@@ -255,24 +253,25 @@ TEST_CASE("runner: a run killed with SIGKILL resumes to the uninterrupted summar
   REQUIRE(child >= 0);
   if (child == 0) {
     setenv("ESV_MC_KILL_DIR", dir.c_str(), 1);
+    setenv("ESV_TEST_HOLD", "rows:20", 1);
     execl(self.c_str(), self.c_str(), "[.mc-kill-child]", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Kill it once some rows are on disk (each case takes >= 5 ms, 120 cases >= 300 ms on 2 threads).
-  std::uintmax_t rows_bytes = 0;
-  for (int k = 0; k < 400 && rows_bytes < 8000; ++k) {
+  // The child holds after its 20th row (one row per lock: the other thread waits on the lock), so
+  // 20 rows is a state it stays in until killed; the limit is for a child that never gets there.
+  std::size_t held = 0;
+  for (int k = 0; k < 60000 && held < 20; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    std::error_code ec;
-    rows_bytes = fs::file_size(dir / "cases.csv", ec);
-    if (ec) rows_bytes = 0;
+    if (fs::exists(dir / "cases.csv"))
+      held = read_cases_csv((dir / "cases.csv").string(), 2).rows.size();
   }
+  REQUIRE(held == 20);
   kill(child, SIGKILL);
   int status = 0;
   waitpid(child, &status, 0);
   REQUIRE(WIFSIGNALED(status));
   const auto partial = read_cases_csv((dir / "cases.csv").string(), 2);
-  CHECK(partial.rows.size() > 0);
-  CHECK(partial.rows.size() < 120);
+  CHECK(partial.rows.size() == 20);
   auto o = options(dir, 2);
   o.resume = true;
   const auto resumed = run_campaign(spec, {0, 120}, eval, o);

@@ -16,6 +16,7 @@
 #include <optional>
 #include <set>
 
+#include "control/test_hold.h"
 #include "core/input_error.h"
 #include "map/map_csv.h"
 #include "map/map_frontier.h"
@@ -319,6 +320,8 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   for (const Task& t : tasks) total_tasks += static_cast<std::int64_t>(t.ids.size());
   auto last_print = std::chrono::steady_clock::now();
   const SigintGuard sigint;  // first SIGINT: no new cases; second: in-flight cases stop too
+  TestHold hold = TestHold::from_environment();
+  std::int64_t written_now = 0;  // rows this process wrote, for the test hold
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t t = 0; t < task_count; ++t) {
     if (stop.load() || SigintGuard::interrupted()) continue;
@@ -348,6 +351,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
         writer->write_line(format_row(w.row, n));
         ++finished_points;
         w.cases.clear();
+        hold.after_rows(++written_now, SigintGuard::interrupted);
       }
       const auto now = std::chrono::steady_clock::now();
       if (show && (now - last_print > std::chrono::milliseconds(500) || last)) {

@@ -15,6 +15,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "control/test_hold.h"
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
 #include "mc/counterexample.h"
@@ -176,6 +177,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
   std::exception_ptr failure;
   std::atomic<bool> stop{false};
   std::int64_t finished = 0, violations = 0;
+  TestHold hold = TestHold::from_environment();
   auto last_print = std::chrono::steady_clock::now();
   {
     SigintGuard guard;
@@ -193,6 +195,10 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
     for (std::int64_t q = 0; q < chunks; ++q) {
       if (stop.load() || SigintGuard::interrupted()) continue;
       try {
+        if (hold.kind() == TestHold::Kind::InFlight) [[unlikely]] {
+          const std::lock_guard lock(io);
+          hold.before_work(SigintGuard::received);
+        }
         const std::int64_t first = starts[q], last = starts[q + 1];
         std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
         std::vector<Case> inside;
@@ -233,6 +239,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
           writer->write(r);
           ++finished;
         }
+        hold.after_rows(finished, SigintGuard::interrupted);
         const auto now = std::chrono::steady_clock::now();
         if (show && (now - last_print > std::chrono::milliseconds(500) || finished == count)) {
           last_print = now;

@@ -33,6 +33,10 @@ SigintGuard::~SigintGuard() {
 
 bool SigintGuard::interrupted() { return g_interrupted.load(); }
 
+int SigintGuard::received() {
+  return static_cast<int>(g_interrupted.load()) + static_cast<int>(g_abort_cases.load());
+}
+
 const std::atomic<bool>& SigintGuard::flag() { return g_interrupted; }
 
 }  // namespace esv

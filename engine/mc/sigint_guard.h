@@ -18,6 +18,8 @@ class SigintGuard {
 
   // A first SIGINT arrived since this guard was installed.
   static bool interrupted();
+  // How many SIGINTs have arrived since: 0, 1 or 2 (a third changes nothing).
+  static int received();
   // The flag itself, for work that polls it (FalsifyOptions::stop).
   static const std::atomic<bool>& flag();
 

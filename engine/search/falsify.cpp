@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/test_hold.h"
 #include "core/input_error.h"
 #include "mc/rng.h"
 #include "search/box_search.h"
@@ -72,9 +73,11 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   const std::int64_t planned =
       2 + o.budget * ((o.random_baseline ? 1 : 0) + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
+  TestHold hold = TestHold::from_environment();
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;
     if (o.progress) o.progress(out.simulations, planned);
+    hold.after_rows(out.simulations, stopped);
   };
 
   out.paper = evaluate_candidate(ctx, nominal_case(ctx.spec));

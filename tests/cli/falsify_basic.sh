@@ -5,6 +5,7 @@ set -uo pipefail
 esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+. "$root/tests/lib/hold.sh"
 file="$root/campaigns/paper/ex3_1_corollary2.toml"
 for args in "--objective nonsense" "--budget 0" "--restarts 0" "--seeds 0" "--family nonsense"; do
   "$esv" falsify "$file" $args --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
@@ -54,10 +55,11 @@ grep -q "tail       falsification rate: search [0-2]/2" "$tmp/sout" || fail "no 
 python3 -c "import json,sys; j=json.load(open(sys.argv[1]))['falsification']; \
 assert j['seeds']==[1,2] and j['objectives'][0]['search']['runs']==2" "$tmp/s/falsify.json" \
   || fail "falsify.json falsification block"
-# SIGINT: the batch in flight finishes, the best so far is written, exit 130.
-"$esv" falsify "$file" --budget 2000 --threads 2 --out "$tmp/int" >"$tmp/iout" 2>&1 &
+# SIGINT: the batch in flight finishes, the best so far is written, exit 130. The search is held
+# after its first batch (ESV_TEST_HOLD) and interrupted there, whatever the speed.
+ESV_TEST_HOLD=rows:3 "$esv" falsify "$file" --budget 2000 --threads 2 --out "$tmp/int" >"$tmp/iout" 2>&1 &
 pid=$!
-sleep 2
+[ "$(await_hold "$tmp/iout")" = "$pid" ] || fail "the hold names another pid"
 kill -INT $pid
 wait $pid; rc=$?
 [ $rc -eq 130 ] || fail "SIGINT: exit $rc, expected 130 ($(cat "$tmp/iout"))"

@@ -15,10 +15,11 @@ ci="$root/campaigns/ci/ci_thm1_known_ex32.toml"
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-# expect2 NAME PATTERN esv-args...: exit 2, one line containing PATTERN, within 30 s.
+# expect2 NAME PATTERN esv-args...: exit 2, one line containing PATTERN, within 120 s (a refusal
+# takes milliseconds: the limit catches a hang, with room for a loaded one-core machine).
 expect2() {
   local name="$1" pattern="$2"; shift 2
-  set +e; timeout 30 "$esv" "$@" > "$tmp/$name.out" 2> "$tmp/$name.err"; local rc=$?; set -e
+  set +e; timeout 120 "$esv" "$@" > "$tmp/$name.out" 2> "$tmp/$name.err"; local rc=$?; set -e
   if [ "$rc" -ne 2 ]; then fail "$name: exit $rc, expected 2: $(head -c 300 "$tmp/$name.err")"; return; fi
   [ "$(wc -l < "$tmp/$name.err")" -eq 1 ] || { fail "$name: not one line: $(cat "$tmp/$name.err")"; return; }
   grep -q -- "$pattern" "$tmp/$name.err" || fail "$name: message lacks '$pattern': $(cat "$tmp/$name.err")"

@@ -6,6 +6,7 @@
 # `esv report` on a map folder writes the page and both figures.
 set -euo pipefail
 esv="$1"; root="$2"
+. "$root/tests/lib/hold.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 c="$root/campaigns/paper/ex3_1_corollary2.toml"
 
@@ -37,13 +38,14 @@ grep -q "empirically convergent" "$tmp/ref.log"
 expect_bad "use --resume" "$tmp/c.toml" "${args[@]}" --out "$tmp/ref"
 
 rows() { [ -f "$1/map.csv" ] && echo $(( $(wc -l < "$1/map.csv") - 2 )) || echo 0; }
-"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/kill" --threads 1 > /dev/null 2>&1 &
+# Held after two rows (ESV_TEST_HOLD), then killed or interrupted there, whatever the speed.
+ESV_TEST_HOLD=rows:2 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/kill" --threads 1 > "$tmp/kill.log" 2>&1 &
 pid=$!
-for _ in $(seq 1 2000); do [ "$(rows "$tmp/kill")" -ge 2 ] && break; sleep 0.01; done
+[ "$(await_hold "$tmp/kill.log")" = "$pid" ] || { echo "the hold names another pid"; exit 1; }
 kill -KILL "$pid"
 set +e; wait "$pid"; rc=$?; set -e
 [ "$rc" -eq 137 ] || { echo "SIGKILL: expected 137, got $rc"; exit 1; }
-[ "$(rows "$tmp/kill")" -lt 12 ] || { echo "the map finished before the signal; nothing tested"; exit 1; }
+[ "$(rows "$tmp/kill")" -ge 2 ] && [ "$(rows "$tmp/kill")" -lt 12 ] || { echo "SIGKILL: $(rows "$tmp/kill") rows kept"; exit 1; }
 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/kill" --threads 2 --resume > "$tmp/resume.log"
 grep -q "resumed" "$tmp/resume.log"
 cmp "$tmp/ref/map.csv" "$tmp/kill/map.csv" || { echo "map.csv differs after resume"; exit 1; }
@@ -74,15 +76,16 @@ for a, b in zip(*rows):
     assert abs(ta - tb) <= 1e-10 * abs(tb), (a["point"], ta, tb)
 PY
 
-# SIGINT twice: exit 130, the points done are kept, and --resume ends with the same map.csv.
-"$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 1 > "$tmp/int.log" 2>&1 &
+# SIGINT: exit 130, the points done are kept, and --resume ends with the same map.csv.
+ESV_TEST_HOLD=rows:2 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 1 > "$tmp/int.log" 2>&1 &
 pid=$!
-for _ in $(seq 1 2000); do [ "$(rows "$tmp/int")" -ge 2 ] && break; sleep 0.01; done
-kill -INT "$pid"; sleep 0.05; kill -INT "$pid" 2> /dev/null || true
+[ "$(await_hold "$tmp/int.log")" = "$pid" ] || { echo "the hold names another pid"; exit 1; }
+held=$(rows "$tmp/int")
+kill -INT "$pid"
 set +e; wait "$pid"; rc=$?; set -e
 [ "$rc" -eq 130 ] || { echo "SIGINT: expected 130, got $rc"; cat "$tmp/int.log"; exit 1; }
 grep -q "interrupted (SIGINT)" "$tmp/int.log" || { echo "no interruption line"; cat "$tmp/int.log"; exit 1; }
-[ "$(rows "$tmp/int")" -lt 12 ] || { echo "the map finished before SIGINT; nothing tested"; exit 1; }
+[ "$(rows "$tmp/int")" -eq "$held" ] && [ "$held" -lt 12 ] || { echo "SIGINT: held at $held rows, $(rows "$tmp/int") after"; exit 1; }
 "$esv" map "$tmp/c.toml" "${args[@]}" --out "$tmp/int" --threads 2 --resume > /dev/null
 cmp "$tmp/ref/map.csv" "$tmp/int/map.csv" || { echo "map.csv differs after SIGINT + resume"; exit 1; }
 

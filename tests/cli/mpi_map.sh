@@ -5,17 +5,16 @@
 # every rank. Skipped (exit 0) only when esv was built without MPI (ESV_WITH_MPI=OFF).
 set -euo pipefail
 esv="$1"; root="$2"
+. "$root/tests/lib/hold.sh"
 if grep -q "MPI: not built" <<<"$("$esv" run --help)"; then
   echo "SKIP: esv was built without MPI (ESV_WITH_MPI=OFF); nothing to test"; exit 0
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl_vader_single_copy_mechanism=none  # containers may forbid cross-process reads
-mpi() { timeout 120 mpirun --oversubscribe "$@"; }
+mpi() { timeout 300 mpirun --oversubscribe "$@"; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-# The horizon sets how long a row takes: long enough that the kill below lands while rank 1 is
-# still mapping (at 2000 s the faster batched kernel often finished its 6 rows first).
-sed -e 's/^horizon = .*/horizon = 5000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' \
+sed -e 's/^horizon = .*/horizon = 2000.0/' -e 's/^steps_per_period = .*/steps_per_period = 32/' \
     "$root/campaigns/paper/ex3_1_corollary2.toml" > "$tmp/c.toml"
 args=(map "$tmp/c.toml" --x algorithm.epsilon=0.2:3:12 --cases 6 --progress never)
 "$esv" "${args[@]}" --out "$tmp/one" --threads 1 > /dev/null
@@ -40,17 +39,22 @@ set +e; mpi -np 2 "$esv" "${args[@]}" --out "$tmp/two" > "$tmp/out" 2> "$tmp/err
 [ "$rc" -eq 2 ] || { echo "existing map: expected exit 2, got $rc"; cat "$tmp/err"; exit 1; }
 grep -q "use --resume" "$tmp/err" || { echo "no refusal line"; cat "$tmp/err"; exit 1; }
 
-# Kill rank 1 after its first row; the root still merges nothing, then --resume on 3 ranks.
+# Both ranks are held after their first row (ESV_TEST_HOLD); rank 1 is killed there; the root
+# merges nothing, then --resume on 3 ranks.
 rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 2 )) || echo 0; }
-mpi -np 2 "$esv" "${args[@]}" --out "$tmp/kill" --threads 1 > /dev/null 2>&1 &
+ESV_TEST_HOLD=rows:1 mpi -np 2 -x ESV_TEST_HOLD "$esv" "${args[@]}" --out "$tmp/kill" --threads 1 > "$tmp/kill.log" 2>&1 &
 launcher=$!
-for _ in $(seq 1 3000); do [ "$(rows "$tmp/kill/rank-1/map.csv")" -ge 1 ] && break; sleep 0.01; done
-victim=$(pgrep -f -- "--out $tmp/kill" | while read -r p; do
-  [ "$(tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -c '^OMPI_COMM_WORLD_RANK=1$')" -eq 1 ] && echo "$p"; done | head -1)
-[ -n "$victim" ] || { echo "rank 1 not found"; exit 1; }
+victim=""
+for k in 1 2; do
+  p=$(await_hold "$tmp/kill.log" "$k")
+  [ "$(tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -c '^OMPI_COMM_WORLD_RANK=1$')" -eq 1 ] && victim=$p
+done
+[ -n "$victim" ] || { echo "rank 1 not found among the held ranks"; exit 1; }
+held=$(rows "$tmp/kill/rank-1/map.csv")
 kill -KILL "$victim"
 set +e; wait "$launcher"; set -e
-[ "$(rows "$tmp/kill/rank-1/map.csv")" -lt 6 ] || { echo "rank 1 finished before the kill; nothing tested"; exit 1; }
+[ "$held" -ge 1 ] && [ "$(rows "$tmp/kill/rank-1/map.csv")" -eq "$held" ] && [ "$held" -lt 6 ] ||
+  { echo "rank 1 held at $held rows, $(rows "$tmp/kill/rank-1/map.csv") after the kill"; exit 1; }
 mpi -np 3 "$esv" "${args[@]}" --out "$tmp/kill" --threads 1 --resume > /dev/null
 same_map "$tmp/kill"
 echo ok

@@ -5,6 +5,7 @@
 # Skipped (exit 0) only when esv was built without MPI (ESV_WITH_MPI=OFF).
 set -euo pipefail
 esv="$1"; root="$2"
+. "$root/tests/lib/hold.sh"
 help=$("$esv" run --help)
 if grep -q "MPI: not built" <<<"$help"; then
   echo "SKIP: esv was built without MPI (ESV_WITH_MPI=OFF); nothing to test"; exit 0
@@ -12,13 +13,13 @@ fi
 grep -q "MPI: enabled" <<<"$help" || { echo "FAIL: no MPI marker in esv run --help"; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl_vader_single_copy_mechanism=none  # containers may forbid cross-process reads
-mpi() { timeout 120 mpirun --oversubscribe "$@"; }
+mpi() { timeout 300 mpirun --oversubscribe "$@"; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 
 # Example 3.2 with a θ* box that σ̄0 covers from θ̂0 = (0.5, -0.5); 8 cases, horizon 1000 s: esv
-# run refuses one below the tail start T_1 = 428 s of Remark 2, and a case must last long enough
-# (~0.1 s) for the kill below to land while rank 1 is still running.
+# run refuses one below the tail start T_1 = 428 s of Remark 2. The kill and the second writer
+# below land while the ranks are held after a row (ESV_TEST_HOLD), whatever the speed.
 sed -e 's/^theta_lo = .*/theta_lo = [0.0, -1.0]/' -e 's/^theta_hi = .*/theta_hi = [1.0, 0.0]/' \
     -e 's/^horizon = .*/horizon = 1000.0/' -e '/^\[sampling\]/,$d' \
     "$root/campaigns/paper/ex3_2_theorem1.toml" > camp.toml
@@ -37,7 +38,11 @@ PY
 }
 evaluated_now() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["run"]["evaluated_now"])' "$1/summary.json"; }
 data_rows() { [ -f "$1" ] && echo $(( $(wc -l < "$1") - 2 )) || echo 0; }  # identity + header
-# Sections 1-3 use the scalar kernel: its cases are slow enough for the kill below to land mid-run.
+held_ranks() {  # held_ranks LOG: the pids of both ranks once both are held (rank 0's first)
+  local a b
+  a=$(await_hold "$1" 1); b=$(await_hold "$1" 2)
+  if tr '\0' '\n' < /proc/$a/environ 2>/dev/null | grep -q '^OMPI_COMM_WORLD_RANK=1$'; then echo "$b $a"; else echo "$a $b"; fi
+}
 
 "$esv" run camp.toml --out single --kernel scalar --threads 1 --progress never > single.log
 
@@ -50,25 +55,17 @@ same_results single dist
 
 # 2. A rank killed with SIGKILL halfway through its share: mpirun ends the job, no merge; what the
 #    ranks flushed stays, and --resume runs only the rest.
-mpi -np 2 "$esv" run camp.toml --out killed --kernel scalar --progress never > killed.log 2>&1 &
+ESV_TEST_HOLD=rows:1 mpi -np 2 -x ESV_TEST_HOLD "$esv" run camp.toml --out killed --kernel scalar --progress never > killed.log 2>&1 &
 launcher=$!
-victim=""
-for _ in $(seq 1 600); do
-  if [ "$(data_rows killed/rank-1/cases.csv)" -ge 1 ]; then
-    for p in $(pgrep -x esv || true); do
-      if tr '\0' '\n' < /proc/$p/environ 2>/dev/null | grep -q '^OMPI_COMM_WORLD_RANK=1$' &&
-         tr '\0' '\n' < /proc/$p/cmdline 2>/dev/null | grep -qx killed; then victim=$p; fi
-    done
-    [ -n "$victim" ] && kill -9 "$victim" 2>/dev/null && break
-  fi
-  sleep 0.05
-done
+read -r _ victim <<<"$(held_ranks killed.log)"
+tr '\0' '\n' < /proc/$victim/environ | grep -q '^OMPI_COMM_WORLD_RANK=1$' || { echo "FAIL: rank 1 not found"; exit 1; }
+kill -9 "$victim"
 wait "$launcher" && { echo "FAIL: mpirun must fail when a rank is killed"; exit 1; } || true
 [ -n "$victim" ] || { echo "FAIL: could not kill rank 1 while it ran"; exit 1; }
 [ ! -f killed/cases.csv ] || { echo "FAIL: nothing may be merged after a lost rank"; exit 1; }
 kept=$(( $(data_rows killed/rank-0/cases.csv) + $(data_rows killed/rank-1/cases.csv) ))
 echo "killed rank 1 (pid $victim); $kept of 8 rows were flushed"
-[ "$kept" -lt 8 ] || { echo "FAIL: the kill came too late to test anything"; exit 1; }
+[ "$kept" -eq 2 ] || { echo "FAIL: both ranks were held after one row, yet $kept rows were kept"; exit 1; }
 mpi -np 2 "$esv" run camp.toml --out killed --kernel scalar --resume --progress never
 [ "$(evaluated_now killed)" = $(( 8 - kept )) ] || { echo "FAIL: resume must run only the rest"; exit 1; }
 same_results single killed
@@ -128,12 +125,13 @@ for k in 1 2 3; do
     { cat "fresh$k.log"; echo "FAIL: --force into a new folder (try $k)"; exit 1; }
   same_results single_auto "fresh$k/sub"
 done
-mpi -np 2 "$esv" run camp40.toml --out held --threads 1 --progress never > held.log 2>&1 &
+ESV_TEST_HOLD=rows:1 mpi -np 2 -x ESV_TEST_HOLD "$esv" run camp40.toml --out held --threads 1 --progress never > held.log 2>&1 &
 first=$!
-for _ in $(seq 1 2000); do [ -f held/.esv.lock ] && [ -d held/rank-0 ] && break; sleep 0.005; done
+read -r r0 r1 <<<"$(held_ranks held.log)"
 set +e
 "$esv" run camp40.toml --out held --resume --progress never > second.log 2>&1; rc_second=$?
 set -e
+kill -USR1 "$r0" "$r1"  # released: the first writer completes the folder
 wait "$first" || { cat held.log; echo "FAIL: the first writer failed"; exit 1; }
 [ "$rc_second" = 2 ] && grep -q "another esv process" second.log ||
   { cat second.log; echo "FAIL: a second writer was not refused (rc $rc_second)"; exit 1; }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two writers on one results folder (issue 12): while a run holds the folder, a second `esv run`
+# Two writers on one results folder: while a run holds the folder, a second `esv run`
 # is refused with one line (exit 2) whatever its --force/--resume, and touches nothing; the
 # survivor completes a folder that --resume accepts; SIGKILL of the holder frees the lock. Rows
 # carry the identity of their campaign: with DIR/campaign.toml gone, --resume with another seed
@@ -7,26 +7,19 @@
 # so far flushed, the summary written).
 set -euo pipefail
 esv="$1"; root="$2"
+. "$root/tests/lib/hold.sh"
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 sed -e 's/^cases = .*/cases = 40/' -e 's/^horizon = .*/horizon = 3000.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' \
   -e 's/^audit_fraction = .*/audit_fraction = 0.0/' "$root"/campaigns/ci/ci_thm1_known_ex32.toml > "$tmp/c.toml"
 rows() { [ -f "$1/cases.csv" ] && echo $(( $(wc -l < "$1/cases.csv") - 2 )) || echo 0; }
 "$esv" run "$tmp/c.toml" --out "$tmp/ref" --threads 2 --progress never > /dev/null
 
-start_holder() {  # start_holder DIR [args]: a run holding DIR, stopped (SIGSTOP) once it wrote a row
+start_holder() {  # start_holder DIR [args]: a run holding DIR, held (ESV_TEST_HOLD) after a row
   local dir="$1"; shift
-  local before; before=$(rows "$dir")  # a resumed folder already holds rows: wait for a new one
-  "$esv" run "$tmp/c.toml" --out "$dir" --threads 1 --progress never "$@" > "$tmp/holder.log" 2>&1 &
+  ESV_TEST_HOLD=rows:1 "$esv" run "$tmp/c.toml" --out "$dir" --threads 1 --progress never "$@" > "$tmp/holder.log" 2>&1 &
   holder=$!
-  for _ in $(seq 1 4000); do
-    if [ "$(rows "$dir")" -gt "$before" ]; then
-      kill -STOP "$holder"
-      [ "$(rows "$dir")" -lt 40 ] && return 0
-      echo "the holder finished before it could be held"; exit 1
-    fi
-    sleep 0.002
-  done
-  echo "the holder wrote no row"; exit 1
+  [ "$(await_hold "$tmp/holder.log")" = "$holder" ] || { echo "the hold names another pid"; exit 1; }
+  [ "$(rows "$dir")" -lt 40 ] || { echo "the holder held a complete folder"; exit 1; }
 }
 refused() {  # refused DIR ARGS...: a second writer is refused, one line, exit 2
   local dir="$1"; shift
@@ -49,14 +42,14 @@ for holder_mode in "" --force --resume; do
   [ "$holder_mode" = --resume ] && "$esv" run "$tmp/c.toml" --out "$d" --cases 0:3 --progress never > /dev/null
   start_holder "$d" $holder_mode
   for second in "" --force --resume; do refused "$d" $second; done
-  kill -CONT "$holder"; wait "$holder"
+  kill -USR1 "$holder"; wait "$holder"  # the hold released: the holder completes the folder
   "$esv" run "$tmp/c.toml" --out "$d" --resume --progress never | grep -q "0 run now, 40 resumed"
   same_as_ref "$d"
 done
 
 # SIGKILL of the holder frees the lock; --resume then completes the folder.
 start_holder "$tmp/k"
-kill -KILL "$holder"; kill -CONT "$holder" 2>/dev/null || true; wait "$holder" 2>/dev/null || true
+kill -KILL "$holder"; wait "$holder" 2>/dev/null || true
 "$esv" run "$tmp/c.toml" --out "$tmp/k" --resume --threads 2 --progress never > /dev/null
 same_as_ref "$tmp/k"
 
@@ -73,14 +66,16 @@ set +e; "$esv" run "$tmp/other.toml" --out "$tmp/id" --resume --progress never >
 [ "$rc" -eq 2 ] || { echo "rows of another campaign adopted (rc $rc)"; exit 1; }
 "$esv" run "$tmp/c.toml" --out "$tmp/id" --resume --progress never > /dev/null   # its own: accepted
 
-# Two SIGINTs: the in-flight case stops (a long horizon: one case takes many seconds alone).
-sed -e 's/^cases = .*/cases = 2/' -e 's/^horizon = .*/horizon = 2000000.0/' "$tmp/c.toml" > "$tmp/long.toml"
-"$esv" run "$tmp/long.toml" --out "$tmp/int" --threads 1 --kernel scalar --progress never > "$tmp/int.log" 2>&1 &
+# Two SIGINTs: the in-flight case stops. The run is held before its first case until both have
+# arrived (ESV_TEST_HOLD=inflight), so that case starts with the second one already received and
+# must stop at its first check: written, it would be a row.
+sed -e 's/^cases = .*/cases = 2/' "$tmp/c.toml" > "$tmp/two.toml"
+ESV_TEST_HOLD=inflight "$esv" run "$tmp/two.toml" --out "$tmp/int" --threads 1 --kernel scalar --progress never > "$tmp/int.log" 2>&1 &
 pid=$!
-sleep 1
-kill -INT "$pid"; sleep 0.3; kill -INT "$pid"
-for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.05; done
-if kill -0 "$pid" 2>/dev/null; then echo "two SIGINTs did not stop the in-flight case within 5 s"; exit 1; fi
+await_hold "$tmp/int.log" 1 > /dev/null
+kill -INT "$pid"
+await_hold "$tmp/int.log" 2 > /dev/null
+kill -INT "$pid"
 set +e; wait "$pid"; rc=$?; set -e
 [ "$rc" -eq 130 ] || { echo "two SIGINTs: expected exit 130, got $rc: $(cat "$tmp/int.log")"; exit 1; }
 [ "$(rows "$tmp/int")" -eq 0 ] || { echo "an aborted case was written"; exit 1; }

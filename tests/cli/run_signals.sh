@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # esv run stopped by SIGINT (finishes the cases in flight, exit 130) or by SIGKILL (loses at most
 # the row being written), then --resume: the final statistics equal those of an uninterrupted run.
+# The signal lands while the run is held after its second row (ESV_TEST_HOLD), whatever the speed.
 set -euo pipefail
 esv="$1"; root="$2"
+. "$root/tests/lib/hold.sh"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 sed -e 's/^cases = .*/cases = 60/' -e 's/^horizon = .*/horizon = 450.0/' -e 's/^steps_per_period = .*/steps_per_period = 16/' \
   -e 's/^audit_fraction = .*/audit_fraction = 0.0/' "$root"/campaigns/ci/ci_thm1_known_ex32.toml > "$tmp/c.toml"
@@ -12,9 +14,10 @@ rows() { [ -f "$1/cases.csv" ] && echo $(( $(wc -l < "$1/cases.csv") - 2 )) || e
 
 for sig in INT KILL; do
   out="$tmp/$sig"
-  "$esv" run "$tmp/c.toml" --out "$out" --threads 1 --progress never > "$tmp/$sig.log" 2>&1 &
+  ESV_TEST_HOLD=rows:2 "$esv" run "$tmp/c.toml" --out "$out" --threads 1 --progress never > "$tmp/$sig.log" 2>&1 &
   pid=$!
-  for _ in $(seq 1 1000); do [ "$(rows "$out")" -ge 2 ] && break; sleep 0.01; done
+  [ "$(await_hold "$tmp/$sig.log")" = "$pid" ] || { echo "$sig: the hold names another pid"; exit 1; }
+  held_rows=$(rows "$out")
   kill -"$sig" "$pid"
   set +e; wait "$pid"; rc=$?; set -e
   done_rows=$(rows "$out")
@@ -25,7 +28,9 @@ for sig in INT KILL; do
   else
     [ "$rc" -eq 137 ] || { echo "SIGKILL: expected 137, got $rc"; exit 1; }
   fi
-  [ "$done_rows" -lt 60 ] || { echo "$sig: the run finished before the signal; nothing tested"; exit 1; }
+  # Held after its first chunk (the batched kernel's, at least 2 rows): the signal stops it there.
+  [ "$held_rows" -ge 2 ] && [ "$done_rows" -eq "$held_rows" ] && [ "$done_rows" -lt 60 ] ||
+    { echo "$sig: held at $held_rows rows, $done_rows after the signal"; exit 1; }
   "$esv" run "$tmp/c.toml" --out "$out" --resume --threads 2 --progress never > "$tmp/$sig.resume"
   grep -q "resumed" "$tmp/$sig.resume"
   /usr/bin/python3 - "$tmp/ref/summary.json" "$out/summary.json" "$sig" <<'PY'
