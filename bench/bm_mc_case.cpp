@@ -1,5 +1,5 @@
-// One Example 3.2 case (horizon 1,500 s): bare simulation vs simulation + mc checks (issue 4:
-// checks may cost at most 10% over bare simulation).
+// One Example 3.2 case (horizon 1,500 s): bare simulation vs simulation + mc checks (the
+// checks' target: at most 10% over bare simulation).
 #include <benchmark/benchmark.h>
 
 #include "esv_source_dir.h"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Monte Carlo throughput of `esv run` (issue 5: Example 3.2, horizon 1,500 s, >= 150 cases/s on
+# Monte Carlo throughput of `esv run` (target: Example 3.2, horizon 1,500 s, >= 150 cases/s on
 # 2 cores, checks included): campaigns/paper/ex3_2_theorem1.toml as it is (its five ΔD profiles,
 # its checks and its dt/2 audit of 5% of the cases), the first N cases at 1 and 2 threads ->
 # cases/s and parallel efficiency; then the checks' overhead on the batched kernel from

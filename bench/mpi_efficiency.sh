@@ -4,7 +4,7 @@
 # Few cases say little: the lanes kernel runs up to 8 cases of one ΔD class per batch, so with 12
 # cases the two ranks each run half-empty batches that cost what the one rank's fuller batches
 # cost (measured: 78% CPU-based at 12 cases, ~96% at 96); and a fixed start-up per rank.
-#   E = T(1 rank) / (2 · T(2 ranks)),  target >= 0.85 (issue 5).
+#   E = T(1 rank) / (2 · T(2 ranks)),  target >= 0.85.
 # T is the median over REPEATS runs (default 3, 1 and 2 ranks alternating so that a burst of load
 # from other processes hits both). Two figures: "engine" = wall_seconds that rank 0 writes in
 # summary.json (MPI start-up excluded: what a long campaign sees), "launch" = the whole mpirun

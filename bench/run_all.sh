@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One command for issue 5's timing report: runs the Google Benchmark suite (esv_bench, medians of
+# One command for the timing report: runs the Google Benchmark suite (esv_bench, medians of
 # repeats, repeats randomly interleaved so that a burst of load from other sessions spreads over
 # all benchmarks), bench/mc_throughput.sh, bench/mpi_efficiency.sh and bench/peers/run_peer.sh,
 # then bench/report/make_report.py writes results/bench/REPORT.md. Raw data: results/bench/raw/

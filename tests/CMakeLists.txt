@@ -71,7 +71,7 @@ foreach(script ${ESV_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:esv> ${PROJECT_SOURCE_DIR}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
-# Conservatism regression (issue 4): one ctest test per CI campaign, `esv regress` against the
+# Conservatism regression: one ctest test per CI campaign, `esv regress` against the
 # committed results/baselines/<name>.json (campaigns/ci/README.md).
 file(GLOB ESV_CI_CAMPAIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/campaigns/ci/*.toml)
 foreach(campaign ${ESV_CI_CAMPAIGNS})

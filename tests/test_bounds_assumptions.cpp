@@ -1,4 +1,4 @@
-// Each broken mathematical assumption gives an InputError naming the key (THEORY §1; issue 2).
+// Each broken mathematical assumption gives an InputError naming the key (docs/theory.md §1).
 #include <catch2/catch.hpp>
 #include <functional>
 

@@ -1,4 +1,4 @@
-// Properties of the bounds engine that hold whatever the inputs (THEORY §2-4).
+// Properties of the bounds engine that hold whatever the inputs (docs/theory.md §2-4).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -58,7 +58,7 @@ TEST_CASE("refined UB never exceeds the one-shot Omega", "[bounds][properties]")
       // and every round of the trace improves on the one before
       for (std::size_t r = 1; r < g.trace.size(); ++r)
         CHECK((g.trace[r].bound.array() < g.trace[r - 1].bound.array()).all());
-      // Φ2 = 0 at each round's σ̄ (step 1 of THEORY §4)
+      // Φ2 = 0 at each round's σ̄ (step 1 of docs/theory.md §4)
       for (const auto& step : g.trace) {
         const auto c = evaluate_conditions(g.inputs, g.epsilon, step.sigma0, step.sigma);
         CHECK(c.Phi2.cwiseAbs().maxCoeff() < 1e-12);

@@ -1,4 +1,4 @@
-// Channels (issue 16): channel i is row i of U, with k_i, a_i, D_i^in, σ̄0_i, σ̄_i and ω_i.
+// Channels (docs/theory.md §1): channel i is row i of U, with k_i, a_i, D_i^in, σ̄0_i, σ̄_i, ω_i.
 // plant.U and plant.channel_order as read from a file, the bounds under each rule, and the
 // simulator honouring the same pairing as the bounds.
 #include <fmt/core.h>

@@ -1,4 +1,4 @@
-// How close the batched kernels' verdict figures are to the scalar path's (issue 12, item 10).
+// How close the batched kernels' verdict figures are to the scalar path's (docs/kernels.md).
 // The lanes agree with the scalar loop to ~1e-13 relative on θ̂ (test_sim_batched.cpp holds them
 // to 1e-12), but the checks' figures are built from θ̃ = θ̂ - θ* and ϑ̃ = U θ̃, which can be 100x
 // smaller than θ̂, so their relative differences are larger (5.3e-12 was measured on a tail

@@ -1,4 +1,4 @@
-// The results folder's integrity (issue 12): the row set's identity line, duplicate rows, the
+// The results folder's integrity (docs/limits.md): the row set's identity line, duplicate rows, the
 // one-writer lock, safe names and the work limits.
 #include <sys/wait.h>
 #include <unistd.h>

@@ -29,14 +29,14 @@ TEST_CASE("simulate: bad input is an InputError naming the key", "[sim]") {
   s.plant.mu = 0.0;
   s.simulation.dt = 1.49;
   CHECK_NOTHROW(esv::simulate(esv::make_loop_spec(s, 12.0), esv::nominal_case(s)));
-  // A step above a quarter of the fastest dither period (ε/n = 0.125 s) is refused (issue 12).
+  // A step above a quarter of the fastest dither period (ε/n = 0.125 s) is refused.
   s = esv::test::example_3_2(10.0);
   s.simulation.dt = 0.6;
   CHECK_THROWS_WITH(esv::simulate(esv::make_loop_spec(s, 0.25), esv::nominal_case(s)),
                     Catch::Contains("simulation.dt") && Catch::Contains("quarter"));
   s.simulation.dt = 0.125 / 4;  // exactly 4 steps per period: accepted
   CHECK_NOTHROW(esv::simulate(esv::make_loop_spec(s, 0.25), esv::nominal_case(s)));
-  // A horizon that ends before D_M + one step (was a SIGSEGV in `esv simulate`, issue 12).
+  // A horizon that ends before D_M + one step is refused as bad input (simulation.horizon).
   s = esv::test::example_3_2(1e-3);
   expect_input_error(s, "simulation.horizon");
 

@@ -1,5 +1,5 @@
 // Independent cross-check of the continuous loop: a deliberately plain integrator written from
-// THEORY.md §1a (trapezoid rule, linear interpolation of a fully stored history, std::sin,
+// docs/theory.md §1a (trapezoid rule, linear interpolation of a fully stored history, std::sin,
 // Eigen dynamic vectors), Richardson-extrapolated from two tiny steps.
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-## Example 3.2 closed loop (THEORY.md §1a, §5) solved with deSolve::dede, the DDE solver an R
+## Example 3.2 closed loop (docs/theory.md §1a, §5) solved with deSolve::dede, the DDE solver an R
 ## user would pick.  Two right-hand sides of the same model:
 ##   rhs=r  an R function, lagged states from deSolve's R `lagvalue()`
 ##   rhs=c  bench/peers/ex3_2_model.c, compiled with R CMD SHLIB (see Makefile), lagged states
@@ -34,7 +34,7 @@ repeats <- as.integer(num("repeats")); mxhist <- num("mxhist"); interpol <- num(
 hmax <- num("hmax")
 if (horizon <= 0 || grid <= 0 || repeats < 1) stop("horizon, grid, repeats must be positive")
 
-## ---- Example 3.2 (THEORY §5, campaigns/paper/ex3_2_theorem1.toml) ----
+## ---- Example 3.2 (docs/theory.md §5, campaigns/paper/ex3_2_theorem1.toml) ----
 p <- list(H = matrix(c(2, 0, 0, 2), 2, 2, byrow = TRUE), theta_star = c(0, 0), Q_star = 0,
           k = c(-0.003, -0.003), a = c(0.3, 0.3), eps = 0.25, D = 1, Din = c(0.5, 1.0),
           mu = 0.005, nu = 1, theta_hat0 = c(0.5, -0.5))

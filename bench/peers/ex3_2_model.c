@@ -1,4 +1,4 @@
-/* Example 3.2 closed loop (THEORY.md §1a, §5) as a compiled deSolve `dede` model.
+/* Example 3.2 closed loop (docs/theory.md §1a, §5) as a compiled deSolve `dede` model.
  *
  * This is what an R user after speed writes: the right-hand side in C, loaded with
  * dyn.load() and passed to dede(func = "derivs", dllname = "ex3_2_model", initfunc = "initmod"),

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Independent high-accuracy reference for the Example 3.2 closed loop (THEORY.md §1a, §5).
+"""Independent high-accuracy reference for the Example 3.2 closed loop (docs/theory.md §1a, §5).
 
 Stand-in until `esv simulate` lands; it shares no code with ex3_2.R / ex3_2_model.c, so it also
 checks that both peers pose the same problem.
@@ -22,7 +22,7 @@ import csv
 import math
 import sys
 
-# Example 3.2 (THEORY §5; campaigns/paper/ex3_2_theorem1.toml).
+# Example 3.2 (docs/theory.md §5; campaigns/paper/ex3_2_theorem1.toml).
 H = ((2.0, 0.0), (0.0, 2.0))
 THETA_STAR = (0.0, 0.0)
 Q_STAR = 0.0

@@ -23,7 +23,7 @@ import classify  # noqa: E402
 import gbench  # noqa: E402
 import inputs  # noqa: E402
 
-# Issue 5's targets, shown next to the measured figures (not used for the baseline flags).
+# The performance targets, shown next to the measured figures (not used for the baseline flags).
 TARGET_CONTINUOUS_NS = 12.0  # Example 3.2 continuous loop, ns per case-step, one core
 TARGET_SAMPLED_NS = 3.0  # sampled-data loop, ns per case-event
 TARGET_CASES_PER_S = 150.0  # Ex 3.2 Monte Carlo, horizon 1500 s, 2-core machine, checks on

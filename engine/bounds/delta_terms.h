@@ -24,11 +24,11 @@ inline DeltaTerms delta_terms(const FormulaInputs& in, const Eigen::VectorXd& si
   t.norm_sigma = sigma.norm();
   t.norm_a = in.a.norm();
   t.norm_k_over_a = (in.k.array() / in.a.array()).matrix().norm();
-  // eq38, first line (|h̄_j|: H̄ may be negative definite, THEORY §1).
+  // eq38, first line (|h̄_j|: H̄ may be negative definite, docs/theory.md §1).
   t.Delta1 = in.Q_M + (in.h_abs.array() / 2.0 * (sigma.array() + abs_a).square()).sum() +
              in.kappa / 2.0 * (t.norm_sigma + t.norm_a) * (t.norm_sigma + t.norm_a);
   t.sum1 = (hk * sigma.array() / abs_a).sum() + in.kappa * t.norm_sigma * t.norm_k_over_a;
-  // THEORY §2 "printed vs proof": the proof's bound on Y_2i gives X = ||a||.
+  // docs/theory.md §2 "printed vs proof": the proof's bound on Y_2i gives X = ||a||.
   const double X = in.variant == FormulaVariant::Printed ? t.norm_sigma : t.norm_a;
   t.sum2 = hk.sum() + in.kappa * X * t.norm_k_over_a;
   return t;

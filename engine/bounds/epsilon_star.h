@@ -1,4 +1,4 @@
-// ε* = sup{ε > 0 : Φ1_i(ε) <= 0 and Φ2_i(ε) < 0 for all i} at fixed σ̄0, σ̄ (THEORY §4).
+// ε* = sup{ε > 0 : Φ1_i(ε) <= 0 and Φ2_i(ε) < 0 for all i} at fixed σ̄0, σ̄ (docs/theory.md §4).
 // Φ1 and Φ2 increase with ε (every term of eq24a/eq108 does), so the feasible set is an interval
 // (0, ε*) or (0, ε*] and bisection finds its end.
 #pragma once

@@ -1,6 +1,6 @@
 // FormulaInputs: what the closed-form conditions of Theorems 1/2 and Corollaries 2/3 read, already
 // in ϑ-coordinates (eq32a) and checked (assumptions.h). ConditionValues: what they give at one ε.
-// Notation: ../shared/spec/THEORY.md §2-3.
+// Notation: docs/theory.md §2-3.
 #pragma once
 
 #include <Eigen/Dense>

@@ -1,4 +1,4 @@
-// The refined ultimate bound of Remark 3, made precise for n-D in THEORY §4:
+// The refined ultimate bound of Remark 3, made precise for n-D in docs/theory.md §4:
 //   1. σ̄ := least fixed point of F(σ̄)_i = σ̄_i + Φ2_i(σ̄), iterated from σ̄0 (F is increasing);
 //   2. B_i := Ω_i(σ̄) (Θ_i for Theorem 2, UB for the corollaries);
 //   3. if every B_i < σ̄0_i - β: σ̄0_i := B_i + β and repeat, until every B_i fell by < γ.

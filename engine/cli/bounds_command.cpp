@@ -35,7 +35,7 @@ std::string list(const Eigen::VectorXd& v, const char* spec = "{:.4g}") {
   return s;
 }
 
-// Channel i is row i of U (THEORY.md §1): its h̄_i, U's row, and the θ-coordinate it acts on.
+// Channel i is row i of U (docs/theory.md §1): its h̄_i, U's row, and the θ-coordinate it acts on.
 void print_channels(const Guarantee& g) {
   std::string rows, pairs;
   for (Eigen::Index i = 0; i < g.U.rows(); ++i) {

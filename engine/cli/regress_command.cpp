@@ -1,5 +1,5 @@
 // `esv regress [--campaigns DIR] [--baselines DIR] [--update-baselines] [--out DIR] [--threads N]`:
-// the CI conservatism regression (issue 4). Runs every campaign DIR/*.toml into a fresh results
+// the CI conservatism regression. Runs every campaign DIR/*.toml into a fresh results
 // folder OUT/<name>, then compares its analytic figures and conservatism statistics with
 // BASELINES/<name>.json (engine/regress/baseline.h; tolerances in campaigns/ci/README.md).
 // Exit status: 0 all within tolerance, 1 a violation, divergence, missing baseline or drift,

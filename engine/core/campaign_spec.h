@@ -1,6 +1,6 @@
 // CampaignSpec: one study, as read from a campaign file (version 1). Plain data, validated by
 // io/campaign_file.cpp; everything downstream (bounds, simulation, sampling) reads only this.
-// Notation follows ../shared/spec/THEORY.md; units are seconds for times, the map's units else.
+// Notation follows docs/theory.md; units are seconds for times, the map's units else.
 #pragma once
 
 #include <Eigen/Dense>
@@ -14,7 +14,7 @@ namespace esv {
 enum class Theorem { Theorem1, Corollary2, Theorem2, Corollary3 };
 enum class Dither { Sine, Square };
 // `printed`: X = ||σ̄|| in Δ̄2/Δ̃2 as the statement prints it (reproduces the tables);
-// `proof`: X = ||a||, what the proof's bound on Y_2i gives (THEORY.md §2, default).
+// `proof`: X = ||a||, what the proof's bound on Y_2i gives (docs/theory.md §2, default).
 enum class FormulaVariant { Proof, Printed };
 enum class Extremum { Minimum, Maximum };
 // How channels are ordered when plant.U is not given (core/diagonalisation.h states the rules):
@@ -45,7 +45,7 @@ struct PlantBounds {
   double output_delay = 0.0;     // D
   Eigen::VectorXd input_delays;  // D_i^in (continuous) or D_i (sampled)
   double mu = 0.0;               // ρ = μ ε (eq21a)
-  // Channels (THEORY.md §1): channel i is row i of U (ϑ = U θ, eq32a) and owns k_i, a_i, D_i^in,
+  // Channels (docs/theory.md §1): channel i is row i of U (ϑ = U θ, eq32a), owns k_i, a_i, D_i^in,
   // σ̄0_i, σ̄_i and ω_i. U as the user states it (rows = channels), or the channel_order rule.
   std::optional<Eigen::MatrixXd> U;
   ChannelOrder channel_order = ChannelOrder::Aligned;
@@ -119,7 +119,7 @@ struct SimulationSpec {
 
 enum class SamplingDesign { MonteCarlo, LatinHypercube };
 
-// [sampling]: the Monte Carlo campaign (issue 4).
+// [sampling]: the Monte Carlo campaign.
 struct SamplingSpec {
   std::int64_t cases = 0;
   std::uint64_t seed = 1;

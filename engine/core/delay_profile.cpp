@@ -13,7 +13,7 @@ namespace esv {
 
 namespace {
 constexpr double kTwoPi = 6.283185307179586476925;
-// Named stream of the switching profile, so other users of the same seed (issue 4's sampler)
+// Named stream of the switching profile, so other users of the same seed (the case sampler)
 // draw from disjoint counters.
 constexpr std::uint32_t kSwitchingStream = 0x44656c61u;  // "Dela"
 }  // namespace

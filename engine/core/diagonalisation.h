@@ -1,5 +1,5 @@
 // Diagonalisation of the nominal Hessian (eq32a): U H̄ U^T = diag(h̄_1..h̄_n), U orthogonal,
-// ϑ = U θ. Channel i is row i of U (THEORY.md §1): k_i, a_i, D_i^in, σ̄0_i, σ̄_i and ω_i belong to
+// ϑ = U θ. Channel i is row i of U (docs/theory.md §1): k_i, a_i, D_i^in, σ̄0_i, σ̄_i, ω_i belong to
 // it, so the order of U's rows is part of the design. Every part of esv (bounds, simulator,
 // sampler) takes U from plant_diagonalisation(), so they all pair channels the same way.
 //

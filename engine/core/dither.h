@@ -1,4 +1,4 @@
-// Dither and demodulation waveforms (THEORY.md §1a eq55, §1b eq93), evaluated in "turns"
+// Dither and demodulation waveforms (docs/theory.md §1a eq55, §1b eq93), evaluated in "turns"
 // (u = t/period) so that range reduction is exact and cheap: the simulator calls these several
 // times per step, and libm's sin/cos would dominate its cost.
 #pragma once
@@ -142,7 +142,7 @@ inline double floor_exact(double x) {
   return r > x ? r - 1.0 : r;
 }
 
-// Square wave of period 1 (THEORY.md §1b): +1 on [p, p+1/2), -1 on [p+1/2, p+1).
+// Square wave of period 1 (docs/theory.md §1b): +1 on [p, p+1/2), -1 on [p+1/2, p+1).
 inline double square_wave(double u) { return (u - floor_exact(u)) < 0.5 ? 1.0 : -1.0; }
 
 // sq(l_i s_p / ε) at the sample instants s_p = p ε / 2^n, l_i = 2^(i-1) (eq93): exact in

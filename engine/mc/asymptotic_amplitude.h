@@ -1,5 +1,5 @@
 // The asymptotic amplitude A_i = lim sup |ϑ̃_i(t)| of one case, estimated from a finite horizon
-// with its own convergence test (issue 13; DESIGN.md "Asymptotic figures"): a number only when
+// with its own convergence test (docs/theory.md §7): a number only when
 // the horizon shows it, `unconverged` otherwise, never a guess.
 //
 // It reads the DecayFit observer's window maxima (mc/checks.h: max |ϑ̃_i| over windows of w s

@@ -1,5 +1,5 @@
 // CaseResult: what one case of a campaign produced, and judge_case(): the verdict from the
-// checks' records and the analytic guarantee (issue 4, "Status per case").
+// checks' records and the analytic guarantee.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Per-case checks as simulation observers (issue 4, "Checks per case"). Each is called once per
+// Per-case checks as simulation observers (docs/theory.md §7). Each is called once per
 // step with (t, θ̂, θ̃ = θ̂ - θ*, ϑ̃ = U θ̃, y), arrays of length n fixed at construction, and only
 // reads them. They are roles, not base classes (odeint's Observer): any callable with this
 // signature works, and observe_all() fans one call out to several.

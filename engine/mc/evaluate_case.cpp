@@ -124,7 +124,7 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
   const int n = g.n;
   const CaseEnvelope envelope(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), ctx.loop.dt);
   // Lower bound of B_i(t) over t >= D_M: the first two windows are constant and the third decays
-  // to Ω_i (THEORY.md §2), so the least of those three values; shaved to stay below rounding.
+  // to Ω_i (docs/theory.md §2), so the least of those three values; shaved to stay below rounding.
   std::vector<double> floor(n);
   for (int i = 0; i < n; ++i)
     floor[i] = (1 - 1e-9) * std::min({envelope(i, g.D_M), envelope(i, g.D_M + 1.000001 * g.epsilon),

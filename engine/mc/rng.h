@@ -1,7 +1,7 @@
 // Counter-based random numbers (Random123 Philox4x64-10). Every draw is a pure function of
 // (campaign seed, case id, named stream, draw index): no generator state exists, so a case's
 // numbers do not depend on the thread that runs it, the order of the cases or the split of the
-// case range (issue 4, "Counter-based random numbers").
+// case range.
 //
 // Key   = (seed, stream id);  counter = (case id, draw block, domain, 0).
 // One Philox call gives four 64-bit words; uniform(k) uses word k % 4 of block k / 4, and

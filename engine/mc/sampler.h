@@ -1,6 +1,6 @@
 // Sampler: case id -> the true plant and ΔD(t) of that case, drawn inside the campaign's assumed
 // bounds (A2-A4, |ΔD| <= ρ). A pure function of (spec, id, ε): any case can be recomputed alone,
-// on any thread, in any split of the range (issue 4, "Sampling").
+// on any thread, in any split of the range.
 //
 // Case ids 0 .. E-1 are the extreme cases (when sampling.include_extremes): the full factorial of
 //   θ* at each corner of the A2 box                        (2^n levels, bit i of c: 0 = lo, 1 = hi)

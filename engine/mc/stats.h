@@ -1,4 +1,4 @@
-// Statistics of a campaign: small free functions, edge cases spelled out (issue 4, "Results").
+// Statistics of a campaign: small free functions, edge cases spelled out.
 #pragma once
 
 #include <cstdint>

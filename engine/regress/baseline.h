@@ -1,4 +1,4 @@
-// Conservatism-regression baselines (issue 4, "CI conservatism regression"): what one CI campaign
+// Conservatism-regression baselines (campaigns/ci/README.md): what one CI campaign
 // is expected to produce, and the comparison of a fresh run against it. Pure functions on JSON, so
 // the verdict logic is unit-tested without running a campaign.
 //

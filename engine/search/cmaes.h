@@ -1,6 +1,6 @@
 // CMA-ES (Hansen's (μ/μ_w, λ) covariance matrix adaptation evolution strategy, "The CMA
 // Evolution Strategy: A Tutorial", 2016, default parameters) on the unit box [0, 1]^d, written
-// once for the worst-case search (issue 13) and tested on functions with known optima.
+// once for the worst-case search (docs/falsify.md) and tested on functions with known optima.
 //
 // Why this and not NLopt's CRS2/ISRES/ESCH: those call the objective one point at a time from
 // inside the library, so the simulations could not run in parallel batches; CMA-ES asks for a

@@ -1,4 +1,4 @@
-// The worst-case search driver (issue 13, `esv falsify`): for each objective, CMA-ES restarts
+// The worst-case search driver (esv falsify, docs/falsify.md): for each objective, CMA-ES restarts
 // (search/cmaes.h) over the assumed set (search/parameter_space.h) against plain random
 // sampling of the same set with the same number of simulations, plus the campaign's nominal
 // case (the paper's ΔD = ρ sin t setting) for scale.

@@ -1,4 +1,4 @@
-// Objectives of the worst-case search (issue 13): the robustness of one case as a figure over
+// Objectives of the worst-case search (docs/falsify.md): the robustness of one case, a figure over
 // its bound, from the same checks `esv run` applies (mc/checks.h, mc/asymptotic_amplitude.h).
 // Every objective is stated so that LARGER is worse for the theorem ("value"); decay is
 // minimised, so its value is min rate/δ and the search maximises -value.

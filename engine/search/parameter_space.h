@@ -1,5 +1,5 @@
 // The set Theorems 1/2 and Corollaries 2/3 quantify over, as a map from the unit box [0, 1]^d
-// onto cases that lie inside the assumptions BY CONSTRUCTION (issue 13): every point of the box
+// onto cases that lie inside the assumptions BY CONSTRUCTION: every point of the box
 // is a case the theorem covers, and every case the search may report is one of them.
 //
 //   θ*      lo + u (hi - lo)                                   (A2)

@@ -1,4 +1,4 @@
-// The continuous-time ES loop with sine dither (THEORY.md §1a; Theorem 1, Corollary 2), as the
+// The continuous-time ES loop with sine dither (docs/theory.md §1a; Theorem 1, Corollary 2), as the
 // physical signal chain in original coordinates:
 //   θ(t) = θ̂(t) + U^T S(t),  S_i(t) = a_i sin(ω_i t)                          (eq55)
 //   y(t) = Q* + ½ (θ(t - D - ΔD(t)) - θ*)^T H (θ(t - D - ΔD(t)) - θ*)          (eq1)

@@ -1,6 +1,6 @@
 // LoopSpec: everything the simulator needs about the ES loop, resolved (ε chosen, U computed,
 // step fixed). Built from a CampaignSpec and the ε at which to run (the bounds engine picks ε
-// from q or ε*; the simulator does not). Notation: THEORY.md §1.
+// from q or ε*; the simulator does not). Notation: docs/theory.md §1.
 #pragma once
 
 #include <Eigen/Dense>

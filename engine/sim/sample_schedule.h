@@ -1,4 +1,4 @@
-// The event schedule of the sampled-data loop (THEORY.md §1b), one copy for the scalar
+// The event schedule of the sampled-data loop (docs/theory.md §1b), one copy for the scalar
 // SampledLoop and the batched lanes (whose cases share the loop, hence the schedule):
 //   samples s_p = p·h, h = ε/2^n, p = 0..last;
 //   channel i's updates at t_p^i = s_p + D_i, p >= q_i (eq55c), where q_i is the first p with

@@ -1,4 +1,4 @@
-// The sampled-data ES loop with square dither (THEORY.md §1b; Theorem 2, Corollary 3):
+// The sampled-data ES loop with square dither (docs/theory.md §1b; Theorem 2, Corollary 3):
 //   samples s_p = p ε/2^n;  θ(s_p) = θ̂(s_p) + U^T S(s_p),  S_i = a_i sq(l_i t/ε), l_i = 2^(i-1)
 //   y(s_p) = Q(θ(s_p))  (no output delay)
 //   dϑ̂_i/dt = k_i M_i(s_p) y(s_p) on [t_p^i, t_(p+1)^i),  t_p^i = s_p + D_i,  p >= q_i   (eq55c)

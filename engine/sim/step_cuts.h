@@ -1,4 +1,4 @@
-// Where the continuous-time scheme (THEORY.md §1a) cuts a step, for one case: one copy for the
+// Where the continuous-time scheme (docs/theory.md §1a) cuts a step, for one case: one copy for the
 // scalar ContinuousLoop and every lane of BatchedContinuousLoop, so that both make the same cuts.
 // dθ̂/dt is smooth except where channel j's part k_j M_j y_j is not:
 // - first-generation breakpoints (DDE): where channel j's read-back τ_j(t) = t - D̄_j -

@@ -1,4 +1,4 @@
-// The time grid of the continuous-time scheme (THEORY.md §1a): t_k = D_M + k·dt, never
+// The time grid of the continuous-time scheme (docs/theory.md §1a): t_k = D_M + k·dt, never
 // accumulated, so the switch-on D_M (eq67) is node 0; the stages lie on the half-step grid
 // t_m = D_M + (m/2)·dt. One copy for the scalar ContinuousLoop and every lane of
 // BatchedContinuousLoop: the times the observers see are equal bit for bit on both paths.

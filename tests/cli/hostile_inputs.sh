@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hostile and careless input to every subcommand (issue 12): each must end with exit 2 and one
+# Hostile and careless input to every subcommand: each must end with exit 2 and one
 # line on stderr naming the file or option and the reason, within a time limit, without a signal,
 # and without writing anything outside the results folder it was given (the commands run in an
 # empty working directory, which must stay empty). Classes: a horizon shorter than a step (was a

@@ -118,8 +118,9 @@ set -e
 [ "$rc_bad" = 2 ] || { cat bad.log; echo "FAIL: bad campaign rc $rc_bad"; exit 1; }
 [ "$(grep -c "esv: error" bad.log)" = 1 ] || { cat bad.log; echo "FAIL: one message expected"; exit 1; }
 
-# 5. --force into a folder that does not exist yet (issue 12: failed every time, both ranks
-#    clearing it), and a second writer while the first holds the folder (rank 0's lock).
+# 5. --force into a folder that does not exist yet, three times on 2 ranks (each run succeeds
+#    with the single-process results); a second writer is refused while the first holds the
+#    folder (rank 0's lock).
 for k in 1 2 3; do
   mpi -np 2 "$esv" run camp.toml --out "fresh$k/sub" --force --progress never > "fresh$k.log" 2>&1 ||
     { cat "fresh$k.log"; echo "FAIL: --force into a new folder (try $k)"; exit 1; }

@@ -1,4 +1,4 @@
-// libFuzzer target for the campaign reader (issue 12): any byte string given as a campaign file
+// libFuzzer target for the campaign reader: any byte string given as a campaign file
 // must end in a CampaignSpec or an InputError, never in a crash, a hang, another exception or a
 // sanitizer report. A spec that parses is also resolved as `esv bounds` and `esv simulate` would
 // resolve it (guarantee, loop, nominal case), since a value the reader lets through must not

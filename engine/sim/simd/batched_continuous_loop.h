@@ -1,4 +1,4 @@
-// The continuous-time ES loop (THEORY.md §1a; same physics and scheme as continuous_loop.h) for
+// The continuous-time ES loop (docs/theory.md §1a; the physics and scheme of continuous_loop.h) for
 // up to W cases at once (W = 2, 4 or 8: the target's native width), one case per SIMD lane. The
 // lanes of a batch share the campaign's loop (ε, dt, delays, gains, amplitudes, U) and differ in
 // θ*, Q*, H, θ̂0 and ΔD(t).

@@ -1,4 +1,4 @@
-// The sampled-data ES loop with square dither (THEORY.md §1b; same physics as sampled_loop.h)
+// The sampled-data ES loop with square dither (docs/theory.md §1b; same physics as sampled_loop.h)
 // for up to W cases at once (W = 2, 4 or 8: the target's native width), one case per SIMD lane;
 // exact event by event:
 //   samples s_p = p ε/2^n;  y(s_p) = Q(θ̂(s_p) + U^T S(s_p))
