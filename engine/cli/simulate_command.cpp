@@ -202,6 +202,8 @@ int run_simulate(const SimulateOptions& opts) {
               : fmt::format("must be > 0 s, got {:g}", *o.grid));
     spec.simulation.stride = static_cast<int>(std::round(steps));
   }
+  const bool stride_chosen = spec.simulation.stride == 0;
+  if (stride_chosen) spec.simulation.stride = static_cast<int>(default_trajectory_stride(loop));
   enforce_simulate_limits(loop, spec.simulation.stride, o.audit, o.allow_large);
   bool replay_failed = false;
   // The case judged as `esv run` judges it (same checks, bound_scale, audit): for a replay, and
@@ -265,8 +267,13 @@ int run_simulate(const SimulateOptions& opts) {
              loop.epsilon, loop.dt, estimator_start(loop));
   fmt::print("status: {} at t = {:g} after {} {}\n", to_string(result.status), result.time,
              result.steps, loop.kind == LoopKind::SampledSquare ? "samples" : "steps");
-  fmt::print("trajectory: {} ({} rows, stride {}, {} kernel)\n", csv.string(), rows,
-             spec.simulation.stride, kernel_name);
+  fmt::print("trajectory: {} ({} rows, stride {}{}, {} kernel)\n", csv.string(), rows,
+             spec.simulation.stride,
+             stride_chosen && spec.simulation.stride > 1
+                 ? fmt::format(" chosen to keep it under {:.0f} MB; --stride 1 for every step",
+                               kDefaultTrajectoryBytes / (1024 * 1024))
+                 : "",
+             kernel_name);
 
   if (g.feasible) {
     fmt::print(
@@ -407,7 +414,9 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", o->out, "output folder (default: [output].dir or results/<name>)")
       ->check(results_path_check());
   cmd->add_option("--horizon", o->horizon, "simulated time T_end (s)");
-  cmd->add_option("--stride", o->stride, "keep every N-th step in the trajectory");
+  cmd->add_option("--stride", o->stride,
+                  "keep every N-th step in the trajectory (default: every step while "
+                  "trajectory.csv stays under 20 MB, else the smallest stride that fits)");
   cmd->add_option("--epsilon", o->epsilon, "dither period (overrides the file)");
   cmd->add_option("--replay", o->replay,
                   "rerun a counterexample (counterexamples/case_<id>.json of `esv run`) instead "

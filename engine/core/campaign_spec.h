@@ -113,7 +113,7 @@ struct SimulationSpec {
   std::optional<Eigen::MatrixXd> H;  // true H of the nominal case; default H_bar
   Eigen::VectorXd theta_hat0;        // θ̂(s) = θ̂0 for s <= D_M
   DelayProfileSpec delay;            // nominal ΔD(t)
-  int stride = 1;                    // trajectory recorder decimation
+  int stride = 0;                    // trajectory recorder decimation; 0: default_trajectory_stride
   double blowup = 1e6;               // |θ̂| beyond this ends the case as `diverged`
 };
 

@@ -47,6 +47,13 @@ void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w, const std::st
 
 }  // namespace
 
+std::int64_t default_trajectory_stride(const LoopSpec& loop) {
+  const CaseWorkEstimate w = estimate_case_work(loop);
+  const double fit = std::ceil(w.steps * w.csv_row_bytes / kDefaultTrajectoryBytes);
+  // Beyond 1e9 the steps themselves are refused (enforce_case); the cap keeps the cast defined.
+  return std::isfinite(fit) ? static_cast<std::int64_t>(std::clamp(fit, 1.0, 1e9)) : 1000000000;
+}
+
 void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
                              bool allow_large) {
   if (allow_large) return;

@@ -24,6 +24,14 @@ struct WorkLimits {
 
 inline constexpr WorkLimits kWorkLimits{};
 
+// The default size of `esv simulate`'s trajectory.csv: a file a person can open.
+inline constexpr double kDefaultTrajectoryBytes = 20.0 * 1024 * 1024;
+
+// The stride `esv simulate` records at when neither the file nor the command line sets one: every
+// step while trajectory.csv stays within kDefaultTrajectoryBytes, else the smallest stride that
+// fits it.
+std::int64_t default_trajectory_stride(const LoopSpec& loop);
+
 // `esv simulate`: one case (and its dt/2 rerun with `audit`), its trajectory at `stride`.
 void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
                              bool allow_large);
