@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev libfmt-dev catch2 libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev librandom123-dev
-          python3-matplotlib libopenmpi-dev openmpi-bin r-base-core r-cran-desolve)
+          python3-matplotlib python3-numpy python3-pandas python3-pytest python3-junitparser
+          python3-dev pybind11-dev libopenmpi-dev openmpi-bin r-base-core r-cran-desolve)
 bash scripts/install_packages.sh setup "${packages[@]}"
 [ "${1:-}" = "--deps-only" ] && exit 0
 cmake --preset release >/dev/null

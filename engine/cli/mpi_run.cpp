@@ -179,6 +179,7 @@ int run_distributed(const RunCommandOptions& opt) {
       const nlohmann::json summary = merge_parts(p.spec, dir, p.range, run, p.options.summary);
       status = report_run(p.spec.name, p.range, summary, evaluated_all, resumed, wall,
                           interrupted_any != 0, dir);
+      if (!opt.junit.empty()) write_run_junit(opt.junit, p.spec.name, summary, wall);
     });
   } catch (...) {
     return finish_on_every_rank(std::current_exception(), status);

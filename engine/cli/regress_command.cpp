@@ -2,6 +2,7 @@
 // the CI conservatism regression. Runs every campaign DIR/*.toml into a fresh results
 // folder OUT/<name>, then compares its analytic figures and conservatism statistics with
 // BASELINES/<name>.json (engine/regress/baseline.h; tolerances in campaigns/ci/README.md).
+// `--junit FILE` writes the same verdicts as JUnit XML (results/junit_report.h).
 // Exit status: 0 all within tolerance, 1 a violation, divergence, missing baseline or drift,
 // 2 bad input (a campaign error, an unreadable baseline), 130 SIGINT.
 #include <fmt/core.h>
@@ -21,7 +22,9 @@
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "regress/baseline.h"
+#include "cli/run_setup.h"
 #include "results/folder_lock.h"
+#include "results/junit_report.h"
 
 namespace esv::cli {
 
@@ -36,6 +39,7 @@ struct RegressOptions {
   bool update = false;
   int threads = 0;
   double statistic_tolerance = 0;  // 0: Tolerances' default
+  std::string junit;               // JUnit XML of every campaign's checks; empty: none
 };
 
 // DIR/*.toml in name order, or DIR itself when it is one campaign file (one ctest test each).
@@ -67,6 +71,40 @@ void write_json(const std::string& path, const nlohmann::json& j) {
   if (!out) throw InputError(path, "--baselines", "cannot be written");
 }
 
+// The baseline comparison as three JUnit testcases (analytic figures, counts, conservatism
+// statistics), each failing with its table when one of its figures is beyond tolerance.
+std::vector<JunitCase> junit_baseline_checks(const std::string& campaign,
+                                             const std::vector<regress::Difference>& diffs) {
+  std::vector<JunitCase> out;
+  const std::vector<std::pair<std::string, std::string>> groups = {
+      {"analytic.", "baseline: analytic figures"},
+      {"counts.", "baseline: case counts"},
+      {"statistics.", "baseline: conservatism statistics"}};
+  for (const auto& [prefix, name] : groups) {
+    std::vector<regress::Difference> mine;
+    std::size_t failed = 0;
+    std::string which;
+    for (const auto& d : diffs)
+      if (d.figure.rfind(prefix, 0) == 0 && d.baseline != "-") {
+        mine.push_back(d);
+        if (d.verdict == regress::Verdict::Fail) {
+          which += (failed++ ? ", " : "") + d.figure;
+        }
+      }
+    JunitCase c = junit_case(name);
+    if (failed > 0) {
+      c.outcome = JunitCase::Outcome::Failure;
+      c.message = fmt::format("{} figure(s) beyond tolerance: {}", failed, which);
+      c.detail = regress::format_differences(campaign, mine);
+    }
+    out.push_back(c);
+  }
+  for (const auto& d : diffs)
+    if (d.figure == "baseline")
+      out.push_back(junit_case("baseline: present", JunitCase::Outcome::Failure, d.why, d.why));
+  return out;
+}
+
 }  // namespace
 
 void add_regress_command(CLI::App& app, int& exit_status) {
@@ -88,7 +126,10 @@ void add_regress_command(CLI::App& app, int& exit_status) {
                   "relative tolerance on the conservatism statistics (default 1e-6, see "
                   "campaigns/ci/README.md)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--junit", opt->junit,
+                  "also write JUnit XML to FILE: a testsuite per campaign, a testcase per check");
   cmd->callback([opt, &exit_status] {
+    check_junit_path(opt->junit, "--junit");
     regress::Tolerances tol;
     if (opt->statistic_tolerance > 0) tol.statistic_rel = opt->statistic_tolerance;
     // Every campaign is read and prepared before any simulation, so bad input stops at once.
@@ -106,6 +147,7 @@ void add_regress_command(CLI::App& app, int& exit_status) {
 
     bool failed = false;
     std::string tables, updated;
+    std::vector<JunitSuite> suites;
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& ctx : contexts) {
       const CampaignSpec& spec = ctx.spec;
@@ -128,7 +170,7 @@ void add_regress_command(CLI::App& app, int& exit_status) {
       if (rep.interrupted) {
         fmt::print("{}: interrupted\n", spec.name);
         exit_status = 130;
-        return;
+        return;  // no JUnit file: an interrupted regression has no verdict
       }
       const nlohmann::json current =
           regress::make_baseline(spec.name, ctx.guarantee, rep.summary.at("statistics"));
@@ -169,6 +211,14 @@ void add_regress_command(CLI::App& app, int& exit_status) {
                  : changed == 0  ? std::string("identical to the baseline")
                                  : fmt::format("{} figure(s) differ", changed));
       tables += regress::format_differences(spec.name, diffs);
+      JunitSuite suite;
+      suite.name = spec.name;
+      suite.seconds = rep.wall_seconds;
+      suite.cases = junit_run_checks(rep.summary.at("statistics"));
+      if (!opt->update)
+        for (JunitCase& c : junit_baseline_checks(spec.name, diffs))
+          suite.cases.push_back(std::move(c));
+      suites.push_back(std::move(suite));
       if (!regress::run_failures(current).empty())
         fmt::print("  counterexamples: {}/counterexamples/\n", o.out_dir);
     }
@@ -185,6 +235,7 @@ void add_regress_command(CLI::App& app, int& exit_status) {
     fmt::print("esv regress: {} ({} campaigns, {:.1f} s)\n", failed ? "FAIL" : "ok",
                contexts.size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!opt->junit.empty()) write_junit(opt->junit, "--junit", "esv regress", suites);
     exit_status = failed ? 1 : 0;
   });
 }

@@ -40,6 +40,7 @@ void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
   const RunReport rep = run_prepared(p, p.range, p.options);
   exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,
                            rep.wall_seconds, rep.interrupted, p.options.out_dir);
+  if (!opt.junit.empty()) write_run_junit(opt.junit, p.spec.name, rep.summary, rep.wall_seconds);
 }
 
 }  // namespace
@@ -71,8 +72,11 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_flag("--allow-large", opt->allow_large,
                 "run even when the estimated work, memory or disk use is above the documented "
                 "limits (README: Limits)");
+  cmd->add_option("--junit", opt->junit,
+                  "also write the checks as JUnit XML to FILE (one testcase per check)");
   cmd->footer(kMpiFooter);
   cmd->callback([opt, &exit_status] {
+    check_junit_path(opt->junit, "--junit");
 #ifdef ESV_WITH_MPI
     if (started_by_mpi_launcher()) {
       exit_status = run_distributed(*opt);

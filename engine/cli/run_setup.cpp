@@ -1,6 +1,7 @@
 #include "cli/run_setup.h"
 
 #include <fmt/core.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <filesystem>
@@ -8,11 +9,13 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "core/safe_name.h"
 #include "dist/result_parts.h"
 #include "io/campaign_file.h"
 #include "mc/batch_evaluate.h"
 #include "mc/cases_csv.h"
 #include "mc/work_limits.h"
+#include "results/junit_report.h"
 #include "sim/batched_kernel.h"
 
 namespace esv::cli {
@@ -140,6 +143,34 @@ void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const 
   std::ofstream out(copy, std::ios::binary | std::ios::trunc);
   if (ec || !(out << text) || !out.flush())
     throw InputError(o.out_dir, "output.dir", "cannot write campaign.toml (is it writable?)");
+}
+
+void check_junit_path(const std::string& path, const std::string& key) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  if (const auto why = unsafe_path_reason(path)) throw InputError(path, key, *why);
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".")
+                                                               : fs::path(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec))
+    throw InputError(path, key, "its folder " + parent.string() + " does not exist");
+  if (fs::is_directory(path, ec)) throw InputError(path, key, "is a folder, not a file");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw InputError(path, key, "its folder " + parent.string() + " cannot be written");
+}
+
+void write_run_junit(const std::string& path, const std::string& name,
+                     const nlohmann::json& summary, double wall_seconds) {
+  JunitSuite suite;
+  suite.name = name;
+  suite.seconds = wall_seconds;
+  suite.cases = junit_run_checks(summary.at("statistics"));
+  if (!summary.value("complete", false))
+    suite.cases.push_back(junit_case("complete", JunitCase::Outcome::Skipped,
+                                     "the folder does not hold every case of the range "
+                                     "(interrupted, or --cases A:B): the checks cover the cases "
+                                     "it holds"));
+  write_junit(path, "--junit", "esv run", {suite});
 }
 
 int report_run(const std::string& name, CaseRange range, const nlohmann::json& summary,

@@ -26,6 +26,7 @@ struct RunCommandOptions {
   // CPU runs) or an implementation's name (avx512, avx2, sse2, generic8).
   std::string kernel = "auto";
   bool allow_large = false;  // lift the work, memory and disk limits (mc/work_limits.h)
+  std::string junit;         // JUnit XML of the checks (results/junit_report.h); empty: none
 };
 
 // The runner's chunk of ids for the batched kernels: two batches of the widest (8 lanes), so
@@ -56,6 +57,12 @@ void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const 
 
 // Prints the one-line outcome and the results paths; returns the exit status (0 all passed,
 // 1 a violation or divergence, 130 interrupted).
+// The JUnit file of `esv run --junit FILE`: refused before any work when its folder cannot be
+// written (check_junit_path), written after the summary (write_run_junit).
+void check_junit_path(const std::string& path, const std::string& key);
+void write_run_junit(const std::string& path, const std::string& name,
+                     const nlohmann::json& summary, double wall_seconds);
+
 int report_run(const std::string& name, CaseRange range, const nlohmann::json& summary,
                std::int64_t evaluated, std::int64_t resumed, double wall_seconds, bool interrupted,
                const std::string& out_dir);
