@@ -324,7 +324,7 @@ def targets_section(out, entries, tp, mp, pr):
                  f">= {TARGET_PEER_C:g}x", pc is not None and pc >= TARGET_PEER_C, ".1f"))
     rows.append((f"deSolve R / esv ({what}; smallest)", prr, f">= {TARGET_PEER_R:g}x",
                  prr is not None and prr >= TARGET_PEER_R, ".0f"))
-    out.append("## Issue 5 targets\n")
+    out.append("## Performance targets\n")
     out.append("| figure | measured | target | met |")
     out.append("|---|---|---|---|")
     for name, v, tgt, ok, spec in rows:
