@@ -17,6 +17,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -33,6 +34,7 @@
 #include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
 #include "results/folder_lock.h"
+#include "results/results_folder.h"
 #include "search/falsification_rate.h"
 #include "search/falsify.h"
 #include "search/outside.h"
@@ -81,7 +83,28 @@ struct FalsifyCommandOptions {
   int threads = 0;
   std::optional<double> horizon;
   bool allow_large = false;
+  bool force = false;
 };
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The results folder, claimed under its lock before any simulation (results/results_folder.h):
+// another command's or campaign's results, or this command's own, need --force; a folder that
+// cannot be written is refused now rather than after the search.
+void claim_folder(const fs::path& dir, const std::string& key, ResultsKind kind,
+                  const FalsifyCommandOptions& o) {
+  claim_results_folder({dir.string(), key, kind, file_text(o.file), o.force, true});
+  if (!o.force) return;
+  // The best cases of objectives this run may not search again.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("best_", 0) == 0 && e.path().extension() == ".json") fs::remove(e.path(), ec);
+  }
+}
 
 std::string save_case(const fs::path& dir, const std::string& name, const CampaignSpec& spec,
                       double epsilon, const Evaluation& e) {
@@ -223,13 +246,22 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   oo.restarts = std::min(o.restarts, 2);
   oo.seed = o.seed;
   oo.threads = threads;
-  // Every simulation, before any starts: each factor searched costs at most the budget.
-  const std::int64_t simulations =
-      static_cast<std::int64_t>(bounds.size()) * (o.outside_steps + o.bisections) * oo.budget;
-  enforce_run_limits(spec, loop, simulations, o.allow_large);
+  // Every simulation, before any starts: each factor searched costs at most the budget. In
+  // double: a product of user numbers that an integer could wrap below the limit.
+  const double simulations = static_cast<double>(bounds.size()) * (o.outside_steps + o.bisections) *
+                             static_cast<double>(oo.budget);
+  enforce_search_limits(spec, loop, simulations,
+                        {"--budget",
+                         fmt::format("{} bounds x ({} steps + {} bisections) x {} simulations",
+                                     bounds.size(), o.outside_steps, o.bisections, oo.budget),
+                         "a smaller --budget, fewer --outside bounds, --outside-steps or "
+                         "--bisections"},
+                        o.allow_large);
   const fs::path dir =
       !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-outside");
-  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
+  const std::string key = o.out.empty() ? "name" : "--out";
+  const FolderLock lock = FolderLock::acquire(dir.string(), key);
+  claim_folder(dir, key, ResultsKind::Outside, o);
   std::optional<StopOnSigint> sigint(std::in_place);
   oo.stop = sigint->flag();
   if (isatty(STDERR_FILENO))
@@ -346,14 +378,23 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   fo.pooled = o.allocation == "pooled";
   fo.threads = o.threads > 0 ? o.threads
                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // Every simulation of the search, the random sample and the paper's case, before any starts.
-  const std::int64_t simulations =
-      o.seeds * (2 + o.budget * (1 + static_cast<std::int64_t>(fo.objectives.size())));
-  enforce_run_limits(spec, ctx.loop, simulations, o.allow_large);
+  // Every simulation of the search, the random sample and the paper's cases, before any starts.
+  // In double: a product of user numbers that an integer could wrap below the limit.
+  const double objectives = static_cast<double>(fo.objectives.size());
+  const double simulations = o.seeds * (2.0 + static_cast<double>(o.budget) * (1.0 + objectives));
+  enforce_search_limits(
+      spec, ctx.loop, simulations,
+      {"--budget",
+       fmt::format("{} seed{} x (2 + {} x (1 + {} objective{}))", o.seeds, o.seeds == 1 ? "" : "s",
+                   o.budget, fo.objectives.size(), fo.objectives.size() == 1 ? "" : "s"),
+       "a smaller --budget, fewer --seeds, or one --objective"},
+      o.allow_large);
   const fs::path dir =
       !o.out.empty() ? fs::path(o.out) : fs::path("results") / (spec.name + "-falsify");
   // One writer per folder (results/folder_lock.h), for the whole search.
-  const FolderLock lock = FolderLock::acquire(dir.string(), o.out.empty() ? "name" : "--out");
+  const std::string key = o.out.empty() ? "name" : "--out";
+  const FolderLock lock = FolderLock::acquire(dir.string(), key);
+  claim_folder(dir, key, ResultsKind::Falsify, o);
 
   std::optional<StopOnSigint> sigint(std::in_place);
   fo.stop = sigint->flag();
@@ -427,7 +468,8 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--family", o->family,
                   "search and sample one Delta D family only: multisine, bangbang, switching "
                   "(none: the sampled loop's only one); default all");
-  cmd->add_option("--seed", o->seed, "seed of the search and of the random sample (default 1)");
+  cmd->add_option("--seed", o->seed, "seed of the search and of the random sample (default 1)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seeds", o->seeds,
                   "independent searches with seeds S, S+1, ..., S+R-1: the falsification rate "
                   "and simulations to the first falsification over them (default 1)");
@@ -436,9 +478,16 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", o->out, "results folder (default results/<name>-falsify)")
       ->check(results_path_check());
   cmd->add_flag("--allow-large", o->allow_large, "lift the work limits (README \"Limits\")");
+  cmd->add_flag("--force", o->force,
+                "replace the results already in the folder (this search's, another campaign's "
+                "or another command's)");
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
   cmd->add_option("--horizon", o->horizon,
                   "simulated time T_end (s) instead of the file's (replay with the same)");
+  // An empty value would read as "not given" (all families, no --outside) or as 0.
+  for (const char* name : {"--seed", "--horizon", "--family", "--outside", "--budget",
+                           "--objective", "--seeds", "--restarts", "--threads", "--out"})
+    cmd->get_option(name)->check(non_empty());
   cmd->callback([o, &exit_status] { run_falsify(*o, exit_status); });
 }
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -26,6 +27,7 @@
 #include "map/map_grid.h"
 #include "map/map_runner.h"
 #include "results/folder_lock.h"
+#include "results/results_folder.h"
 
 namespace esv::cli {
 
@@ -77,8 +79,9 @@ void print_line_frontier(const nlohmann::json& f, const std::string& at) {
 }  // namespace
 
 PreparedMap prepare_map(const MapCommandOptions& opt) {
-  if (opt.search != -1 && (opt.search < 1 || opt.search > 1000000))
-    throw InputError("--search", std::to_string(opt.search), "must be in [1, 1000000]");
+  if (opt.search && (*opt.search < 1 || *opt.search > 1000000))
+    throw InputError("<command line>", "--search",
+                     fmt::format("must be in [1, 1000000], got {}", *opt.search));
   CampaignSpec spec = load_campaign(opt.file);
   if (spec.simulation.auto_steps)
     fmt::print(stderr,
@@ -86,10 +89,11 @@ PreparedMap prepare_map(const MapCommandOptions& opt) {
                "per grid point; the map integrates at {} steps per period (its step-halving "
                "columns give the error)\n",
                opt.file, spec.simulation.steps_per_period);
-  if (opt.horizon != 0.0) {
-    if (!(opt.horizon > 0) || !std::isfinite(opt.horizon))
-      throw InputError("--horizon", fmt::format("{}", opt.horizon), "must be finite and > 0");
-    spec.simulation.horizon = opt.horizon;
+  if (opt.horizon) {
+    if (!(*opt.horizon > 0) || !std::isfinite(*opt.horizon))
+      throw InputError("<command line>", "--horizon",
+                       fmt::format("must be finite and > 0 s, got {}", *opt.horizon));
+    spec.simulation.horizon = *opt.horizon;
   }
   if (!(spec.simulation.horizon > 0))
     throw InputError(opt.file, "simulation.horizon", "missing: give it or --horizon");
@@ -105,11 +109,12 @@ PreparedMap prepare_map(const MapCommandOptions& opt) {
   o.resume = opt.resume;
   o.force = opt.force;
   o.allow_large = opt.allow_large;
-  o.search_budget = opt.search > 0 ? opt.search : 0;
+  o.search_budget = opt.search.value_or(0);
   try {
     o.kernel = choose_kernel(opt.kernel);
   } catch (const std::invalid_argument& e) {
-    throw InputError("--kernel", opt.kernel, e.what());
+    // "auto" comes from ESV_KERNEL (or the CPU): name what the user set, as `esv run` does.
+    throw InputError(opt.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
   }
   o.progress = opt.progress == "always"  ? map::Progress::Always
                : opt.progress == "never" ? map::Progress::Never
@@ -202,12 +207,17 @@ void add_map_command(CLI::App& app, int& exit_status) {
                   "slow decays may read as undecided)");
   cmd->add_flag("--allow-large", opt->allow_large,
                 "lift the limits on steps, memory and total work (README: Limits)");
-  auto* force = cmd->add_flag("--force", opt->force, "replace the map already in the folder");
+  auto* force = cmd->add_flag("--force", opt->force,
+                              "replace the results already in the folder (a map, another "
+                              "campaign's or another command's)");
   cmd->add_flag("--resume", opt->resume, "continue the map.csv already in the folder")
       ->excludes(force);
   cmd->add_option("--progress", opt->progress,
                   "progress line on stderr: auto (terminal), always, never")
       ->check(CLI::IsMember({"auto", "always", "never"}));
+  // An empty value would read as 0 or as not given.
+  for (const char* name : {"--x", "--y", "--cases", "--search", "--horizon", "--out", "--threads"})
+    cmd->get_option(name)->check(non_empty());
   cmd->callback([opt, &exit_status] {
 #ifdef ESV_WITH_MPI
     if (started_by_mpi_launcher()) {
@@ -217,6 +227,12 @@ void add_map_command(CLI::App& app, int& exit_status) {
 #endif
     const PreparedMap p = prepare_map(*opt);
     const FolderLock lock = FolderLock::acquire(p.options.out_dir, p.out_key);
+    // Another command's or campaign's results need --force (results/results_folder.h); a map of
+    // this campaign is map.csv's business (--resume, --force).
+    std::ifstream text(opt->file, std::ios::binary);
+    claim_results_folder({p.options.out_dir, p.out_key, ResultsKind::Map,
+                          std::string(std::istreambuf_iterator<char>(text), {}), opt->force,
+                          false});
     const map::MapReport rep = map::run_map(p.spec, p.grid, p.options);
     std::error_code ec;
     fs::copy_file(opt->file, fs::path(p.options.out_dir) / "campaign.toml",

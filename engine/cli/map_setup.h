@@ -2,6 +2,7 @@
 // campaign and the grid resolved before any point runs, and the closing lines.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "core/campaign_spec.h"
@@ -13,11 +14,11 @@ namespace esv::cli {
 struct MapCommandOptions {
   std::string file, x, y, out, progress = "auto";
   long long cases = 16;
-  long long search = -1;
+  std::optional<long long> search;  // none: no search
   std::string kernel = "auto";
   int threads = 0;
   bool resume = false, force = false, allow_large = false;
-  double horizon = 0.0;
+  std::optional<double> horizon;  // none: the file's simulation.horizon
 };
 
 struct PreparedMap {

@@ -18,4 +18,12 @@ inline CLI::Validator results_path_check() {
       "PATH");
 }
 
+// An option given with an empty value ("--family ''"): refused, since CLI11 would read it as
+// the default or as not given.
+inline CLI::Validator non_empty() {
+  return CLI::Validator(
+      [](std::string& value) { return value.empty() ? std::string("is empty") : std::string(); },
+      "");
+}
+
 }  // namespace esv::cli

@@ -204,7 +204,7 @@ int run_simulate(const SimulateOptions& opts) {
   }
   const bool stride_chosen = spec.simulation.stride == 0;
   if (stride_chosen) spec.simulation.stride = static_cast<int>(default_trajectory_stride(loop));
-  enforce_simulate_limits(loop, spec.simulation.stride, o.audit, o.allow_large);
+  enforce_simulate_limits(loop, spec.simulation.stride, o.audit, o.allow_large, &nominal.delay);
   bool replay_failed = false;
   // The case judged as `esv run` judges it (same checks, bound_scale, audit): for a replay, and
   // for the asymptotic amplitude A_i printed below (its own run: the figures need the checks).

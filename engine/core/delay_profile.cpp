@@ -1,6 +1,7 @@
 #include "core/delay_profile.h"
 
 #include <Random123/philox.h>
+#include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
@@ -138,6 +139,75 @@ double slowest_period(const DelayProfileSpec& spec) {
       return spec.period;
     default:
       return 0.0;
+  }
+}
+
+double delay_jumps(const DelayProfileSpec& spec, double horizon, double step) {
+  if (spec.amplitude == 0.0 || !(horizon > 0)) return 0.0;
+  switch (spec.kind) {
+    case DelayProfileKind::Square:
+      return spec.nu > 0 ? spec.nu * horizon / (0.5 * kTwoPi) + 1.0 : 0.0;
+    case DelayProfileKind::Switching: {
+      const double lo = spec.min_dwell > 0 ? spec.min_dwell : step;
+      const double cell = 0.5 * (lo + spec.max_dwell);
+      return cell > 0 ? horizon / cell + 1.0 : INFINITY;
+    }
+    case DelayProfileKind::Pieces:
+      return spec.period > 0
+                 ? static_cast<double>(spec.breaks.size()) * (horizon / spec.period + 1.0)
+                 : INFINITY;
+    default:
+      return 0.0;
+  }
+}
+
+const char* delay_rate_key(const DelayProfileSpec& spec) {
+  switch (spec.kind) {
+    case DelayProfileKind::Switching:
+      return "min_dwell";
+    case DelayProfileKind::MultiSine:
+      return "frequencies";
+    case DelayProfileKind::Pieces:
+      return "period";
+    default:
+      return "nu";
+  }
+}
+
+void check_delay_resolution(const DelayProfileSpec& spec, double horizon, const std::string& file,
+                            const std::string& prefix) {
+  if (!(horizon > 0) || !std::isfinite(horizon)) return;  // the horizon's own check names it
+  const auto turns_ok = [](double turns) { return std::abs(turns) <= kMaxDelayTurns; };
+  const auto fail = [&](const char* key, double value, const char* unit, double turns) {
+    throw InputError(file, prefix + key,
+                     fmt::format("{:g} {} takes {:.3g} turns over the horizon of {:g} s, more "
+                                 "than the 2^40 a double resolves: too fast to simulate",
+                                 value, unit, turns, horizon));
+  };
+  switch (spec.kind) {
+    case DelayProfileKind::Sine:
+    case DelayProfileKind::Square:
+      if (!turns_ok(spec.nu / kTwoPi * horizon))
+        fail("nu", spec.nu, "rad/s", spec.nu / kTwoPi * horizon);
+      if (!turns_ok(spec.phi / kTwoPi)) fail("phi", spec.phi, "rad", spec.phi / kTwoPi);
+      break;
+    case DelayProfileKind::MultiSine:
+      for (const double nu : spec.frequencies)
+        if (!turns_ok(nu / kTwoPi * horizon))
+          fail("frequencies", nu, "rad/s", nu / kTwoPi * horizon);
+      for (const double phi : spec.phases)
+        if (!turns_ok(phi / kTwoPi)) fail("phases", phi, "rad", phi / kTwoPi);
+      break;
+    case DelayProfileKind::Pieces:
+      if (!turns_ok(horizon / spec.period)) fail("period", spec.period, "s", horizon / spec.period);
+      if (!turns_ok(spec.phi / kTwoPi)) fail("phi", spec.phi, "rad", spec.phi / kTwoPi);
+      break;
+    case DelayProfileKind::Switching:
+      if (spec.max_dwell > 0 && !turns_ok(horizon / spec.max_dwell))
+        fail("max_dwell", spec.max_dwell, "s", horizon / spec.max_dwell);
+      break;
+    default:
+      break;
   }
 }
 

@@ -17,6 +17,26 @@ namespace esv {
 // oscillates). Sets the length of the asymptotic amplitude's window (mc/asymptotic_amplitude.h).
 double slowest_period(const DelayProfileSpec& spec);
 
+// The jumps of ΔD over [0, horizon] (an upper estimate): two per period of a square wave, one per
+// switching cell (min_dwell 0: cells of about `step`), one per break and period of a piecewise
+// profile; 0 for the continuous kinds. The simulator splits a step at every jump, so the work
+// limits count them as steps (mc/work_limits.h).
+double delay_jumps(const DelayProfileSpec& spec, double horizon, double step);
+
+// The key (without the "simulation.delay." prefix) whose value sets how often ΔD jumps.
+const char* delay_rate_key(const DelayProfileSpec& spec);
+
+// The most turns (ν t / 2π, t / period) ΔD may take over the horizon: below 2^40 a double still
+// holds the phase to 2^-12 of a turn; beyond it ν t loses its fraction, ΔD(t) becomes noise, and
+// at ν t = inf NaN.
+inline constexpr double kMaxDelayTurns = 0x1p40;
+
+// Throws InputError(file, prefix + key, ...) when ΔD over [0, horizon] turns more than
+// kMaxDelayTurns (ν, a multisine frequency or phase, a period or a dwell), whatever the work
+// limits say: such a ΔD cannot be evaluated, only approximated by noise.
+void check_delay_resolution(const DelayProfileSpec& spec, double horizon, const std::string& file,
+                            const std::string& prefix);
+
 class DelayProfile {
  public:
   DelayProfile() = default;  // kind None: ΔD = 0

@@ -78,13 +78,28 @@ MapAxis parse_axis(const std::string& text, const CampaignSpec& spec, const std:
     a.log = parts[3] == "log";
   }
   if (a.lo == a.hi) throw InputError(option, text, "LO and HI are equal");
-  if (a.log && !(a.lo * a.hi > 0))
+  // Point k's cases are seeded by k (map_grid.h point_seed): a descending range would give the
+  // same values other cases, hence another map.
+  if (a.lo > a.hi)
+    throw InputError(
+        option, text,
+        fmt::format("LO = {:g} is above HI = {:g}: give the range ascending", a.lo, a.hi));
+  // By sign, not by the product: 1e-300 * 1e-299 underflows to 0.
+  const bool one_sign = (a.lo > 0 && a.hi > 0) || (a.lo < 0 && a.hi < 0);
+  if (a.log && !one_sign)
     throw InputError(option, text, "a log axis needs LO and HI of one sign, neither 0");
-  for (const double end : {a.lo, a.hi})
+  for (const double end : {a.lo, a.hi}) {
     if (const auto why = a.key.invalid_value(spec, end))
       throw InputError(option, text, fmt::format("{} = {}: {}", a.key.path, end, *why));
+    // The analysis multiplies keys together (rho = mu eps, squared gains, ...): beyond 1e100 a
+    // product overflows and the failure would surface far from the value that caused it.
+    if (!(std::abs(end) <= kMaxAxisMagnitude))
+      throw InputError(option, text,
+                       fmt::format("{} = {:g}: beyond the largest magnitude a map sweeps ({:g})",
+                                   a.key.path, end, kMaxAxisMagnitude));
+  }
   // Non-zero keys (gains, amplitudes): a linear axis must not pass through 0.
-  if (!(a.lo * a.hi > 0) && a.key.invalid_value(spec, 0.0))
+  if (!one_sign && a.key.invalid_value(spec, 0.0))
     throw InputError(option, text,
                      fmt::format("{}: the range passes through 0: {}", a.key.path,
                                  *a.key.invalid_value(spec, 0.0)));

@@ -14,6 +14,7 @@ namespace esv::map {
 
 inline constexpr int kMaxAxisPoints = 10000;
 inline constexpr std::int64_t kMaxGridPoints = 100000;
+inline constexpr double kMaxAxisMagnitude = 1e100;  // |LO|, |HI|
 
 struct MapAxis {
   std::string text;  // as given, e.g. "algorithm.epsilon=0.05:2:24"
@@ -40,8 +41,9 @@ struct MapGrid {
 };
 
 // Parses "KEY=LO:HI:N[:log]" against the campaign; `option` ("--x", "--y") names it in errors.
-// Throws InputError for a malformed text, an unknown key, N < 2 or N > kMaxAxisPoints, LO == HI,
-// a log axis through zero, or an end outside the key's valid values.
+// Throws InputError for a malformed text, an unknown key, N < 2 or N > kMaxAxisPoints, LO >= HI
+// (descending: the points are seeded by index), a log axis through zero, or an end outside the
+// key's valid values or beyond kMaxAxisMagnitude.
 MapAxis parse_axis(const std::string& text, const CampaignSpec& spec, const std::string& option);
 
 // The grid of 1-2 axes; also checks the conditions between keys at every point (h_m <= h_M,

@@ -16,6 +16,7 @@
 #include <optional>
 #include <set>
 
+#include "control/progress_listener.h"
 #include "control/test_hold.h"
 #include "core/input_error.h"
 #include "map/map_csv.h"
@@ -268,7 +269,8 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       at.push_back(label + ")");
     }
     enforce_map_limits(spec.source_file, loops, at, o.cases,
-                       o.search_budget > 0 ? 2 * o.search_budget + 2 : 0, o.allow_large);
+                       o.search_budget > 0 ? 2 * o.search_budget + 2 : 0, o.allow_large,
+                       &spec.simulation.delay);
   }
   if (resume_bytes)
     writer.emplace(MapCsvWriter::open_resume(csv.string(), *resume_bytes));
@@ -346,6 +348,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
       }
       const std::lock_guard lock(io);
       finished_tasks += m;
+      notify_progress(finished_tasks, total_tasks);
       if (last) {
         fold_cases(w.row, w.cases);
         writer->write_line(format_row(w.row, n));

@@ -1,10 +1,14 @@
 #include "mc/counterexample.h"
 
+#include <fmt/core.h>
+
+#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/delay_profile.h"
 #include "core/input_error.h"
 
 namespace esv {
@@ -20,6 +24,20 @@ json vec(const Eigen::VectorXd& v) {
   for (double x : v) a.push_back(x);
   return a;
 }
+// Whole numbers: nlohmann's get<> would truncate 1.5 to 1 and wrap -1 to 2^64 - 1.
+std::int64_t read_integer(const json& j, const std::string& path, const std::string& key,
+                          std::int64_t lo) {
+  if (!j.is_number_integer() || (j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX) ||
+      j.get<std::int64_t>() < lo)
+    throw InputError(path, key, fmt::format("must be a whole number >= {}, got {}", lo, j.dump()));
+  return j.get<std::int64_t>();
+}
+std::uint64_t read_seed(const json& j, const std::string& path, const std::string& key) {
+  if (!j.is_number_unsigned())
+    throw InputError(path, key, "must be a whole number >= 0, got " + j.dump());
+  return j.get<std::uint64_t>();
+}
+
 Eigen::VectorXd read_vec(const json& j) {
   Eigen::VectorXd v(j.size());
   for (std::size_t i = 0; i < j.size(); ++i) v(i) = j[i].get<double>();
@@ -94,8 +112,8 @@ Counterexample read_counterexample(const std::string& path) {
       throw InputError(path, "format", "not an esv counterexample");
     cx.campaign = j.at("campaign").get<std::string>();
     cx.source_file = j.at("source_file").get<std::string>();
-    cx.seed = j.at("seed").get<std::uint64_t>();
-    cx.id = j.at("id").get<std::int64_t>();
+    cx.seed = read_seed(j.at("seed"), path, "seed");
+    cx.id = read_integer(j.at("id"), path, "id", -1);
     cx.epsilon = j.at("epsilon").get<double>();
     const json& c = j.at("case");
     cx.drawn.id = cx.id;
@@ -131,7 +149,7 @@ Counterexample read_counterexample(const std::string& path) {
     cx.drawn.delay.max_dwell = d.at("max_dwell").get<double>();
     cx.drawn.delay.levels =
         d.at("levels") == "extremes" ? SwitchingLevels::Extremes : SwitchingLevels::Interval;
-    cx.drawn.delay.seed = d.at("seed").get<std::uint64_t>();
+    cx.drawn.delay.seed = read_seed(d.at("seed"), path, "case.delay.seed");
     // The search's families (files of older versions have none of these keys).
     const auto list = [&d](const char* key) {
       return d.contains(key) ? d.at(key).get<std::vector<double>>() : std::vector<double>{};
@@ -147,12 +165,24 @@ Counterexample read_counterexample(const std::string& path) {
     if (!st) throw InputError(path, "result.status", "unknown status");
     cx.status = *st;
     cx.worst_ratio = read_number(r.at("worst_ratio"));
-    cx.worst_coordinate = r.at("worst_coordinate").get<int>() - 1;
+    // 1-based; 0 only for a case never checked (worst_ratio null).
+    const auto coordinates = static_cast<std::int64_t>(cx.drawn.theta_star.size());
+    const std::int64_t coordinate =
+        read_integer(r.at("worst_coordinate"), path, "result.worst_coordinate", 0);
+    if (coordinate > coordinates || (coordinate == 0 && !std::isnan(cx.worst_ratio)))
+      throw InputError(path, "result.worst_coordinate",
+                       fmt::format("must be in [1, {}] (the coordinates of theta_star), or 0 "
+                                   "with worst_ratio null, got {}",
+                                   coordinates, coordinate));
+    cx.worst_coordinate = static_cast<int>(coordinate) - 1;
     cx.worst_time = read_number(r.at("worst_time"));
     cx.note = r.at("note").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "", std::string("malformed counterexample: ") + e.what());
   }
+  // A ΔD too fast to evaluate over the horizon it ran to (a --horizon of the replay is checked
+  // again with the loop: sim/loop_spec.h validate).
+  if (cx.horizon) check_delay_resolution(cx.drawn.delay, *cx.horizon, path, "case.delay.");
   return cx;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/delay_profile.h"
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
 #include "sim/work_estimate.h"
@@ -27,7 +28,42 @@ const char* step_key(const LoopSpec& loop) {
   return loop.kind == LoopKind::SampledSquare ? "algorithm.epsilon" : "simulation.dt";
 }
 
-void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w, const std::string& at = "") {
+// One case's work with the jumps of its ΔD (sim/work_estimate.h): each jump splits a step.
+struct CaseWork {
+  CaseWorkEstimate w;
+  double jumps = 0;                         // ΔD's jumps over the horizon
+  const DelayProfileSpec* delay = nullptr;  // the ΔD they come from (none: not counted)
+};
+
+CaseWork case_work(const LoopSpec& loop, const DelayProfileSpec* delay) {
+  CaseWork c;
+  c.w = estimate_case_work(loop);
+  c.delay = delay;
+  if (delay) {
+    const double step = loop.dwell_step > 0                    ? loop.dwell_step
+                        : loop.kind == LoopKind::SampledSquare ? sample_period(loop)
+                                                               : loop.dt;
+    c.jumps = delay_jumps(*delay, loop.horizon, step);
+    c.w.steps += c.jumps;
+  }
+  return c;
+}
+
+// A ΔD that cannot be evaluated over the horizon is bad input, whatever --allow-large says.
+void check_delay(const LoopSpec& loop, const DelayProfileSpec* delay) {
+  if (delay) check_delay_resolution(*delay, loop.horizon, loop.file, "simulation.delay.");
+}
+
+void enforce_case(const LoopSpec& loop, const CaseWork& c, const std::string& at = "") {
+  const CaseWorkEstimate& w = c.w;
+  if (!(w.steps <= kWorkLimits.steps_per_case) && c.delay && c.jumps > w.steps - c.jumps)
+    throw InputError(
+        loop.file, std::string("simulation.delay.") + delay_rate_key(*c.delay),
+        fmt::format("{}the {} delay profile jumps {:.3g} times over the horizon of {:.3g} s, "
+                    "each a step: {:.3g} steps per case, above the limit of {:.3g} (a slower "
+                    "delay profile or a shorter horizon){}",
+                    at, to_string(c.delay->kind), c.jumps, loop.horizon, w.steps,
+                    kWorkLimits.steps_per_case, kLift));
   if (!(w.steps <= kWorkLimits.steps_per_case))
     throw InputError(
         loop.file, "simulation.horizon",
@@ -45,6 +81,17 @@ void enforce_case(const LoopSpec& loop, const CaseWorkEstimate& w, const std::st
                     at, bytes_text(history), bytes_text(kWorkLimits.history_bytes), kLift));
 }
 
+// The audited cases' recordings: a whole trajectory each (continuous loops only).
+void enforce_recording(const CampaignSpec& spec, const LoopSpec& loop, const CaseWorkEstimate& w) {
+  if (spec.checks.audit_fraction > 0 && loop.kind == LoopKind::ContinuousSine &&
+      !(w.recording_bytes <= kWorkLimits.recording_bytes))
+    throw InputError(
+        spec.source_file, "checks.audit_fraction",
+        fmt::format("an audited case records its whole trajectory: {} per case, above "
+                    "the limit of {} (audit_fraction = 0, or a shorter horizon){}",
+                    bytes_text(w.recording_bytes), bytes_text(kWorkLimits.recording_bytes), kLift));
+}
+
 }  // namespace
 
 std::int64_t default_trajectory_stride(const LoopSpec& loop) {
@@ -55,10 +102,12 @@ std::int64_t default_trajectory_stride(const LoopSpec& loop) {
 }
 
 void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
-                             bool allow_large) {
+                             bool allow_large, const DelayProfileSpec* delay) {
+  check_delay(loop, delay);
   if (allow_large) return;
-  const CaseWorkEstimate w = estimate_case_work(loop);
-  enforce_case(loop, w);
+  const CaseWork c = case_work(loop, delay);
+  const CaseWorkEstimate& w = c.w;
+  enforce_case(loop, c);
   if (audit && !(2 * w.steps <= kWorkLimits.steps_per_case))
     throw InputError(loop.file, "--audit",
                      fmt::format("the dt/2 rerun takes {:.3g} steps, above the limit of {:.3g}{}",
@@ -77,22 +126,19 @@ void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool aud
 
 void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int64_t cases,
                         bool allow_large) {
+  const DelayProfileSpec* delay = &spec.simulation.delay;
+  check_delay(loop, delay);
   if (allow_large) return;
-  const CaseWorkEstimate w = estimate_case_work(loop);
-  enforce_case(loop, w);
+  const CaseWork c = case_work(loop, delay);
+  const CaseWorkEstimate& w = c.w;
+  enforce_case(loop, c);
   const double ids = static_cast<double>(cases);
   if (ids > kWorkLimits.cases_per_run)
     throw InputError(spec.source_file, "sampling.cases",
                      fmt::format("{} cases in one run, above the limit of {:.3g} (split the range "
                                  "with --cases A:B){}",
                                  cases, kWorkLimits.cases_per_run, kLift));
-  if (spec.checks.audit_fraction > 0 && loop.kind == LoopKind::ContinuousSine &&
-      !(w.recording_bytes <= kWorkLimits.recording_bytes))
-    throw InputError(
-        spec.source_file, "checks.audit_fraction",
-        fmt::format("an audited case records its whole trajectory: {} per case, above "
-                    "the limit of {} (audit_fraction = 0, or a shorter horizon){}",
-                    bytes_text(w.recording_bytes), bytes_text(kWorkLimits.recording_bytes), kLift));
+  enforce_recording(spec, loop, w);
   const double audit_share = loop.kind == LoopKind::ContinuousSine ? spec.checks.audit_fraction : 0;
   const double total = ids * w.steps * (1.0 + 2.0 * audit_share);  // a dt/2 rerun: twice the steps
   if (!(total <= kWorkLimits.case_steps_per_run))
@@ -111,16 +157,44 @@ void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int
                                  bytes_text(csv), bytes_text(kWorkLimits.results_bytes), kLift));
 }
 
+void enforce_search_limits(const CampaignSpec& spec, const LoopSpec& loop, double simulations,
+                           const SearchCost& cost, bool allow_large) {
+  const DelayProfileSpec* delay = &spec.simulation.delay;
+  check_delay(loop, delay);
+  if (allow_large) return;
+  const CaseWork c = case_work(loop, delay);
+  enforce_case(loop, c);
+  if (!(simulations <= kWorkLimits.cases_per_run))
+    throw InputError(
+        "<command line>", cost.key,
+        fmt::format("{} are {:.3g} simulations, above the limit of {:.3g} ({}){}", cost.product,
+                    simulations, kWorkLimits.cases_per_run, cost.reduce, kLift));
+  enforce_recording(spec, loop, c.w);
+  const double audit_share = loop.kind == LoopKind::ContinuousSine ? spec.checks.audit_fraction : 0;
+  const double total = simulations * c.w.steps * (1.0 + 2.0 * audit_share);
+  if (!(total <= kWorkLimits.case_steps_per_run))
+    throw InputError("<command line>", cost.key,
+                     fmt::format("{} are {:.3g} simulations of {:.3g} steps, {:.3g} case-steps, "
+                                 "above the limit of {:.3g} ({}, a shorter --horizon or a coarser "
+                                 "step){}",
+                                 cost.product, simulations, c.w.steps, total,
+                                 kWorkLimits.case_steps_per_run, cost.reduce, kLift));
+}
+
 void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
                         const std::vector<std::string>& at, std::int64_t cases,
-                        std::int64_t search_per_point, bool allow_large) {
+                        std::int64_t search_per_point, bool allow_large,
+                        const DelayProfileSpec* delay) {
+  for (const LoopSpec* loop : loops) check_delay(*loop, delay);
   if (allow_large) return;
-  double total = 0.0;
+  // The sampled cases with the dt/2 rerun of the worst (twice the steps), and the search's
+  // simulations apart: a refusal names the option whose cost is above the limit.
+  double sampled = 0.0, searched = 0.0;
   for (std::size_t k = 0; k < loops.size(); ++k) {
-    const CaseWorkEstimate w = estimate_case_work(*loops[k]);
-    enforce_case(*loops[k], w, at[k] + ": ");
-    // + the dt/2 rerun of the worst case (twice the steps) and the search's simulations
-    total += (static_cast<double>(cases) + 2.0 + static_cast<double>(search_per_point)) * w.steps;
+    const CaseWork c = case_work(*loops[k], delay);
+    enforce_case(*loops[k], c, at[k] + ": ");
+    sampled += (static_cast<double>(cases) + 2.0) * c.w.steps;
+    searched += static_cast<double>(search_per_point) * c.w.steps;
   }
   const double ids = static_cast<double>(cases) * static_cast<double>(loops.size());
   if (ids > kWorkLimits.cases_per_run)
@@ -128,13 +202,21 @@ void enforce_map_limits(const std::string& file, const std::vector<const LoopSpe
                      fmt::format("{} points x {} cases are {:.3g} cases, above the limit of {:.3g} "
                                  "(fewer points or cases){}",
                                  loops.size(), cases, ids, kWorkLimits.cases_per_run, kLift));
-  if (!(total <= kWorkLimits.case_steps_per_run))
+  if (!(sampled <= kWorkLimits.case_steps_per_run))
     throw InputError(
         file, "--cases",
         fmt::format("{} points x {} cases are {:.3g} case-steps, above the limit of "
                     "{:.3g} (fewer points or cases, a shorter --horizon, or a grid "
                     "that avoids the smallest epsilon){}",
-                    loops.size(), cases, total, kWorkLimits.case_steps_per_run, kLift));
+                    loops.size(), cases, sampled, kWorkLimits.case_steps_per_run, kLift));
+  if (!(sampled + searched <= kWorkLimits.case_steps_per_run))
+    throw InputError(
+        file, "--search",
+        fmt::format("{} points x {} search simulations and the sampled cases are {:.3g} "
+                    "case-steps, above the limit of {:.3g} (a smaller --search budget, fewer "
+                    "points, or a shorter --horizon){}",
+                    loops.size(), search_per_point, sampled + searched,
+                    kWorkLimits.case_steps_per_run, kLift));
 }
 
 }  // namespace esv

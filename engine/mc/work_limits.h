@@ -32,20 +32,37 @@ inline constexpr double kDefaultTrajectoryBytes = 20.0 * 1024 * 1024;
 // fits it.
 std::int64_t default_trajectory_stride(const LoopSpec& loop);
 
-// `esv simulate`: one case (and its dt/2 rerun with `audit`), its trajectory at `stride`.
+// `esv simulate`: one case (and its dt/2 rerun with `audit`), its trajectory at `stride`. The
+// jumps of `delay` (the case's ΔD; none: not counted) count as steps, and a ΔD too fast to
+// evaluate (core/delay_profile.h check_delay_resolution) is refused whatever `allow_large` says;
+// enforce_run_limits, enforce_search_limits and enforce_map_limits do the same with their ΔD.
 void enforce_simulate_limits(const LoopSpec& loop, std::int64_t stride, bool audit,
-                             bool allow_large);
+                             bool allow_large, const DelayProfileSpec* delay = nullptr);
 
-// `esv run` (one process or all MPI ranks together): `cases` ids of `spec` at `loop`.
+// `esv run` (one process or all MPI ranks together): `cases` ids of `spec` at `loop`, with the
+// nominal ΔD's jumps.
 void enforce_run_limits(const CampaignSpec& spec, const LoopSpec& loop, std::int64_t cases,
                         bool allow_large);
+
+// What a search's count of simulations is made of, for its refusal: the option that sets it, the
+// product in words ("3 seeds x (2 + 2000 x 5 objectives)") and how to make it smaller.
+struct SearchCost {
+  std::string key, product, reduce;
+};
+
+// `esv falsify`: `simulations` of `spec`'s loop. A double: the count is a product of user numbers,
+// which an integer could wrap past the limit.
+void enforce_search_limits(const CampaignSpec& spec, const LoopSpec& loop, double simulations,
+                           const SearchCost& cost, bool allow_large);
 
 // `esv map`: `cases` sampled cases at every grid point still to run, point k simulated with
 // `loops[k]` (the points that are not simulated are left out). `at[k]` names the point in the
 // message, e.g. "point 3 (algorithm.epsilon = 0.01)". Each point also reruns one case at dt/2, and
-// runs `search_per_point` simulations of the worst-case search (0: none).
+// runs `search_per_point` simulations of the worst-case search (0: none); a refusal of the
+// search's cost names --search. `delay`: the campaign's nominal ΔD, whose jumps count as steps.
 void enforce_map_limits(const std::string& file, const std::vector<const LoopSpec*>& loops,
                         const std::vector<std::string>& at, std::int64_t cases,
-                        std::int64_t search_per_point, bool allow_large);
+                        std::int64_t search_per_point, bool allow_large,
+                        const DelayProfileSpec* delay = nullptr);
 
 }  // namespace esv

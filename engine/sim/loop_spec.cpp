@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/delay_profile.h"
 #include "core/diagonalisation.h"
 #include "core/input_error.h"
 
@@ -182,6 +183,7 @@ void validate(const LoopSpec& loop, const Case& c) {
   if (c.H.rows() != n || c.H.cols() != n || !all_finite(c.H))
     throw InputError(f, "simulation.H", fmt::format("must be a finite {0} x {0} matrix", n));
   if (!std::isfinite(c.Q_star)) throw InputError(f, "simulation.Q_star", "must be finite");
+  check_delay_resolution(c.delay, loop.horizon, f, "simulation.delay.");
 }
 
 }  // namespace esv

@@ -21,7 +21,7 @@ expect_bad "did you mean plant.output_delay?" "$c" --x plant.output_dealy=1:2:3 
 expect_bad "N = 1 must be >= 2" "$c" --x algorithm.epsilon=0.1:1:1 --out "$tmp/a"
 expect_bad "must be > 0" "$c" --x plant.output_delay=-1:2:3 --out "$tmp/a"
 expect_bad "outside 1..1 (1-based" "$c" --x "plant.input_delays[2]=1:2:3" --out "$tmp/a"
-expect_bad "--search: 0: must be in [1, 1000000]" "$c" --x algorithm.epsilon=0.1:1:3 --search 0 --out "$tmp/a"
+expect_bad "--search: must be in [1, 1000000], got 0" "$c" --x algorithm.epsilon=0.1:1:3 --search 0 --out "$tmp/a"
 expect_bad "malformed" "$c" --x algorithm.epsilon:0.1:1:3 --out "$tmp/a"
 [ ! -e "$tmp/a" ] || { echo "a refused map left a folder"; exit 1; }
 # Work limits, refused before any case runs and before map.csv exists: one point's steps, and
