@@ -22,7 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report import Doc, ReportError, column, fmt, num, read_csv_rows, read_json  # noqa: E402
+from report import Doc, ReportError, column, fmt, num, read_csv_rows, read_json, require  # noqa: E402
 
 # What each objective's value is, and its sense (falsify.json "sense").
 OBJECTIVE_TEXT = {
@@ -41,11 +41,40 @@ def read_trace(path):
     except FileNotFoundError:
         raise ReportError(f"{path}: missing (not a falsify folder: run `esv falsify` first)")
     out = {}
-    for r in rows:
-        best = float(r["best"])
+    for line, r in enumerate(rows, start=2):
+        for col in ("objective", "method", "simulations", "best"):
+            if r.get(col) is None:
+                raise ReportError(f"{path}: line {line}: column {col} missing")
+        try:
+            best, sims = float(r["best"]), int(r["simulations"])
+        except ValueError:
+            raise ReportError(f"{path}: line {line}: simulations and best must be numbers")
         if math.isfinite(best):  # nan: no case of this method had a value yet
-            out.setdefault((r["objective"], r["method"]), []).append((int(r["simulations"]), best))
+            out.setdefault((r["objective"], r["method"]), []).append((sims, best))
     return out
+
+
+def check_falsify(falsify, path):
+    """falsify.json as the page reads it (a hand-edited file: one line naming the field)."""
+    require(falsify, path, {"campaign": "string", "theorem": "string", "epsilon": "number?",
+                            "rho": "number?", "horizon": "number", "budget": "number",
+                            "seed": "number", "restarts": "number", "simulations": "number",
+                            "guarantee": "object", "objectives": "object[]"})
+    for k, o in enumerate(falsify["objectives"]):
+        require(o, path, {"objective": "string", "search": "object", "random": "object"},
+                f"objectives[{k}]")
+    return falsify
+
+
+def check_outside(outside, path):
+    require(outside, path, {"campaign": "string", "sweeps": "object[]"})
+    for k, sw in enumerate(outside["sweeps"]):
+        require(sw, path, {"bound": "string", "max_factor": "number", "steps": "object[]",
+                           "certified_up_to": "number?"}, f"sweeps[{k}]")
+        for m, st in enumerate(sw["steps"]):
+            require(st, path, {"factor": "number", "certified": "bool", "broke": "bool"},
+                    f"sweeps[{k}].steps[{m}]")
+    return outside
 
 
 def plot_convergence(plt, falsify, trace, path):
@@ -300,8 +329,17 @@ def outside_doc(outside):
     return doc
 
 
-def main_outside(d, fmt_name, plt):
-    outside = read_json(os.path.join(d, "outside.json"))
+def import_pyplot():
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        raise ReportError(f"{sys.executable}: matplotlib unavailable ({e}); use /usr/bin/python3")
+    return plt
+
+
+def main_outside(d, fmt_name, plt, outside):
     out = os.path.join(d, "report")
     os.makedirs(out, exist_ok=True)
     plot_outside(plt, outside, os.path.join(out, "outside.png"))
@@ -320,17 +358,16 @@ def main(argv):
     d = args.dir
     if not os.path.isdir(d):
         raise ReportError(f"{d}: no such results folder")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as e:
-        raise ReportError(f"{sys.executable}: matplotlib unavailable ({e}); use /usr/bin/python3")
+    # The inputs first: a malformed file is refused whether or not matplotlib is there.
     if os.path.exists(os.path.join(d, "outside.json")):
-        return main_outside(d, args.format, plt)
-    falsify = read_json(os.path.join(d, "falsify.json"))
+        outside = check_outside(read_json(os.path.join(d, "outside.json")),
+                                os.path.join(d, "outside.json"))
+        return main_outside(d, args.format, import_pyplot(), outside)
+    falsify = check_falsify(read_json(os.path.join(d, "falsify.json")),
+                            os.path.join(d, "falsify.json"))
     data = read_json(os.path.join(d, "report", "falsify_data.json"))
     trace = read_trace(os.path.join(d, "trace.csv"))
+    plt = import_pyplot()
     out = os.path.join(d, "report")
     figures = []
     plot_convergence(plt, falsify, trace, os.path.join(out, "falsify_convergence.png"))
@@ -358,6 +395,7 @@ if __name__ == "__main__":
     except ReportError as e:
         print(f"report_falsify.py: error: {e}", file=sys.stderr)
         sys.exit(2)
-    except (KeyError, IndexError, TypeError, ValueError) as e:
-        print(f"report_falsify.py: error: unexpected input ({type(e).__name__}: {e})", file=sys.stderr)
+    except Exception as e:  # a field the checks above do not cover: still one line
+        print(f"report_falsify.py: error: {sys.argv[1] if len(sys.argv) > 1 else '.'}: malformed "
+              f"results ({type(e).__name__}: {e})", file=sys.stderr)
         sys.exit(2)

@@ -52,6 +52,26 @@ def read_rows(path):
     return list(csv.DictReader(lines[1:]))
 
 
+def check_map(j, path):
+    """map.json as the page reads it (a hand-edited file: one line naming the field)."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import report
+    try:
+        report.require(j, path, {"design": "object", "frontier": "object",
+                                 "classification": "string"})
+        report.require(j["design"], path, {"campaign": "string", "theorem": "string",
+                                           "axes": "object[]", "cases_per_point": "number",
+                                           "horizon": "number", "seed": "number"}, "design")
+        for k, a in enumerate(j["design"]["axes"]):
+            report.require(a, path, {"key": "string", "lo": "number", "hi": "number",
+                                     "count": "number", "spacing": "string"}, f"design.axes[{k}]")
+    except report.ReportError as e:
+        raise ReportError(str(e))
+    if len(j["design"]["axes"]) not in (1, 2):
+        raise ReportError(f"{path}: design.axes: must hold one or two axes")
+    return j
+
+
 def num(s):
     try:
         return float(s) if s not in (None, "") else math.nan
@@ -228,7 +248,7 @@ def main():
     p.add_argument("dir")
     p.add_argument("--format", choices=["md", "html"], default="md")
     args = p.parse_args()
-    j = read_json(os.path.join(args.dir, "map.json"))
+    j = check_map(read_json(os.path.join(args.dir, "map.json")), os.path.join(args.dir, "map.json"))
     rows = read_rows(os.path.join(args.dir, "map.csv"))
     design, frontier = j["design"], j["frontier"]
     campaign = design["campaign"]
@@ -279,4 +299,8 @@ if __name__ == "__main__":
         main()
     except ReportError as e:
         print(f"report_map.py: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except Exception as e:  # a field the checks do not cover: still one line
+        print(f"report_map.py: error: {sys.argv[1] if len(sys.argv) > 1 else '.'}: malformed "
+              f"results ({type(e).__name__}: {e})", file=sys.stderr)
         sys.exit(2)

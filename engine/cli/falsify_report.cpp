@@ -70,33 +70,81 @@ struct TraceRequest {
   std::string label, objective, method, file;
 };
 
+// Field `key` of object `j` (at `where` in `file`) of the JSON type the report reads: a
+// hand-edited falsify.json gets one line naming the file and the field, not a json exception.
+using TypeTest = bool (json::*)() const noexcept;
+const json& need(const json& j, const std::string& where, const std::string& key, TypeTest is,
+                 const char* type, const fs::path& file) {
+  const std::string field = where.empty() ? key : where + "." + key;
+  if (!j.is_object() || !j.contains(key))
+    throw InputError(file.string(), field, std::string("missing (expected ") + type + ")");
+  if (!(j[key].*is)())
+    throw InputError(file.string(), field,
+                     std::string("must be ") + type + ", got " + j[key].type_name());
+  return j[key];
+}
+
+// A counterexample file named by falsify.json: a plain file name inside the folder.
+std::string case_file(const json& j, const std::string& where, const fs::path& file) {
+  const std::string name =
+      need(j, where, "counterexample", &json::is_string, "a file name", file).get<std::string>();
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+    throw InputError(file.string(), where + ".counterexample",
+                     "must name a file in the folder, got \"" + name + "\"");
+  return name;
+}
+
+// What the report traces: each objective's search best and the paper's cases.
+std::vector<TraceRequest> trace_requests(const json& j, const fs::path& file) {
+  std::vector<TraceRequest> wanted;
+  const json& objectives = need(j, "", "objectives", &json::is_array, "an array", file);
+  for (std::size_t k = 0; k < objectives.size(); ++k) {
+    const std::string where = fmt::format("objectives[{}]", k);
+    const json& jo = objectives[k];
+    if (!jo.is_object()) throw InputError(file.string(), where, "must be an object");
+    const std::string name =
+        need(jo, where, "objective", &json::is_string, "a string", file).get<std::string>();
+    if (jo.contains("search")) {
+      const json& search = need(jo, where, "search", &json::is_object, "an object", file);
+      if (search.contains("counterexample"))
+        wanted.push_back(
+            {name + "_search", name, "search", case_file(search, where + ".search", file)});
+    }
+  }
+  for (const char* paper : {"paper", "paper_centred"})
+    if (j.contains(paper)) {
+      const json& jp = need(j, "", paper, &json::is_object, "an object", file);
+      if (jp.contains("counterexample"))
+        wanted.push_back({paper, "", paper, case_file(jp, paper, file)});
+    }
+  return wanted;
+}
+
 }  // namespace
 
 int report_falsify_folder(const FalsifyReportOptions& o) {
   const fs::path dir(o.dir);
-  const json j = read_json_file(dir / "falsify.json");
-  if (j.value("format", "") != "esv-falsify-1")
-    throw InputError((dir / "falsify.json").string(), "format",
-                     "not an esv falsify file (expected esv-falsify-1)");
+  const fs::path file = dir / "falsify.json";
+  const json j = read_json_file(file);
+  if (!j.is_object())
+    throw InputError(file.string(), "", std::string("must be a JSON object, got ") + j.type_name());
+  if (need(j, "", "format", &json::is_string, "a string", file) != "esv-falsify-1")
+    throw InputError(file.string(), "format", "not an esv falsify file (expected esv-falsify-1)");
   const std::string campaign_file = campaign_of(dir, j, o.campaign);
   CampaignSpec spec = load_campaign(campaign_file);
-  if (spec.name != j.value("campaign", ""))
-    throw InputError(campaign_file, "name",
-                     "campaign '" + spec.name + "' did not make this folder (falsify.json: '" +
-                         j.value("campaign", "") + "')");
-  spec.simulation.horizon = j.at("horizon").get<double>();
+  const std::string made_by =
+      need(j, "", "campaign", &json::is_string, "a string", file).get<std::string>();
+  if (spec.name != made_by)
+    throw InputError(
+        campaign_file, "name",
+        "campaign '" + spec.name + "' did not make this folder (falsify.json: '" + made_by + "')");
+  const double horizon = need(j, "", "horizon", &json::is_number, "a number", file).get<double>();
+  if (!(horizon > 0) || !std::isfinite(horizon))
+    throw InputError(file.string(), "horizon",
+                     fmt::format("must be finite and > 0, got {}", horizon));
+  spec.simulation.horizon = horizon;
   const CampaignContext ctx = prepare_campaign(spec);
-
-  std::vector<TraceRequest> wanted;
-  for (const json& jo : j.at("objectives")) {
-    const std::string name = jo.at("objective").get<std::string>();
-    if (jo.contains("search") && jo["search"].contains("counterexample"))
-      wanted.push_back(
-          {name + "_search", name, "search", jo["search"]["counterexample"].get<std::string>()});
-  }
-  for (const char* paper : {"paper", "paper_centred"})
-    if (j.contains(paper) && j[paper].contains("counterexample"))
-      wanted.push_back({paper, "", paper, j[paper]["counterexample"].get<std::string>()});
+  const std::vector<TraceRequest> wanted = trace_requests(j, file);
 
   const fs::path out_dir = dir / "report";
   std::error_code ec;

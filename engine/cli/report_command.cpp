@@ -67,6 +67,72 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
   if (!out) throw InputError(path.string(), "", "cannot write");
 }
 
+// The report of the folder o.dir, by what it holds: a map, a search beyond the assumptions, a
+// falsify search or a run.
+void report_folder(const ReportCommandOptions& o, int& exit_status) {
+  // The report reads the rows and writes DIR/report/: not while a run still writes them.
+  std::optional<FolderLock> lock;
+  std::error_code query;
+  if (fs::is_directory(o.dir, query)) lock.emplace(FolderLock::acquire(o.dir, "dir"));
+  if (fs::exists(fs::path(o.dir) / "map.json")) {  // a map folder (`esv map`)
+    exit_status = report_map_folder(o.dir, o.format, o.python, find_report_script());
+    return;
+  }
+  if (fs::exists(fs::path(o.dir) / "outside.json")) {  // `esv falsify --outside`
+    exit_status = report_outside_folder(
+        {o.dir, o.format, o.python, o.campaign, find_report_script(), o.buckets});
+    return;
+  }
+  if (fs::exists(fs::path(o.dir) / "falsify.json")) {  // a falsify folder (`esv falsify`)
+    exit_status = report_falsify_folder(
+        {o.dir, o.format, o.python, o.campaign, find_report_script(), o.buckets});
+    return;
+  }
+  const ReportInputs in = load_report_inputs(o.dir, o.campaign);
+  const CampaignContext ctx = prepare_campaign(in.spec);
+  const CaseResult& traced = case_to_trace(in, o.case_id);
+  const std::string script = find_report_script();
+  std::string python = o.python;
+  if (python.empty()) {
+    const char* env = std::getenv("ESV_PYTHON");
+    python = env && *env ? env : "/usr/bin/python3";
+  }
+  if (access(python.c_str(), X_OK) != 0)
+    throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
+
+  const fs::path out_dir = fs::path(o.dir) / "report";
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
+
+  // Zoom: 8 dither periods either side of the worst time (at least 1 s).
+  const double zoom_half = std::max(1.0, 8.0 * ctx.guarantee.epsilon);
+  const CaseTrajectory tr = trace_case(ctx, traced.drawn, o.buckets, traced.worst_time, zoom_half);
+  const std::string stem = "trajectory_case_" + std::to_string(tr.id);
+  write_trajectory_csv((out_dir / (stem + ".csv")).string(), tr);
+  write_zoom_csv((out_dir / (stem + "_zoom.csv")).string(), tr);
+  const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
+  write_json(out_dir / "report_data.json", report_data_json(in, ctx, traced, tr, stem, reruns));
+
+  std::string why;
+  const int rc = run_child_process({python, script, o.dir, "--format", o.format}, why);
+  const fs::path written = fs::path(o.dir) / ("report." + o.format);
+  // Status 2: the script refused an input file on its one line, naming the file and the field.
+  if (rc == 2) {
+    exit_status = 2;
+    return;
+  }
+  if (rc != 0 || !fs::exists(written)) {
+    fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
+               script,
+               rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
+    exit_status = 2;
+    return;
+  }
+  fmt::print("report: {}\n", written.string());
+  exit_status = 0;
+}
+
 }  // namespace
 
 void add_report_command(CLI::App& app, int& exit_status) {
@@ -88,63 +154,12 @@ void add_report_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--buckets", opt->buckets, "time buckets of the trajectory plot")
       ->check(CLI::Range(10, 1000000));
   cmd->callback([opt, &exit_status] {
-    // The report reads the rows and writes DIR/report/: not while a run still writes them.
-    std::optional<FolderLock> lock;
-    std::error_code query;
-    if (fs::is_directory(opt->dir, query)) lock.emplace(FolderLock::acquire(opt->dir, "dir"));
-    if (fs::exists(fs::path(opt->dir) / "map.json")) {  // a map folder (`esv map`)
-      exit_status = report_map_folder(opt->dir, opt->format, opt->python, find_report_script());
-      return;
+    // A hand-edited file that the readers' own checks let through is still bad input: one line.
+    try {
+      report_folder(*opt, exit_status);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(opt->dir, "", std::string("malformed results file: ") + e.what());
     }
-    if (fs::exists(fs::path(opt->dir) / "outside.json")) {  // `esv falsify --outside`
-      exit_status = report_outside_folder(
-          {opt->dir, opt->format, opt->python, opt->campaign, find_report_script(), opt->buckets});
-      return;
-    }
-    if (fs::exists(fs::path(opt->dir) / "falsify.json")) {  // a falsify folder (`esv falsify`)
-      exit_status = report_falsify_folder(
-          {opt->dir, opt->format, opt->python, opt->campaign, find_report_script(), opt->buckets});
-      return;
-    }
-    const ReportInputs in = load_report_inputs(opt->dir, opt->campaign);
-    const CampaignContext ctx = prepare_campaign(in.spec);
-    const CaseResult& traced = case_to_trace(in, opt->case_id);
-    const std::string script = find_report_script();
-    std::string python = opt->python;
-    if (python.empty()) {
-      const char* env = std::getenv("ESV_PYTHON");
-      python = env && *env ? env : "/usr/bin/python3";
-    }
-    if (access(python.c_str(), X_OK) != 0)
-      throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
-
-    const fs::path out_dir = fs::path(opt->dir) / "report";
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw InputError(out_dir.string(), "", "cannot create: " + ec.message());
-
-    // Zoom: 8 dither periods either side of the worst time (at least 1 s).
-    const double zoom_half = std::max(1.0, 8.0 * ctx.guarantee.epsilon);
-    const CaseTrajectory tr =
-        trace_case(ctx, traced.drawn, opt->buckets, traced.worst_time, zoom_half);
-    const std::string stem = "trajectory_case_" + std::to_string(tr.id);
-    write_trajectory_csv((out_dir / (stem + ".csv")).string(), tr);
-    write_zoom_csv((out_dir / (stem + "_zoom.csv")).string(), tr);
-    const auto reruns = rerun_extremes_at_half_step(ctx, in, tr.id);
-    write_json(out_dir / "report_data.json", report_data_json(in, ctx, traced, tr, stem, reruns));
-
-    std::string why;
-    const int rc = run_child_process({python, script, opt->dir, "--format", opt->format}, why);
-    const fs::path written = fs::path(opt->dir) / ("report." + opt->format);
-    if (rc != 0 || !fs::exists(written)) {
-      fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
-                 script,
-                 rc < 0 ? "could not start: " + why : fmt::format("exited with status {}", rc));
-      exit_status = 2;
-      return;
-    }
-    fmt::print("report: {}\n", written.string());
-    exit_status = 0;
   });
 }
 

@@ -25,6 +25,8 @@ int run_report_script(const std::string& script, const std::string& dir, const s
   std::string why;
   const int rc = run_child_process({python, script, dir, "--format", format}, why);
   const fs::path written = fs::path(dir) / ("report." + format);
+  // Status 2: the script refused an input file on its one line, naming the file and the field.
+  if (rc == 2) return 2;
   if (rc != 0 || !fs::exists(written)) {
     fmt::print(stderr, "esv: error: {}: plotting failed ({} {} {})\n", written.string(), python,
                script,
