@@ -78,12 +78,14 @@ MapAxis parse_axis(const std::string& text, const CampaignSpec& spec, const std:
     a.log = parts[3] == "log";
   }
   if (a.lo == a.hi) throw InputError(option, text, "LO and HI are equal");
-  // Point k's cases are seeded by k (map_grid.h point_seed): a descending range would give the
-  // same values other cases, hence another map.
-  if (a.lo > a.hi)
-    throw InputError(
-        option, text,
-        fmt::format("LO = {:g} is above HI = {:g}: give the range ascending", a.lo, a.hi));
+  // Point k's cases are seeded by k (map_grid.h point_seed): the same values in the other order
+  // would get other cases, hence another map. One order: away from 0 (ascending for the positive
+  // keys; -0.001 to -0.1 for negative gains).
+  if (std::abs(a.lo) > std::abs(a.hi))
+    throw InputError(option, text,
+                     fmt::format("LO = {:g} is farther from 0 than HI = {:g}: give the range "
+                                 "ascending (away from 0)",
+                                 a.lo, a.hi));
   // By sign, not by the product: 1e-300 * 1e-299 underflows to 0.
   const bool one_sign = (a.lo > 0 && a.hi > 0) || (a.lo < 0 && a.hi < 0);
   if (a.log && !one_sign)

@@ -41,9 +41,9 @@ struct MapGrid {
 };
 
 // Parses "KEY=LO:HI:N[:log]" against the campaign; `option` ("--x", "--y") names it in errors.
-// Throws InputError for a malformed text, an unknown key, N < 2 or N > kMaxAxisPoints, LO >= HI
-// (descending: the points are seeded by index), a log axis through zero, or an end outside the
-// key's valid values or beyond kMaxAxisMagnitude.
+// Throws InputError for a malformed text, an unknown key, N < 2 or N > kMaxAxisPoints, LO == HI,
+// |LO| > |HI| (the range runs away from 0: the points are seeded by index), a log axis through
+// zero, or an end outside the key's valid values or beyond kMaxAxisMagnitude.
 MapAxis parse_axis(const std::string& text, const CampaignSpec& spec, const std::string& option);
 
 // The grid of 1-2 axes; also checks the conditions between keys at every point (h_m <= h_M,
