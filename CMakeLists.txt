@@ -73,6 +73,20 @@ if(ESV_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python module `esv` (python/): the engine and the commands under pybind11, importable with
+# PYTHONPATH=build/<preset>/python. It links the engine into a shared object, so the engine is
+# position-independent; -fno-semantic-interposition keeps the inlining of a non-PIC build.
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, whose numpy/pandas/pytest the module uses
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(ESV_BUILD_PYTHON "The Python module (needs pybind11-dev and python3-dev)" ${pybind11_FOUND})
+if(ESV_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # The engine: everything under engine/ except the command-line front end.
 file(GLOB_RECURSE ESV_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 list(FILTER ESV_ENGINE_SOURCES EXCLUDE REGEX "/engine/cli/")
@@ -92,20 +106,28 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/esv_version.h @O
 target_include_directories(esv_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)
+list(FILTER ESV_CLI_SOURCES EXCLUDE REGEX "/engine/cli/main\\.cpp$")
 if(NOT ESV_WITH_MPI)
   list(FILTER ESV_CLI_SOURCES EXCLUDE REGEX "/engine/cli/mpi_[^/]*\\.cpp$")
 endif()
-add_executable(esv ${ESV_CLI_SOURCES})
-target_link_libraries(esv PRIVATE esv_engine CLI11::CLI11 esv_warnings)
+# The commands (cli_app.h): linked by the esv executable and by the Python module.
+add_library(esv_cli STATIC ${ESV_CLI_SOURCES})
+target_link_libraries(esv_cli PUBLIC esv_engine CLI11::CLI11 PRIVATE esv_warnings)
+add_executable(esv engine/cli/main.cpp)
+target_link_libraries(esv PRIVATE esv_cli esv_warnings)
 # CLI11 (header only) is most of each command file's compile time: precompiled once for them. Not
 # under a compiler launcher such as ccache, which cannot cache a file built with a precompiled
 # header by default.
 if(NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  target_precompile_headers(esv PRIVATE <CLI/CLI.hpp>)
+  target_precompile_headers(esv_cli PRIVATE <CLI/CLI.hpp>)
 endif()
 if(ESV_WITH_MPI)
-  target_link_libraries(esv PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(esv PRIVATE ESV_WITH_MPI)
+  target_link_libraries(esv_cli PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(esv_cli PRIVATE ESV_WITH_MPI)
+endif()
+
+if(ESV_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(ESV_BUILD_TESTS)

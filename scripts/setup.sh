@@ -10,6 +10,7 @@ packages=(build-essential cmake libeigen3-dev libfmt-dev catch2 libbenchmark-dev
 bash scripts/install_packages.sh setup "${packages[@]}"
 [ "${1:-}" = "--deps-only" ] && exit 0
 cmake --preset release >/dev/null
-# What the main job and the tests run; the benchmark binary (esv_bench) is built on demand by
+# What the main job, the tests and the Python module (PYTHONPATH=build/release/python) need; the
+# benchmark binary (esv_bench) is built on demand by
 # bench/run_all.sh, so that a set-up does not pay for it (README "Set-up").
-cmake --build --preset release --target esv esv_tests
+cmake --build --preset release --target esv esv_tests esv_python

@@ -85,3 +85,14 @@ if(ESV_SANITIZE)
   # GCC 12 with -fsanitize reports a false -Wmaybe-uninitialized inside <regex> (used by Catch2).
   target_compile_options(esv_tests PRIVATE -Wno-maybe-uninitialized)
 endif()
+# The Python module (python/): its pytest suite, and examples/quickstart.py writing its figure.
+if(ESV_BUILD_PYTHON)
+  set(ESV_PYTHON_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "ESV_BINARY=$<TARGET_FILE:esv>")
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME python.quickstart
+           COMMAND bash -c "d=$(mktemp -d) && ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/quickstart.py $d/quickstart.png && test -s $d/quickstart.png && rm -rf $d"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pytest python.quickstart PROPERTIES ENVIRONMENT "${ESV_PYTHON_ENV}")
+endif()

@@ -55,14 +55,14 @@ PreparedRun prepare_run(const RunCommandOptions& opt);
 // made (results/row_set_identity.h).
 void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const RunOptions& o);
 
-// Prints the one-line outcome and the results paths; returns the exit status (0 all passed,
-// 1 a violation or divergence, 130 interrupted).
 // The JUnit file of `esv run --junit FILE`: refused before any work when its folder cannot be
 // written (check_junit_path), written after the summary (write_run_junit).
 void check_junit_path(const std::string& path, const std::string& key);
 void write_run_junit(const std::string& path, const std::string& name,
                      const nlohmann::json& summary, double wall_seconds);
 
+// Prints the one-line outcome and the results paths; returns the exit status (0 all passed,
+// 1 a violation or divergence, 130 interrupted).
 int report_run(const std::string& name, CaseRange range, const nlohmann::json& summary,
                std::int64_t evaluated, std::int64_t resumed, double wall_seconds, bool interrupted,
                const std::string& out_dir);

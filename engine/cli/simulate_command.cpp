@@ -22,6 +22,7 @@
 #include "core/safe_name.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
+#include "io/json_number.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
@@ -305,8 +306,34 @@ int run_simulate(const SimulateOptions& opts) {
     fmt::print("asymptotic amplitude: not computed ({})\n", judged_why);
   }
 
+  // The figures printed above, for readers of trajectory.json (the Python module's simulate).
+  nlohmann::json figures;
+  figures["status"] = to_string(result.status);
+  if (g.feasible) {
+    figures["max_envelope_ratio"] = env.worst;
+    figures["max_envelope_ratio_at"] = env.worst_t;
+  }
+  nlohmann::json per = nlohmann::json::array();
+  for (int i = 0; i < loop.n; ++i) {
+    nlohmann::json c;
+    if (g.feasible) {
+      c["final_abs_vartheta_err"] = json_number(env.last.size() == g.n ? env.last(i) : NAN);
+      c["Omega"] = json_number(g.Omega(i));
+      if (g.refined_B) c["refined_B"] = json_number((*g.refined_B)(i));
+    }
+    if (judged && i < static_cast<int>(judged->amplitude_status.size())) {
+      c["amplitude_status"] = to_string(judged->amplitude_status[i]);
+      c["amplitude"] = json_number(judged->amplitude_status[i] == AmplitudeStatus::Converged
+                                       ? judged->amplitude[i]
+                                       : NAN);
+    }
+    per.push_back(c);
+  }
+  figures["channels"] = per;
+
   nlohmann::json j;
   j["campaign"] = spec.name;
+  j["figures"] = figures;
   j["theorem"] = to_string(spec.guarantee.theorem);
   j["loop"] = loop.kind == LoopKind::SampledSquare ? "sampled" : "continuous";
   j["n"] = loop.n;

@@ -15,6 +15,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "control/progress_listener.h"
 #include "control/test_hold.h"
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
@@ -239,6 +240,7 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
           writer->write(r);
           ++finished;
         }
+        notify_progress(report.resumed + finished, range.end - range.begin);
         hold.after_rows(finished, SigintGuard::interrupted);
         const auto now = std::chrono::steady_clock::now();
         if (show && (now - last_print > std::chrono::milliseconds(500) || finished == count)) {
