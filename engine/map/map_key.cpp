@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/edit_distance.h"
 #include "core/input_error.h"
 
 namespace esv::map {
@@ -59,21 +60,6 @@ void refresh_curvature(CampaignSpec& s) {
 
 }  // namespace
 
-int edit_distance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  std::iota(row.begin(), row.end(), 0);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diag = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 std::vector<std::string> known_key_names() {
   std::vector<std::string> names;
   for (const auto& k : kKeys) names.emplace_back(k.name);
@@ -115,7 +101,7 @@ MapKey resolve_key(const std::string& path, const CampaignSpec& spec, const std:
     std::string best;
     int best_d = 1 << 30;
     for (const auto& k : kKeys) {
-      const int d = edit_distance(base, k.name);
+      const int d = static_cast<int>(edit_distance(base, k.name));
       if (d < best_d) best_d = d, best = k.name;
     }
     const std::string hint =

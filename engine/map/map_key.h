@@ -62,7 +62,4 @@ MapKey resolve_key(const std::string& path, const CampaignSpec& spec, const std:
 // Every key name the registry knows (for messages and docs).
 std::vector<std::string> known_key_names();
 
-// Levenshtein distance (did-you-mean).
-int edit_distance(const std::string& a, const std::string& b);
-
 }  // namespace esv::map
