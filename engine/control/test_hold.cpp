@@ -17,6 +17,9 @@ namespace esv {
 namespace {
 
 constexpr auto kHoldLimit = std::chrono::seconds(600);
+// The wait for the second SIGINT of `inflight`: the handler counts it within microseconds, so the
+// limit is reached only when the signal path is broken, and then the case runs, to be caught.
+constexpr auto kSecondSignalLimit = std::chrono::seconds(30);
 constexpr auto kPoll = std::chrono::milliseconds(1);
 
 std::atomic<bool> g_usr1{false};
@@ -38,6 +41,17 @@ void wait_until(const Done& done) {
       throw std::runtime_error("ESV_TEST_HOLD: no signal within 600 s");
     std::this_thread::sleep_for(kPoll);
   }
+}
+
+// Polls `done` for at most `limit`; whether it came.
+template <class Done>
+bool wait_for(const Done& done, std::chrono::seconds limit) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!done()) {
+    if (std::chrono::steady_clock::now() - t0 > limit) return false;
+    std::this_thread::sleep_for(kPoll);
+  }
+  return true;
 }
 
 }  // namespace
@@ -83,7 +97,8 @@ void TestHold::wait_in_flight(const std::function<int()>& signals) {
   announce("first case not started; waiting for SIGINT 1");
   wait_until([&] { return signals() >= 1; });
   announce("SIGINT 1 received; waiting for SIGINT 2");
-  wait_until([&] { return signals() >= 2; });
+  if (!wait_for([&] { return signals() >= 2; }, kSecondSignalLimit))
+    announce("SIGINT 2 not counted within 30 s; the case starts");
 }
 
 }  // namespace esv

@@ -7,7 +7,9 @@
 //                          simulations of `falsify`), under the writer's lock: wait for SIGINT
 //                          (the command then stops as on any SIGINT) or SIGUSR1 (it goes on).
 //   ESV_TEST_HOLD=inflight before the first case of `run` is simulated: wait for two SIGINTs, so
-//                          that the case starts with the second one already received.
+//                          that the case starts with the second one already received (after 30 s
+//                          without the second, the case starts anyway: a broken signal path then
+//                          shows as a case that runs).
 //
 // A process holds once, at the first hold point it reaches (an MPI rank that works through
 // several blocks holds in the first). Each wait announces itself on stderr in one line that starts "esv: test hold (pid P)", and ends
