@@ -177,6 +177,12 @@ int report_map(const PreparedMap& p, const map::MapReport& rep) {
   return 0;
 }
 
+void claim_map_folder(const MapCommandOptions& opt, const PreparedMap& p) {
+  std::ifstream text(opt.file, std::ios::binary);
+  claim_results_folder({p.options.out_dir, p.out_key, ResultsKind::Map,
+                        std::string(std::istreambuf_iterator<char>(text), {}), opt.force, false});
+}
+
 void add_map_command(CLI::App& app, int& exit_status) {
   auto opt = std::make_shared<MapCommandOptions>();
   auto* cmd = app.add_subcommand(
@@ -227,12 +233,7 @@ void add_map_command(CLI::App& app, int& exit_status) {
 #endif
     const PreparedMap p = prepare_map(*opt);
     const FolderLock lock = FolderLock::acquire(p.options.out_dir, p.out_key);
-    // Another command's or campaign's results need --force (results/results_folder.h); a map of
-    // this campaign is map.csv's business (--resume, --force).
-    std::ifstream text(opt->file, std::ios::binary);
-    claim_results_folder({p.options.out_dir, p.out_key, ResultsKind::Map,
-                          std::string(std::istreambuf_iterator<char>(text), {}), opt->force,
-                          false});
+    claim_map_folder(*opt, p);
     const map::MapReport rep = map::run_map(p.spec, p.grid, p.options);
     std::error_code ec;
     fs::copy_file(opt->file, fs::path(p.options.out_dir) / "campaign.toml",

@@ -31,6 +31,11 @@ struct PreparedMap {
 // Loads and checks everything (InputError on bad input); runs nothing, writes nothing.
 PreparedMap prepare_map(const MapCommandOptions& opt);
 
+// Refuses (InputError, before any point runs) a folder holding another command's or another
+// campaign's results unless --force (results/results_folder.h); a map of this campaign is left
+// to map.csv's rules (--resume, --force). Call it holding the folder's lock.
+void claim_map_folder(const MapCommandOptions& opt, const PreparedMap& p);
+
 // The closing lines (summary, frontiers, step-halving errors, where the files are); returns the
 // exit status: 0, or 130 when SIGINT stopped the map.
 int report_map(const PreparedMap& p, const map::MapReport& rep);

@@ -37,6 +37,7 @@ int map_distributed(const MapCommandOptions& opt) {
     agreed(mpi, [&] {
       if (!mpi.root()) return;
       lock.emplace(FolderLock::acquire(dir, p.out_key));
+      claim_map_folder(opt, p);
       map::prepare_map_parts_folder(dir, opt.resume, opt.force);
     });
 

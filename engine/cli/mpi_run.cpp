@@ -100,7 +100,9 @@ int run_distributed(const RunCommandOptions& opt) {
     std::optional<FolderLock> lock;  // rank 0 holds the folder; every rank writes its own part
     agreed(mpi, [&] {
       if (!mpi.root()) return;
-      lock.emplace(FolderLock::acquire(dir, opt.out.empty() ? "output.dir" : "--out"));
+      const std::string key = opt.out.empty() ? "output.dir" : "--out";
+      lock.emplace(FolderLock::acquire(dir, key));
+      claim_run_folder(opt, p.options, key);
       prepare_parts_folder(dir, opt.resume, opt.force);
       RunOptions snap = p.options;
       snap.force = true;  // prepare_parts_folder already refused or cleared existing results

@@ -34,8 +34,9 @@ constexpr const char* kMpiFooter = "MPI: not built (configure with -DESV_WITH_MP
 void run_in_one_process(const RunCommandOptions& opt, int& exit_status) {
   const PreparedRun p = prepare_run(opt);
   // One writer per folder, from the snapshot of the campaign to the summary.
-  const FolderLock lock =
-      FolderLock::acquire(p.options.out_dir, opt.out.empty() ? "output.dir" : "--out");
+  const std::string key = opt.out.empty() ? "output.dir" : "--out";
+  const FolderLock lock = FolderLock::acquire(p.options.out_dir, key);
+  claim_run_folder(opt, p.options, key);
   snapshot_campaign(p.spec, opt.file, p.options);
   const RunReport rep = run_prepared(p, p.range, p.options);
   exit_status = report_run(p.spec.name, p.range, rep.summary, rep.evaluated, rep.resumed,

@@ -16,6 +16,7 @@
 #include "mc/cases_csv.h"
 #include "mc/work_limits.h"
 #include "results/junit_report.h"
+#include "results/results_folder.h"
 #include "sim/batched_kernel.h"
 
 namespace esv::cli {
@@ -117,6 +118,10 @@ RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& 
         [&ctx](const Case& c) { return batch_group(ctx, c); });
   return run_campaign(
       p.spec, range, [&ctx](const Case& c) { return evaluate_case(ctx, c); }, options);
+}
+
+void claim_run_folder(const RunCommandOptions& opt, const RunOptions& o, const std::string& key) {
+  claim_results_folder({o.out_dir, key, ResultsKind::Run, read_text(opt.file), opt.force, false});
 }
 
 void snapshot_campaign(const CampaignSpec& spec, const std::string& file, const RunOptions& o) {

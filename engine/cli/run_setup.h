@@ -49,6 +49,12 @@ RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& 
 // Loads and checks the campaign (all input errors, InputError, before any case runs).
 PreparedRun prepare_run(const RunCommandOptions& opt);
 
+// Refuses (InputError, before anything is written) a folder holding another command's results or
+// another campaign's, unless --force (results/results_folder.h); this campaign's own rows are
+// left to the run's rules (--resume, --force). `key` names the folder: "--out" or "output.dir".
+// Call it holding the folder's lock.
+void claim_run_folder(const RunCommandOptions& opt, const RunOptions& o, const std::string& key);
+
 // DIR/campaign.toml: the exact file the results came from, so that report, replay and --resume
 // work from the folder alone. A resume against a different campaign file is refused.
 // With --resume, first refuses rows (DIR/cases.csv, DIR/rank-<k>/cases.csv) that another campaign

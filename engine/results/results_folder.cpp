@@ -3,11 +3,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include "core/input_error.h"
 
@@ -26,7 +28,6 @@ struct Marker {
 constexpr Marker kMarkers[] = {
     {"cases.csv", ResultsKind::Run},
     {"summary.json", ResultsKind::Run},
-    {"rank-0", ResultsKind::Run},
     {"map.csv", ResultsKind::Map},
     {"map.json", ResultsKind::Map},
     {"falsify.json", ResultsKind::Falsify},
@@ -34,6 +35,30 @@ constexpr Marker kMarkers[] = {
     {"trajectory.csv", ResultsKind::Simulate},
     {"trajectory.json", ResultsKind::Simulate},
 };
+
+// What an MPI rank streams into DIR/rank-<k>/ (dist/result_parts.h, map/map_parts.h): runs and
+// maps both write such parts, so the part folder alone does not tell whose results they are.
+constexpr Marker kPartMarkers[] = {
+    {"cases.csv", ResultsKind::Run},
+    {"map.csv", ResultsKind::Map},
+};
+
+bool is_rank_part(const fs::directory_entry& e) {
+  const std::string name = e.path().filename().string();
+  std::error_code ec;
+  return name.size() > 5 && name.compare(0, 5, "rank-") == 0 &&
+         name.find_first_not_of("0123456789", 5) == std::string::npos && e.is_directory(ec);
+}
+
+// DIR/rank-<k>/ folders, sorted by name (none when DIR cannot be listed).
+std::vector<fs::path> rank_parts(const fs::path& dir) {
+  std::vector<fs::path> parts;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (is_rank_part(*it)) parts.push_back(it->path());
+  std::sort(parts.begin(), parts.end());
+  return parts;
+}
 
 std::optional<std::string> read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -79,6 +104,9 @@ std::optional<FolderResults> results_in(const std::string& dir) {
   for (const Marker& m : kMarkers)
     if (fs::exists(fs::path(dir) / m.file, ec))
       return FolderResults{m.kind, (fs::path(dir) / m.file).string()};
+  for (const fs::path& part : rank_parts(dir))
+    for (const Marker& m : kPartMarkers)
+      if (fs::exists(part / m.file, ec)) return FolderResults{m.kind, (part / m.file).string()};
   return std::nullopt;
 }
 
@@ -109,9 +137,19 @@ void claim_results_folder(const FolderClaim& c) {
   require_writable(dir, c.key);
   // --force replaces: the files that told another command's results apart go, so the folder
   // holds one command's results only (folders such as counterexamples/ stay).
-  if (c.force)
-    for (const Marker& m : kMarkers)
-      if (m.kind != c.mine && fs::is_regular_file(dir / m.file, ec)) fs::remove(dir / m.file, ec);
+  if (!c.force) return;
+  for (const Marker& m : kMarkers)
+    if (m.kind != c.mine && fs::is_regular_file(dir / m.file, ec)) fs::remove(dir / m.file, ec);
+  // Another command's MPI parts would be read back as parts of the new results.
+  for (const fs::path& part : rank_parts(dir))
+    for (const Marker& m : kPartMarkers)
+      if (m.kind != c.mine && fs::exists(part / m.file, ec)) {
+        fs::remove_all(part, ec);
+        if (ec)
+          throw InputError(part.string(), "--force",
+                           "cannot remove the old results: " + ec.message());
+        break;
+      }
 }
 
 }  // namespace esv

@@ -20,7 +20,8 @@ struct FolderResults {
   std::string marker;  // the file that tells: cases.csv, map.csv, falsify.json, ...
 };
 
-// The results `dir` holds (the first marker found), or none.
+// The results `dir` holds (the first marker found: DIR's own files, then the MPI parts
+// DIR/rank-<k>/cases.csv and DIR/rank-<k>/map.csv), or none.
 std::optional<FolderResults> results_in(const std::string& dir);
 
 struct FolderClaim {
@@ -37,8 +38,8 @@ struct FolderClaim {
 // own_kind_needs_force also results of the same kind and campaign, unless `force`. Then creates
 // the folder and proves that a file can be written in it (InputError(dir, key) otherwise), so
 // an unwritable folder is refused before any simulation. With `force`, removes the marker files
-// of the other kinds: the folder then holds the new results only. Call it holding the folder's
-// lock (folder_lock.h).
+// of the other kinds and the MPI part folders holding them: the folder then holds the new results
+// only. Call it holding the folder's lock (folder_lock.h).
 void claim_results_folder(const FolderClaim& claim);
 
 }  // namespace esv
