@@ -39,6 +39,8 @@ def read_json(path):
             return json.load(f)
     except FileNotFoundError:
         raise ReportError(f"{path}: missing (run `esv report DIR`, which writes it first)")
+    except UnicodeDecodeError:
+        raise ReportError(f"{path}: not UTF-8 text")
     except json.JSONDecodeError as e:
         raise ReportError(f"{path}: not valid JSON: {e}")
 
@@ -77,6 +79,92 @@ def require(obj, path, fields, where=""):
     return obj
 
 
+def optional(obj, path, fields, where=""):
+    """require() for the keys of `fields` that obj has (the others the report does without)."""
+    if not isinstance(obj, dict):
+        raise ReportError(f"{path}: {where or 'top level'}: must be a JSON object")
+    return require(obj, path, {k: v for k, v in fields.items() if k in obj}, where)
+
+
+def check_quantiles(block, path, where):
+    """A statistics block with quantiles [{p, value, ci: [lo, hi]}] (summary.json)."""
+    optional(block, path, {"quantiles": "object[]"}, where)
+    for k, q in enumerate(block.get("quantiles", [])):
+        at = f"{where}.quantiles[{k}]"
+        require(q, path, {"p": "number"}, at)
+        optional(q, path, {"value": "number?", "ci": "array"}, at)
+        if "ci" in q:
+            if len(q["ci"]) != 2:
+                raise ReportError(f"{path}: {at}.ci: must hold two numbers")
+            require({"lo": q["ci"][0], "hi": q["ci"][1]}, path,
+                    {"lo": "number?", "hi": "number?"}, f"{at}.ci")
+
+
+def check_tightness_entry(b, path, where):
+    require(b, path, {"figure": "string", "worst_found": "number?", "guaranteed": "number?",
+                      "ratio": "number?", "case": "number?"}, where)
+
+
+def check_summary(s, path):
+    """summary.json as the page reads it (a hand-edited file: one line naming the field)."""
+    require(s, path, {"statistics": "object"})
+    optional(s, path, {"run": "object"})
+    if "run" in s:
+        optional(s["run"], path, {"cases_per_second": "number?", "wall_seconds": "number?",
+                                  "kernel": "string"}, "run")
+    st = s["statistics"]
+    blocks = {"counts": "object", "audit": "object", "violation_probability": "object",
+              "violation_probability_inconclusive_as_failure": "object", "tightness": "object",
+              "coordinates": "object[]", "worst_ratio": "object", "worst_cases": "object[]"}
+    optional(st, path, blocks, "statistics")
+    for k, v in st.get("counts", {}).items():
+        require({k: v}, path, {k: "number"}, "statistics.counts")
+    optional(st.get("audit", {}), path, {"max_error": "number?"}, "statistics.audit")
+    for key in ("violation_probability", "violation_probability_inconclusive_as_failure"):
+        optional(st.get(key, {}), path, {"confidence": "number?", "upper_bound": "number?"},
+                 f"statistics.{key}")
+    tight = st.get("tightness", {})
+    if tight:
+        require(tight, path, {"coordinates": "object[]"}, "statistics.tightness")
+        optional(tight, path, {"envelope": "object"}, "statistics.tightness")
+    for k, c in enumerate(tight.get("coordinates", [])):
+        at = f"statistics.tightness.coordinates[{k}]"
+        require(c, path, {"coordinate": "number"}, at)
+        optional(c, path, {"asymptotic": "object", "tail": "object", "decay": "object"}, at)
+        for bound in ("asymptotic", "tail", "decay"):
+            if c.get(bound):
+                check_tightness_entry(c[bound], path, f"{at}.{bound}")
+    if tight.get("envelope"):
+        check_tightness_entry(tight["envelope"], path, "statistics.tightness.envelope")
+    quantiled = ("conservatism", "conservatism_refined", "amplitude", "refined_ub_over_amplitude",
+                 "omega_over_amplitude", "decay_rate_over_delta")
+    for k, c in enumerate(st.get("coordinates", [])):
+        at = f"statistics.coordinates[{k}]"
+        optional(c, path, dict({q: "object" for q in quantiled},
+                               tail_max_largest="number?", amplitude_status="object"), at)
+        for q in quantiled:
+            if q in c:
+                check_quantiles(c[q], path, f"{at}.{q}")
+    if "worst_ratio" in st:
+        check_quantiles(st["worst_ratio"], path, "statistics.worst_ratio")
+    for k, w in enumerate(st.get("worst_cases", [])):
+        require(w, path, {"id": "number", "status": "string", "tag": "string",
+                          "worst_ratio": "number?", "worst_coordinate": "number",
+                          "worst_time": "number?",
+                          "worst_theta_ratio": "number?"}, f"statistics.worst_cases[{k}]")
+    return s
+
+
+def check_cases(rows, path, n):
+    """cases.csv's columns that the page reads (esv checked every row before)."""
+    need = ["status"] + [f"{c}_{i + 1}" for i in range(n) for c in
+                         ("conservatism", "conservatism_refined", "decay_rate", "delta")]
+    for c in need:
+        if c not in rows[0]:
+            raise ReportError(f"{path}: column {c} missing")
+    return rows
+
+
 def num(v):
     """JSON number or null/"inf"/"-inf" (as esv writes them) -> float (nan for null)."""
     if v is None:
@@ -92,6 +180,8 @@ def read_csv_rows(path):
             lines = [ln for ln in f if not ln.startswith("#")]
     except FileNotFoundError:
         raise ReportError(f"{path}: missing")
+    except UnicodeDecodeError:
+        raise ReportError(f"{path}: not UTF-8 text")
     rows = list(csv.DictReader(lines))
     if not rows:
         raise ReportError(f"{path}: holds no row")
@@ -567,11 +657,12 @@ def main(argv):
     d = args.dir
     if not os.path.isdir(d):
         raise ReportError(f"{d}: no such results folder")
-    summary = read_json(os.path.join(d, "summary.json"))
+    summary = check_summary(read_json(os.path.join(d, "summary.json")),
+                            os.path.join(d, "summary.json"))
     data = read_json(os.path.join(d, "report", "report_data.json"))
-    cases = read_csv_rows(os.path.join(d, "cases.csv"))
-    traj = read_csv_rows(os.path.join(d, "report", data["traced"]["trajectory_csv"]))
     n = int(data["guarantee"]["n"])
+    cases = check_cases(read_csv_rows(os.path.join(d, "cases.csv")), os.path.join(d, "cases.csv"), n)
+    traj = read_csv_rows(os.path.join(d, "report", data["traced"]["trajectory_csv"]))
     try:
         import matplotlib
         matplotlib.use("Agg")

@@ -37,6 +37,8 @@ def read_json(path):
             return json.load(f)
     except FileNotFoundError:
         raise ReportError(f"{path}: missing (not a map folder: run `esv map` first)")
+    except UnicodeDecodeError:
+        raise ReportError(f"{path}: not UTF-8 text")
     except json.JSONDecodeError as e:
         raise ReportError(f"{path}: not valid JSON: {e}")
 
@@ -47,9 +49,37 @@ def read_rows(path):
             lines = f.read().splitlines()
     except FileNotFoundError:
         raise ReportError(f"{path}: missing")
+    except UnicodeDecodeError:
+        raise ReportError(f"{path}: not UTF-8 text")
     if len(lines) < 2 or not lines[0].startswith("# esv map"):
         raise ReportError(f"{path}: not a map.csv")
-    return list(csv.DictReader(lines[1:]))
+    reader = csv.DictReader(lines[1:])
+    return list(reader), reader.fieldnames or []
+
+
+# The columns of map.csv the page reads; a number may be empty (not computed) but not text.
+ROW_NUMBERS = ("x", "y", "cases", "outside_assumptions", "converged", "certified", "feasible",
+               "conservatism", "tail_max")
+
+
+def check_rows(rows, header, path, design):
+    """map.csv as the page reads it (a hand-edited file: one line naming the line and column)."""
+    for c in ("ix", "iy") + ROW_NUMBERS:
+        if c not in header:
+            raise ReportError(f"{path}: column {c} missing")
+    counts = [a["count"] for a in design["axes"]]
+    for k, r in enumerate(rows):
+        line = k + 3  # the identity line and the header come first
+        if None in r or None in r.values():
+            raise ReportError(f"{path}: line {line}: must have {len(header)} fields")
+        for c in ROW_NUMBERS:
+            if r[c] not in ("", "nan") and math.isnan(num(r[c])):
+                raise ReportError(f"{path}: line {line}: {c}: must be a number, got {r[c]!r}")
+        for c, count in zip(("ix", "iy"), counts):
+            if not r[c].isdigit() or int(r[c]) >= count:
+                raise ReportError(f"{path}: line {line}: {c}: must be a grid index in "
+                                  f"[0, {count}), got {r[c]!r}")
+    return rows
 
 
 def check_map(j, path):
@@ -249,7 +279,9 @@ def main():
     p.add_argument("--format", choices=["md", "html"], default="md")
     args = p.parse_args()
     j = check_map(read_json(os.path.join(args.dir, "map.json")), os.path.join(args.dir, "map.json"))
-    rows = read_rows(os.path.join(args.dir, "map.csv"))
+    csv_path = os.path.join(args.dir, "map.csv")
+    rows, header = read_rows(csv_path)
+    rows = check_rows(rows, header, csv_path, j["design"])
     design, frontier = j["design"], j["frontier"]
     campaign = design["campaign"]
     out = os.path.join(args.dir, "report")

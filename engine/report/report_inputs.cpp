@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "io/campaign_file.h"
 #include "mc/cases_csv.h"
 #include "mc/runner.h"
@@ -16,6 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json read_json(const fs::path& path, const std::string& what) {
+  require_regular_file(path.string());
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "", "cannot read " + what);
   try {
@@ -31,6 +34,47 @@ std::string string_field(const nlohmann::json& j, const char* key) {
   return {};
 }
 
+// What this side reads of a hand-editable summary.json (scripts/report.py checks the rest):
+// the text fields that find the campaign and the ids of worst_cases.
+void check_summary(const nlohmann::json& s, const std::string& path) {
+  if (!s.is_object()) throw InputError(path, "", "must be a JSON object");
+  if (!s.contains("statistics") || !s.at("statistics").is_object())
+    throw InputError(path, "statistics", "missing: not a summary written by esv run");
+  const nlohmann::json& st = s.at("statistics");
+  for (const auto& [j, where] : {std::pair{&s, ""}, std::pair{&st, "statistics."}})
+    if (j->contains("campaign_file") && !j->at("campaign_file").is_string())
+      throw InputError(path, std::string(where) + "campaign_file", "must be a string");
+  if (st.contains("campaign") && !st.at("campaign").is_string())
+    throw InputError(path, "statistics.campaign", "must be a string");
+  if (!st.contains("worst_cases")) return;
+  const nlohmann::json& w = st.at("worst_cases");
+  if (!w.is_array()) throw InputError(path, "statistics.worst_cases", "must be an array");
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const std::string at = "statistics.worst_cases[" + std::to_string(k) + "]";
+    if (!w[k].is_object()) throw InputError(path, at, "must be an object");
+    if (!w[k].contains("id") || !w[k].at("id").is_number_integer() ||
+        w[k].at("id").get<long long>() < 0)
+      throw InputError(path, at + ".id", "must be a case id (an integer >= 0)");
+  }
+}
+
+// A counterexample names the campaign that made it; one that cannot be read is bad input, not a
+// file to pass over (it is what a run's violation left to replay).
+std::string counterexample_source(const fs::path& f) {
+  require_regular_file(f.string());
+  std::ifstream in(f);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(f.string(), "", "not valid JSON: " + std::string(e.what()));
+  }
+  if (!j.is_object()) throw InputError(f.string(), "", "must be a JSON object");
+  if (j.contains("source_file") && !j.at("source_file").is_string())
+    throw InputError(f.string(), "source_file", "must be a string");
+  return string_field(j, "source_file");
+}
+
 // Steps 2-4 of the search (see the header); empty when nothing names a campaign file.
 std::pair<std::string, std::string> find_campaign(const fs::path& dir, const nlohmann::json& s) {
   if (fs::exists(dir / "campaign.toml")) return {(dir / "campaign.toml").string(), "campaign.toml"};
@@ -43,11 +87,8 @@ std::pair<std::string, std::string> find_campaign(const fs::path& dir, const nlo
     for (const auto& e : fs::directory_iterator(cx, ec))
       if (e.path().extension() == ".json") files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
-      std::ifstream in(f);
-      const auto j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-      if (auto src = string_field(j, "source_file"); !src.empty()) return {src, "counterexample"};
-    }
+    for (const auto& f : files)
+      if (auto src = counterexample_source(f); !src.empty()) return {src, "counterexample"};
   }
   return {};
 }
@@ -66,9 +107,7 @@ ReportInputs load_report_inputs(const std::string& dir, const std::string& campa
   if (!fs::exists(csv))
     throw InputError(csv.string(), "", "missing (run `esv run` into this folder first)");
   in.summary = read_json(summary, "summary.json");
-  if (!in.summary.is_object() || !in.summary.contains("statistics") ||
-      !in.summary.at("statistics").is_object())
-    throw InputError(summary.string(), "statistics", "missing: not a summary written by esv run");
+  check_summary(in.summary, summary.string());
 
   if (!campaign_override.empty()) {
     in.campaign_file = campaign_override;
@@ -104,8 +143,7 @@ const CaseResult& case_to_trace(const ReportInputs& in, long long requested) {
   long long id = requested;
   if (id < 0) {
     const auto& st = in.summary.at("statistics");
-    if (!st.contains("worst_cases") || !st.at("worst_cases").is_array() ||
-        st.at("worst_cases").empty())
+    if (!st.contains("worst_cases") || st.at("worst_cases").empty())
       throw InputError((fs::path(in.dir) / "summary.json").string(), "worst_cases",
                        "empty: no simulated case to trace (all outside the assumptions?)");
     id = st.at("worst_cases").at(0).at("id").get<long long>();

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# esv report on hand-edited falsify, --outside and map folders: every input file the report reads
-# is checked, and a malformed one gives exit 2 and one line on stderr naming the file and the field
-# (never exit 3, a json exception or a Python traceback). Runs without matplotlib: the inputs are
-# checked before the plotting starts.
+# esv report on hand-edited run, falsify, --outside and map folders: every input file the report
+# reads (summary.json, cases.csv, counterexamples, falsify.json, trace.csv, outside.json, map.json,
+# map.csv) is checked, and a malformed one gives exit 2 and one line on stderr naming the file and
+# the field (never exit 3, a json exception or a Python traceback). Runs without matplotlib: the
+# inputs are checked before the plotting starts.
 set -euo pipefail
 esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -63,6 +64,63 @@ edit m_design m map.json 'del j["design"]'
 expect2 m_design "map.json: design: missing" "$tmp/m_design"
 edit m_axes m map.json 'j["design"]["axes"] = [{"key": 1}]'
 expect2 m_axes "map.json: design.axes\[0\].key: must be a string" "$tmp/m_axes"
+
+# map.csv rows, read by the map page's script
+csvedit() {  # csvedit FILE PYTHON: rows = the lines of FILE split at commas, edited in place
+  python3 - "$1" "$2" <<'EOF'
+import sys
+rows = [l.split(",") for l in open(sys.argv[1]).read().splitlines()]
+exec(sys.argv[2])
+open(sys.argv[1], "w").write("\n".join(",".join(r) for r in rows) + "\n")
+EOF
+}
+rm -rf "$tmp/m_csv"; cp -r "$tmp/m" "$tmp/m_csv"
+csvedit "$tmp/m_csv/map.csv" 'k = rows[1].index("converged"); rows[1:] = [r[:k] + r[k + 1:] for r in rows[1:]]'
+expect2 m_csv_col "map.csv: column converged missing" "$tmp/m_csv"
+cp "$tmp/m/map.csv" "$tmp/m_csv/map.csv"; csvedit "$tmp/m_csv/map.csv" 'rows[3][rows[1].index("x")] = "abc"'
+expect2 m_csv_num "map.csv: line 4: x: must be a number" "$tmp/m_csv"
+cp "$tmp/m/map.csv" "$tmp/m_csv/map.csv"; csvedit "$tmp/m_csv/map.csv" 'rows[2] = rows[2][:5]'
+expect2 m_csv_short "map.csv: line 3: must have [0-9]+ fields" "$tmp/m_csv"
+cp "$tmp/m/map.csv" "$tmp/m_csv/map.csv"; csvedit "$tmp/m_csv/map.csv" 'rows[2][rows[1].index("ix")] = "7"'
+expect2 m_csv_ix "map.csv: line 3: ix: must be a grid index" "$tmp/m_csv"
+cp "$tmp/m/map.csv" "$tmp/m_csv/map.csv"; printf '\xff\xfe\n' >> "$tmp/m_csv/map.csv"
+expect2 m_csv_utf8 "map.csv: not UTF-8" "$tmp/m_csv"
+
+# A run folder: summary.json (read by esv and by the page's script), cases.csv, counterexamples.
+sed -e 's/^cases = .*/cases = 4/' "$root"/campaigns/ci/ci_cor3_ex41.toml > "$tmp/c41.toml"
+timeout 120 "$esv" run "$tmp/c41.toml" --out "$tmp/r" --progress never > /dev/null
+edit r_array r summary.json 'j = []'
+expect2 r_array "summary.json: must be a JSON object" "$tmp/r_array"
+edit r_worst r summary.json 'j["statistics"]["worst_cases"] = "3"'
+expect2 r_worst "summary.json: statistics.worst_cases: must be an array" "$tmp/r_worst"
+edit r_worst_id r summary.json 'j["statistics"]["worst_cases"][0]["id"] = "3"'
+expect2 r_worst_id "summary.json: statistics.worst_cases\[0\].id: must be a case id" "$tmp/r_worst_id"
+edit r_worst_obj r summary.json 'j["statistics"]["worst_cases"][0] = 3'
+expect2 r_worst_obj "summary.json: statistics.worst_cases\[0\]: must be an object" "$tmp/r_worst_obj"
+edit r_name r summary.json 'j["statistics"]["campaign"] = 5'
+expect2 r_name "summary.json: statistics.campaign: must be a string" "$tmp/r_name"
+edit r_counts r summary.json 'j["statistics"]["counts"] = [4]'
+expect2 r_counts "summary.json: statistics.counts: must be an object" "$tmp/r_counts"
+edit r_run r summary.json 'j["run"] = 5'
+expect2 r_run "summary.json: run: must be an object" "$tmp/r_run"
+edit r_quantile r summary.json 'j["statistics"]["coordinates"][0]["conservatism"]["quantiles"][0]["p"] = "x"'
+expect2 r_quantile "summary.json: statistics.coordinates\[0\].conservatism.quantiles\[0\].p: must be a number" "$tmp/r_quantile"
+edit r_ci r summary.json 'j["statistics"]["worst_ratio"]["quantiles"][1]["ci"] = [1]'
+expect2 r_ci "summary.json: statistics.worst_ratio.quantiles\[1\].ci: must hold two numbers" "$tmp/r_ci"
+edit r_tight r summary.json 'del j["statistics"]["tightness"]["envelope"]["ratio"]'
+expect2 r_tight "summary.json: statistics.tightness.envelope.ratio: missing" "$tmp/r_tight"
+edit r_tag r summary.json 'j["statistics"]["worst_cases"][1]["tag"] = 7'
+expect2 r_tag "summary.json: statistics.worst_cases\[1\].tag: must be a string" "$tmp/r_tag"
+rm -rf "$tmp/r_csv"; cp -r "$tmp/r" "$tmp/r_csv"; rm -rf "$tmp/r_csv/report"
+csvedit "$tmp/r_csv/cases.csv" 'rows[3][rows[1].index("worst_ratio")] = "big"'
+expect2 r_csv_num "cases.csv: line 4" "$tmp/r_csv"
+cp "$tmp/r/cases.csv" "$tmp/r_csv/cases.csv"; csvedit "$tmp/r_csv/cases.csv" 'rows[1][rows[1].index("status")] = "state"'
+expect2 r_csv_header "cases.csv" "$tmp/r_csv"
+rm -rf "$tmp/r_cx"; cp -r "$tmp/r" "$tmp/r_cx"; rm -rf "$tmp/r_cx/report" "$tmp/r_cx/campaign.toml"
+mkdir -p "$tmp/r_cx/counterexamples"; echo '{"source_file": ' > "$tmp/r_cx/counterexamples/case_3.json"
+expect2 r_cx_json "counterexamples/case_3.json: not valid JSON" "$tmp/r_cx"
+echo '{"source_file": 5}' > "$tmp/r_cx/counterexamples/case_3.json"
+expect2 r_cx_source "counterexamples/case_3.json: source_file: must be a string" "$tmp/r_cx"
 
 [ "$failures" -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
 echo ok
