@@ -1,7 +1,7 @@
 // engine/map/map_case.h: the classification rule, on hand-made tail figures.
 #include <catch2/catch.hpp>
 
-#include "map/map_case.h"
+#include "judge/map_case.h"
 
 using namespace esv::map;
 

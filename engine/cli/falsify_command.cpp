@@ -11,10 +11,8 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -29,10 +27,12 @@
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "io/json_number.h"
-#include "map/map_case.h"
+#include "judge/map_case.h"
 #include "mc/counterexample.h"
+#include "mc/sigint_guard.h"
 #include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
+#include "results/atomic_file.h"
 #include "results/folder_lock.h"
 #include "results/results_folder.h"
 #include "search/falsification_rate.h"
@@ -46,30 +46,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_falsify_sigint(int) { g_stop.store(true); }
-
-// SIGINT during a search, for its lifetime: sets the flag that FalsifyOptions::stop and
-// OutsideOptions::stop poll, so the batch in flight finishes and the best so far is written
-// (batches are short: a second SIGINT needs no harder stop).
-class StopOnSigint {
- public:
-  StopOnSigint() {
-    g_stop.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_falsify_sigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &previous_);
-  }
-  ~StopOnSigint() { sigaction(SIGINT, &previous_, nullptr); }
-  StopOnSigint(const StopOnSigint&) = delete;
-  StopOnSigint& operator=(const StopOnSigint&) = delete;
-  const std::atomic<bool>* flag() const { return &g_stop; }
-
- private:
-  struct sigaction previous_ {};
-};
 
 struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
@@ -118,17 +94,15 @@ std::string save_case(const fs::path& dir, const std::string& name, const Campai
 // and to the first violating or diverging case (-1: none).
 void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& runs,
                      const std::vector<std::uint64_t>& seeds) {
-  std::ofstream out(path, std::ios::trunc);
-  out << "seed,objective,method,simulations,best,first_falsified,first_violation\n";
+  std::string out = "seed,objective,method,simulations,best,first_falsified,first_violation\n";
   for (std::size_t k = 0; k < runs.size(); ++k)
     for (const ObjectiveOutcome& oo : runs[k].objectives)
       for (const auto* m : {&oo.search, &oo.random})
         if (m->simulations > 0)
-          out << seeds[k] << ',' << to_string(oo.objective) << ','
-              << (m == &oo.search ? "search" : "random") << ',' << m->simulations << ','
-              << fmt::format("{:.17g}", m->best_value) << ',' << m->first_falsified << ','
-              << m->first_violation << '\n';
-  if (!out) throw InputError(path.string(), "--out", "cannot write");
+          out += fmt::format("{},{},{},{},{:.17g},{},{}\n", seeds[k], to_string(oo.objective),
+                             m == &oo.search ? "search" : "random", m->simulations,
+                             m->best_value, m->first_falsified, m->first_violation);
+  write_file_atomically(path, out, "--out");
 }
 
 void write_outputs(const fs::path& dir, const CampaignContext& ctx, const FalsifyCommandOptions& o,
@@ -158,21 +132,14 @@ void write_outputs(const fs::path& dir, const CampaignContext& ctx, const Falsif
       jo["random"]["counterexample"] =
           save_case(dir, "best_" + name + "_random", ctx.spec, eps, oo.random.best);
   }
-  const fs::path tmp = dir / "falsify.json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    if (!out) throw InputError(tmp.string(), "--out", "cannot write");
-  }
-  fs::rename(tmp, dir / "falsify.json");
-  std::ofstream trace(dir / "trace.csv", std::ios::trunc);
-  trace << "objective,method,simulations,best\n";
+  write_file_atomically(dir / "falsify.json", j.dump(2) + "\n", "--out");
+  std::string trace = "objective,method,simulations,best\n";
   for (const ObjectiveOutcome& oo : r.objectives)
     for (const auto* m : {&oo.search, &oo.random})
       for (const TracePoint& p : m->trace)
-        trace << to_string(oo.objective) << ',' << (m == &oo.search ? "search" : "random") << ','
-              << p.simulations << ',' << fmt::format("{:.17g}", p.best) << '\n';
-  if (!trace) throw InputError((dir / "trace.csv").string(), "--out", "cannot write");
+        trace += fmt::format("{},{},{},{:.17g}\n", to_string(oo.objective),
+                             m == &oo.search ? "search" : "random", p.simulations, p.best);
+  write_file_atomically(dir / "trace.csv", trace, "--out");
   write_seeds_csv(dir / "seeds.csv", runs, seeds);
 }
 
@@ -262,8 +229,10 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   const std::string key = o.out.empty() ? "name" : "--out";
   const FolderLock lock = FolderLock::acquire(dir.string(), key);
   claim_folder(dir, key, ResultsKind::Outside, o);
-  std::optional<StopOnSigint> sigint(std::in_place);
-  oo.stop = sigint->flag();
+  // SIGINT: the batch in flight finishes and the best so far is written (batches are short: a
+  // second SIGINT needs no harder stop).
+  std::optional<SigintGuard> sigint(std::in_place, SigintGuard::Second::Ignored);
+  oo.stop = &SigintGuard::flag();
   if (isatty(STDERR_FILENO))
     oo.progress = [](const std::string& line) { fmt::print(stderr, "\r{:<70}", line); };
   const auto t0 = std::chrono::steady_clock::now();
@@ -272,13 +241,7 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   if (oo.progress) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json j = outside_json(spec, o, oo.budget, sweeps);
-  const fs::path tmp = dir / "outside.json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    if (!out) throw InputError(tmp.string(), "--out", "cannot write");
-  }
-  fs::rename(tmp, dir / "outside.json");
+  write_file_atomically(dir / "outside.json", j.dump(2) + "\n", "--out");
   std::ofstream csv(dir / "outside.csv", std::ios::trunc);
   csv << "bound,factor,certified,simulated,simulations,worst_break_score,worst_outcome,broke,"
          "first_break_at,broken_by\n";
@@ -396,8 +359,8 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   const FolderLock lock = FolderLock::acquire(dir.string(), key);
   claim_folder(dir, key, ResultsKind::Falsify, o);
 
-  std::optional<StopOnSigint> sigint(std::in_place);
-  fo.stop = sigint->flag();
+  std::optional<SigintGuard> sigint(std::in_place, SigintGuard::Second::Ignored);
+  fo.stop = &SigintGuard::flag();
   const bool terminal = isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
   // R seeds: R independent searches (and random samples), for the falsification rate. The

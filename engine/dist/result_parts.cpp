@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
 #include "mc/summary.h"
+#include "results/atomic_file.h"
 
 namespace esv {
 
@@ -32,14 +33,7 @@ std::vector<fs::path> rank_dirs(const fs::path& dir) {
 }
 
 void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw InputError(tmp.string(), "output.dir", "cannot write");
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path, text, "output.dir");
 }
 
 }  // namespace
@@ -112,12 +106,14 @@ nlohmann::json merge_parts(const CampaignSpec& spec, const std::string& dir, Cas
   }
   rows = canonical_rows(std::move(rows), n);  // throws if one id has two different rows
 
-  const fs::path csv = d / "cases.csv", tmp = d / "cases.csv.tmp";
-  {
-    auto writer = CasesCsvWriter::open_new(tmp.string(), n, identity);
-    for (const auto& r : rows) writer.write(r);
-  }
-  fs::rename(tmp, csv);
+  const fs::path csv = d / "cases.csv";
+  replace_file_atomically(
+      csv,
+      [&](const std::string& tmp) {
+        auto writer = CasesCsvWriter::open_new(tmp, n, identity);
+        for (const auto& r : rows) writer.write(r);
+      },
+      "output.dir");
 
   const fs::path cx = d / "counterexamples";
   fs::create_directories(cx);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "results/atomic_file.h"
 
 namespace esv::map {
 
@@ -212,17 +213,18 @@ void finish_map_csv(const std::string& path, const MapCsvFile& file, int n) {
   for (const auto& r : file.rows) rows.push_back(&r);
   std::stable_sort(rows.begin(), rows.end(),
                    [](const CsvRow* a, const CsvRow* b) { return a->point < b->point; });
-  const std::string tmp = path + ".tmp";
-  {
-    MapCsvWriter w = MapCsvWriter::open_new(tmp, file.identity, n);
-    std::int64_t last = -1;
-    for (const CsvRow* r : rows) {
-      if (r->point == last) continue;  // a row written twice (resume after a torn flush)
-      w.write_line(r->line);
-      last = r->point;
-    }
-  }
-  fs::rename(tmp, path);
+  replace_file_atomically(
+      path,
+      [&](const std::string& tmp) {
+        MapCsvWriter w = MapCsvWriter::open_new(tmp, file.identity, n);
+        std::int64_t last = -1;
+        for (const CsvRow* r : rows) {
+          if (r->point == last) continue;  // a row written twice (resume after a torn flush)
+          w.write_line(r->line);
+          last = r->point;
+        }
+      },
+      "--out");
 }
 
 }  // namespace esv::map

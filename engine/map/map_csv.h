@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "map/map_point.h"
+#include "judge/map_point.h"
 
 namespace esv::map {
 

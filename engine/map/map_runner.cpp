@@ -21,12 +21,13 @@
 #include "core/input_error.h"
 #include "map/map_csv.h"
 #include "map/map_frontier.h"
-#include "map/tail_windows.h"
+#include "judge/tail_windows.h"
 #include "mc/evaluate_case.h"
 #include "mc/interruption.h"
 #include "mc/sampler.h"
 #include "mc/sigint_guard.h"
 #include "mc/work_limits.h"
+#include "results/atomic_file.h"
 #include "search/falsify.h"
 #include "sim/batched_simulate.h"
 
@@ -149,13 +150,7 @@ nlohmann::json halving_summary(const MapCsvFile& back) {
 }
 
 void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    if (!out) throw InputError(tmp.string(), "--out", "cannot write");
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path, j.dump(2) + "\n", "--out");
 }
 
 nlohmann::json design_json(const CampaignSpec& spec, const MapGrid& grid, const MapOptions& o) {

@@ -10,6 +10,8 @@
 
 #include "core/delay_profile.h"
 #include "core/input_error.h"
+#include "core/input_file.h"
+#include "results/atomic_file.h"
 
 namespace esv {
 
@@ -89,20 +91,12 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
               {"worst_time", number(r.worst_time)},
               {"note", r.note}}}};
   const std::string path = dir + "/case_" + std::to_string(r.id) + ".json";
-  const std::string tmp = path + ".tmp";  // renamed into place whole: never a torn file
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    out.flush();
-    if (!out) throw InputError(path, "output.dir", "cannot write counterexample");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, "output.dir", "cannot write counterexample: " + ec.message());
+  write_file_atomically(path, j.dump(2) + "\n", "output.dir");
   return path;
 }
 
 Counterexample read_counterexample(const std::string& path) {
+  require_regular_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot read counterexample file");
   Counterexample cx;

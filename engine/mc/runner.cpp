@@ -23,6 +23,7 @@
 #include "mc/interruption.h"
 #include "mc/sampler.h"
 #include "mc/sigint_guard.h"
+#include "results/atomic_file.h"
 
 namespace esv {
 
@@ -31,14 +32,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    out.flush();
-    if (!out) throw InputError(tmp.string(), "output.dir", "cannot write");
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path, j.dump(2) + "\n", "output.dir");
 }
 
 }  // namespace

@@ -9,16 +9,18 @@ namespace esv {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_second_aborts{true};
 static_assert(std::atomic<bool>::is_always_lock_free, "flag must be safe in a signal handler");
 
 extern "C" void on_sigint(int) {
-  if (g_interrupted.exchange(true)) g_abort_cases.store(true);
+  if (g_interrupted.exchange(true) && g_second_aborts.load()) g_abort_cases.store(true);
 }
 
 }  // namespace
 
-SigintGuard::SigintGuard() {
+SigintGuard::SigintGuard(Second second) {
   g_interrupted.store(false);
+  g_second_aborts.store(second == Second::AbortsCases);
   g_abort_cases.store(false);
   struct sigaction sa {};
   sa.sa_handler = on_sigint;

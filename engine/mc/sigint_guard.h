@@ -11,7 +11,10 @@ namespace esv {
 // Installs the handler for its lifetime and restores the previous one; one at a time.
 class SigintGuard {
  public:
-  SigintGuard();
+  // What a second SIGINT does: abort the cases in flight (run, map), or nothing more than the
+  // first (falsify, whose batches are short).
+  enum class Second { AbortsCases, Ignored };
+  explicit SigintGuard(Second second = Second::AbortsCases);
   ~SigintGuard();
   SigintGuard(const SigintGuard&) = delete;
   SigintGuard& operator=(const SigintGuard&) = delete;

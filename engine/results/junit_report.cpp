@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/input_error.h"
+#include "results/atomic_file.h"
 
 namespace esv {
 
@@ -87,17 +88,7 @@ std::string junit_xml(const std::string& name, const std::vector<JunitSuite>& su
 
 void write_junit(const std::string& path, const std::string& key, const std::string& name,
                  const std::vector<JunitSuite>& suites) {
-  namespace fs = std::filesystem;
-  const fs::path to(path), tmp = to.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << junit_xml(name, suites);
-    out.flush();
-    if (!out) throw InputError(path, key, "cannot write the JUnit file");
-  }
-  std::error_code ec;
-  fs::rename(tmp, to, ec);
-  if (ec) throw InputError(path, key, "cannot write the JUnit file: " + ec.message());
+  write_file_atomically(path, junit_xml(name, suites), key);
 }
 
 std::vector<JunitCase> junit_run_checks(const nlohmann::json& statistics) {

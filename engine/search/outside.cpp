@@ -9,7 +9,7 @@
 
 #include "bounds/guarantee.h"
 #include "core/input_error.h"
-#include "map/map_point.h"
+#include "judge/map_point.h"
 #include "search/box_search.h"
 #include "search/parallel_evaluate.h"
 #include "search/parameter_space.h"

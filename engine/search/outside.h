@@ -10,9 +10,9 @@
 //   theta   the θ* box, widened about its centre (plant.theta_lo/hi)
 //
 // At a factor s: the theorem's side is esv map's analysis of the inflated campaign
-// (map/map_point.h: certified, or why not: a broken assumption, Φ1/Φ2 infeasible, A5); the real
+// (judge/map_point.h: certified, or why not: a broken assumption, Φ1/Φ2 infeasible, A5); the real
 // loop's side is a worst-case search (search/box_search.h) over the inflated set with esv map's
-// per-case classification (map/map_case.h). A case is broken when it blew up (|θ̂| > blowup or
+// per-case classification (judge/map_case.h). A case is broken when it blew up (|θ̂| > blowup or
 // non-finite), grew past the initial box (map's `diverged` with a last-window peak >= max σ̄0_i:
 // map's rule alone also calls a case diverged that starts near θ* and rises to its ripple), or
 // left the a priori box (map's `left_box`). The search maximises the break score
@@ -38,7 +38,7 @@
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
-#include "map/map_case.h"
+#include "judge/map_case.h"
 
 namespace esv {
 

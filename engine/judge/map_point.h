@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/campaign_spec.h"
-#include "map/map_case.h"
+#include "judge/map_case.h"
 #include "sim/loop_spec.h"
 
 namespace esv::map {

@@ -1,9 +1,9 @@
-#include "map/map_case.h"
+#include "judge/map_case.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "map/tail_windows.h"
+#include "judge/tail_windows.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 

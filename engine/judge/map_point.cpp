@@ -1,4 +1,4 @@
-#include "map/map_point.h"
+#include "judge/map_point.h"
 
 #include <algorithm>
 #include <cmath>
