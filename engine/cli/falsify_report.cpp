@@ -14,6 +14,7 @@
 #include "cli/report_script.h"
 #include "core/delay_profile.h"
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "io/campaign_file.h"
 #include "io/json_number.h"
 #include "mc/counterexample.h"
@@ -28,6 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json read_json_file(const fs::path& path) {
+  require_regular_file(path.string());
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "", "missing (not a falsify folder)");
   try {

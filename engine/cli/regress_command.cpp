@@ -18,6 +18,7 @@
 #include "cli/commands.h"
 #include "cli/path_option.h"
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "io/campaign_file.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
@@ -57,6 +58,7 @@ std::vector<std::string> campaign_files(const std::string& dir) {
 }
 
 nlohmann::json read_baseline(const std::string& path) {
+  require_regular_file(path, "baseline");
   std::ifstream in(path);
   try {
     return nlohmann::json::parse(in);

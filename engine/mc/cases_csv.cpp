@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace esv {
 
@@ -208,6 +209,7 @@ std::string format_case_row(const CaseResult& r, int n) {
 }
 
 CasesFile read_cases_csv(const std::string& path, int n) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read cases file");
   std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 namespace esv {
 
@@ -61,6 +62,7 @@ std::vector<fs::path> rank_parts(const fs::path& dir) {
 }
 
 std::optional<std::string> read_file(const fs::path& p) {
+  require_regular_file(p.string());
   std::ifstream in(p, std::ios::binary);
   if (!in) return std::nullopt;
   return std::string(std::istreambuf_iterator<char>(in), {});
