@@ -29,7 +29,7 @@
 #include "io/json_number.h"
 #include "judge/map_case.h"
 #include "mc/counterexample.h"
-#include "mc/sigint_guard.h"
+#include "control/sigint_guard.h"
 #include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
 #include "results/atomic_file.h"

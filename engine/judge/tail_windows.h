@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "mc/interruption.h"
+#include "control/interruption.h"
 #include "sim/step_view.h"
 
 namespace esv::map {
@@ -28,7 +28,7 @@ class TailWindows {
         peak_(n, 0.0) {}
 
   void operator()(const StepView& s) {
-    throw_if_cases_aborted();  // a second SIGINT (mc/interruption.h)
+    throw_if_cases_aborted();  // a second SIGINT (control/interruption.h)
     if (s.t < d_m_) return;
     const int n = static_cast<int>(m1_.size());
     for (int i = 0; i < n; ++i) {

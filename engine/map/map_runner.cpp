@@ -16,16 +16,17 @@
 #include <optional>
 #include <set>
 
+#include "control/interruption.h"
+#include "control/parallel_tasks.h"
 #include "control/progress_listener.h"
+#include "control/sigint_guard.h"
 #include "control/test_hold.h"
 #include "core/input_error.h"
+#include "judge/tail_windows.h"
 #include "map/map_csv.h"
 #include "map/map_frontier.h"
-#include "judge/tail_windows.h"
 #include "mc/evaluate_case.h"
-#include "mc/interruption.h"
 #include "mc/sampler.h"
-#include "mc/sigint_guard.h"
 #include "mc/work_limits.h"
 #include "results/atomic_file.h"
 #include "search/falsify.h"
@@ -315,66 +316,52 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
   const auto task_count = static_cast<std::int64_t>(tasks.size());
   std::int64_t total_tasks = 0, finished_tasks = 0;  // in cases
   for (const Task& t : tasks) total_tasks += static_cast<std::int64_t>(t.ids.size());
-  auto last_print = std::chrono::steady_clock::now();
+  ProgressLine progress(show);
   const SigintGuard sigint;  // first SIGINT: no new cases; second: in-flight cases stop too
   TestHold hold = TestHold::from_environment();
   std::int64_t written_now = 0;  // rows this process wrote, for the test hold
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t t = 0; t < task_count; ++t) {
-    if (stop.load() || SigintGuard::interrupted()) continue;
-    try {
-      const Task& task = tasks[static_cast<std::size_t>(t)];
-      PointWork& w = *work[static_cast<std::size_t>(task.k)];
-      std::vector<Case> drawn;
-      for (const std::int64_t c : task.ids) drawn.push_back(draw_case(w.spec, c, w.row.a.epsilon));
-      if (drawn.size() == 1 && !(lanes && w.row.a.loop->n <= kMaxBatchedDimension)) {
-        w.cases[static_cast<std::size_t>(task.ids[0])] =
-            evaluate_map_case(w.spec, *w.row.a.loop, drawn[0]);
-      } else {
-        const auto r = evaluate_map_cases(w.spec, *w.row.a.loop, drawn, *lanes);
-        for (std::size_t j = 0; j < r.size(); ++j)
-          w.cases[static_cast<std::size_t>(task.ids[j])] = r[j];
-      }
-      const auto m = static_cast<std::int64_t>(task.ids.size());
-      const bool last = w.left.fetch_sub(m) == m;
-      if (last) {  // outside the lock: a simulation at dt/2, the search
-        halve_worst_case(w);
-        if (o.search_budget > 0) search_point(w, o.search_budget);
-      }
-      const std::lock_guard lock(io);
-      finished_tasks += m;
-      notify_progress(finished_tasks, total_tasks);
-      if (last) {
-        fold_cases(w.row, w.cases);
-        writer->write_line(format_row(w.row, n));
-        ++finished_points;
-        w.cases.clear();
-        hold.after_rows(++written_now, SigintGuard::interrupted);
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (show && (now - last_print > std::chrono::milliseconds(500) || last)) {
-        last_print = now;
-        const double secs = std::chrono::duration<double>(now - t0).count();
-        const double rate = secs > 0 ? finished_tasks / secs : 0.0;
-        const double eta = rate > 0 ? (total_tasks - finished_tasks) / rate : 0.0;
-        std::fprintf(stderr, "\r%lld/%lld points, %lld/%lld cases, %.1f cases/s, ETA %.0fs   ",
-                     static_cast<long long>(done.size() + finished_points),
-                     static_cast<long long>(grid.size()), static_cast<long long>(finished_tasks),
-                     static_cast<long long>(total_tasks), rate, eta);
-        std::fflush(stderr);
-      }
-    } catch (const CaseAborted&) {
-      // A second SIGINT: this point's row is not written; --resume redoes the point.
-    } catch (...) {
-      const std::lock_guard lock(io);
-      if (!failure) failure = std::current_exception();
-      stop.store(true);
+  run_tasks_in_parallel(task_count, threads, [&](std::int64_t t) {
+    const Task& task = tasks[static_cast<std::size_t>(t)];
+    PointWork& w = *work[static_cast<std::size_t>(task.k)];
+    std::vector<Case> drawn;
+    for (const std::int64_t c : task.ids) drawn.push_back(draw_case(w.spec, c, w.row.a.epsilon));
+    if (drawn.size() == 1 && !(lanes && w.row.a.loop->n <= kMaxBatchedDimension)) {
+      w.cases[static_cast<std::size_t>(task.ids[0])] =
+          evaluate_map_case(w.spec, *w.row.a.loop, drawn[0]);
+    } else {
+      const auto r = evaluate_map_cases(w.spec, *w.row.a.loop, drawn, *lanes);
+      for (std::size_t j = 0; j < r.size(); ++j)
+        w.cases[static_cast<std::size_t>(task.ids[j])] = r[j];
     }
-  }
+    const auto m = static_cast<std::int64_t>(task.ids.size());
+    const bool last = w.left.fetch_sub(m) == m;
+    if (last) {  // outside the lock: a simulation at dt/2, the search
+      halve_worst_case(w);
+      if (o.search_budget > 0) search_point(w, o.search_budget);
+    }
+    const std::lock_guard lock(io);
+    finished_tasks += m;
+    notify_progress(finished_tasks, total_tasks);
+    if (last) {
+      fold_cases(w.row, w.cases);
+      writer->write_line(format_row(w.row, n));
+      ++finished_points;
+      w.cases.clear();
+      hold.after_rows(++written_now, SigintGuard::interrupted);
+    }
+    if (progress.due(last)) {
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = secs > 0 ? finished_tasks / secs : 0.0;
+      const double eta = rate > 0 ? (total_tasks - finished_tasks) / rate : 0.0;
+      progress.print(fmt::format("{}/{} points, {}/{} cases, {:.1f} cases/s, ETA {:.0f}s   ",
+                                 done.size() + finished_points, grid.size(), finished_tasks,
+                                 total_tasks, rate, eta));
+    }
+  });  // a second SIGINT drops the task: this point's row is not written; --resume redoes it
   const bool interrupted = SigintGuard::interrupted() && finished_tasks < total_tasks;
-  if (show) std::fprintf(stderr, "\n");
+  progress.finish();
   writer.reset();
-  if (failure) std::rethrow_exception(failure);
 
   // Everything below is read back from map.csv: a resumed map ends exactly as an uninterrupted one.
   const MapCsvFile back = read_map_csv(csv.string(), n);

@@ -45,7 +45,7 @@ struct MapReport {
   nlohmann::json json;  // what map.json holds
   std::int64_t evaluated = 0, resumed = 0;
   double wall_seconds = 0.0;
-  bool interrupted = false;  // stopped by SIGINT (mc/sigint_guard.h) before every point was done
+  bool interrupted = false;  // stopped by SIGINT (control/sigint_guard.h) before every point
 };
 
 // The identity line of map.csv: campaign name, its identity, the design, M and the seed.

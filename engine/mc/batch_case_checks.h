@@ -13,7 +13,7 @@
 #include "mc/case_result.h"
 #include "mc/checks.h"
 #include "mc/evaluate_case.h"
-#include "mc/interruption.h"
+#include "control/interruption.h"
 #include "sim/step_view.h"
 
 namespace esv {

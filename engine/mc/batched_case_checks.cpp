@@ -7,7 +7,7 @@
 #include <immintrin.h>  // here, not under a target pragma: each intrinsic keeps its own target
 #endif
 
-#include "mc/interruption.h"
+#include "control/interruption.h"
 #include "sim/batched_kernel.h"
 
 namespace esv {

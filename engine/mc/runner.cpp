@@ -15,14 +15,15 @@
 #include <set>
 #include <stdexcept>
 
+#include "control/interruption.h"
+#include "control/parallel_tasks.h"
 #include "control/progress_listener.h"
+#include "control/sigint_guard.h"
 #include "control/test_hold.h"
 #include "core/input_error.h"
 #include "mc/cases_csv.h"
 #include "mc/counterexample.h"
-#include "mc/interruption.h"
 #include "mc/sampler.h"
-#include "mc/sigint_guard.h"
 #include "results/atomic_file.h"
 
 namespace esv {
@@ -169,11 +170,9 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
   const bool show = options.progress == ProgressMode::Always ||
                     (options.progress == ProgressMode::Auto && isatty(STDERR_FILENO));
   std::mutex io;
-  std::exception_ptr failure;
-  std::atomic<bool> stop{false};
   std::int64_t finished = 0, violations = 0;
   TestHold hold = TestHold::from_environment();
-  auto last_print = std::chrono::steady_clock::now();
+  ProgressLine progress(show);
   {
     SigintGuard guard;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
@@ -186,79 +185,64 @@ RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
       };
     const std::vector<std::int64_t> starts = plan_chunks(spec, todo, chunk, threads, key);
     const auto chunks = static_cast<std::int64_t>(starts.size()) - 1;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t q = 0; q < chunks; ++q) {
-      if (stop.load() || SigintGuard::interrupted()) continue;
-      try {
-        if (hold.kind() == TestHold::Kind::InFlight) [[unlikely]] {
-          const std::lock_guard lock(io);
-          hold.before_work(SigintGuard::received);
-        }
-        const std::int64_t first = starts[q], last = starts[q + 1];
-        std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
-        std::vector<Case> inside;
-        std::vector<std::size_t> slot;  // inside[j] fills rows[slot[j]]
-        for (std::int64_t k = first; k < last; ++k) {
-          const auto at = static_cast<std::size_t>(k - first);
-          const Case c = draw_case(spec, todo[k], options.epsilon);
-          if (const auto why = assumption_violation(spec, c)) {
-            rows[at] = blank_case_result(c, n);
-            rows[at].status = CaseStatus::OutsideAssumptions;
-            rows[at].note = *why;
-          } else {
-            inside.push_back(c);
-            slot.push_back(at);
-          }
-        }
-        if (!inside.empty()) {
-          std::vector<CaseResult> got = evaluate(std::span<const Case>(inside));
-          if (got.size() != inside.size())
-            throw std::logic_error("run_campaign: the evaluator returned " +
-                                   std::to_string(got.size()) + " results for " +
-                                   std::to_string(inside.size()) + " cases");
-          for (std::size_t j = 0; j < inside.size(); ++j) {
-            CaseResult& r = rows[slot[j]];
-            r = std::move(got[j]);
-            r.id = inside[j].id;
-            r.drawn = inside[j];
-          }
-        }
+    run_tasks_in_parallel(chunks, threads, [&](std::int64_t q) {
+      if (hold.kind() == TestHold::Kind::InFlight) [[unlikely]] {
         const std::lock_guard lock(io);
-        for (const CaseResult& r : rows) {
-          // The counterexample before its row: a kill between the two leaves a file that the
-          // resumed run rewrites, never a violation row without its replayable case.
-          if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
-            ++violations;
-            write_counterexample(cx_dir.string(), spec, options.epsilon, r);
-          }
-          writer->write(r);
-          ++finished;
-        }
-        notify_progress(report.resumed + finished, range.end - range.begin);
-        hold.after_rows(finished, SigintGuard::interrupted);
-        const auto now = std::chrono::steady_clock::now();
-        if (show && (now - last_print > std::chrono::milliseconds(500) || finished == count)) {
-          last_print = now;
-          const double secs = std::chrono::duration<double>(now - t0).count();
-          std::fprintf(stderr, "\r%s",
-                       format_progress(report.resumed + finished, range.end - range.begin,
-                                       secs > 0 ? finished / secs : 0.0, violations)
-                           .c_str());
-          std::fflush(stderr);
-        }
-      } catch (const CaseAborted&) {
-        // A second SIGINT: the chunk's cases are not written; --resume redoes them.
-      } catch (...) {
-        const std::lock_guard lock(io);
-        if (!failure) failure = std::current_exception();
-        stop.store(true);
+        hold.before_work(SigintGuard::received);
       }
-    }
+      const std::int64_t first = starts[q], last = starts[q + 1];
+      std::vector<CaseResult> rows(static_cast<std::size_t>(last - first));
+      std::vector<Case> inside;
+      std::vector<std::size_t> slot;  // inside[j] fills rows[slot[j]]
+      for (std::int64_t k = first; k < last; ++k) {
+        const auto at = static_cast<std::size_t>(k - first);
+        const Case c = draw_case(spec, todo[k], options.epsilon);
+        if (const auto why = assumption_violation(spec, c)) {
+          rows[at] = blank_case_result(c, n);
+          rows[at].status = CaseStatus::OutsideAssumptions;
+          rows[at].note = *why;
+        } else {
+          inside.push_back(c);
+          slot.push_back(at);
+        }
+      }
+      if (!inside.empty()) {
+        std::vector<CaseResult> got = evaluate(std::span<const Case>(inside));
+        if (got.size() != inside.size())
+          throw std::logic_error("run_campaign: the evaluator returned " +
+                                 std::to_string(got.size()) + " results for " +
+                                 std::to_string(inside.size()) + " cases");
+        for (std::size_t j = 0; j < inside.size(); ++j) {
+          CaseResult& r = rows[slot[j]];
+          r = std::move(got[j]);
+          r.id = inside[j].id;
+          r.drawn = inside[j];
+        }
+      }
+      const std::lock_guard lock(io);
+      for (const CaseResult& r : rows) {
+        // The counterexample before its row: a kill between the two leaves a file that the
+        // resumed run rewrites, never a violation row without its replayable case.
+        if (r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged) {
+          ++violations;
+          write_counterexample(cx_dir.string(), spec, options.epsilon, r);
+        }
+        writer->write(r);
+        ++finished;
+      }
+      notify_progress(report.resumed + finished, range.end - range.begin);
+      hold.after_rows(finished, SigintGuard::interrupted);
+      if (progress.due(finished == count)) {
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        progress.print(format_progress(report.resumed + finished, range.end - range.begin,
+                                       secs > 0 ? finished / secs : 0.0, violations));
+      }
+    });
     report.interrupted = SigintGuard::interrupted() && finished < count;
   }
-  if (show) std::fprintf(stderr, "\n");
+  progress.finish();
   writer.reset();  // close before reading back
-  if (failure) std::rethrow_exception(failure);
 
   report.evaluated = finished;
   report.wall_seconds =

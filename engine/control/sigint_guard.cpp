@@ -1,8 +1,8 @@
-#include "mc/sigint_guard.h"
+#include "control/sigint_guard.h"
 
 #include <atomic>
 
-#include "mc/interruption.h"
+#include "control/interruption.h"
 
 namespace esv {
 
