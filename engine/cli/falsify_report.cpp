@@ -16,6 +16,7 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
+#include "io/json_file.h"
 #include "io/json_number.h"
 #include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
@@ -33,7 +34,7 @@ json read_json_file(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "", "missing (not a falsify folder)");
   try {
-    return json::parse(in);
+    return parse_json_input(in, path.string());
   } catch (const json::exception& e) {
     throw InputError(path.string(), "", std::string("not valid JSON: ") + e.what());
   }

@@ -20,6 +20,7 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
+#include "io/json_file.h"
 #include "mc/evaluate_case.h"
 #include "mc/runner.h"
 #include "regress/baseline.h"
@@ -61,7 +62,7 @@ nlohmann::json read_baseline(const std::string& path) {
   require_regular_file(path, "baseline");
   std::ifstream in(path);
   try {
-    return nlohmann::json::parse(in);
+    return parse_json_input(in, path);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "baseline", std::string("is not valid JSON: ") + e.what());
   }

@@ -11,6 +11,7 @@
 #include "core/delay_profile.h"
 #include "core/input_error.h"
 #include "core/input_file.h"
+#include "io/json_file.h"
 #include "results/atomic_file.h"
 
 namespace esv {
@@ -101,7 +102,7 @@ Counterexample read_counterexample(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot read counterexample file");
   Counterexample cx;
   try {
-    const json j = json::parse(in);
+    const json j = parse_json_input(in, path);
     if (j.at("format") != "esv-counterexample-1")
       throw InputError(path, "format", "not an esv counterexample");
     cx.campaign = j.at("campaign").get<std::string>();

@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
+#include "io/json_file.h"
 #include "mc/cases_csv.h"
 #include "mc/runner.h"
 
@@ -22,7 +23,7 @@ nlohmann::json read_json(const fs::path& path, const std::string& what) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "", "cannot read " + what);
   try {
-    return nlohmann::json::parse(in);
+    return parse_json_input(in, path.string());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), "", "not valid JSON: " + std::string(e.what()));
   }
@@ -65,7 +66,7 @@ std::string counterexample_source(const fs::path& f) {
   std::ifstream in(f);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = parse_json_input(in, f.string());
   } catch (const nlohmann::json::exception& e) {
     throw InputError(f.string(), "", "not valid JSON: " + std::string(e.what()));
   }

@@ -111,6 +111,9 @@ edit r_tight r summary.json 'del j["statistics"]["tightness"]["envelope"]["ratio
 expect2 r_tight "summary.json: statistics.tightness.envelope.ratio: missing" "$tmp/r_tight"
 edit r_tag r summary.json 'j["statistics"]["worst_cases"][1]["tag"] = 7'
 expect2 r_tag "summary.json: statistics.worst_cases\[1\].tag: must be a string" "$tmp/r_tag"
+edit r_deep r summary.json 'pass'
+python3 -c 'print("[" * 100000 + "]" * 100000)' > "$tmp/r_deep/summary.json"
+expect2 r_deep "summary.json: nested deeper than 512 levels" "$tmp/r_deep"
 rm -rf "$tmp/r_csv"; cp -r "$tmp/r" "$tmp/r_csv"; rm -rf "$tmp/r_csv/report"
 csvedit "$tmp/r_csv/cases.csv" 'rows[3][rows[1].index("worst_ratio")] = "big"'
 expect2 r_csv_num "cases.csv: line 4" "$tmp/r_csv"
