@@ -35,6 +35,7 @@
 #include "results/atomic_file.h"
 #include "results/folder_lock.h"
 #include "results/results_folder.h"
+#include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
 #include "search/falsify.h"
 #include "search/outside.h"
@@ -60,6 +61,7 @@ struct FalsifyCommandOptions {
   std::optional<double> horizon;
   bool allow_large = false;
   bool force = false;
+  bool resume = false;  // continue DIR/evaluations.jsonl (search/evaluation_journal.h)
 };
 
 std::string file_text(const std::string& path) {
@@ -68,11 +70,14 @@ std::string file_text(const std::string& path) {
 }
 
 // The results folder, claimed under its lock before any simulation (results/results_folder.h):
-// another command's or campaign's results, or this command's own, need --force; a folder that
-// cannot be written is refused now rather than after the search.
+// another command's or campaign's results, or this command's own, need --force (this search's
+// own: also --resume); a folder that cannot be written is refused now rather than after the
+// search.
 void claim_folder(const fs::path& dir, const std::string& key, ResultsKind kind,
                   const FalsifyCommandOptions& o) {
-  claim_results_folder({dir.string(), key, kind, file_text(o.file), o.force, true});
+  if (o.resume && kind == ResultsKind::Outside)
+    throw InputError("<command line>", "--resume", "applies to the search, not to --outside");
+  claim_results_folder({dir.string(), key, kind, file_text(o.file), o.force, !o.resume});
   if (!o.force) return;
   // The best cases of objectives this run may not search again.
   std::error_code ec;
@@ -358,6 +363,14 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   const std::string key = o.out.empty() ? "name" : "--out";
   const FolderLock lock = FolderLock::acquire(dir.string(), key);
   claim_folder(dir, key, ResultsKind::Falsify, o);
+  // What makes the batches: a journal of other options or another campaign is not resumed.
+  const std::string identity = fmt::format(
+      "campaign={} budget={} seed={} seeds={} objective={} family={} restarts={} allocation={} "
+      "horizon={}",
+      spec.content_hash, o.budget, o.seed, o.seeds, o.objective, o.family, o.restarts, o.allocation,
+      o.horizon ? fmt::format("{:.17g}", *o.horizon) : "file");
+  EvaluationJournal journal((dir / "evaluations.jsonl").string(), identity, o.resume);
+  fo.journal = &journal;
 
   std::optional<SigintGuard> sigint(std::in_place, SigintGuard::Second::Ignored);
   fo.stop = &SigintGuard::flag();
@@ -395,6 +408,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   fmt::print("{}: {} simulations ({} seed{}) in {:.1f} s on {} threads{}; results in {}\n",
              spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
              interrupted ? " (interrupted)" : "", dir.string());
+  if (journal.replayed() > 0)
+    fmt::print("resumed: {} simulations taken from {}\n", journal.replayed(),
+               (dir / "evaluations.jsonl").string());
   for (const std::string& line : falsify_summary_lines(r)) fmt::print("{}\n", line);
   if (runs.size() > 1)
     for (const std::string& line : falsification_rate_lines(falsification_rates(runs)))
@@ -441,9 +457,13 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", o->out, "results folder (default results/<name>-falsify)")
       ->check(results_path_check());
   cmd->add_flag("--allow-large", o->allow_large, "lift the work limits (README \"Limits\")");
-  cmd->add_flag("--force", o->force,
-                "replace the results already in the folder (this search's, another campaign's "
-                "or another command's)");
+  auto* force = cmd->add_flag("--force", o->force,
+                              "replace the results already in the folder (this search's, another "
+                              "campaign's or another command's)");
+  cmd->add_flag("--resume", o->resume,
+                "continue the search in the folder (after a kill or SIGINT): the simulations in "
+                "its evaluations.jsonl are taken, the rest run; same options as the first run")
+      ->excludes(force);
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
   cmd->add_option("--horizon", o->horizon,
                   "simulated time T_end (s) instead of the file's (replay with the same)");

@@ -32,6 +32,7 @@ constexpr Marker kMarkers[] = {
     {"map.csv", ResultsKind::Map},
     {"map.json", ResultsKind::Map},
     {"falsify.json", ResultsKind::Falsify},
+    {"evaluations.jsonl", ResultsKind::Falsify},  // a search killed before its falsify.json
     {"outside.json", ResultsKind::Outside},
     {"trajectory.csv", ResultsKind::Simulate},
     {"trajectory.json", ResultsKind::Simulate},

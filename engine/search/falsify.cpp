@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "mc/rng.h"
 #include "search/box_search.h"
+#include "search/evaluation_journal.h"
 #include "search/parallel_evaluate.h"
 #include "sim/loop_spec.h"
 
@@ -74,16 +75,22 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
       2 + o.budget * ((o.random_baseline ? 1 : 0) + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
   TestHold hold = TestHold::from_environment();
+  // Every batch of simulations, through the journal when there is one.
+  const auto evaluate = [&](const std::vector<Case>& cases) {
+    if (!o.journal) return evaluate_all(ctx, cases, o.threads);
+    return o.journal->batch(cases, [&] { return evaluate_all(ctx, cases, o.threads); });
+  };
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;
     if (o.progress) o.progress(out.simulations, planned);
     hold.after_rows(out.simulations, stopped);
   };
 
-  out.paper = evaluate_candidate(ctx, nominal_case(ctx.spec));
   Case centred = nominal_case(ctx.spec);
   centred.theta_hat0 = centred.theta_star;
-  out.paper_centred = evaluate_candidate(ctx, centred);
+  const auto papers = evaluate({nominal_case(ctx.spec), centred});
+  out.paper = papers[0];
+  out.paper_centred = papers[1];
   tick(2);
   for (Objective obj : o.objectives) out.objectives.push_back({obj, {}, {}, 0});
 
@@ -101,7 +108,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
       cases.push_back(space.decode(u, f, k));
       fam.push_back(f);
     }
-    const auto evals = evaluate_all(ctx, cases, o.threads);
+    const auto evals = evaluate(cases);
     for (auto& oo : out.objectives)
       for (std::size_t k = 0; k < evals.size(); ++k)
         record(oo.random, oo.objective, evals[k], fam[k]);
@@ -122,7 +129,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
     plan.local_sigma0 = o.local_sigma0;
     plan.pooled = o.pooled;
     const BatchScorer score = [&](const std::vector<Case>& cases, DelayFamily f) {
-      const auto evals = evaluate_all(ctx, cases, o.threads);
+      const auto evals = evaluate(cases);
       std::vector<double> s(evals.size());
       for (std::size_t k = 0; k < evals.size(); ++k) {
         record(oo.search, obj, evals[k], f);

@@ -28,6 +28,8 @@
 
 namespace esv {
 
+class EvaluationJournal;
+
 struct FalsifyOptions {
   std::int64_t budget = 2000;  // simulations per method and objective
   std::vector<Objective> objectives = all_objectives();
@@ -45,6 +47,8 @@ struct FalsifyOptions {
   const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return
   // Called after every batch with (simulations done, simulations planned): the progress line.
   std::function<void(std::int64_t, std::int64_t)> progress;
+  // Every batch goes through it (search/evaluation_journal.h): written, or taken on --resume.
+  EvaluationJournal* journal = nullptr;
 };
 
 struct TracePoint {
