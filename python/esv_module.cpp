@@ -56,7 +56,8 @@ std::string bounds_json(const std::string& path, std::optional<double> epsilon) 
 py::tuple case_curves(const std::string& path, double epsilon, const std::string& replay,
                       py::array_t<double, py::array::c_style | py::array::forcecast> t) {
   const esv::CampaignSpec spec = esv::load_campaign(path);
-  const esv::Case c = replay.empty() ? esv::nominal_case(spec) : esv::read_counterexample(replay).drawn;
+  const esv::Case c =
+      replay.empty() ? esv::nominal_case(spec) : esv::read_counterexample(replay).drawn;
   const esv::Guarantee g = esv::compute_guarantee(spec, epsilon);
   const esv::LoopSpec loop = esv::make_loop_spec(spec, epsilon);
   const Eigen::VectorXd start = (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs();
@@ -68,8 +69,7 @@ py::tuple case_curves(const std::string& path, double epsilon, const std::string
   auto b = B.mutable_unchecked<2>();
   auto d = dD.mutable_unchecked<1>();
   for (py::ssize_t k = 0; k < m; ++k) {
-    for (int i = 0; i < loop.n; ++i)
-      b(i, k) = g.feasible ? g.envelope(i, times(k), start(i)) : NAN;
+    for (int i = 0; i < loop.n; ++i) b(i, k) = g.feasible ? g.envelope(i, times(k), start(i)) : NAN;
     d(k) = delay(times(k));
   }
   return py::make_tuple(B, dD);

@@ -12,8 +12,9 @@
 //                          shows as a case that runs).
 //
 // A process holds once, at the first hold point it reaches (an MPI rank that works through
-// several blocks holds in the first). Each wait announces itself on stderr in one line that starts "esv: test hold (pid P)", and ends
-// with an error after 600 s without a signal: a forgotten hold fails, it never hangs.
+// several blocks holds in the first). Each wait announces itself on stderr in one line that starts
+// "esv: test hold (pid P)", and ends with an error after 600 s without a signal: a forgotten hold
+// fails, it never hangs.
 #pragma once
 
 #include <atomic>

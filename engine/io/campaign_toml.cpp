@@ -1,8 +1,9 @@
 #include "io/campaign_toml.h"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/input_error.h"
 
@@ -43,10 +44,18 @@ void convert(const nlohmann::json& v, const std::string& where, const std::strin
         throw InputError(where, path, "a table inside an array is not a campaign value");
       insert(to_table(v, where, path));
       return;
-    case nlohmann::json::value_t::array: insert(to_array(v, where, path)); return;
-    case nlohmann::json::value_t::boolean: insert(v.get<bool>()); return;
-    case nlohmann::json::value_t::string: insert(v.get<std::string>()); return;
-    case nlohmann::json::value_t::number_integer: insert(v.get<std::int64_t>()); return;
+    case nlohmann::json::value_t::array:
+      insert(to_array(v, where, path));
+      return;
+    case nlohmann::json::value_t::boolean:
+      insert(v.get<bool>());
+      return;
+    case nlohmann::json::value_t::string:
+      insert(v.get<std::string>());
+      return;
+    case nlohmann::json::value_t::number_integer:
+      insert(v.get<std::int64_t>());
+      return;
     case nlohmann::json::value_t::number_unsigned: {
       const auto u = v.get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(INT64_MAX))
@@ -60,7 +69,8 @@ void convert(const nlohmann::json& v, const std::string& where, const std::strin
       insert(d);
       return;
     }
-    default: throw InputError(where, path, "has no value (None/null)");
+    default:
+      throw InputError(where, path, "has no value (None/null)");
   }
 }
 

@@ -19,12 +19,23 @@ std::string xml_text(const std::string& s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += (c < 0x20 && ch != '\n' && ch != '\t' && ch != '\r') ? '?' : ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += (c < 0x20 && ch != '\n' && ch != '\t' && ch != '\r') ? '?' : ch;
     }
   }
   return out;
@@ -65,14 +76,17 @@ std::string junit_xml(const std::string& name, const std::vector<JunitSuite>& su
         "time=\"{:.3f}\">\n",
         xml_text(s.name), s.cases.size(), f, k, s.seconds);
     for (const auto& c : s.cases) {
-      x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"", xml_text(s.name),
-                       xml_text(c.name), c.seconds);
+      x += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"",
+                       xml_text(s.name), xml_text(c.name), c.seconds);
       switch (c.outcome) {
-        case JunitCase::Outcome::Pass: x += "/>\n"; break;
+        case JunitCase::Outcome::Pass:
+          x += "/>\n";
+          break;
         case JunitCase::Outcome::Failure:
-          x += fmt::format(">\n      <failure message=\"{}\" type=\"failure\">{}</failure>\n"
-                           "    </testcase>\n",
-                           xml_text(c.message), xml_text(c.detail));
+          x += fmt::format(
+              ">\n      <failure message=\"{}\" type=\"failure\">{}</failure>\n"
+              "    </testcase>\n",
+              xml_text(c.message), xml_text(c.detail));
           break;
         case JunitCase::Outcome::Skipped:
           x += fmt::format(">\n      <skipped message=\"{}\"/>\n    </testcase>\n",
@@ -95,7 +109,8 @@ std::vector<JunitCase> junit_run_checks(const nlohmann::json& statistics) {
   std::vector<JunitCase> out;
   static const nlohmann::json none = nlohmann::json::object();
   const nlohmann::json& counts = statistics.contains("counts") ? statistics.at("counts") : none;
-  const std::int64_t cases = count_of(statistics, "cases"), violation = count_of(counts, "violation"),
+  const std::int64_t cases = count_of(statistics, "cases"),
+                     violation = count_of(counts, "violation"),
                      diverged = count_of(counts, "diverged"),
                      inconclusive = count_of(counts, "inconclusive");
   JunitCase v = junit_case("envelope, ultimate bound and decay");

@@ -19,8 +19,7 @@ struct JunitCase {
   double seconds = 0;
 };
 
-inline JunitCase junit_case(std::string name,
-                            JunitCase::Outcome outcome = JunitCase::Outcome::Pass,
+inline JunitCase junit_case(std::string name, JunitCase::Outcome outcome = JunitCase::Outcome::Pass,
                             std::string message = {}, std::string detail = {}) {
   JunitCase c;
   c.name = std::move(name);
