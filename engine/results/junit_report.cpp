@@ -113,27 +113,20 @@ std::vector<JunitCase> junit_run_checks(const nlohmann::json& statistics) {
                      violation = count_of(counts, "violation"),
                      diverged = count_of(counts, "diverged"),
                      inconclusive = count_of(counts, "inconclusive");
-  JunitCase v = junit_case("envelope, ultimate bound and decay");
-  if (violation > 0) {
-    v.outcome = JunitCase::Outcome::Failure;
-    v.message = fmt::format("{} of {} case(s) violate the guarantee", violation, cases);
-    v.detail = "replayable counterexamples: <results folder>/counterexamples/";
-  }
-  out.push_back(v);
-  JunitCase d = junit_case("divergence");
-  if (diverged > 0) {
-    d.outcome = JunitCase::Outcome::Failure;
-    d.message = fmt::format("{} of {} case(s) diverged", diverged, cases);
-    d.detail = "replayable counterexamples: <results folder>/counterexamples/";
-  }
-  out.push_back(d);
-  JunitCase k = junit_case("decided");
-  if (inconclusive > 0) {
-    k.outcome = JunitCase::Outcome::Skipped;
-    k.message = fmt::format("{} of {} case(s) inconclusive (cases.csv's note says why)",
-                            inconclusive, cases);
-  }
-  out.push_back(k);
+  // A testcase that passes unless `count` cases fell on its side.
+  const auto check = [&](const char* name, std::int64_t count, JunitCase::Outcome outcome,
+                         const char* what, const char* detail) {
+    out.push_back(count > 0
+                      ? junit_case(name, outcome,
+                                   fmt::format("{} of {} case(s) {}", count, cases, what), detail)
+                      : junit_case(name));
+  };
+  const char* replay = "replayable counterexamples: <results folder>/counterexamples/";
+  check("envelope, ultimate bound and decay", violation, JunitCase::Outcome::Failure,
+        "violate the guarantee", replay);
+  check("divergence", diverged, JunitCase::Outcome::Failure, "diverged", replay);
+  check("decided", inconclusive, JunitCase::Outcome::Skipped,
+        "inconclusive (cases.csv's note says why)", "");
   return out;
 }
 
