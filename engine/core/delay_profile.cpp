@@ -85,7 +85,7 @@ DelayProfile::DelayProfile(const DelayProfileSpec& spec, double rho, double step
       if (!std::isfinite(spec.phi)) fail("phi", "must be finite");
       if (spec.breaks.empty() || spec.breaks.size() != spec.piece_levels.size())
         fail("breaks", "breaks and piece_levels must be non-empty and of one length");
-      if (spec.breaks.size() > kMaxTerms) fail("breaks", "at most 16 pieces");
+      if (spec.breaks.size() > kMaxPieces) fail("breaks", "at most 64 pieces");
       double top = 0.0;
       for (std::size_t j = 0; j < spec.breaks.size(); ++j) {
         const double b = spec.breaks[j];
@@ -116,8 +116,9 @@ double DelayProfile::multisine(double t) const {
 double DelayProfile::pieces(double t) const {
   const double u = t * inv_period_ + phi_turns_;
   const double f = u - floor_exact(u);
-  std::size_t j = breaks_.size();  // before breaks_[0]: the last level (wrap-around)
-  for (std::size_t k = 0; k < breaks_.size() && breaks_[k] <= f; ++k) j = k + 1;
+  // j: the breaks at or before f; none (before breaks_[0]): the last level (wrap-around).
+  const auto j = static_cast<std::size_t>(std::upper_bound(breaks_.begin(), breaks_.end(), f) -
+                                          breaks_.begin());
   return piece_level_[j == 0 ? breaks_.size() - 1 : j - 1];
 }
 

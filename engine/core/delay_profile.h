@@ -114,8 +114,9 @@ class DelayProfile {
   std::uint64_t seed_ = 0;
   // Fixed capacity, so that DelayProfile stays trivially destructible: the SIMD kernels'
   // objects then share no out-of-line helper with the rest (tests/kernel_objects.sh).
+  template <std::size_t Capacity>
   struct Terms {
-    static constexpr std::size_t kCapacity = 16;
+    static constexpr std::size_t kCapacity = Capacity;
     std::array<double, kCapacity> v{};
     std::size_t n = 0;
     void push_back(double x) { v[n++] = x; }
@@ -125,12 +126,15 @@ class DelayProfile {
     const double* end() const { return v.data() + n; }
   };
   // multisine: ρ A c_k, ν_k / 2π, φ_k / 2π; pieces: 1 / period, breaks, ρ A levels_k.
-  Terms coef_, nu_k_, phi_k_;
+  // Pieces hold up to 64: the computed worst ΔD (search/worst_delay.h) is ρ·sign(G) on 64 bins
+  // of the period, one piece per run of equal signs.
+  Terms<16> coef_, nu_k_, phi_k_;
   double inv_period_ = 0.0;
-  Terms breaks_, piece_level_;
+  Terms<64> breaks_, piece_level_;
 
  public:
-  static constexpr std::size_t kMaxTerms = Terms::kCapacity;  // sines, or pieces
+  static constexpr std::size_t kMaxTerms = 16;   // sines
+  static constexpr std::size_t kMaxPieces = 64;  // pieces
 
  private:
   Cell cells_[4] = {{INT64_MIN, 0.0, 0.0},  // cell c in slot c mod 4 (cached_cell)

@@ -1,0 +1,217 @@
+#include "search/worst_delay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "mc/batch_case_checks.h"
+#include "search/parallel_evaluate.h"
+#include "sim/simulate.h"
+
+namespace esv {
+
+namespace {
+
+// One run of ΔD*_i: on the campaign's loop (judged and recorded), at 2ρ, or at dt/2.
+enum class Run { Judged, Double, Half };
+
+struct RunOutcome {
+  std::vector<double> last;  // LastPeriodRecorder values
+  std::vector<double> period_max;
+  CaseResult judged;         // Run::Judged only
+};
+
+RunOutcome run_worst(const CampaignContext& ctx, const Case& c, Run kind, int phases) {
+  LoopSpec loop = kind == Run::Half ? ctx.audit_loop : ctx.loop;
+  if (kind == Run::Double) loop.rho *= 2.0;
+  const int p = kind == Run::Half ? 2 * phases : phases;
+  LastPeriodRecorder rec = last_period_recorder(loop, p);
+  RunOutcome out;
+  if (kind == Run::Judged) {
+    CaseChecks checks = make_case_checks(ctx, c);
+    const auto both = [&](const StepView& s) {
+      checks(s);
+      rec(s);
+    };
+    const SimResult sim = simulate(loop, c, both);
+    out.judged = judge_checks(ctx, c, checks, sim, NAN);
+  } else {
+    const SimResult sim = simulate(loop, c, rec);
+    if (sim.status != SimStatus::Completed)
+      throw std::runtime_error("worst ΔD: the run at 2ρ or dt/2 diverged");
+  }
+  if (kind == Run::Half) {  // the nodes of the coarse grid: every other fine node
+    std::vector<double> coarse(static_cast<std::size_t>(loop.n * phases));
+    for (int i = 0; i < loop.n; ++i)
+      for (int m = 0; m < phases; ++m)
+        coarse[static_cast<std::size_t>(i * phases + m)] =
+            rec.values[static_cast<std::size_t>(i * p + 2 * m)];
+    out.last = std::move(coarse);
+  } else {
+    out.last = std::move(rec.values);
+  }
+  out.period_max = std::move(rec.period_max);
+  return out;
+}
+
+// ΔD*_i with its switches at the zeros of g_i(m*, ·): between two bins of opposite sign the
+// zero of the line through their centres (bins alone would place every switch on a bin edge, up
+// to half a bin from the maximiser's). Levels ±1; sign: sigma times g's.
+DelayProfileSpec worst_profile(const LinearResponse& r, int i, int phase, double sigma) {
+  const int M = r.bins;
+  const auto g = [&](int j) { return r.g(i, phase, (j % M + M) % M); };
+  const auto level = [&](int j) { return g(j) < 0 ? -sigma : sigma; };
+  std::vector<std::pair<double, double>> switches;  // (fraction, level after)
+  for (int j = 0; j < M; ++j) {
+    if (level(j) == level(j + 1)) continue;
+    const double a = g(j), b = g(j + 1);
+    double at = (j + 0.5 + a / (a - b)) / M;  // between the centres of bins j and j + 1
+    at -= std::floor(at);
+    switches.emplace_back(at, level(j + 1));
+  }
+  std::sort(switches.begin(), switches.end());
+  std::vector<double> breaks, levels;
+  for (const auto& [at, after] : switches)
+    if (breaks.empty() || at > breaks.back()) breaks.push_back(at), levels.push_back(after);
+  if (breaks.empty()) breaks = {0.0}, levels = {level(0)};
+  return periodic_profile(r, std::move(breaks), std::move(levels));
+}
+
+// The mean level of pieces profile p on each of `bins` equal bins of its period.
+std::vector<double> bin_means(const DelayProfileSpec& p, int bins) {
+  const std::size_t k = p.breaks.size();
+  std::vector<double> mean(static_cast<std::size_t>(bins), 0.0);
+  for (std::size_t q = 0; q < k; ++q) {
+    // Piece q covers [breaks[q], breaks[q + 1]) (the last wraps to breaks[0] + 1).
+    const double lo = p.breaks[q], hi = q + 1 < k ? p.breaks[q + 1] : p.breaks[0] + 1.0;
+    for (int j = 0; j < 2 * bins; ++j) {  // bins of [0, 2): the wrapped piece's part too
+      const double a = static_cast<double>(j) / bins, b = static_cast<double>(j + 1) / bins;
+      const double overlap = std::min(hi, b) - std::max(lo, a);
+      if (overlap > 0) mean[static_cast<std::size_t>(j % bins)] += p.piece_levels[q] * overlap * bins;
+    }
+  }
+  return mean;
+}
+
+int jumps_per_period(const DelayProfileSpec& p) {
+  const auto k = static_cast<int>(p.piece_levels.size());
+  if (k <= 1) return 0;
+  int jumps = 0;
+  for (int j = 0; j < k; ++j)
+    if (p.piece_levels[static_cast<std::size_t>(j)] !=
+        p.piece_levels[static_cast<std::size_t>((j + 1) % k)])
+      ++jumps;
+  return jumps;
+}
+
+}  // namespace
+
+WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
+                                      const LinearResponseSettings& settings, bool remainders) {
+  WorstDelayBracket out;
+  out.at = c;
+  out.at.theta_hat0 = c.theta_star;
+  out.at.delay = DelayProfileSpec{};
+  out.at.delay.kind = DelayProfileKind::None;
+  out.at.delay.amplitude = 0.0;
+  out.at.tag = "worst-delay";
+  out.response = compute_linear_response(ctx, out.at, settings);
+  const LinearResponse& r = out.response;
+  const int n = r.n, P = r.phases, M = r.bins;
+
+  // ΔD*_i and its first-order prediction L_i(m) = Σ_j c_j g_ij(m).
+  std::vector<Case> worst(static_cast<std::size_t>(n), out.at);
+  std::vector<std::vector<double>> prediction(static_cast<std::size_t>(n));
+  out.coordinates.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    CoordinateBracket& cb = out.coordinates[static_cast<std::size_t>(i)];
+    cb.coordinate = i;
+    double best = -1.0;
+    cb.base = cb.first_order = cb.binning = cb.truncation = 0.0;
+    for (int m = 0; m < P; ++m) {
+      double periodic = 0.0;
+      for (int j = 0; j < M; ++j) periodic += std::abs(r.g(i, m, j));
+      const double v = std::abs(r.at(r.base, i, m)) + periodic;
+      if (v > best) best = v, cb.phase = m;
+      cb.base = std::max(cb.base, std::abs(r.at(r.base, i, m)));
+      cb.binning = std::max(cb.binning, r.at(r.l1, i, m) - r.at(r.l1_half, i, m));
+      cb.truncation = std::max(cb.truncation, r.at(r.truncation, i, m));
+    }
+    const double sigma = r.at(r.base, i, cb.phase) < 0 ? -1.0 : 1.0;
+    cb.worst = worst_profile(r, i, cb.phase, sigma);
+    cb.switches = jumps_per_period(cb.worst);
+    worst[static_cast<std::size_t>(i)].delay = cb.worst;
+    const std::vector<double> levels = bin_means(cb.worst, M);
+    std::vector<double>& L = prediction[static_cast<std::size_t>(i)];
+    L.assign(static_cast<std::size_t>(P), 0.0);
+    cb.predicted = 0.0;
+    for (int m = 0; m < P; ++m) {
+      for (int j = 0; j < M; ++j)
+        L[static_cast<std::size_t>(m)] += levels[static_cast<std::size_t>(j)] * r.g(i, m, j);
+      cb.predicted =
+          std::max(cb.predicted, std::abs(r.at(r.base, i, m) + L[static_cast<std::size_t>(m)]));
+    }
+  }
+
+  // Per coordinate: judged at ρ, at 2ρ, at dt/2: 3n runs in parallel, placed by index.
+  struct Job {
+    int i;
+    Run kind;
+  };
+  std::vector<Job> jobs;
+  for (int i = 0; i < n; ++i)
+    for (Run k : {Run::Judged, Run::Double, Run::Half})
+      if (remainders || k == Run::Judged) jobs.push_back({i, k});
+  const int per = remainders ? 3 : 1;
+  const std::vector<RunOutcome> runs = evaluate_in_parallel(jobs, settings.threads, [&](Job j) {
+    return run_worst(ctx, worst[static_cast<std::size_t>(j.i)], j.kind, P);
+  });
+  out.simulations = r.simulations + static_cast<std::int64_t>(jobs.size());
+
+  for (int i = 0; i < n; ++i) {
+    CoordinateBracket& cb = out.coordinates[static_cast<std::size_t>(i)];
+    const RunOutcome& at1 = runs[static_cast<std::size_t>(per * i)];
+    const RunOutcome* at2 = remainders ? &runs[static_cast<std::size_t>(per * i + 1)] : nullptr;
+    const RunOutcome* half = remainders ? &runs[static_cast<std::size_t>(per * i + 2)] : nullptr;
+    const std::vector<double>& L = prediction[static_cast<std::size_t>(i)];
+    double e1 = 0.0, e2 = 0.0, sim1 = 0.0, simh = 0.0, up = 0.0;
+    for (int m = 0; m < P; ++m) {
+      const auto cell = static_cast<std::size_t>(i * P + m);
+      const double b = r.base[cell], l = L[static_cast<std::size_t>(m)];
+      e1 = std::max(e1, std::abs(at1.last[cell] - b - l));
+      if (at2) e2 = std::max(e2, std::abs(at2->last[cell] - b - 2.0 * l));
+      sim1 = std::max(sim1, std::abs(at1.last[cell]));
+      if (half) simh = std::max(simh, std::abs(half->last[cell]));
+      up = std::max(up, std::abs(b) + r.l1[cell] + (r.l1[cell] - r.l1_half[cell]) +
+                            r.truncation[cell]);
+      cb.first_order = std::max(cb.first_order, std::abs(b) + r.l1[cell]);
+    }
+    cb.second_order = remainders ? std::max(e1, e2 / 4.0) : NAN;
+    cb.upper = remainders ? up + cb.second_order : up;
+    cb.simulated = sim1;
+    cb.step_error = remainders ? std::abs(sim1 - simh) : NAN;
+    const auto periods = static_cast<std::int64_t>(at1.period_max.size()) / n;
+    const std::int64_t back = std::max<std::int64_t>(1, periods / 8);
+    const double then = at1.period_max[static_cast<std::size_t>((periods - 1 - back) * n + i)];
+    cb.settle_change = std::abs(sim1 - then) / sim1;
+    cb.settled = cb.settle_change <= kSettled;
+    const CaseResult& row = at1.judged;
+    out.judged.push_back(row);
+    if (static_cast<std::size_t>(i) < row.amplitude.size()) {
+      cb.judged = row.amplitude[static_cast<std::size_t>(i)];
+      cb.judged_status = row.amplitude_status[static_cast<std::size_t>(i)];
+    }
+    cb.lower = cb.judged_status == AmplitudeStatus::Converged ? cb.judged
+               : cb.settled                                   ? cb.simulated
+                                                              : NAN;
+    const bool refined = static_cast<std::size_t>(i) < row.refined_ub.size() &&
+                         !std::isnan(row.refined_ub[static_cast<std::size_t>(i)]);
+    if (refined)
+      cb.bound = row.refined_ub[static_cast<std::size_t>(i)];
+    else if (static_cast<std::size_t>(i) < row.omega.size())
+      cb.bound = row.omega[static_cast<std::size_t>(i)];
+  }
+  return out;
+}
+
+}  // namespace esv
