@@ -37,9 +37,11 @@
 #include "results/results_folder.h"
 #include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
+#include "search/bilevel_search.h"
 #include "search/falsify.h"
 #include "search/outside.h"
 #include "search/tightness.h"
+#include "search/worst_delay_report.h"
 
 namespace esv::cli {
 
@@ -52,6 +54,7 @@ struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
   int outside_steps = 6, bisections = 3;
   std::string allocation = "split";
+  std::string inner = "both";  // the asymptotic objective's inner worst ΔD: both, families, kernel
   bool budget_given = false;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;
@@ -111,8 +114,8 @@ void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& ru
 }
 
 void write_outputs(const fs::path& dir, const CampaignContext& ctx, const FalsifyCommandOptions& o,
-                   const std::vector<FalsifyOutcome>& runs,
-                   const std::vector<std::uint64_t>& seeds) {
+                   const std::vector<FalsifyOutcome>& runs, const std::vector<std::uint64_t>& seeds,
+                   const std::optional<BilevelOutcome>& computed) {
   const double eps = ctx.guarantee.epsilon;
   const FalsifyOutcome& r = runs.front();  // the cases and traces are the first seed's
   json j = falsify_json(ctx, r);
@@ -136,6 +139,17 @@ void write_outputs(const fs::path& dir, const CampaignContext& ctx, const Falsif
     if (oo.random.found)
       jo["random"]["counterexample"] =
           save_case(dir, "best_" + name + "_random", ctx.spec, eps, oo.random.best);
+    if (oo.objective == Objective::Asymptotic && computed) {
+      // ΔD*_i's judged case per coordinate, replayable as any counterexample.
+      std::vector<std::string> files;
+      for (std::size_t i = 0; i < computed->bracket.judged.size(); ++i) {
+        Evaluation e;
+        e.result = computed->bracket.judged[i];
+        files.push_back(
+            save_case(dir, fmt::format("worst_delay_{}", i + 1), ctx.spec, eps, e));
+      }
+      jo["computed"] = worst_delay_json(*computed, files);
+    }
   }
   write_file_atomically(dir / "falsify.json", j.dump(2) + "\n", "--out");
   std::string trace = "objective,method,simulations,best\n";
@@ -341,6 +355,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     return;
   }
   fo.budget = o.budget;
+  if (o.inner == "kernel") fo.unsearched = {Objective::Asymptotic};
   fo.seed = o.seed;
   fo.restarts = o.restarts;
   fo.pooled = o.allocation == "pooled";
@@ -349,7 +364,13 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   // Every simulation of the search, the random sample and the paper's cases, before any starts.
   // In double: a product of user numbers that an integer could wrap below the limit.
   const double objectives = static_cast<double>(fo.objectives.size());
-  const double simulations = o.seeds * (2.0 + static_cast<double>(o.budget) * (1.0 + objectives));
+  // The bilevel search (--inner both or kernel): its budget and the final bracket's runs (the
+  // response's 65, 48 polish runs and 2ρ / dt/2 runs per coordinate; dt/2 counts twice).
+  const bool bilevel = o.inner != "families" && ctx.loop.kind == LoopKind::ContinuousSine &&
+                       (o.objective == "all" || o.objective == "asymptotic");
+  const double simulations =
+      o.seeds * (2.0 + static_cast<double>(o.budget) * (1.0 + objectives)) +
+      (bilevel ? static_cast<double>(o.budget) + 65.0 + 52.0 * ctx.guarantee.n : 0.0);
   enforce_search_limits(
       spec, ctx.loop, simulations,
       {"--budget",
@@ -366,8 +387,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   // What makes the batches: a journal of other options or another campaign is not resumed.
   const std::string identity = fmt::format(
       "campaign={} budget={} seed={} seeds={} objective={} family={} restarts={} allocation={} "
-      "horizon={}",
+      "{}horizon={}",
       spec.content_hash, o.budget, o.seed, o.seeds, o.objective, o.family, o.restarts, o.allocation,
+      o.inner == "kernel" ? "inner=kernel " : "",
       o.horizon ? fmt::format("{:.17g}", *o.horizon) : "file");
   EvaluationJournal journal((dir / "evaluations.jsonl").string(), identity, o.resume);
   fo.journal = &journal;
@@ -394,16 +416,38 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     seeds.push_back(fo.seed);
     if (runs.back().interrupted) break;
   }
+  // The asymptotic objective's computed worst ΔD (continuous loops: the sampled one has none).
+  std::optional<BilevelOutcome> computed;
+  const bool asymptotic = std::find(fo.objectives.begin(), fo.objectives.end(),
+                                    Objective::Asymptotic) != fo.objectives.end();
+  if (o.inner != "families" && asymptotic && ctx.loop.kind == LoopKind::ContinuousSine &&
+      !fo.stop->load() && !runs.empty() && !runs.back().interrupted) {
+    BilevelOptions bo;
+    bo.budget = o.budget;
+    bo.seed = o.seed;
+    bo.threads = fo.threads;
+    bo.stop = fo.stop;
+    std::int64_t done = 0;
+    if (terminal)
+      bo.tick = [&done, t0](std::int64_t sims) {
+        done += sims;
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        fmt::print(stderr, "\rfalsify: computed worst ΔD: {} simulations, {:.0f} s   ", done, s);
+      };
+    computed = bilevel_search(ctx, bo);
+  }
   sigint.reset();
   if (terminal) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const FalsifyOutcome& r = runs.front();
-  const bool interrupted = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds;
-  write_outputs(dir, ctx, o, runs, seeds);
+  const bool interrupted = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds ||
+                           (computed && computed->interrupted);
+  write_outputs(dir, ctx, o, runs, seeds, computed);
   // The exact campaign beside the results, for `esv report DIR` and replays.
   std::error_code ec;
   fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
-  std::int64_t total = 0;
+  std::int64_t total = computed ? computed->simulations : 0;
   for (const FalsifyOutcome& x : runs) total += x.simulations;
   fmt::print("{}: {} simulations ({} seed{}) in {:.1f} s on {} threads{}; results in {}\n",
              spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
@@ -412,6 +456,8 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     fmt::print("resumed: {} simulations taken from {}\n", journal.replayed(),
                (dir / "evaluations.jsonl").string());
   for (const std::string& line : falsify_summary_lines(r)) fmt::print("{}\n", line);
+  if (computed)
+    for (const std::string& line : worst_delay_lines(*computed)) fmt::print("{}\n", line);
   if (runs.size() > 1)
     for (const std::string& line : falsification_rate_lines(falsification_rates(runs)))
       fmt::print("{}\n", line);
@@ -442,6 +488,11 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--bisections", o->bisections,
                   "--outside: bisections between the last factor without a break and the first "
                   "with one (default 3)");
+  cmd->add_option("--inner", o->inner,
+                  "the asymptotic objective's worst Delta D: both (the family search and the "
+                  "bilevel search with the worst Delta D computed from the loop's linear "
+                  "response), families, or kernel (the bilevel search only); default both")
+      ->check(CLI::IsMember({"both", "families", "kernel"}));
   cmd->add_option("--objective", o->objective,
                   "asymptotic, tail, envelope, decay or all (default all)");
   cmd->add_option("--family", o->family,

@@ -120,6 +120,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   for (std::size_t oi = 0; oi < out.objectives.size() && !stopped(); ++oi) {
     ObjectiveOutcome& oo = out.objectives[oi];
     const Objective obj = oo.objective;
+    if (std::find(o.unsearched.begin(), o.unsearched.end(), obj) != o.unsearched.end()) continue;
     BoxSearchPlan plan;
     plan.budget = o.budget;
     plan.restarts = o.restarts;

@@ -41,6 +41,9 @@ struct FalsifyOptions {
   // Random sampling of the same set with the same budget beside the search (`esv falsify`
   // reports both); a map's per-point search (`esv map --search`) leaves it out.
   bool random_baseline = true;
+  // Objectives whose family search is left out (`esv falsify --inner kernel`: the bilevel search,
+  // search/bilevel_search.h, takes the asymptotic objective's place); their random sample stays.
+  std::vector<Objective> unsearched;
   double sigma0 = 0.3;                      // CMA-ES step of a start from a random mean (box units)
   double local_sigma0 = 0.1;                // of the start at a restart's design's best point
   bool pooled = false;                      // search/box_search.h BoxSearchPlan::pooled

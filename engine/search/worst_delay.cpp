@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "mc/batch_case_checks.h"
+#include "search/cmaes.h"
 #include "search/parallel_evaluate.h"
 #include "sim/simulate.h"
 
@@ -93,6 +96,81 @@ std::vector<double> bin_means(const DelayProfileSpec& p, int bins) {
   return mean;
 }
 
+// ΔD*'s switches shifted by up to one bin each (u_k in [0, 1] -> (2 u_k - 1) / bins of the
+// period), in their cyclic order; nullopt when two would cross (another profile's structure).
+std::optional<DelayProfileSpec> shifted(const DelayProfileSpec& p, const Eigen::VectorXd& u,
+                                        int bins) {
+  const std::size_t k = p.breaks.size();
+  std::vector<std::pair<double, std::size_t>> at(k);
+  for (std::size_t q = 0; q < k; ++q) {
+    double b = p.breaks[q] + (2.0 * u(static_cast<Eigen::Index>(q)) - 1.0) / bins;
+    b -= std::floor(b);
+    at[q] = {b, q};
+  }
+  std::sort(at.begin(), at.end());
+  for (std::size_t q = 0; q < k; ++q)  // a rotation of 0..k-1: no two switches crossed
+    if (at[q].second != (at[0].second + q) % k || (q > 0 && !(at[q].first > at[q - 1].first)))
+      return std::nullopt;
+  DelayProfileSpec out = p;
+  for (std::size_t q = 0; q < k; ++q) {
+    out.breaks[q] = at[q].first;
+    out.piece_levels[q] = p.piece_levels[at[q].second];
+  }
+  return out;
+}
+
+// max |ϑ̃_i| over the last whole period of case c on ctx.loop.
+double last_period_max(const CampaignContext& ctx, const Case& c, int i, int phases) {
+  LastPeriodRecorder rec = last_period_recorder(ctx.loop, phases);
+  const SimResult sim = simulate(ctx.loop, c, rec);
+  if (sim.status != SimStatus::Completed) return std::numeric_limits<double>::infinity();
+  double top = 0.0;
+  for (int m = 0; m < phases; ++m)
+    top = std::max(top, std::abs(rec.values[static_cast<std::size_t>(i * phases + m)]));
+  return top;
+}
+
+}  // namespace
+
+// CMA-ES over ΔD*_i's switching times (each within a bin of where the kernel put it), maximising
+// the full loop's last-period max of |ϑ̃_i|: the second-order part the first-order maximiser
+// cannot see. Starts from (and keeps) ΔD*_i itself; `budget` runs, whole generations.
+DelayProfileSpec polish_worst(const CampaignContext& ctx, const Case& at, int i,
+                              const DelayProfileSpec& start, int bins, int phases, int budget,
+                              int threads, std::uint64_t seed, std::int64_t& simulations) {
+  const auto k = static_cast<int>(start.breaks.size());
+  if (budget <= 0 || k < 2) return start;
+  Case c = at;
+  c.delay = start;
+  double best = last_period_max(ctx, c, i, phases);
+  ++simulations;
+  DelayProfileSpec best_profile = start;
+  Cmaes es(Eigen::VectorXd::Constant(k, 0.5), 0.15, seed);
+  for (int used = 1; used + es.lambda() <= budget && !es.stalled();) {
+    const std::vector<Eigen::VectorXd>& xs = es.ask();
+    std::vector<std::optional<DelayProfileSpec>> profiles;
+    for (const Eigen::VectorXd& x : xs) profiles.push_back(shifted(start, x, bins));
+    const std::vector<double> values =
+        evaluate_in_parallel(profiles, threads, [&](const std::optional<DelayProfileSpec>& p) {
+          if (!p) return -std::numeric_limits<double>::infinity();
+          Case ci = at;
+          ci.delay = *p;
+          return last_period_max(ctx, ci, i, phases);
+        });
+    std::vector<double> minimise(values.size());
+    for (std::size_t q = 0; q < values.size(); ++q) {
+      minimise[q] = -values[q];
+      if (profiles[q]) ++simulations;
+      if (values[q] > best) best = values[q], best_profile = *profiles[q];
+    }
+    es.tell(minimise);
+    used += es.lambda();
+  }
+  return best_profile;
+}
+
+namespace {
+
 int jumps_per_period(const DelayProfileSpec& p) {
   const auto k = static_cast<int>(p.piece_levels.size());
   if (k <= 1) return 0;
@@ -107,7 +185,8 @@ int jumps_per_period(const DelayProfileSpec& p) {
 }  // namespace
 
 WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
-                                      const LinearResponseSettings& settings, bool remainders) {
+                                      const LinearResponseSettings& settings, bool remainders,
+                                      int polish) {
   WorstDelayBracket out;
   out.at = c;
   out.at.theta_hat0 = c.theta_star;
@@ -138,7 +217,10 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
       cb.truncation = std::max(cb.truncation, r.at(r.truncation, i, m));
     }
     const double sigma = r.at(r.base, i, cb.phase) < 0 ? -1.0 : 1.0;
-    cb.worst = worst_profile(r, i, cb.phase, sigma);
+    cb.computed = worst_profile(r, i, cb.phase, sigma);
+    cb.worst = polish_worst(ctx, out.at, i, cb.computed, M, P, remainders ? polish : 0,
+                            settings.threads, 0x57444c50u + static_cast<std::uint64_t>(i),
+                            out.polish_simulations);
     cb.switches = jumps_per_period(cb.worst);
     worst[static_cast<std::size_t>(i)].delay = cb.worst;
     const std::vector<double> levels = bin_means(cb.worst, M);
@@ -166,7 +248,7 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
   const std::vector<RunOutcome> runs = evaluate_in_parallel(jobs, settings.threads, [&](Job j) {
     return run_worst(ctx, worst[static_cast<std::size_t>(j.i)], j.kind, P);
   });
-  out.simulations = r.simulations + static_cast<std::int64_t>(jobs.size());
+  out.simulations = r.simulations + out.polish_simulations + static_cast<std::int64_t>(jobs.size());
 
   for (int i = 0; i < n; ++i) {
     CoordinateBracket& cb = out.coordinates[static_cast<std::size_t>(i)];

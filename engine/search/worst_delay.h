@@ -4,9 +4,11 @@
 //
 // Per coordinate i, with the phase m* = argmax_m |ϑ̃⁰_i(m)| + Σ_j |g_ij(m)| (the periodic worst)
 // and σ = sign ϑ̃⁰_i(m*):
-//   ΔD*_i    ρ σ sign(g_ij(m*)) on bin j of every period: the maximiser of the first-order
-//            effect at m* (bang-bang: a linear functional's maximiser over the L∞ ball), a
-//            periodic pieces profile with |ΔD*_i| <= ρ, i.e. a case of the assumed set;
+//   ΔD*_i    ρ σ sign(g_i(m*, s)): the maximiser of the first-order effect at m* (bang-bang: a
+//            linear functional's maximiser over the L∞ ball), its switches at the zeros of g
+//            interpolated between bin centres, then each moved within a bin by a small CMA-ES
+//            on the full loop (the second-order part); a periodic pieces profile with
+//            |ΔD*_i| <= ρ, i.e. a case of the assumed set;
 //   lower    A_i of ΔD*_i simulated in the full nonlinear loop: judged as `esv run` judges
 //            (mc/asymptotic_amplitude.h) when that converges, else its last period's max
 //            once settled (a centred start leaves only the switch-on transient, and the
@@ -34,7 +36,9 @@ namespace esv {
 struct CoordinateBracket {
   int coordinate = 0;
   int phase = 0;               // m*
-  DelayProfileSpec worst;      // ΔD*_i (amplitude 1: |ΔD| <= ρ)
+  DelayProfileSpec computed;   // ρ σ sign(g_i(m*, ·)), switches interpolated between bins
+  DelayProfileSpec worst;      // ΔD*_i: `computed` with its switching times polished
+                               // (amplitude 1: |ΔD| <= ρ)
   int switches = 0;            // jumps of ΔD*_i per period
   double base = NAN;           // max_m |ϑ̃⁰_i(m)|: A_i at ΔD = 0
   double predicted = NAN;      // first-order A_i of ΔD*_i: max_m |ϑ̃⁰_i(m) + L_i(m)|
@@ -65,15 +69,17 @@ struct WorstDelayBracket {
   LinearResponse response;
   std::vector<CoordinateBracket> coordinates;
   std::vector<CaseResult> judged;   // ΔD*_i's judged rows, per coordinate
-  std::int64_t simulations = 0;     // all of them, the response's included
+  std::int64_t polish_simulations = 0;
+  std::int64_t simulations = 0;     // all of them, the response's and the polish's included
 };
 
 // The bracket at case c's plant (θ*, Q*, H), started at θ̂0 = θ* (the lim sup does not depend on
 // the start; a centred start needs no transient). Throws as compute_linear_response.
-// remainders = false: no runs at 2ρ and dt/2 (second_order, step_error NaN; upper without R2):
+// polish: runs of the local search over ΔD*_i's switching times per coordinate (0: none).
+// remainders = false: no polish, no runs at 2ρ and dt/2 (second_order, step_error NaN; upper without R2):
 // the bilevel search's cheap inner step.
 WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
                                       const LinearResponseSettings& settings = {},
-                                      bool remainders = true);
+                                      bool remainders = true, int polish = 48);
 
 }  // namespace esv
