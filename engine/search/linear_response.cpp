@@ -87,6 +87,7 @@ DelayProfileSpec pulse_profile(const LinearResponse& r, int j, double horizon) {
   const double width = r.period / r.bins;
   p.breaks = {(r.pulse_start + j * width) / p.period, (r.pulse_start + (j + 1) * width) / p.period};
   p.piece_levels = {1.0, 0.0};
+  p.amplitude = kPulseHeight;
   return p;
 }
 
@@ -116,12 +117,11 @@ DelayProfileSpec periodic_bins_profile(const LinearResponse& r, const std::vecto
   return periodic_profile(r, std::move(breaks), std::move(values));
 }
 
-LinearResponse compute_linear_response(const CampaignContext& ctx, const Case& c,
+LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
                                        const LinearResponseSettings& settings) {
-  const LoopSpec& loop = ctx.loop;
   const std::string cmd = "<linear response>";
   if (loop.kind != LoopKind::ContinuousSine)
-    throw InputError(ctx.loop.file, "guarantee.theorem",
+    throw InputError(loop.file, "guarantee.theorem",
                      "the linear response to ΔD needs the continuous loop (the sampled-data loop "
                      "has no ΔD)");
   if (settings.bins < 2 || settings.bins % 2 != 0 ||
@@ -138,7 +138,7 @@ LinearResponse compute_linear_response(const CampaignContext& ctx, const Case& c
   const double p = loop.epsilon / loop.dt;
   r.phases = static_cast<int>(std::llround(p));
   if (r.phases < 2 || std::abs(p - r.phases) > 1e-9 * p)
-    throw InputError(ctx.loop.file, "simulation.steps_per_period",
+    throw InputError(loop.file, "simulation.steps_per_period",
                      fmt::format("the linear response needs whole steps per period ε; ε / dt = "
                                  "{:.17g}",
                                  p));
@@ -149,7 +149,7 @@ LinearResponse compute_linear_response(const CampaignContext& ctx, const Case& c
   const auto warm = static_cast<std::int64_t>(
       std::ceil(settings.warmup_fraction * static_cast<double>(periods)));
   if (periods - warm < 8)
-    throw InputError(ctx.loop.file, "simulation.horizon",
+    throw InputError(loop.file, "simulation.horizon",
                      fmt::format("the linear response needs at least 8 periods after its warm-up "
                                  "of {} periods; the horizon holds {}",
                                  warm, periods));
@@ -186,7 +186,8 @@ LinearResponse compute_linear_response(const CampaignContext& ctx, const Case& c
           const int m = static_cast<int>(k % P);
           for (int i = 0; i < n; ++i) {
             const auto at = static_cast<std::size_t>(k * n + i);
-            const double da = d[0][at] - b[at], db = d[1][at] - b[at];
+            const double da = (d[0][at] - b[at]) / kPulseHeight;  // per ρ on the bin
+            const double db = (d[1][at] - b[at]) / kPulseHeight;
             const auto cell = static_cast<std::size_t>(i * P + m);
             s.l1[cell] += std::abs(da) + std::abs(db);
             s.l1_half[cell] += std::abs(da + db);

@@ -5,14 +5,18 @@
 // common period T = ε, so G_i(t + T, s + T) = G_i(t, s).
 //
 // How G is computed: pulse responses of the full nonlinear loop. The period after a warm-up is
-// cut into `bins` bins of profile time s; pulse j is ΔD = ρ on bin j and 0 elsewhere, simulated
-// with the scalar loop at the campaign's step, and δ_j(t) = ϑ̃(pulse j)(t) - ϑ̃⁰(t) is the
-// response to it (G integrated over the bin, times ρ). Why pulses and not an adjoint: they reuse
-// the verified simulator as it is (its delays, its Hermite history, its jump splitting), so
-// there is no second, linearised implementation to keep consistent with it; the cost is
-// bins + 1 simulations, which run in parallel. A pulse of height ρ over T / bins is in the
-// linear regime (its second-order part is ~ρ² T / bins), and tests/test_search_worst_delay.cpp
-// checks the superposition of pulses against the full loop.
+// cut into `bins` bins of profile time s; pulse j is ΔD = η on bin j and 0 elsewhere
+// (η = kPulseHeight·ρ), simulated with the scalar loop at the campaign's step, and
+// δ_j(t) = (ϑ̃(pulse j)(t) - ϑ̃⁰(t)) ρ / η is the response to ΔD = ρ on the bin to first order
+// (G integrated over the bin, times ρ). Why pulses and not an adjoint: they reuse the verified
+// simulator as it is (its delays, its Hermite history, its jump splitting), so there is no
+// second, linearised implementation to keep consistent with it; the cost is bins + 1
+// simulations, which run in parallel. Why η << ρ: a pulse of height ρ is not in the linear
+// regime on every bin (Example 3.2 with ten times its gains: on a bin where G is small the
+// response per unit height of a ±ρ pulse differs by a factor 2.4 between the signs); at
+// η = ρ / 1024 that part is ~1e-3 of it, while the difference of two runs that agree bit for bit
+// before the pulse stays ~1e-12 of itself. tests/test_search_worst_delay.cpp checks the
+// superposition of pulses against the full loop.
 //
 // With t = s0 + m·dt + r·T (phase m of the period, r whole periods after the pulses' period):
 //   first-order worst over every |ΔD| <= ρ:  l1_i(m)  = Σ_j Σ_r |δ_ij(s0 + m dt + r T)|
@@ -27,10 +31,12 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/evaluate_case.h"
+#include "sim/loop_spec.h"
 #include "sim/step_view.h"
 
 namespace esv {
+
+inline constexpr double kPulseHeight = 1.0 / 1024.0;  // η / ρ
 
 struct LinearResponseSettings {
   int bins = 64;                  // ΔD bins per period (even, 2..DelayProfile::kMaxPieces)
@@ -63,14 +69,15 @@ struct LinearResponse {
   }
 };
 
-// The linear response at case c (its ΔD is ignored: the base is ΔD = 0) on ctx.loop.
+// The linear response at case c (its ΔD is ignored: the base is ΔD = 0) on `loop` (a
+// campaign's CampaignContext::loop).
 // Throws InputError for the sampled-data loop (no ΔD), for a step that does not divide ε, or
 // for bins outside the range; std::runtime_error when a run diverges.
-LinearResponse compute_linear_response(const CampaignContext& ctx, const Case& c,
+LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
                                        const LinearResponseSettings& settings = {});
 
-// ΔD on bin j of the pulses' period only (ρ there, amplitude 1): a pieces profile whose period
-// outlasts the horizon.
+// ΔD on bin j of the pulses' period only (η there: amplitude kPulseHeight): a pieces profile
+// whose period outlasts the horizon.
 DelayProfileSpec pulse_profile(const LinearResponse& r, int j, double horizon);
 
 // The periodic profile ρ·levels[j] on bin j of every period (levels in [-1, 1]), as pieces with

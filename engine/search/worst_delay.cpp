@@ -57,29 +57,6 @@ RunOutcome run_worst(const CampaignContext& ctx, const Case& c, Run kind, int ph
   return out;
 }
 
-// ΔD*_i with its switches at the zeros of g_i(m*, ·): between two bins of opposite sign the
-// zero of the line through their centres (bins alone would place every switch on a bin edge, up
-// to half a bin from the maximiser's). Levels ±1; sign: sigma times g's.
-DelayProfileSpec worst_profile(const LinearResponse& r, int i, int phase, double sigma) {
-  const int M = r.bins;
-  const auto g = [&](int j) { return r.g(i, phase, (j % M + M) % M); };
-  const auto level = [&](int j) { return g(j) < 0 ? -sigma : sigma; };
-  std::vector<std::pair<double, double>> switches;  // (fraction, level after)
-  for (int j = 0; j < M; ++j) {
-    if (level(j) == level(j + 1)) continue;
-    const double a = g(j), b = g(j + 1);
-    double at = (j + 0.5 + a / (a - b)) / M;  // between the centres of bins j and j + 1
-    at -= std::floor(at);
-    switches.emplace_back(at, level(j + 1));
-  }
-  std::sort(switches.begin(), switches.end());
-  std::vector<double> breaks, levels;
-  for (const auto& [at, after] : switches)
-    if (breaks.empty() || at > breaks.back()) breaks.push_back(at), levels.push_back(after);
-  if (breaks.empty()) breaks = {0.0}, levels = {level(0)};
-  return periodic_profile(r, std::move(breaks), std::move(levels));
-}
-
 // The mean level of pieces profile p on each of `bins` equal bins of its period.
 std::vector<double> bin_means(const DelayProfileSpec& p, int bins) {
   const std::size_t k = p.breaks.size();
@@ -184,6 +161,38 @@ int jumps_per_period(const DelayProfileSpec& p) {
 
 }  // namespace
 
+int worst_phase(const LinearResponse& r, int i) {
+  int phase = 0;
+  double best = -1.0;
+  for (int m = 0; m < r.phases; ++m) {
+    double v = std::abs(r.at(r.base, i, m));
+    for (int j = 0; j < r.bins; ++j) v += std::abs(r.g(i, m, j));
+    if (v > best) best = v, phase = m;
+  }
+  return phase;
+}
+
+DelayProfileSpec worst_delay_profile(const LinearResponse& r, int i, int phase, double sigma) {
+  const int M = r.bins;
+  const auto g = [&](int j) { return r.g(i, phase, (j % M + M) % M); };
+  const auto level = [&](int j) { return g(j) < 0 ? -sigma : sigma; };
+  std::vector<std::pair<double, double>> switches;  // (fraction, level after)
+  for (int j = 0; j < M; ++j) {
+    if (level(j) == level(j + 1)) continue;
+    const double a = g(j), b = g(j + 1);
+    double at = (j + 0.5 + a / (a - b)) / M;  // between the centres of bins j and j + 1
+    at -= std::floor(at);
+    switches.emplace_back(at, level(j + 1));
+  }
+  std::sort(switches.begin(), switches.end());
+  std::vector<double> breaks, levels;
+  for (const auto& [at, after] : switches)
+    if (breaks.empty() || at > breaks.back()) breaks.push_back(at), levels.push_back(after);
+  if (breaks.empty()) breaks = {0.0}, levels = {level(0)};
+  return periodic_profile(r, std::move(breaks), std::move(levels));
+}
+
+
 WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
                                       const LinearResponseSettings& settings, bool remainders,
                                       int polish) {
@@ -194,7 +203,7 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
   out.at.delay.kind = DelayProfileKind::None;
   out.at.delay.amplitude = 0.0;
   out.at.tag = "worst-delay";
-  out.response = compute_linear_response(ctx, out.at, settings);
+  out.response = compute_linear_response(ctx.loop, out.at, settings);
   const LinearResponse& r = out.response;
   const int n = r.n, P = r.phases, M = r.bins;
 
@@ -205,19 +214,15 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
   for (int i = 0; i < n; ++i) {
     CoordinateBracket& cb = out.coordinates[static_cast<std::size_t>(i)];
     cb.coordinate = i;
-    double best = -1.0;
+    cb.phase = worst_phase(r, i);
     cb.base = cb.first_order = cb.binning = cb.truncation = 0.0;
     for (int m = 0; m < P; ++m) {
-      double periodic = 0.0;
-      for (int j = 0; j < M; ++j) periodic += std::abs(r.g(i, m, j));
-      const double v = std::abs(r.at(r.base, i, m)) + periodic;
-      if (v > best) best = v, cb.phase = m;
       cb.base = std::max(cb.base, std::abs(r.at(r.base, i, m)));
       cb.binning = std::max(cb.binning, r.at(r.l1, i, m) - r.at(r.l1_half, i, m));
       cb.truncation = std::max(cb.truncation, r.at(r.truncation, i, m));
     }
     const double sigma = r.at(r.base, i, cb.phase) < 0 ? -1.0 : 1.0;
-    cb.computed = worst_profile(r, i, cb.phase, sigma);
+    cb.computed = worst_delay_profile(r, i, cb.phase, sigma);
     cb.worst = polish_worst(ctx, out.at, i, cb.computed, M, P, remainders ? polish : 0,
                             settings.threads, 0x57444c50u + static_cast<std::uint64_t>(i),
                             out.polish_simulations);

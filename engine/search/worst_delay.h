@@ -73,6 +73,12 @@ struct WorstDelayBracket {
   std::int64_t simulations = 0;     // all of them, the response's and the polish's included
 };
 
+// The periodic worst phase m* of coordinate i: argmax_m |ϑ̃⁰_i(m)| + Σ_j |g_ij(m)|.
+int worst_phase(const LinearResponse& r, int i);
+// ρ σ sign(g_i(m*, ·)) with its switches at the zeros of g interpolated between bin centres
+// (sigma = ±1; bins alone would put every switch on a bin edge, up to half a bin away).
+DelayProfileSpec worst_delay_profile(const LinearResponse& r, int i, int phase, double sigma);
+
 // The bracket at case c's plant (θ*, Q*, H), started at θ̂0 = θ* (the lim sup does not depend on
 // the start; a centred start needs no transient). Throws as compute_linear_response.
 // polish: runs of the local search over ΔD*_i's switching times per coordinate (0: none).
