@@ -148,6 +148,27 @@ DelayProfileSpec polish_worst(const CampaignContext& ctx, const Case& at, int i,
 
 namespace {
 
+// Case `at` with ΔD = p, started at the kernel's prediction of its steady state instead of θ*:
+// θ̂0 = θ* + U^T v, v_k the mean over the period of ϑ̃⁰_k + scale·L_k (L_k the first-order
+// response of ϑ̃_k to p). The lim sup does not depend on the start; what is left of the transient
+// is the prediction's error (its second-order part), a hundredth of the offset ΔD builds up,
+// so the runs settle in a few time constants of the loop instead of many.
+Case warm_start(const Case& at, const LinearResponse& r, const Eigen::MatrixXd& U,
+                const DelayProfileSpec& p, double scale) {
+  const std::vector<double> levels = bin_means(p, r.bins);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(r.n);
+  for (int k = 0; k < r.n; ++k)
+    for (int m = 0; m < r.phases; ++m) {
+      double l = 0.0;
+      for (int j = 0; j < r.bins; ++j) l += levels[static_cast<std::size_t>(j)] * r.g(k, m, j);
+      v(k) += (r.at(r.base, k, m) + scale * l) / r.phases;
+    }
+  Case c = at;
+  c.delay = p;
+  c.theta_hat0 = at.theta_star + U.transpose() * v;
+  return c;
+}
+
 int jumps_per_period(const DelayProfileSpec& p) {
   const auto k = static_cast<int>(p.piece_levels.size());
   if (k <= 1) return 0;
@@ -208,7 +229,7 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
   const int n = r.n, P = r.phases, M = r.bins;
 
   // ΔD*_i and its first-order prediction L_i(m) = Σ_j c_j g_ij(m).
-  std::vector<Case> worst(static_cast<std::size_t>(n), out.at);
+  std::vector<Case> worst(static_cast<std::size_t>(n), out.at), doubled = worst;
   std::vector<std::vector<double>> prediction(static_cast<std::size_t>(n));
   out.coordinates.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -223,11 +244,12 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
     }
     const double sigma = r.at(r.base, i, cb.phase) < 0 ? -1.0 : 1.0;
     cb.computed = worst_delay_profile(r, i, cb.phase, sigma);
-    cb.worst = polish_worst(ctx, out.at, i, cb.computed, M, P, remainders ? polish : 0,
-                            settings.threads, 0x57444c50u + static_cast<std::uint64_t>(i),
-                            out.polish_simulations);
+    cb.worst = polish_worst(ctx, warm_start(out.at, r, ctx.loop.U, cb.computed, 1.0), i,
+                            cb.computed, M, P, remainders ? polish : 0, settings.threads,
+                            0x57444c50u + static_cast<std::uint64_t>(i), out.polish_simulations);
     cb.switches = jumps_per_period(cb.worst);
-    worst[static_cast<std::size_t>(i)].delay = cb.worst;
+    worst[static_cast<std::size_t>(i)] = warm_start(out.at, r, ctx.loop.U, cb.worst, 1.0);
+    doubled[static_cast<std::size_t>(i)] = warm_start(out.at, r, ctx.loop.U, cb.worst, 2.0);
     const std::vector<double> levels = bin_means(cb.worst, M);
     std::vector<double>& L = prediction[static_cast<std::size_t>(i)];
     L.assign(static_cast<std::size_t>(P), 0.0);
@@ -251,7 +273,8 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
       if (remainders || k == Run::Judged) jobs.push_back({i, k});
   const int per = remainders ? 3 : 1;
   const std::vector<RunOutcome> runs = evaluate_in_parallel(jobs, settings.threads, [&](Job j) {
-    return run_worst(ctx, worst[static_cast<std::size_t>(j.i)], j.kind, P);
+    const auto i = static_cast<std::size_t>(j.i);
+    return run_worst(ctx, j.kind == Run::Double ? doubled[i] : worst[i], j.kind, P);
   });
   out.simulations = r.simulations + out.polish_simulations + static_cast<std::int64_t>(jobs.size());
 

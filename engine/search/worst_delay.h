@@ -65,7 +65,7 @@ struct CoordinateBracket {
 inline constexpr double kSettled = 1e-3;
 
 struct WorstDelayBracket {
-  Case at;                          // the case (θ*, Q*, H; θ̂0 = θ*, ΔD ignored)
+  Case at;                          // the plant (θ*, Q*, H; θ̂0 = θ*, ΔD = 0)
   LinearResponse response;
   std::vector<CoordinateBracket> coordinates;
   std::vector<CaseResult> judged;   // ΔD*_i's judged rows, per coordinate
@@ -79,8 +79,9 @@ int worst_phase(const LinearResponse& r, int i);
 // (sigma = ±1; bins alone would put every switch on a bin edge, up to half a bin away).
 DelayProfileSpec worst_delay_profile(const LinearResponse& r, int i, int phase, double sigma);
 
-// The bracket at case c's plant (θ*, Q*, H), started at θ̂0 = θ* (the lim sup does not depend on
-// the start; a centred start needs no transient). Throws as compute_linear_response.
+// The bracket at case c's plant (θ*, Q*, H): the response from θ̂0 = θ*, the runs of ΔD*_i from
+// the response's prediction of their steady state (the lim sup does not depend on the start;
+// these starts leave the least transient). Throws as compute_linear_response.
 // polish: runs of the local search over ΔD*_i's switching times per coordinate (0: none).
 // remainders = false: no polish, no runs at 2ρ and dt/2 (second_order, step_error NaN; upper without R2):
 // the bilevel search's cheap inner step.
