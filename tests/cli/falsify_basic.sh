@@ -52,7 +52,7 @@ replays=$(grep -c "replayed" "$md"); equal=$(grep -c "replayed .* (equal)" "$md"
   || fail "seed 1 of --seeds 2 differs from the single search"
 [ "$(grep -c '^2,tail,' "$tmp/s/seeds.csv")" -eq 2 ] || fail "seeds.csv lacks seed 2's two methods"
 grep -q "tail       falsification rate: search [0-2]/2" "$tmp/sout" || fail "no rate line: $(cat "$tmp/sout")"
-python3 -c "import json,sys; j=json.load(open(sys.argv[1]))['falsification']; \
+/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1]))['falsification']; \
 assert j['seeds']==[1,2] and j['objectives'][0]['search']['runs']==2" "$tmp/s/falsify.json" \
   || fail "falsify.json falsification block"
 # SIGINT: the batch in flight finishes, the best so far is written, exit 130. The search is held

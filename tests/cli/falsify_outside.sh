@@ -25,7 +25,7 @@ file="$root/campaigns/ci/ci_thm1_uncertain_ex31.toml"
   || fail "outside failed: $(cat "$tmp/out")"
 grep -q "^kappa x\[1, 8\]: the theorem certifies up to" "$tmp/out" || fail "no summary: $(cat "$tmp/out")"
 [ -s "$tmp/a/outside.csv" ] && [ -s "$tmp/a/campaign.toml" ] || fail "outside.csv/campaign.toml"
-python3 - "$tmp/a/outside.json" <<'PY' || fail "outside.json figures"
+/usr/bin/python3 - "$tmp/a/outside.json" <<'PY' || fail "outside.json figures"
 import json, sys
 j = json.load(open(sys.argv[1]))
 sw = j["sweeps"][0]

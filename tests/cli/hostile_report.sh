@@ -24,7 +24,7 @@ expect2() {
 edit() {
   local name="$1" from="$2" file="$3" code="$4"
   rm -rf "${tmp:?}/$name"; cp -r "$tmp/$from" "$tmp/$name"; rm -rf "$tmp/$name/report"
-  python3 - "$tmp/$name/$file" "$code" <<'EOF'
+  /usr/bin/python3 - "$tmp/$name/$file" "$code" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
 exec(sys.argv[2])
@@ -67,7 +67,7 @@ expect2 m_axes "map.json: design.axes\[0\].key: must be a string" "$tmp/m_axes"
 
 # map.csv rows, read by the map page's script
 csvedit() {  # csvedit FILE PYTHON: rows = the lines of FILE split at commas, edited in place
-  python3 - "$1" "$2" <<'EOF'
+  /usr/bin/python3 - "$1" "$2" <<'EOF'
 import sys
 rows = [l.split(",") for l in open(sys.argv[1]).read().splitlines()]
 exec(sys.argv[2])
@@ -112,7 +112,7 @@ expect2 r_tight "summary.json: statistics.tightness.envelope.ratio: missing" "$t
 edit r_tag r summary.json 'j["statistics"]["worst_cases"][1]["tag"] = 7'
 expect2 r_tag "summary.json: statistics.worst_cases\[1\].tag: must be a string" "$tmp/r_tag"
 edit r_deep r summary.json 'pass'
-python3 -c 'print("[" * 100000 + "]" * 100000)' > "$tmp/r_deep/summary.json"
+/usr/bin/python3 -c 'print("[" * 100000 + "]" * 100000)' > "$tmp/r_deep/summary.json"
 expect2 r_deep "summary.json: nested deeper than 512 levels" "$tmp/r_deep"
 rm -rf "$tmp/r_csv"; cp -r "$tmp/r" "$tmp/r_csv"; rm -rf "$tmp/r_csv/report"
 csvedit "$tmp/r_csv/cases.csv" 'rows[3][rows[1].index("worst_ratio")] = "big"'

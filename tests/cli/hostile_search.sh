@@ -55,7 +55,7 @@ expect2 sine_1e308_falsify "simulation.delay.nu" falsify "$tmp/huge_sine.toml" -
 timeout 120 "$esv" falsify "$c31" --budget 4 --objective tail --horizon 900 --out "$tmp/ok" > /dev/null
 cx="$tmp/ok/paper.json"
 edit_cx() {  # edit_cx OUT PYTHON-STATEMENT (on j)
-  python3 - "$cx" "$tmp/$1" "$2" <<'EOF'
+  /usr/bin/python3 - "$cx" "$tmp/$1" "$2" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
 exec(sys.argv[3])

@@ -39,7 +39,7 @@ for words in "Figure 1: conservatism distribution" "Figure 2: traced case" "Figu
 done
 grep -q "(identical)" "$md" || fail "re-simulated worst ratio differs from cases.csv"
 # The kernel that ran and the run's tightness bracket, as summary.json has them.
-kernel=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['run']['kernel'])" "$tmp/r/summary.json")
+kernel=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['run']['kernel'])" "$tmp/r/summary.json")
 grep -q "kernel \`$kernel\`" "$md" || fail "report.md does not name the kernel $kernel"
 grep -q "Tightness bracket of this run" "$md" || fail "report.md has no tightness bracket"
 grep -q "| pass | 6 |" "$md" || fail "counts table does not show the 6 passing cases"
