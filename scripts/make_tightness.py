@@ -9,4 +9,4 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from esvreport import entry, tightness  # noqa: E402
 
-entry.run("make_tightness.py", tightness.main, malformed=False)
+entry.run("make_tightness.py", tightness.main, refusals=tightness.REFUSALS, malformed=False)

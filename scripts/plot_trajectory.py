@@ -8,4 +8,4 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from esvreport import entry, trajectory  # noqa: E402
 
-entry.run("plot_trajectory.py", trajectory.main)
+entry.run("plot_trajectory.py", trajectory.main, refusals=trajectory.REFUSALS)

@@ -22,6 +22,9 @@ from . import ReportError
 from .files import read_json
 from .numbers import fmt_g as fmt
 
+# What the script refuses on one line: its own checks, and a folder or esv it cannot use.
+REFUSALS = (ReportError, OSError)
+
 # name, campaign, --horizon (or None: the file's), what it shows
 EXAMPLES = [
     ("ex3_2_theorem1", "campaigns/paper/ex3_2_theorem1.toml", None,

@@ -9,7 +9,11 @@ import csv
 import json
 import sys
 
+from . import ReportError
 from .plotting import import_pyplot
+
+# What the script refuses on one line: a file it cannot read (the CSV and JSON esv just wrote).
+REFUSALS = (ReportError, OSError)
 
 
 def plot(csv_path, meta_path, png_path):
