@@ -23,7 +23,7 @@ from .checks import require
 from .doc import Doc
 from .files import WRITTEN_BY_REPORT, read_csv_rows, read_json, read_lines
 from .numbers import column, fmt, num
-from .plotting import envelope_panel, import_pyplot
+from .plotting import envelope_panel, import_pyplot, save
 
 # What each objective's value is, and its sense (falsify.json "sense").
 OBJECTIVE_TEXT = {
@@ -112,9 +112,7 @@ def plot_convergence(plt, falsify, trace, path):
         ax.set_title(f"{name}: {OBJECTIVE_TEXT.get(name, '')}", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, framealpha=0.9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_delay(plt, data, folder, path):
@@ -136,9 +134,7 @@ def plot_delay(plt, data, folder, path):
                      f"ρ = {fmt(rho)} s", fontsize=9)
         ax.grid(True, alpha=0.3)
         ax.set_xlabel(f"t (s): the last {fmt(num(tr['delay_window']))} s of the horizon")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 PAPER_TEXT = {"paper": "paper's nominal case", "paper_centred": "paper's case started at θ*"}
@@ -177,9 +173,7 @@ def plot_trajectory(plt, falsify, data, tr, folder, path):
         ax.set_title(f"{what}: case {tr['id']} ({tr['tag']})", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7, loc="lower left", ncol=3, framealpha=0.9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def replay_line(tr):
@@ -277,9 +271,7 @@ def plot_outside(plt, outside, path):
                      fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, framealpha=0.9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def outside_doc(outside):

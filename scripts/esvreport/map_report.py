@@ -18,7 +18,7 @@ from .checks import require
 from .doc import Doc
 from .files import read_json, read_text
 from .numbers import cell, fmt_g as fmt
-from .plotting import import_pyplot
+from .plotting import import_pyplot, save
 
 # The other method's epsilon* where the paper quotes one (Tables 4 and 5; the same figures as
 # engine/bounds/paper_reference.cpp, rows "OtherWork"). Keyed by campaign-name prefix.
@@ -141,9 +141,7 @@ def plot_1d(plt, design, rows, frontier, campaign, path):
     ax.set_ylim(-0.02, 1.05)
     ax.legend(loc="lower left", fontsize=7)
     ax.set_title(f"{campaign}: certified vs empirically convergent")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def grid_arrays(design, rows, value):
@@ -190,9 +188,7 @@ def plot_2d(plt, design, rows, frontier, campaign, path, value, label, cmap, cer
     ax.set_ylabel(ax_y["key"])
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"{campaign}: {label}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_conservatism_1d(plt, design, rows, campaign, path):
@@ -207,9 +203,7 @@ def plot_conservatism_1d(plt, design, rows, campaign, path):
     ax.set_title(f"{campaign}: conservatism where certified and simulated")
     if axis["spacing"] == "log":
         ax.set_xscale("log")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def frontier_lines(frontier, cases):

@@ -41,3 +41,10 @@ def envelope_panel(ax, t, traj, i, bucket_width, omega, levels, tail_start, boun
     ax.set_yscale("log")
     ax.set_ylim(bottom=floor)
     ax.set_xlabel("t (s)")
+
+
+def save(plt, fig, path):
+    """The figure laid out, written as a 110 dpi PNG, and closed."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -17,7 +17,7 @@ from .checks import optional, require
 from .doc import Doc
 from .files import WRITTEN_BY_REPORT, read_csv_rows, read_json
 from .numbers import column, fmt, num
-from .plotting import envelope_panel, import_pyplot
+from .plotting import envelope_panel, import_pyplot, save
 
 FIGURES = {
     "conservatism": "conservatism.png",
@@ -162,9 +162,7 @@ def plot_conservatism(plt, cases, n, path):
         ax.set_title(f"Conservatism of the ultimate bound, ϑ_{i + 1}")
         ax.legend(fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_decay(plt, cases, n, guarantee, path):
@@ -187,9 +185,7 @@ def plot_decay(plt, cases, n, guarantee, path):
         ax.set_ylabel("cases")
         ax.set_title(f"Decay rate vs the theorem's δ_{i + 1}")
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_trajectory(plt, traj, zoom, n, guarantee, data, path):
@@ -233,9 +229,7 @@ def plot_trajectory(plt, traj, zoom, n, guarantee, data, path):
         az.set_ylabel(f"|ϑ̃_{i + 1}|")
         az.set_title("zoom on the worst envelope ratio")
         az.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 def plot_margin(plt, traj, n, data, path):
@@ -264,9 +258,7 @@ def plot_margin(plt, traj, n, data, path):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8, loc="center right", framealpha=0.9)
     axes[-1][0].set_xlabel("t (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(plt, fig, path)
 
 
 # ---------------------------------------------------------------- document

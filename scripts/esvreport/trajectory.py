@@ -10,7 +10,7 @@ import json
 import sys
 
 from . import ReportError
-from .plotting import import_pyplot
+from .plotting import import_pyplot, save
 
 # What the script refuses on one line: a file it cannot read (the CSV and JSON esv just wrote).
 REFUSALS = (ReportError, OSError)
@@ -69,8 +69,7 @@ def plot(csv_path, meta_path, png_path):
                      f"ΔD: {meta['delay_profile']} (status {meta['status']})")
     for ax in (ax_est, ax_err):
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
+    save(plt, fig, png_path)
 
 
 
