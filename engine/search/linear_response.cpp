@@ -9,6 +9,7 @@
 #include "core/delay_profile.h"
 #include "core/input_error.h"
 #include "search/parallel_evaluate.h"
+#include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 #include "sim/step_grid.h"
 
@@ -43,9 +44,96 @@ std::vector<double> run_tail(const LoopSpec& loop, const Case& c, std::int64_t f
   return rec.values;
 }
 
-// One pair of pulses' share of the sums (pairs make l1_half without storing every response).
-struct PairSums {
+// One chunk of pulses' share of the sums: l1, l1_half and truncation over (i, m); periodic over
+// (i, m, pulse of the chunk). A chunk holds whole pairs of pulses (2q, 2q + 1), so l1_half needs
+// no response stored.
+struct ChunkSums {
   std::vector<double> l1, l1_half, truncation, periodic;
+  int pulses = 0;
+  ChunkSums() = default;
+  ChunkSums(int n, int P, int pulses_in_chunk)
+      : l1(static_cast<std::size_t>(n * P), 0.0),
+        l1_half(l1),
+        truncation(l1),
+        periodic(static_cast<std::size_t>(n * P * pulses_in_chunk), 0.0),
+        pulses(pulses_in_chunk) {}
+  // The responses d[p][i] (per ρ on the bin) of the chunk's pulses at node k of the tail.
+  void add(std::int64_t k, const double* d, int n, int P, std::int64_t late_from) {
+    const int m = static_cast<int>(k % P);
+    for (int i = 0; i < n; ++i) {
+      const auto cell = static_cast<std::size_t>(i * P + m);
+      for (int p = 0; p + 1 < pulses; p += 2) {
+        const double da = d[p * n + i], db = d[(p + 1) * n + i];
+        l1[cell] += std::abs(da) + std::abs(db);
+        l1_half[cell] += std::abs(da + db);
+        if (k >= late_from) truncation[cell] += std::abs(da) + std::abs(db);
+      }
+      for (int p = 0; p < pulses; ++p) periodic[cell * pulses + p] += d[p * n + i];
+    }
+  }
+};
+
+// The lanes' observer of one chunk of pulses: each step's response against the stored base.
+class ChunkObserver final : public BatchObserver {
+ public:
+  ChunkObserver(ChunkSums& sums, const std::vector<double>& base, int n, int P, double origin,
+                double inv_dt, std::int64_t first, std::int64_t late_from)
+      : sums_(sums), base_(base), n_(n), P_(P), origin_(origin), inv_dt_(inv_dt),
+        first_(first), late_from_(late_from), d_(static_cast<std::size_t>(n * sums.pulses)) {}
+  void observe(std::span<const BatchedStepView> steps) override {
+    for (const BatchedStepView& b : steps) {
+      const auto k = static_cast<std::int64_t>(std::llround((b.t - origin_) * inv_dt_)) - first_;
+      if (k < 0) continue;
+      if (b.first_case != 0 && !failed_) failed_ = true;  // one batch per chunk
+      for (int p = 0; p < sums_.pulses; ++p) {
+        if (!b.is_live(p)) {
+          failed_ = true;
+          return;
+        }
+        for (int i = 0; i < n_; ++i)
+          d_[static_cast<std::size_t>(p * n_ + i)] =
+              (b.at(b.vartheta_err, i, p) - base_[static_cast<std::size_t>(k * n_ + i)]) /
+              kPulseHeight;
+      }
+      sums_.add(k, d_.data(), n_, P_, late_from_);
+      last_ = k;
+    }
+  }
+  bool failed() const { return failed_; }
+  std::int64_t last() const { return last_; }
+
+ private:
+  ChunkSums& sums_;
+  const std::vector<double>& base_;
+  int n_, P_;
+  double origin_, inv_dt_;
+  std::int64_t first_, late_from_;
+  std::vector<double> d_;
+  bool failed_ = false;
+  std::int64_t last_ = -1;
+};
+
+// ϑ̃ of one case on the lanes from node `first` on, as TailRecorder.
+class TailLaneRecorder final : public BatchObserver {
+ public:
+  TailLaneRecorder(int n, double origin, double inv_dt, std::int64_t first, std::int64_t nodes)
+      : n_(n), origin_(origin), inv_dt_(inv_dt), first_(first) {
+    values.reserve(static_cast<std::size_t>(nodes * n));
+  }
+  void observe(std::span<const BatchedStepView> steps) override {
+    for (const BatchedStepView& b : steps) {
+      const auto k = static_cast<std::int64_t>(std::llround((b.t - origin_) * inv_dt_)) - first_;
+      if (k < 0 || !b.is_live(0)) continue;
+      if (static_cast<std::size_t>(k * n_) != values.size()) continue;  // each node once
+      for (int i = 0; i < n_; ++i) values.push_back(b.at(b.vartheta_err, i, 0));
+    }
+  }
+  std::vector<double> values;
+
+ private:
+  int n_;
+  double origin_, inv_dt_;
+  std::int64_t first_;
 };
 
 }  // namespace
@@ -135,13 +223,13 @@ LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
   r.period = loop.epsilon;
   r.dt = loop.dt;
   r.rho = loop.rho;
-  const double p = loop.epsilon / loop.dt;
-  r.phases = static_cast<int>(std::llround(p));
-  if (r.phases < 2 || std::abs(p - r.phases) > 1e-9 * p)
+  const double per = loop.epsilon / loop.dt;
+  r.phases = static_cast<int>(std::llround(per));
+  if (r.phases < 2 || std::abs(per - r.phases) > 1e-9 * per)
     throw InputError(loop.file, "simulation.steps_per_period",
                      fmt::format("the linear response needs whole steps per period ε; ε / dt = "
                                  "{:.17g}",
-                                 p));
+                                 per));
   const double origin = estimator_start(loop);
   const StepGrid grid{origin, loop.dt, 1.0 / loop.dt, loop.horizon};
   const std::int64_t steps = grid.steps();
@@ -159,57 +247,75 @@ LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
   const std::int64_t nodes = steps - first + 1;
   const int n = r.n, P = r.phases, M = r.bins;
 
+  // The base is a pieces profile at height 0 (ΔD = 0): the pulses' kernel class, so on the lanes
+  // base and pulses take one code path and differ only by the pulse.
   Case base = c;
-  base.delay = DelayProfileSpec{};
-  base.delay.kind = DelayProfileKind::None;
+  base.delay = pulse_profile(r, 0, loop.horizon);
   base.delay.amplitude = 0.0;
-  const std::vector<double> b = run_tail(loop, base, first, nodes);
-
-  // Periods from the end whose outputs count as the truncation estimate (the last tenth).
+  const double inv_dt = 1.0 / loop.dt;
   const std::int64_t late = std::max<std::int64_t>(1, r.periods_after / 10);
-  const std::int64_t late_from = (r.periods_after - late) * P;
-  std::vector<int> pairs(static_cast<std::size_t>(M / 2));
-  for (int q = 0; q < M / 2; ++q) pairs[static_cast<std::size_t>(q)] = q;
-  const std::vector<PairSums> parts =
-      evaluate_in_parallel(pairs, settings.threads, [&](int q) {
-        PairSums s;
-        s.l1.assign(static_cast<std::size_t>(n * P), 0.0);
-        s.l1_half = s.truncation = s.l1;
-        s.periodic.assign(static_cast<std::size_t>(n * P * 2), 0.0);  // [(i P + m) 2 + side]
-        std::vector<double> d[2];
-        for (int side = 0; side < 2; ++side) {
-          Case pc = base;
-          pc.delay = pulse_profile(r, 2 * q + side, loop.horizon);
-          d[side] = run_tail(loop, pc, first, nodes);
-        }
-        for (std::int64_t k = 0; k < nodes; ++k) {
-          const int m = static_cast<int>(k % P);
-          for (int i = 0; i < n; ++i) {
-            const auto at = static_cast<std::size_t>(k * n + i);
-            const double da = (d[0][at] - b[at]) / kPulseHeight;  // per ρ on the bin
-            const double db = (d[1][at] - b[at]) / kPulseHeight;
-            const auto cell = static_cast<std::size_t>(i * P + m);
-            s.l1[cell] += std::abs(da) + std::abs(db);
-            s.l1_half[cell] += std::abs(da + db);
-            if (k >= late_from) s.truncation[cell] += std::abs(da) + std::abs(db);
-            s.periodic[cell * 2] += da;
-            s.periodic[cell * 2 + 1] += db;
+  const std::int64_t late_from = (r.periods_after - late) * P;  // the last tenth's first node
+  const bool lanes = loop.n <= kMaxBatchedDimension;
+  const BatchedKernel* kernel = settings.kernel;
+  if (lanes && !kernel) kernel = &default_batched_kernel();
+  r.kernel = lanes ? kernel->name : "scalar";
+  // Chunks of whole pairs of pulses: one SIMD batch each on the lanes.
+  const int chunk = lanes ? std::max(2, kernel->lanes - kernel->lanes % 2) : 2;
+
+  std::vector<double> b;
+  if (lanes) {
+    TailLaneRecorder rec(n, origin, inv_dt, first, nodes);
+    const std::vector<Case> one{base};
+    simulate_batched_view(loop, one, rec, kernel);
+    b = std::move(rec.values);
+    if (b.size() != static_cast<std::size_t>(nodes * n))
+      throw std::runtime_error("linear response: the base run diverged");
+  } else {
+    b = run_tail(loop, base, first, nodes);
+  }
+  std::vector<int> chunks;
+  for (int q = 0; q < M; q += chunk) chunks.push_back(q);
+  const std::vector<ChunkSums> parts =
+      evaluate_in_parallel(chunks, settings.threads, [&](int q0) {
+        const int pulses = std::min(chunk, M - q0);
+        ChunkSums sums(n, P, pulses);
+        std::vector<Case> cases(static_cast<std::size_t>(pulses), base);
+        for (int p = 0; p < pulses; ++p)
+          cases[static_cast<std::size_t>(p)].delay = pulse_profile(r, q0 + p, loop.horizon);
+        if (lanes) {
+          ChunkObserver obs(sums, b, n, P, origin, inv_dt, first, late_from);
+          simulate_batched_view(loop, cases, obs, kernel);
+          if (obs.failed() || obs.last() != nodes - 1)
+            throw std::runtime_error("linear response: a pulse run diverged");
+        } else {
+          std::vector<std::vector<double>> d;
+          for (const Case& pc : cases) d.push_back(run_tail(loop, pc, first, nodes));
+          std::vector<double> at(static_cast<std::size_t>(n * pulses));
+          for (std::int64_t k = 0; k < nodes; ++k) {
+            for (int p = 0; p < pulses; ++p)
+              for (int i = 0; i < n; ++i) {
+                const auto x = static_cast<std::size_t>(k * n + i);
+                at[static_cast<std::size_t>(p * n + i)] =
+                    (d[static_cast<std::size_t>(p)][x] - b[x]) / kPulseHeight;
+              }
+            sums.add(k, at.data(), n, P, late_from);
           }
         }
-        return s;
+        return sums;
       });
-  // Summed in pair order: the same bits for any thread count.
+  // Summed in chunk order: the same bits for any thread count.
   r.l1.assign(static_cast<std::size_t>(n * P), 0.0);
   r.l1_half = r.truncation = r.l1;
   r.periodic.assign(static_cast<std::size_t>(n * P * M), 0.0);
-  for (int q = 0; q < M / 2; ++q) {
-    const PairSums& s = parts[static_cast<std::size_t>(q)];
+  for (std::size_t q = 0; q < chunks.size(); ++q) {
+    const ChunkSums& s = parts[q];
     for (std::size_t cell = 0; cell < r.l1.size(); ++cell) {
       r.l1[cell] += s.l1[cell];
       r.l1_half[cell] += s.l1_half[cell];
       r.truncation[cell] += s.truncation[cell];
-      for (int side = 0; side < 2; ++side)
-        r.periodic[cell * M + 2 * q + side] = s.periodic[cell * 2 + side];
+      for (int p = 0; p < s.pulses; ++p)
+        r.periodic[cell * M + static_cast<std::size_t>(chunks[q] + p)] =
+            s.periodic[cell * static_cast<std::size_t>(s.pulses) + p];
     }
   }
   r.base.assign(static_cast<std::size_t>(n * P), 0.0);

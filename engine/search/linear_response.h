@@ -6,7 +6,8 @@
 //
 // How G is computed: pulse responses of the full nonlinear loop. The period after a warm-up is
 // cut into `bins` bins of profile time s; pulse j is ΔD = η on bin j and 0 elsewhere
-// (η = kPulseHeight·ρ), simulated with the scalar loop at the campaign's step, and
+// (η = kPulseHeight·ρ), simulated on the SIMD lanes at the campaign's step (base and pulses
+// of one kernel class, so one code path), and
 // δ_j(t) = (ϑ̃(pulse j)(t) - ϑ̃⁰(t)) ρ / η is the response to ΔD = ρ on the bin to first order
 // (G integrated over the bin, times ρ). Why pulses and not an adjoint: they reuse the verified
 // simulator as it is (its delays, its Hermite history, its jump splitting), so there is no
@@ -28,9 +29,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/case.h"
+#include "sim/batched_kernel.h"
 #include "sim/loop_spec.h"
 #include "sim/step_view.h"
 
@@ -42,6 +45,9 @@ struct LinearResponseSettings {
   int bins = 64;                  // ΔD bins per period (even, 2..DelayProfile::kMaxPieces)
   double warmup_fraction = 0.25;  // the pulses' period starts after this share of the horizon
   int threads = 1;
+  // The batched implementation the pulses run on (null: default_batched_kernel(); n above
+  // kMaxBatchedDimension: the scalar loop).
+  const BatchedKernel* kernel = nullptr;
 };
 
 struct LinearResponse {
@@ -60,6 +66,7 @@ struct LinearResponse {
   // how far the base is from periodic where the kernel assumes it is.
   std::vector<double> periodicity_defect;
   std::int64_t simulations = 0;
+  std::string kernel;  // what the pulses ran on ("avx512", ..., "scalar")
 
   double at(const std::vector<double>& v, int i, int m) const {
     return v[static_cast<std::size_t>(i * phases + m)];
