@@ -456,3 +456,104 @@ TEST_CASE("batched loops match simulate() at n = 3 (continuous and sampled)", "[
     for (const auto isa : isas()) worst_lane(loop, cases, isa);
   }
 }
+
+// The worst-case search's ΔD families on the lanes (search/parameter_space.h): multisine
+// (continuous: each term rotated as a sine profile) and pieces (bangbang and switching: held
+// between jumps, as square and switching).
+std::vector<esv::Case> multisine_cases(const esv::CampaignSpec& spec, int count) {
+  auto cases = lane_cases(spec, count);
+  for (int c = 0; c < count; ++c) {
+    esv::DelayProfileSpec& d = cases[static_cast<std::size_t>(c)].delay;
+    d.kind = esv::DelayProfileKind::MultiSine;
+    d.amplitude = 1.0;
+    const int terms = c == 1 ? 1 : c == 2 ? 5 : 3;  // lanes with fewer terms than their mates
+    d.frequencies.clear(), d.phases.clear(), d.coefficients.clear();
+    double sum = 0.0;
+    for (int k = 0; k < terms; ++k) {
+      d.frequencies.push_back(0.7 + 9.1 * k + 1.3 * c);  // up to ~ω_1 = 25 rad/s and beyond
+      d.phases.push_back(0.4 * c + 1.1 * k);
+      d.coefficients.push_back((k % 2 ? -1.0 : 1.0) * (0.5 + 0.1 * c) / (k + 1.0));
+      sum += std::abs(d.coefficients.back());
+    }
+    if (sum > 1.0)
+      for (double& x : d.coefficients) x /= sum;
+  }
+  return cases;
+}
+
+std::vector<esv::Case> pieces_cases(const esv::CampaignSpec& spec, double dt, int count) {
+  auto cases = lane_cases(spec, count);
+  for (int c = 0; c < count; ++c) {
+    esv::DelayProfileSpec& d = cases[static_cast<std::size_t>(c)].delay;
+    d.kind = esv::DelayProfileKind::Pieces;
+    d.amplitude = 1.0;
+    if (c % 2) {  // bangbang: ±1, duty and phase per lane; some faster than the step
+      d.period = c % 4 == 1 ? 2.7 * dt : 0.9 + 0.4 * c;
+      d.phi = 0.3 * c;
+      d.breaks = {0.0, 0.05 + 0.09 * c};
+      d.piece_levels = {1.0, -1.0};
+    } else {  // switching: free levels held for a period longer than the horizon
+      d.period = 2.0 * spec.simulation.horizon;
+      d.phi = 0.0;
+      d.breaks = {0.0, 0.013 + 0.01 * c, 0.21, 0.37};
+      d.piece_levels = {0.3 - 0.1 * c, -0.8, 1.0, -0.09 * c};
+    }
+  }
+  return cases;
+}
+
+TEST_CASE("batched continuous loop: the search's multisine and pieces ΔD match simulate()",
+          "[sim][batched]") {
+  esv::CampaignSpec large = esv::test::example_3_2(20.0);
+  large.plant.mu = 0.02;  // the full lagged sincos instead of the small rotation
+  for (const auto& spec : {esv::test::example_3_2(20.0), esv::test::example_3_3(20.0), large}) {
+    INFO(spec.source_file << " mu " << spec.plant.mu);
+    const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+    const auto multi = multisine_cases(spec, 11);  // a full batch and a partial one
+    const auto pieces = pieces_cases(spec, loop.dt, 11);
+    for (const auto isa : isas()) {
+      worst_lane(loop, multi, isa);
+      worst_lane(loop, pieces, isa);
+    }
+    // Their classes: multisine its own (continuous, term by term), pieces the held-with-jumps
+    // one of square and switching.
+    esv::Case sine = multi[0], square = multi[0];
+    sine.delay.kind = esv::DelayProfileKind::Sine;
+    square.delay.kind = esv::DelayProfileKind::Square;
+    CHECK(esv::batched_kernel_class(loop, multi[0]) == esv::batched_kernel_class(loop, multi[2]));
+    CHECK(esv::batched_kernel_class(loop, multi[0]) != esv::batched_kernel_class(loop, sine));
+    CHECK(esv::batched_kernel_class(loop, multi[0]) != esv::batched_kernel_class(loop, pieces[0]));
+    CHECK(esv::batched_kernel_class(loop, pieces[0]) == esv::batched_kernel_class(loop, square));
+    CHECK(esv::batched_kernel_class(loop, pieces[0]) == esv::batched_kernel_class(loop, pieces[1]));
+    // A batch of every kind (per-lane profiles): still simulate()'s.
+    std::vector<esv::Case> mixed = {multi[0], pieces[1], sine, pieces[2], multi[2], square};
+    for (const auto isa : isas()) worst_lane(loop, mixed, isa);
+  }
+}
+
+TEST_CASE("batched continuous loop: a multisine lane's bits do not depend on its mates",
+          "[sim][batched]") {
+  // Mates with more terms (added as ±0 past a lane's own) leave the lane's bits as they are.
+  const esv::CampaignSpec spec = esv::test::example_3_2(10.0);
+  const esv::LoopSpec loop = esv::make_loop_spec(spec, *spec.algorithm.epsilon);
+  const auto all = multisine_cases(spec, 8);
+  for (const esv::BatchedKernel* kernel : isas()) {
+    INFO("kernel " << kernel->name);
+    auto run = [&](const std::vector<esv::Case>& cases) {
+      std::vector<Recorder> rec(cases.size());
+      esv::simulate_batched(loop, std::span<const esv::Case>(cases), std::span<Recorder>(rec),
+                            kernel);
+      return rec;
+    };
+    const auto full = run(all);
+    for (const std::size_t c : {std::size_t{1}, std::size_t{3}}) {
+      const auto alone = run({all[c]});
+      const auto pair = run({all[2], all[c]});  // all[2] has 5 terms
+      for (const auto* other : {&alone[0], &pair[1]}) {
+        CHECK(other->t == full[c].t);
+        CHECK(other->theta_hat == full[c].theta_hat);
+        CHECK(other->y == full[c].y);
+      }
+    }
+  }
+}

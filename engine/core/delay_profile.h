@@ -86,6 +86,11 @@ class DelayProfile {
   double level() const { return level_; }
   double nu_turns() const { return nu_turns_; }
   double phi_turns() const { return phi_turns_; }
+  // Multisine Σ_k ρ A c_k sin(2π(ν_k t / 2π + φ_k / 2π)): its terms, for the same use.
+  std::size_t terms() const { return coef_.size(); }
+  double term_coefficient(std::size_t k) const { return coef_[k]; }
+  double term_nu_turns(std::size_t k) const { return nu_k_[k]; }
+  double term_phi_turns(std::size_t k) const { return phi_k_[k]; }
 
  private:
   double sine(double t) const;

@@ -33,12 +33,13 @@ const BatchedKernel& default_batched_kernel() {
 int batched_kernel_class(const LoopSpec& loop, const Case& c) {
   if (loop.kind == LoopKind::SampledSquare) return 0;
   const DelayProfileKind kind = c.delay.kind;
-  const int path = kind == DelayProfileKind::Sine ? 1
+  const int path = kind == DelayProfileKind::Sine        ? 1
+                   : kind == DelayProfileKind::MultiSine ? 3  // term by term, continuous
                    : kind == DelayProfileKind::None || kind == DelayProfileKind::Constant
                        ? 2   // held, no jumps
-                       : 0;  // held with jumps: square, switching
+                       : 0;  // held with jumps: square, switching, pieces
   const double rho = std::max(0.0, DelayProfile(c.delay, loop.rho, loop.dt, loop.file).bound());
-  return path + (batched_small_lag(rho, 1.0 / loop.epsilon) ? 3 : 0);
+  return path + (batched_small_lag(rho, 1.0 / loop.epsilon) ? 4 : 0);
 }
 
 std::vector<SimResult> simulate_batched(const LoopSpec& loop, std::span<const Case> cases,

@@ -27,14 +27,15 @@ namespace esv {
 const BatchedKernel& default_batched_kernel();
 
 // The batched continuous kernel picks its code paths per batch, not per lane: ΔD held between
-// jumps when no lane has a sine profile (none and constant never jump; square and switching
-// do), rotated per stage when every lane is none, constant or sine and some lane is a sine, per
-// lane otherwise; and the Taylor lag rotation only when every lane's 2π ρ_l / ε <=
-// kBatchedSmallLag (sim/simd/batched_continuous_loop.h). The paths agree to rounding, not
-// bitwise, so a case's bits depend on its batch mates unless every batch holds cases of one
-// class: the class is the pair of paths the case takes in a batch of its own (held constant,
-// held with jumps, or sine; small lag or not).
-inline constexpr int kBatchedKernelClasses = 6;
+// jumps when no lane has a sine or multisine profile (none and constant never jump; square,
+// switching and pieces do), rotated per stage when every lane is none, constant or sine and some
+// lane is a sine, rotated term by term when every lane is a multisine, per lane otherwise; and
+// the Taylor lag rotation only when every lane's 2π ρ_l / ε <= kBatchedSmallLag
+// (sim/simd/batched_continuous_loop.h). The paths agree to rounding, not bitwise, so a case's
+// bits depend on its batch mates unless every batch holds cases of one class: the class is the
+// pair of paths the case takes in a batch of its own (held constant, held with jumps, sine or
+// multisine; small lag or not).
+inline constexpr int kBatchedKernelClasses = 8;
 int batched_kernel_class(const LoopSpec& loop, const Case& c);
 
 // The bare kernel (no observers): the benchmark path. results[c] belongs to cases[c].

@@ -21,11 +21,12 @@
 // - the demodulation M_j(t) and the dither at the nominal lags are the same for every lane:
 //   scalar rotations by ω_1 dt/2 per half step, re-anchored exactly every kReanchor half steps;
 // - the sine ΔD profiles advance by a rotation per half step, re-anchored by an exact sincos
-//   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ); the piecewise
-//   constant kinds (square, switching) hold each lane's DelayProfile value until its next jump
+//   every kReanchor half steps (the rotation's rounding drift stays ~1e-15 of ρ), and so does each
+//   term of a multisine in a batch of multisines; the piecewise constant kinds (square,
+//   switching, pieces) hold each lane's DelayProfile value until its next jump
 //   (DelayProfile::next_jump_after), so DelayProfile is called only at the jumps (collect_cuts:
-//   the next jump, and the new value but for a square wave); a batch that mixes sine lanes with
-//   square or switching ones evaluates DelayProfile per lane and stage;
+//   the next jump, and the new value but for a square wave); a batch that mixes kinds of two of
+//   these paths evaluates DelayProfile per lane and stage;
 // - the lagged dither sin(ω_1 τ), τ = t - D̄_j - ΔD per lane: the shared sincos at the nominal
 //   lag rotated by the small angle ω_1 ΔD (Taylor; see lagged_dither), or, when ρ is not small,
 //   the fdlibm polynomial on lanes (batched_lanes.h). No libm call anywhere in the step;
@@ -165,16 +166,31 @@ class BatchedContinuousLoop {
           nu_turns_[l] = c.delay.nu / kTwoPi;
           phi_turns_[l] = c.delay.phi / kTwoPi;
           break;
+        case DelayProfileKind::MultiSine:
+          sine_like_ = false;
+          for (std::size_t k = 0; k < profile.terms(); ++k) {
+            ms_coef_[k][l] = profile.term_coefficient(k);
+            ms_nu_[k][l] = profile.term_nu_turns(k);
+            ms_phi_[k][l] = profile.term_phi_turns(k);
+          }
+          ms_terms_ = std::max(ms_terms_, static_cast<int>(profile.terms()));
+          break;
         default:
           sine_like_ = false;
           has_jumps_ = true;
       }
-      any_sine_ = any_sine_ || c.delay.kind == DelayProfileKind::Sine;
-      held_lane_[l] = c.delay.kind != DelayProfileKind::Sine;
+      const bool continuous =
+          c.delay.kind == DelayProfileKind::Sine || c.delay.kind == DelayProfileKind::MultiSine;
+      any_continuous_ = any_continuous_ || continuous;
+      all_multisine_ = all_multisine_ && c.delay.kind == DelayProfileKind::MultiSine;
+      held_lane_[l] = !continuous;
     }
-    // No sine lane: every ΔD is held between jumps (none and constant never jump), so the lag
-    // rotation is taken once per jump instead of once per stage.
-    piecewise_ = !any_sine_;
+    // No sine or multisine lane: every ΔD is held between jumps (none and constant never jump),
+    // so the lag rotation is taken once per jump instead of once per stage.
+    piecewise_ = !any_continuous_;
+    multisine_ = all_multisine_;
+    for (int k = 0; k < ms_terms_; ++k)  // one half step of each term's rotation
+      batch::sincos_turns(ms_nu_[k] * (0.5 * dt_), ms_ds_[k], ms_dc_[k]);
     for (int j = 0; j < N; ++j) {
       lag_steps_[j] = d_bar_[j] * inv_dt_;
       for (int p = 0; p < 2; ++p) {
@@ -248,8 +264,8 @@ class BatchedContinuousLoop {
     find_breakpoints(k_end);
 
     const double w = dt_ / 6.0;
-    // Without a square or switching lane every jump_at_ is +inf (first_jumps): no jump is ever
-    // due, so the test per step is left out (a local: a member would be reloaded every step).
+    // Without a square, switching or pieces lane every jump_at_ is +inf (first_jumps): no jump is
+    // ever due, so the test per step is left out (a local: a member would be reloaded every step).
     const bool jumps = has_jumps_;
     for (std::int64_t k = 0; k < k_end; ++k) {
       const double xk = static_cast<double>(k);
@@ -476,6 +492,8 @@ class BatchedContinuousLoop {
   // h = 0, 1, 2, ... in order, once per channel.
   ESV_LANES_INLINE Lanes channel_delay(int j, std::int64_t h, double t) {
     if (piecewise_) return piece_value_[j];  // held between jumps (collect_cuts, hold_pieces)
+    if (multisine_) [[unlikely]]
+      return multisine_delay(j, h, t);
     if (!sine_like_) {
       Lanes out;
       for (int l = 0; l < W; ++l) out[l] = profile_[j][l](t);
@@ -492,6 +510,30 @@ class BatchedContinuousLoop {
       rot_c_[j] = c * rot_dc_ - s * rot_ds_;
     }
     return rot_s_[j];
+  }
+
+  // Multisine batches: each term as the sine profile, by its own rotation re-anchored every
+  // kReanchor half steps, summed in DelayProfile's order from +0 (so the sum is never -0, and a
+  // lane with fewer terms than its batch mates adds ±0 without changing a bit).
+  ESV_LANES_INLINE Lanes multisine_delay(int j, std::int64_t h, double t) {
+    Lanes sum = Lanes{};
+    if (h % kReanchor == 0) {
+      for (int k = 0; k < ms_terms_; ++k) {
+        Lanes ps, pc;
+        batch::sincos_turns(ms_nu_[k] * t + ms_phi_[k], ps, pc);
+        ms_s_[j][k] = ms_coef_[k] * ps;
+        ms_c_[j][k] = ms_coef_[k] * pc;
+        sum += ms_s_[j][k];
+      }
+      return sum;
+    }
+    for (int k = 0; k < ms_terms_; ++k) {
+      const Lanes s = ms_s_[j][k], c = ms_c_[j][k];
+      ms_s_[j][k] = s * ms_dc_[k] + c * ms_ds_[k];
+      ms_c_[j][k] = c * ms_dc_[k] - s * ms_ds_[k];
+      sum += ms_s_[j][k];
+    }
+    return sum;
   }
 
   // dθ̂/dt at t (x = (t - D_M)/dt, h = 2x): as ContinuousLoop::rhs, per lane.
@@ -574,8 +616,8 @@ class BatchedContinuousLoop {
     shared_.deepest = plan.deepest;
     shared_.first = plan.first;
     shared_.on = true;
-    // Square and switching lanes only (the held ΔD that jumps): the later channels whose lag is
-    // a whole number of steps take the first channel's jump-step values (jump_integral).
+    // Square, switching and pieces lanes only (the held ΔD that jumps): the later channels whose
+    // lag is a whole number of steps take the first channel's jump-step values (jump_integral).
     if (!has_jumps_) return;
     std::int64_t deepest = 0;
     for (int j = 0; j < N; ++j)
@@ -1082,11 +1124,20 @@ class BatchedContinuousLoop {
   // Per lane.
   Lanes Q_star_, theta_star_[N], theta_hat0_[N], theta_err0_[N], H_[N][N], H_half_[N];
   bool sine_like_ = true, small_lag_ = true;
-  bool cut_rotation_ = false;  // see channel_at
-  bool short_cos_ = false;     // see lagged_dither
-  bool has_jumps_ = false;     // some lane has a square or switching ΔD
-  bool any_sine_ = false;      // some lane has a sine ΔD
-  bool piecewise_ = false;     // square/switching/constant/none lanes only: ΔD held between jumps
+  bool cut_rotation_ = false;    // see channel_at
+  bool short_cos_ = false;       // see lagged_dither
+  bool has_jumps_ = false;       // some lane has a square, switching or pieces ΔD
+  bool any_continuous_ = false;  // some lane has a sine or multisine ΔD
+  bool all_multisine_ = true;
+  bool piecewise_ = false;  // square/switching/pieces/constant/none lanes only: ΔD held
+  bool multisine_ = false;  // multisine lanes only: ΔD term by term by rotation
+  // Multisine term k of each lane (ρ A c_k, ν_k/2π, φ_k/2π; zero past the lane's terms), its
+  // half-step rotation and, per channel, its current value and quadrature partner.
+  static constexpr int kMaxTerms = static_cast<int>(DelayProfile::kMaxTerms);
+  int ms_terms_ = 0;  // the most terms of a lane of the batch
+  Lanes ms_coef_[kMaxTerms] = {}, ms_nu_[kMaxTerms] = {}, ms_phi_[kMaxTerms] = {};
+  Lanes ms_ds_[kMaxTerms] = {}, ms_dc_[kMaxTerms] = {};
+  Lanes ms_s_[N][kMaxTerms] = {}, ms_c_[N][kMaxTerms] = {};
   Lanes level_, nu_turns_, phi_turns_, rot_ds_, rot_dc_, rot_s_[N], rot_c_[N];
   DelayProfile profile_[N][W];  // non-sine kinds: one per channel and lane (switching cache)
   DelayProfile out_profile_[W];
@@ -1110,11 +1161,11 @@ class BatchedContinuousLoop {
   std::int64_t next_split_k_ = -1;  // the next step some lane splits (-1: none left)
   std::uint32_t split_mask_ = 0;    // lanes split_lanes integrated in that step
   Lanes split_theta_[N];            // their θ̂ at its end
-  // Held ΔD: square, switching, constant and none (see first_jumps, collect_cuts).
-  bool held_lane_[W] = {};              // lane l's ΔD is held between jumps (not a sine)
-  Lanes piece_value_[N] = {};           // piecewise batches: channel j's ΔD at the current stage
-  Lanes piece_rot_[N][2] = {};          // lag_rotation(piece_value_[j]): its sin and cos
-  alignas(64) double held_[N][W] = {};  // after the last jump taken
+  // Held ΔD: square, switching, pieces, constant and none (see first_jumps, collect_cuts).
+  bool held_lane_[W] = {};      // lane l's ΔD is held between jumps (not a sine or multisine)
+  Lanes piece_value_[N] = {};   // piecewise batches: channel j's ΔD at the current stage
+  Lanes piece_rot_[N][2] = {};  // lag_rotation(piece_value_[j]): its sin and cos
+  alignas(64) double held_[N][W] = {};     // after the last jump taken
   alignas(64) double jump_at_[N][W] = {};  // the next jump not yet taken (profile time)
   double next_jump_[N];                    // min over live lanes of jump_at_[j]
   // The step collect_cuts took: per channel and lane, the held ΔD before it, its jumps and the
