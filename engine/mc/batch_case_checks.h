@@ -9,11 +9,11 @@
 #include <optional>
 #include <vector>
 
+#include "control/interruption.h"
 #include "core/case.h"
 #include "mc/case_result.h"
 #include "mc/checks.h"
 #include "mc/evaluate_case.h"
-#include "control/interruption.h"
 #include "sim/step_view.h"
 
 namespace esv {
@@ -111,8 +111,9 @@ struct CaseChecks {
 // Outside the theorem's hypothesis (|ϑ̃_i(D_M)| > σ̄0_i): the judged row, no simulation needed.
 std::optional<CaseResult> outside_hypothesis(const CampaignContext& ctx, const Case& c);
 
-// The checks of case c (which must be inside the hypothesis).
-CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c);
+// The checks of case c (which must be inside the hypothesis). envelope_start: where the envelope
+// check starts (NaN: D_M, the theorem's; later for the search's envelope objective).
+CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c, double envelope_start = NAN);
 
 // The verdict of case c from its fed checks, the coarse run `sim` and the audit's error (NaN: not
 // audited).

@@ -10,6 +10,7 @@
 #include "mc/batch_case_checks.h"
 #include "mc/batched_case_checks.h"
 #include "sim/batched_simulate.h"
+#include "sim/simulate.h"
 
 namespace esv {
 
@@ -19,18 +20,47 @@ namespace {
 // take alone, so a case's bits do not depend on its batch mates (sim/batched_simulate.h).
 int kernel_class(const LoopSpec& loop, const Case& c) { return batched_kernel_class(loop, c); }
 
-}  // namespace
+// Two observers fed the same blocks: the checks and the later envelope check.
+class ObserverPair final : public BatchObserver {
+ public:
+  ObserverPair(BatchObserver& a, BatchObserver& b) : a_(a), b_(b) {}
+  bool needs_output() const override { return a_.needs_output() || b_.needs_output(); }
+  void observe(std::span<const BatchedStepView> steps) override {
+    a_.observe(steps);
+    b_.observe(steps);
+  }
 
-int batch_group(const CampaignContext& ctx, const Case& c) {
-  if (outside_hypothesis(ctx, c)) return -1;
-  const bool scalar = c.delay.kind == DelayProfileKind::MultiSine ||
-                      c.delay.kind == DelayProfileKind::Pieces;  // see evaluate_batch
-  return ctx.loop.n <= kMaxBatchedDimension && !scalar ? kernel_class(ctx.loop, c) : 0;
+ private:
+  BatchObserver &a_, &b_;
+};
+
+// The worst ratio of a fed envelope check, +inf after a nonfinite value.
+double late_worst(const CaseChecks& late) {
+  return late.env.record().saw_nonfinite ? INFINITY : late.env.record().worst_ratio;
 }
 
-std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases,
-                                       const BatchedKernel* kernel) {
+// evaluate_case, with the envelope check from late_start as well when `late` is given.
+CaseResult evaluate_alone(const CampaignContext& ctx, const Case& c, double late_start,
+                          double* late) {
+  if (!late) return evaluate_case(ctx, c);
+  CaseChecks checks = make_case_checks(ctx, c);
+  CaseChecks later = make_case_checks(ctx, c, late_start);
+  later.audited = false;
+  later.coarse.reset();
+  const auto both = [&](const StepView& s) {
+    checks(s);
+    later(s);
+  };
+  const SimResult sim = simulate(ctx.loop, c, both);
+  *late = late_worst(later);
+  return finish_case(ctx, c, checks, sim);
+}
+
+std::vector<CaseResult> evaluate_batch_impl(const CampaignContext& ctx, std::span<const Case> cases,
+                                            const BatchedKernel* kernel, double late_start,
+                                            std::vector<double>* late) {
   std::vector<CaseResult> results(cases.size());
+  if (late) late->assign(cases.size(), NAN);
   std::vector<Case> inside;
   std::vector<std::size_t> where;  // inside[k] is cases[where[k]]
   inside.reserve(cases.size());
@@ -49,11 +79,9 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
   const bool lanes = ctx.loop.n <= kMaxBatchedDimension;
   std::array<std::vector<std::size_t>, kBatchedKernelClasses> classes;  // indices into inside
   for (std::size_t k = 0; k < inside.size(); ++k) {
-    // The search's ΔD families (multisine, pieces) are not lane kinds: the kernel would hold a
-    // multisine between jumps that never come. They take the scalar path.
-    const DelayProfileKind kind = inside[k].delay.kind;
-    if (!lanes || kind == DelayProfileKind::MultiSine || kind == DelayProfileKind::Pieces)
-      results[where[k]] = evaluate_case(ctx, inside[k]);
+    if (!lanes)
+      results[where[k]] =
+          evaluate_alone(ctx, inside[k], late_start, late ? &(*late)[where[k]] : nullptr);
     else
       classes[static_cast<std::size_t>(kernel_class(ctx.loop, inside[k]))].push_back(k);
   }
@@ -64,6 +92,8 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
     std::vector<CaseChecks> checks;
     std::vector<std::size_t> members;  // indices into inside
     std::unique_ptr<BatchedCaseChecks> observer;
+    std::vector<CaseChecks> later;  // from late_start (with `late` only)
+    std::unique_ptr<BatchedCaseChecks> later_observer;
     std::vector<SimResult> sims;
     std::vector<double> audit_error;
   };
@@ -80,8 +110,23 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
     }
     g.observer = std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.checks),
                                                      lanes_kernel.lanes, expected_steps);
-    g.sims =
-        simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), *g.observer, &lanes_kernel);
+    if (late) {
+      for (std::size_t k : members) {
+        CaseChecks& l = g.later.emplace_back(make_case_checks(ctx, inside[k], late_start));
+        l.audited = false;  // records nothing for the audit
+        l.coarse.reset();
+      }
+      g.later_observer =
+          std::make_unique<BatchedCaseChecks>(std::span<CaseChecks>(g.later), lanes_kernel.lanes);
+      ObserverPair pair(*g.observer, *g.later_observer);
+      g.sims = simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), pair, &lanes_kernel);
+      g.later_observer->finish();
+      for (std::size_t m = 0; m < members.size(); ++m)
+        (*late)[where[members[m]]] = late_worst(g.later[m]);
+    } else {
+      g.sims = simulate_batched_view(ctx.loop, std::span<const Case>(g.cases), *g.observer,
+                                     &lanes_kernel);
+    }
     g.observer->finish();
     g.audit_error.assign(members.size(), NAN);
   }
@@ -123,6 +168,24 @@ std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<con
           judge_checks(ctx, g.cases[m], g.checks[m], g.sims[m], g.audit_error[m]);
   }
   return results;
+}
+
+}  // namespace
+
+int batch_group(const CampaignContext& ctx, const Case& c) {
+  if (outside_hypothesis(ctx, c)) return -1;
+  return ctx.loop.n <= kMaxBatchedDimension ? kernel_class(ctx.loop, c) : 0;
+}
+
+std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases,
+                                       const BatchedKernel* kernel) {
+  return evaluate_batch_impl(ctx, cases, kernel, NAN, nullptr);
+}
+
+std::vector<CaseResult> evaluate_batch(const CampaignContext& ctx, std::span<const Case> cases,
+                                       const BatchedKernel* kernel, double late_start,
+                                       std::vector<double>& late) {
+  return evaluate_batch_impl(ctx, cases, kernel, late_start, &late);
 }
 
 }  // namespace esv

@@ -119,7 +119,7 @@ std::optional<CaseResult> outside_hypothesis(const CampaignContext& ctx, const C
   return std::nullopt;
 }
 
-CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
+CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c, double envelope_start) {
   const Guarantee& g = ctx.guarantee;
   const int n = g.n;
   const CaseEnvelope envelope(g, (g.U * (c.theta_hat0 - c.theta_star)).cwiseAbs(), ctx.loop.dt);
@@ -133,10 +133,11 @@ CaseChecks make_case_checks(const CampaignContext& ctx, const Case& c) {
   // decays: during the transient |ϑ̃| is far above the constant floor's reach, and every step
   // took the exact path (one envelope evaluation per window instead).
   constexpr double kFloorWindowSteps = 1024;
-  CaseChecks checks{
-      EnvelopeCheck<CaseEnvelope>(n, envelope, g.U, g.D_M, ctx.spec.checks.bound_scale, floor,
-                                  kFloorWindowSteps * ctx.loop.dt),
-      TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false, std::nullopt};
+  CaseChecks checks{EnvelopeCheck<CaseEnvelope>(
+                        n, envelope, g.U, std::isnan(envelope_start) ? g.D_M : envelope_start,
+                        ctx.spec.checks.bound_scale, floor, kFloorWindowSteps * ctx.loop.dt),
+                    TailMax(ctx.figures.tail_start), DecayFit(n, g.D_M, ctx.decay_window), false,
+                    std::nullopt};
   checks.audited = is_audited(ctx.spec, c.id) && ctx.loop.kind == LoopKind::ContinuousSine;
   if (checks.audited) checks.coarse.emplace(AuditRecorder{n, {}, {}});
   return checks;
