@@ -1,7 +1,8 @@
 // `esv falsify FILE [--budget N] [--objective NAME|all] [--seed S] [--seeds R] [--restarts R]
 // [--out DIR]
-// [--threads N] [--horizon T]`: the worst-case search over the set the theorem quantifies over
-// (engine/search/), beside random sampling with the same budget and the campaign's nominal case.
+// [--threads N] [--horizon T] [--kernel K]`: the worst-case search over the set the theorem
+// quantifies over (engine/search/), beside random sampling with the same budget and the campaign's
+// nominal case.
 // Writes DIR (default results/<name>-falsify): falsify.json, trace.csv, campaign.toml (a copy of
 // FILE, for `esv report DIR`), seeds.csv (per seed of --seeds: best values and simulations to the
 // first falsification), and each best case as a
@@ -19,6 +20,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -35,11 +37,13 @@
 #include "results/atomic_file.h"
 #include "results/folder_lock.h"
 #include "results/results_folder.h"
+#include "search/candidate_batches.h"
 #include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
 #include "search/falsify.h"
 #include "search/outside.h"
 #include "search/tightness.h"
+#include "sim/batched_kernel.h"
 
 namespace esv::cli {
 
@@ -62,6 +66,8 @@ struct FalsifyCommandOptions {
   bool allow_large = false;
   bool force = false;
   bool resume = false;  // continue DIR/evaluations.jsonl (search/evaluation_journal.h)
+  // As `esv run --kernel` (sim/batched_kernel.h choose_kernel).
+  std::string kernel = "auto";
 };
 
 std::string file_text(const std::string& path) {
@@ -111,31 +117,34 @@ void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& ru
 }
 
 void write_outputs(const fs::path& dir, const CampaignContext& ctx, const FalsifyCommandOptions& o,
-                   const std::vector<FalsifyOutcome>& runs,
+                   const std::string& kernel, int threads, const std::vector<FalsifyOutcome>& runs,
                    const std::vector<std::uint64_t>& seeds) {
   const double eps = ctx.guarantee.epsilon;
   const FalsifyOutcome& r = runs.front();  // the cases and traces are the first seed's
   json j = falsify_json(ctx, r);
+  // Cases found on the lanes are saved as the scalar loop judges them (replayed bitwise).
+  const FalsifyOutcome cases = kernel == "scalar" ? r : saved_cases_on_scalar(ctx, r, threads);
   j["falsification"] = falsification_rates_json(falsification_rates(runs), seeds);
   j["budget"] = o.budget;
+  j["kernel"] = kernel;
   j["seed"] = o.seed;
   j["restarts"] = o.restarts;
   j["seeds"] = o.seeds;
   j["interrupted"] = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds;
   j["campaign_file"] = o.file;
-  j["paper"]["counterexample"] = save_case(dir, "paper", ctx.spec, eps, r.paper);
+  j["paper"]["counterexample"] = save_case(dir, "paper", ctx.spec, eps, cases.paper);
   j["paper_centred"]["counterexample"] =
-      save_case(dir, "paper_centred", ctx.spec, eps, r.paper_centred);
+      save_case(dir, "paper_centred", ctx.spec, eps, cases.paper_centred);
   for (std::size_t k = 0; k < r.objectives.size(); ++k) {
     const ObjectiveOutcome& oo = r.objectives[k];
     const std::string name = to_string(oo.objective);
     json& jo = j["objectives"][k];
     if (oo.search.found)
-      jo["search"]["counterexample"] =
-          save_case(dir, "best_" + name + "_search", ctx.spec, eps, oo.search.best);
+      jo["search"]["counterexample"] = save_case(dir, "best_" + name + "_search", ctx.spec, eps,
+                                                 cases.objectives[k].search.best);
     if (oo.random.found)
-      jo["random"]["counterexample"] =
-          save_case(dir, "best_" + name + "_random", ctx.spec, eps, oo.random.best);
+      jo["random"]["counterexample"] = save_case(dir, "best_" + name + "_random", ctx.spec, eps,
+                                                 cases.objectives[k].random.best);
   }
   write_file_atomically(dir / "falsify.json", j.dump(2) + "\n", "--out");
   std::string trace = "objective,method,simulations,best\n";
@@ -327,6 +336,11 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     throw InputError("<command line>", "--seeds", "must be in [1, 10000]");
   if (o.threads < 0 || o.threads > 1024)
     throw InputError("<command line>", "--threads", "must be in [0, 1024]");
+  try {
+    fo.kernel = choose_kernel(o.kernel);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.kernel == "auto" ? "ESV_KERNEL" : "<command line>", "--kernel", e.what());
+  }
   CampaignSpec spec = load_campaign(o.file);
   if (o.horizon) {
     if (!(*o.horizon > 0)) throw InputError("<command line>", "--horizon", "must be > 0 s");
@@ -366,9 +380,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   // What makes the batches: a journal of other options or another campaign is not resumed.
   const std::string identity = fmt::format(
       "campaign={} budget={} seed={} seeds={} objective={} family={} restarts={} allocation={} "
-      "horizon={}",
+      "horizon={} kernel={}",
       spec.content_hash, o.budget, o.seed, o.seeds, o.objective, o.family, o.restarts, o.allocation,
-      o.horizon ? fmt::format("{:.17g}", *o.horizon) : "file");
+      o.horizon ? fmt::format("{:.17g}", *o.horizon) : "file", fo.kernel.name());
   EvaluationJournal journal((dir / "evaluations.jsonl").string(), identity, o.resume);
   fo.journal = &journal;
 
@@ -399,15 +413,16 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const FalsifyOutcome& r = runs.front();
   const bool interrupted = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds;
-  write_outputs(dir, ctx, o, runs, seeds);
+  write_outputs(dir, ctx, o, fo.kernel.name(), fo.threads, runs, seeds);
   // The exact campaign beside the results, for `esv report DIR` and replays.
   std::error_code ec;
   fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
   std::int64_t total = 0;
   for (const FalsifyOutcome& x : runs) total += x.simulations;
-  fmt::print("{}: {} simulations ({} seed{}) in {:.1f} s on {} threads{}; results in {}\n",
-             spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
-             interrupted ? " (interrupted)" : "", dir.string());
+  fmt::print(
+      "{}: {} simulations ({} seed{}) in {:.1f} s on {} threads, {} kernel{}; results in {}\n",
+      spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
+      fo.kernel.name(), interrupted ? " (interrupted)" : "", dir.string());
   if (journal.replayed() > 0)
     fmt::print("resumed: {} simulations taken from {}\n", journal.replayed(),
                (dir / "evaluations.jsonl").string());
@@ -465,11 +480,18 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
                 "its evaluations.jsonl are taken, the rest run; same options as the first run")
       ->excludes(force);
   cmd->add_option("--threads", o->threads, "worker threads (default: all cores)");
+  cmd->add_option("--kernel", o->kernel,
+                  "simulation kernel of the search, as esv run's: auto (ESV_KERNEL if set, else "
+                  "the fastest for this CPU), scalar, batched (the widest SIMD lanes) or one "
+                  "implementation (avx512, avx2, sse2, generic8); `esv kernels` lists them. Lanes "
+                  "agree with scalar to 1e-12 relative, not bitwise; each is bitwise reproducible "
+                  "for any thread count");
   cmd->add_option("--horizon", o->horizon,
                   "simulated time T_end (s) instead of the file's (replay with the same)");
   // An empty value would read as "not given" (all families, no --outside) or as 0.
-  for (const char* name : {"--seed", "--horizon", "--family", "--outside", "--budget",
-                           "--objective", "--seeds", "--restarts", "--threads", "--out"})
+  for (const char* name :
+       {"--seed", "--horizon", "--family", "--outside", "--budget", "--objective", "--seeds",
+        "--restarts", "--threads", "--out", "--kernel"})
     cmd->get_option(name)->check(non_empty());
   cmd->callback([o, &exit_status] { run_falsify(*o, exit_status); });
 }

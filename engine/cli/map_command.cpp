@@ -202,7 +202,7 @@ void add_map_command(CLI::App& app, int& exit_status) {
                   "tail and asymptotic objectives, BUDGET simulations each");
   cmd->add_option(
       "--kernel", opt->kernel,
-      "kernel of the sampled cases: auto (ESV_KERNEL if set, else the fastest for "
+      "kernel of the sampled cases and of --search: auto (ESV_KERNEL if set, else the fastest for "
       "this CPU), scalar, batched, avx512, avx2, sse2, generic8 (esv kernels lists them)");
   cmd->add_option("--out", opt->out, "map folder (default results/maps/<name>__<keys>)")
       ->check(results_path_check());

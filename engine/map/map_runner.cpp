@@ -70,9 +70,9 @@ void halve_worst_case(PointWork& w) {
 
 // The worst-case search at a finished, certified point (`--search`): CMA-ES on the tail and the
 // asymptotic objectives (search/falsify.h), no random baseline, one thread (the map runs points
-// in parallel), seeded by the point's seed. A first SIGINT stops it: the point is then not
-// written (CaseAborted), so a resume redoes it whole and the row stays reproducible.
-void search_point(PointWork& w, std::int64_t budget) {
+// in parallel), on the map's kernel, seeded by the point's seed. A first SIGINT stops it: the point
+// is then not written (CaseAborted), so a resume redoes it whole and the row stays reproducible.
+void search_point(PointWork& w, std::int64_t budget, const KernelChoice& kernel) {
   if (!w.row.a.certified) {
     w.row.search_note = "not certified: no bound to search against";
     return;
@@ -90,6 +90,7 @@ void search_point(PointWork& w, std::int64_t budget) {
   fo.seed = w.spec.sampling.seed;
   fo.restarts = 2;
   fo.threads = 1;
+  fo.kernel = kernel;
   fo.random_baseline = false;
   fo.stop = &SigintGuard::flag();
   const FalsifyOutcome r = falsify(ctx, fo);
@@ -337,7 +338,7 @@ MapReport run_map(const CampaignSpec& spec, const MapGrid& grid, const MapOption
     const bool last = w.left.fetch_sub(m) == m;
     if (last) {  // outside the lock: a simulation at dt/2, the search
       halve_worst_case(w);
-      if (o.search_budget > 0) search_point(w, o.search_budget);
+      if (o.search_budget > 0) search_point(w, o.search_budget, o.kernel);
     }
     const std::lock_guard lock(io);
     finished_tasks += m;

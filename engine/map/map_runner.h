@@ -30,8 +30,8 @@ struct MapOptions {
   bool resume = false, force = false;
   bool allow_large = false;        // lift the work limits (README "Limits")
   std::int64_t search_budget = 0;  // --search: simulations per objective at certified points
-  // The kernel of the sampled cases (--kernel): scalar, or SIMD lanes (values equal to rounding,
-  // so part of the identity); the step-halving rerun and the search run on the scalar loop.
+  // The kernel of the sampled cases and of the search (--kernel): scalar, or SIMD lanes (values
+  // equal to rounding, so part of the identity); the step-halving rerun runs on the scalar loop.
   KernelChoice kernel;
   Progress progress = Progress::Auto;
   std::string campaign_identity;  // e.g. the campaign file's text hash; part of the identity

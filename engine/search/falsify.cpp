@@ -8,8 +8,8 @@
 #include "core/input_error.h"
 #include "mc/rng.h"
 #include "search/box_search.h"
+#include "search/candidate_batches.h"
 #include "search/evaluation_journal.h"
-#include "search/parallel_evaluate.h"
 #include "sim/loop_spec.h"
 
 namespace esv {
@@ -31,9 +31,8 @@ bool violates(const Evaluation& e) {
 }
 
 std::vector<Evaluation> evaluate_all(const CampaignContext& ctx, const std::vector<Case>& cases,
-                                     int threads) {
-  return evaluate_in_parallel(cases, threads,
-                              [&](const Case& c) { return evaluate_candidate(ctx, c); });
+                                     const FalsifyOptions& o) {
+  return evaluate_candidates(ctx, cases, o.kernel, o.threads);
 }
 
 void record(MethodOutcome& m, Objective o, const Evaluation& e, DelayFamily f) {
@@ -77,8 +76,8 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
   TestHold hold = TestHold::from_environment();
   // Every batch of simulations, through the journal when there is one.
   const auto evaluate = [&](const std::vector<Case>& cases) {
-    if (!o.journal) return evaluate_all(ctx, cases, o.threads);
-    return o.journal->batch(cases, [&] { return evaluate_all(ctx, cases, o.threads); });
+    if (!o.journal) return evaluate_all(ctx, cases, o);
+    return o.journal->batch(cases, [&] { return evaluate_all(ctx, cases, o); });
   };
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;

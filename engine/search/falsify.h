@@ -8,8 +8,8 @@
 // (a CMA-ES generation; 64 random points) on `threads` threads. Every evaluation is pure in its
 // case, results are placed by index, and the optimiser's and the sample's random numbers are
 // counter-based (mc/rng.h) from the seed: the whole result is bitwise the same for any thread
-// count. The scalar kernel evaluates (search/objectives.h): the search's ΔD families are not lane
-// kinds.
+// count. The kernel of FalsifyOptions evaluates (search/candidate_batches.h): the scalar loop, or
+// SIMD lanes in batches of one kernel class, which agree with it to rounding, not bitwise.
 //
 // Restarts: restart r of R searches ΔD family r mod F (multisine, bangbang, switching) on
 // budget / R simulations: first its own uniform design (a quarter of the share, at least 8
@@ -25,6 +25,7 @@
 #include "mc/evaluate_case.h"
 #include "search/objectives.h"
 #include "search/parameter_space.h"
+#include "sim/batched_kernel.h"
 
 namespace esv {
 
@@ -38,6 +39,9 @@ struct FalsifyOptions {
   // The ΔD families searched and sampled (empty: all of the loop's, SearchSpace::families()).
   std::vector<DelayFamily> families;
   int threads = 1;
+  // The simulation kernel (`--kernel`, sim/batched_kernel.h choose_kernel): the scalar loop when
+  // its batched is null, else these SIMD lanes.
+  KernelChoice kernel;
   // Random sampling of the same set with the same budget beside the search (`esv falsify`
   // reports both); a map's per-point search (`esv map --search`) leaves it out.
   bool random_baseline = true;

@@ -102,6 +102,11 @@ json falsify_json(const CampaignContext& ctx, const FalsifyOutcome& r) {
   j["epsilon"] = g.epsilon;
   j["horizon"] = ctx.loop.horizon;
   j["rho"] = ctx.loop.rho;
+  // The step every candidate ran at: with steps_per_period = "auto", the one the campaign's
+  // error control chose (mc/step_choice.h), as `esv run` takes it.
+  j["dt"] = ctx.loop.dt;
+  j["steps_per_period"] = ctx.spec.simulation.steps_per_period;
+  j["steps_per_period_auto"] = ctx.step_choice.has_value();
   j["simulations"] = r.simulations;
   j["interrupted"] = r.interrupted;
   j["guarantee"] = {{"delta", json_numbers(g.delta)},

@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # `esv falsify`: bad input is one line and exit 2; a small search writes falsify.json, trace.csv
-# and counterexamples that `esv simulate --replay` reruns to the same figures.
+# and counterexamples that `esv simulate --replay` reruns to the same figures; on the scalar loop
+# and on the lanes the results are bitwise the same for 1 and 2 threads; "auto" steps are esv run's.
 set -uo pipefail
 esv="$1"; root="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 . "$root/tests/lib/hold.sh"
 file="$root/campaigns/paper/ex3_1_corollary2.toml"
-for args in "--objective nonsense" "--budget 0" "--restarts 0" "--seeds 0" "--family nonsense"; do
+for args in "--objective nonsense" "--budget 0" "--restarts 0" "--seeds 0" "--family nonsense" \
+    "--kernel nonsense"; do
   "$esv" falsify "$file" $args --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
   [ $rc -eq 2 ] || fail "$args: exit $rc, expected 2"
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "$args: not one line: $(cat "$tmp/err")"
 done
-grep -q -- "--family" "$tmp/err" || fail "the message does not name the option: $(cat "$tmp/err")"
+grep -q -- "--kernel" "$tmp/err" || fail "the message does not name the option: $(cat "$tmp/err")"
+ESV_KERNEL=nonsense "$esv" falsify "$file" --budget 2 --out "$tmp/bad" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "ESV_KERNEL" "$tmp/err" ||
+  fail "ESV_KERNEL=nonsense: exit $rc: $(cat "$tmp/err")"
 "$esv" falsify "$root/tests/data/falsify/infeasible.toml" --budget 2 --out "$tmp/bad" \
   >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "infeasible guarantee: exit $rc, expected 2 ($(cat "$tmp/err"))"
@@ -65,8 +70,39 @@ wait $pid; rc=$?
 [ $rc -eq 130 ] || fail "SIGINT: exit $rc, expected 130 ($(cat "$tmp/iout"))"
 grep -q '"interrupted": true' "$tmp/int/falsify.json" || fail "SIGINT: falsify.json not marked interrupted"
 [ -s "$tmp/int/paper.json" ] || fail "SIGINT: the cases so far were not written"
-# Same bytes on one thread.
+# Same bytes on one thread (the default kernel: the lanes where the CPU has them).
 "$esv" falsify "$file" --budget 3 --objective tail --restarts 1 --threads 1 --out "$tmp/g" \
   >/dev/null 2>&1 || fail "falsify on one thread failed"
 cmp -s "$tmp/f/falsify.json" "$tmp/g/falsify.json" || fail "falsify.json differs between 2 and 1 threads"
+cmp -s "$tmp/f/trace.csv" "$tmp/g/trace.csv" || fail "trace.csv differs between 2 and 1 threads"
+# Every kernel, 1 and 2 threads, a budget of whole CMA-ES generations and random batches over
+# all three ΔD families: bitwise the same for any --threads; the kernel is recorded, and a case
+# found on the lanes replays to the recorded figures (saved as the scalar loop judges it).
+for k in scalar batched; do
+  for t in 1 2; do
+    "$esv" falsify "$file" --budget 48 --objective all --restarts 2 --threads $t --kernel $k \
+      --out "$tmp/k$k$t" >"$tmp/kout" 2>&1 || fail "falsify --kernel $k --threads $t: $(cat "$tmp/kout")"
+  done
+  cmp -s "$tmp/k${k}1/falsify.json" "$tmp/k${k}2/falsify.json" || fail "--kernel $k: falsify.json differs between 1 and 2 threads"
+  cmp -s "$tmp/k${k}1/trace.csv" "$tmp/k${k}2/trace.csv" || fail "--kernel $k: trace.csv differs between 1 and 2 threads"
+  for cx in "$tmp/k${k}1"/best_*.json; do
+    cmp -s "$cx" "$tmp/k${k}2/$(basename "$cx")" || fail "--kernel $k: $(basename "$cx") differs between 1 and 2 threads"
+  done
+  python3 -c "import json,sys; k=json.load(open(sys.argv[1]))['kernel']; \
+assert (k == 'scalar') == (sys.argv[2] == 'scalar'), k" "$tmp/k${k}1/falsify.json" $k ||
+    fail "--kernel $k: falsify.json does not name its kernel"
+done
+"$esv" simulate --replay "$tmp/kbatched1/best_envelope_search.json" --out "$tmp/kreplay" >"$tmp/rout" 2>&1
+now=$(grep '^replay of case' "$tmp/rout" | sed -E 's/.*worst envelope ratio ([^ ]+) \(recorded ([^)]+)\).*/\1 \2/')
+set -- $now
+[ -n "${1:-}" ] && [ "$1" = "$2" ] || fail "lanes: replay worst ratio ${1:-?} differs from the recorded ${2:-?}"
+# steps_per_period = "auto": the candidates run at the step the error control chooses, as esv run's.
+sed 's/^steps_per_period = .*/steps_per_period = "auto"/' "$file" > "$tmp/auto.toml"
+"$esv" falsify "$tmp/auto.toml" --budget 2 --objective tail --restarts 1 --out "$tmp/auto" \
+  >"$tmp/aout" 2>&1 || fail "falsify on steps_per_period auto: $(cat "$tmp/aout")"
+"$esv" simulate "$tmp/auto.toml" --out "$tmp/asim" >"$tmp/asout" 2>"$tmp/aserr" || fail "simulate auto"
+chosen=$(sed -n 's/.*steps_per_period auto -> \([0-9]*\) .*/\1/p' "$tmp/aserr")
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); \
+assert j['steps_per_period_auto'] and j['steps_per_period'] == int(sys.argv[2]), j['steps_per_period']" \
+  "$tmp/auto/falsify.json" "${chosen:-0}" || fail "falsify did not take the auto step ${chosen:-?}"
 echo ok

@@ -40,6 +40,11 @@ for threads in 1 2; do
       set +e; "$esv" "${args[@]}" --out "$d" --seed 2 --resume > /dev/null 2> "$tmp/err"; rc=$?; set -e
       [ "$rc" = 2 ] && [ "$(wc -l < "$tmp/err")" = 1 ] && grep -q "evaluations.jsonl: --resume: made by another search" "$tmp/err" ||
         fail "a journal of another seed was resumed: $rc $(cat "$tmp/err")"
+      # The kernel makes the batches too (lanes round differently): generic8, which auto never
+      # picks, is another search's.
+      set +e; "$esv" "${args[@]}" --out "$d" --kernel generic8 --resume > /dev/null 2> "$tmp/err"; rc=$?; set -e
+      [ "$rc" = 2 ] && grep -q "made by another search" "$tmp/err" ||
+        fail "a journal of another kernel was resumed: $rc $(cat "$tmp/err")"
     fi
     "$esv" "${args[@]}" --out "$d" --threads "$threads" --resume > "$d.resume" ||
       fail "resume after a kill at $n ($threads threads)"
