@@ -32,11 +32,11 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 k, wall, user, sys_, l0, l1 = sys.argv[2:]
 cpu = float(user) + float(sys_)
+print(f"  {k:<7} {float(wall):7.1f} s wall, {cpu:7.1f} CPU-s ({j['simulations']} simulations,"
+      f" kernel {j.get('kernel', '?')}, load {l0} -> {l1})")
 for o in j["objectives"]:
     s, r = (float("nan") if v is None else v
             for v in (o["search"].get("best_value"), o["random"].get("best_value")))
-    print(f"  {k:<7} {float(wall):7.1f} s wall, {cpu:7.1f} CPU-s ({j['simulations']} simulations,"
-          f" kernel {j.get('kernel', '?')}, load {l0} -> {l1}): {o['objective']} best search"
-          f" {s:.10g}, random {r:.10g}")
+    print(f"          {o['objective']:<10} best: search {s:.10g}, random {r:.10g}")
 PY
 done

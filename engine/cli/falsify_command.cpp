@@ -419,10 +419,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
   std::int64_t total = 0;
   for (const FalsifyOutcome& x : runs) total += x.simulations;
-  fmt::print(
-      "{}: {} simulations ({} seed{}) in {:.1f} s on {} threads, {} kernel{}; results in {}\n",
-      spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
-      fo.kernel.name(), interrupted ? " (interrupted)" : "", dir.string());
+  fmt::print("{}: {} simulations ({} seed{}) in {:.1f} s on {} threads{}; results in {}\n",
+             spec.name, total, runs.size(), runs.size() == 1 ? "" : "s", wall, fo.threads,
+             interrupted ? " (interrupted)" : "", dir.string());
   if (journal.replayed() > 0)
     fmt::print("resumed: {} simulations taken from {}\n", journal.replayed(),
                (dir / "evaluations.jsonl").string());
