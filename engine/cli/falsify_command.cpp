@@ -483,8 +483,8 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
                   "simulation kernel of the search, as esv run's: auto (ESV_KERNEL if set, else "
                   "the fastest for this CPU), scalar, batched (the widest SIMD lanes) or one "
                   "implementation (avx512, avx2, sse2, generic8); `esv kernels` lists them. Lanes "
-                  "agree with scalar to 1e-12 relative, not bitwise; each is bitwise reproducible "
-                  "for any thread count");
+                  "agree with scalar to rounding, not bitwise (docs/falsify.md); each is bitwise "
+                  "reproducible for any thread count");
   cmd->add_option("--horizon", o->horizon,
                   "simulated time T_end (s) instead of the file's (replay with the same)");
   // An empty value would read as "not given" (all families, no --outside) or as 0.

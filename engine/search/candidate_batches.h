@@ -3,9 +3,12 @@
 // lanes, evaluate_batch() (mc/batch_evaluate.h) on runs of cases of one kernel class
 // (batch_group) cut into whole SIMD batches, with the envelope objective's check from D_M + ε on
 // the lanes beside the checks. Threads take cases (scalar) or SIMD batches (lanes); results are
-// placed by index, and a batch's cases depend only on the batch's order of cases, never on the
-// thread count: a candidate's Evaluation is bitwise the same for any --threads. Lanes agree with
-// the scalar loop to rounding (1e-12 relative), not bitwise.
+// placed by index, a SIMD batch's members follow from the order of the cases alone, and a case's
+// bits do not depend on its mates (one kernel class per batch): a candidate's Evaluation is
+// bitwise the same for any --threads. Lanes agree with the scalar loop to rounding, not bitwise:
+// θ̂ to 1e-12 relative; the objective values, built from ϑ̃ (far smaller than θ̂ in a tail), to
+// 1e-10 relative on the candidates of tests/test_search_lanes.cpp, more on a value orders of
+// magnitude below its bound (2.5e-10 on a tail ratio of 4e-5).
 #pragma once
 
 #include <vector>
