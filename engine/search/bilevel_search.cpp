@@ -42,6 +42,8 @@ BilevelOutcome bilevel_search(const CampaignContext& ctx, const BilevelOptions& 
   cheap.bins = o.outer_bins;
   full.bins = o.bins;
   cheap.threads = full.threads = o.threads;
+  cheap.kernel = full.kernel = o.kernel.batched;
+  cheap.scalar = full.scalar = o.kernel.batched == nullptr;
 
   const auto plant_case = [&](const Eigen::VectorXd& x, std::int64_t id) {
     std::vector<double> u(static_cast<std::size_t>(plant), 0.5);

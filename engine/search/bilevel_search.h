@@ -21,6 +21,7 @@
 #include "mc/evaluate_case.h"
 #include "search/falsify.h"
 #include "search/worst_delay.h"
+#include "sim/batched_kernel.h"
 
 namespace esv {
 
@@ -29,6 +30,7 @@ struct BilevelOptions {
   std::uint64_t seed = 1;
   int threads = 1;
   int outer_bins = 16, bins = 64, polish = 48;
+  KernelChoice kernel = choose_kernel("auto");  // the linear response's pulses (scalar or lanes)
   const std::atomic<bool>* stop = nullptr;
   std::function<void(std::int64_t)> tick;  // after every outer candidate, with its simulations
 };

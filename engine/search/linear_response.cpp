@@ -255,7 +255,7 @@ LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
   const double inv_dt = 1.0 / loop.dt;
   const std::int64_t late = std::max<std::int64_t>(1, r.periods_after / 10);
   const std::int64_t late_from = (r.periods_after - late) * P;  // the last tenth's first node
-  const bool lanes = loop.n <= kMaxBatchedDimension;
+  const bool lanes = !settings.scalar && loop.n <= kMaxBatchedDimension;
   const BatchedKernel* kernel = settings.kernel;
   if (lanes && !kernel) kernel = &default_batched_kernel();
   r.kernel = lanes ? kernel->name : "scalar";

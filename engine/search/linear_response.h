@@ -45,9 +45,10 @@ struct LinearResponseSettings {
   int bins = 64;                  // ΔD bins per period (even, 2..DelayProfile::kMaxPieces)
   double warmup_fraction = 0.25;  // the pulses' period starts after this share of the horizon
   int threads = 1;
-  // The batched implementation the pulses run on (null: default_batched_kernel(); n above
-  // kMaxBatchedDimension: the scalar loop).
+  // The batched implementation the pulses run on (null: default_batched_kernel()); the scalar
+  // loop when `scalar` or n above kMaxBatchedDimension.
   const BatchedKernel* kernel = nullptr;
+  bool scalar = false;
 };
 
 struct LinearResponse {
