@@ -10,6 +10,7 @@
 #include "core/delay_profile.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
+#include "mc/counterexample.h"
 #include "mc/evaluate_case.h"
 #include "search/linear_response.h"
 #include "search/parameter_space.h"
@@ -227,5 +228,27 @@ TEST_CASE("worst delay: explore", "[.explore]") {
              name.c_str(), c.coordinate, c.switches, c.base, c.predicted, c.first_order,
              c.binning, c.truncation, c.second_order, c.simulated, c.step_error, c.settle_change,
              c.lower, c.upper, c.width());
+  }
+}
+
+TEST_CASE("worst delay: replay a search best from the centre", "[.replay]") {
+  const CampaignSpec spec =
+      load_campaign(std::string(ESV_SOURCE_DIR) + "/campaigns/paper/ex3_2_theorem1.toml");
+  const CampaignContext ctx = prepare_campaign(spec);
+  Counterexample cx = read_counterexample("/tmp/f2000/best_asymptotic_search.json");
+  for (double horizon : {1500.0, 3000.0, 6000.0}) {
+    for (bool centred : {false, true}) {
+      LoopSpec loop = ctx.loop;
+      loop.horizon = horizon;
+      Case c = cx.drawn;
+      if (centred) c.theta_hat0 = c.theta_star;
+      LastPeriodRecorder rec = last_period_recorder(loop, 128);
+      simulate(loop, c, rec);
+      double top = 0;
+      for (int m = 0; m < 128; ++m) top = std::max(top, std::abs(rec.values[128 + m]));
+      const std::size_t periods = rec.period_max.size() / 2;
+      printf("horizon %g centred %d: last-period max |v2| %.8g; max over last 40 periods %.8g\n", horizon, centred, top,
+             [&] { double t = 0; for (std::size_t p = periods - 40; p < periods; ++p) t = std::max(t, rec.period_max[p * 2 + 1]); return t; }());
+    }
   }
 }
