@@ -36,10 +36,10 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/batch_case_checks.h"
-#include "mc/batch_evaluate.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/batch_case_checks.h"
+#include "judge/batch_evaluate.h"
+#include "judge/evaluate_case.h"
+#include "sample/sampler.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 
@@ -163,10 +163,11 @@ void observed(benchmark::State& state, const Problem& p, const esv::BatchedKerne
   report(state, steps);
 }
 
-// One chunk of the committed Example 3.2 campaign as `esv run` evaluates it (mc/batch_evaluate.h:
-// kernel, checks, judgement; 1,500 s at 64 steps per period): its first kMaxLanes cases of one ΔD
-// profile that are inside the hypothesis and not audited (the runner keeps a chunk to one kernel
-// class). ns per case-step: the campaign's cost per simulated step, checks included.
+// One chunk of the committed Example 3.2 campaign as `esv run` evaluates it
+// (judge/batch_evaluate.h: kernel, checks, judgement; 1,500 s at 64 steps per period): its first
+// kMaxLanes cases of one ΔD profile that are inside the hypothesis and not audited (the runner
+// keeps a chunk to one kernel class). ns per case-step: the campaign's cost per simulated step,
+// checks included.
 struct CampaignChunk {
   esv::CampaignContext ctx;
   std::vector<esv::Case> cases;

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <vector>
 
-#include "mc/cases_csv.h"
-#include "mc/checks.h"
+#include "judge/checks.h"
 #include "mc/runner.h"
-#include "mc/sampler.h"
 #include "mc/summary.h"
+#include "results/cases_csv.h"
+#include "sample/sampler.h"
 
 namespace {
 

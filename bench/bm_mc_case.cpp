@@ -4,10 +4,10 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/batch_evaluate.h"
-#include "mc/checks.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/batch_evaluate.h"
+#include "judge/checks.h"
+#include "judge/evaluate_case.h"
+#include "sample/sampler.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 

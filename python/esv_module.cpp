@@ -20,7 +20,7 @@
 #include "core/input_error.h"
 #include "io/campaign_file.h"
 #include "io/campaign_toml.h"
-#include "mc/counterexample.h"
+#include "results/counterexample.h"
 #include "sim/loop_spec.h"
 
 namespace py = pybind11;

@@ -10,8 +10,8 @@
 #include "core/input_error.h"
 #include "dist/rank_share.h"
 #include "dist/result_parts.h"
-#include "mc/cases_csv.h"
 #include "mc/runner.h"
+#include "results/cases_csv.h"
 #include "test_mc_fake_evaluator.h"
 #include "test_mc_specs.h"
 

@@ -1,12 +1,12 @@
-// The asymptotic amplitude A_i (mc/asymptotic_amplitude.h): planted signals of known lim sup, and
-// the three ways it must refuse a number.
+// The asymptotic amplitude A_i (judge/asymptotic_amplitude.h): planted signals of known lim sup,
+// and the three ways it must refuse a number.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
-#include "mc/asymptotic_amplitude.h"
-#include "mc/checks.h"
-#include "mc/evaluate_case.h"
+#include "judge/asymptotic_amplitude.h"
+#include "judge/checks.h"
+#include "judge/evaluate_case.h"
 #include "sim/loop_spec.h"
 #include "test_mc_specs.h"
 

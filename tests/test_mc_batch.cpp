@@ -1,4 +1,4 @@
-// The batched case evaluator (mc/batch_evaluate.h) and the chunked runner: a case's row must not
+// The batched case evaluator (judge/batch_evaluate.h) and the chunked runner: a case's row must not
 // depend on which cases shared its SIMD batch, so resume, --cases splits and thread counts give
 // the same cases.csv bit for bit; and it must agree with the scalar evaluate_case().
 #include <unistd.h>
@@ -13,11 +13,11 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/batch_evaluate.h"
-#include "mc/cases_csv.h"
-#include "mc/evaluate_case.h"
+#include "judge/batch_evaluate.h"
+#include "judge/evaluate_case.h"
 #include "mc/runner.h"
-#include "mc/sampler.h"
+#include "results/cases_csv.h"
+#include "sample/sampler.h"
 
 using namespace esv;
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// The lane-wide checks (mc/batched_case_checks.h) against the per-lane CaseChecks they replace:
+// The lane-wide checks (judge/batched_case_checks.h) against the per-lane CaseChecks they replace:
 // fed the same BatchedStepViews, every record must be the same bit for bit, and a bound that is
 // too small must still be caught when most steps take the quick floor test.
 #include <catch2/catch.hpp>
@@ -10,12 +10,12 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/batch_case_checks.h"
-#include "mc/batch_evaluate.h"
-#include "mc/batched_case_checks.h"
-#include "mc/cases_csv.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/batch_case_checks.h"
+#include "judge/batch_evaluate.h"
+#include "judge/batched_case_checks.h"
+#include "judge/evaluate_case.h"
+#include "results/cases_csv.h"
+#include "sample/sampler.h"
 #include "sim/batched_simulate.h"
 #include "test_kernels.h"
 

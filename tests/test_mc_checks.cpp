@@ -4,7 +4,7 @@
 #include <numbers>
 #include <vector>
 
-#include "mc/checks.h"
+#include "judge/checks.h"
 
 using namespace esv;
 

@@ -5,8 +5,8 @@
 #include "core/input_error.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/evaluate_case.h"
+#include "sample/sampler.h"
 
 using namespace esv;
 

@@ -7,9 +7,9 @@
 #include <thread>
 
 #include "core/diagonalisation.h"
-#include "mc/case_result.h"
-#include "mc/checks.h"
-#include "mc/sampler.h"
+#include "judge/case_result.h"
+#include "judge/checks.h"
+#include "sample/sampler.h"
 
 namespace esv::test {
 

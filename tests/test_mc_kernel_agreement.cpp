@@ -10,9 +10,9 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/batch_evaluate.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/batch_evaluate.h"
+#include "judge/evaluate_case.h"
+#include "sample/sampler.h"
 #include "sim/batched_kernel.h"
 
 using namespace esv;

@@ -6,10 +6,10 @@
 #include <fstream>
 
 #include "core/input_error.h"
-#include "mc/cases_csv.h"
-#include "mc/counterexample.h"
-#include "mc/stats.h"
 #include "mc/summary.h"
+#include "results/cases_csv.h"
+#include "results/counterexample.h"
+#include "sample/stats.h"
 #include "test_mc_fake_evaluator.h"
 #include "test_mc_specs.h"
 

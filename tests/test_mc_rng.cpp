@@ -5,7 +5,7 @@
 #include <set>
 #include <vector>
 
-#include "mc/rng.h"
+#include "sample/rng.h"
 
 using esv::CounterRng;
 using esv::Stream;

@@ -12,10 +12,10 @@
 #include <thread>
 
 #include "core/input_error.h"
-#include "mc/cases_csv.h"
-#include "mc/counterexample.h"
 #include "mc/runner.h"
-#include "mc/sampler.h"
+#include "results/cases_csv.h"
+#include "results/counterexample.h"
+#include "sample/sampler.h"
 #include "test_mc_fake_evaluator.h"
 #include "test_mc_specs.h"
 

@@ -5,8 +5,8 @@
 #include <set>
 
 #include "core/symmetric_eigen.h"
-#include "mc/permutation.h"
-#include "mc/sampler.h"
+#include "sample/permutation.h"
+#include "sample/sampler.h"
 #include "test_mc_specs.h"
 
 using namespace esv;

@@ -4,7 +4,7 @@
 #include <numeric>
 #include <vector>
 
-#include "mc/stats.h"
+#include "sample/stats.h"
 
 using namespace esv;
 

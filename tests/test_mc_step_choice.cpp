@@ -1,4 +1,4 @@
-// steps_per_period = "auto" (mc/step_choice.h): the chosen step is coarser than the committed 64
+// steps_per_period = "auto" (judge/step_choice.h): the chosen step is coarser than the committed 64
 // on Example 3.2 and gives the same verdicts; its error test is what the results say; a planted
 // too-large fraction picks a step that the per-case dt/2 audit then refuses to call a pass.
 #include <catch2/catch.hpp>
@@ -9,9 +9,9 @@
 #include "core/input_error.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
-#include "mc/step_choice.h"
+#include "judge/evaluate_case.h"
+#include "judge/step_choice.h"
+#include "sample/sampler.h"
 
 using namespace esv;
 

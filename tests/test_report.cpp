@@ -8,12 +8,12 @@
 #include "core/input_error.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/cases_csv.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/evaluate_case.h"
 #include "report/case_trajectory.h"
 #include "report/report_data.h"
 #include "report/report_inputs.h"
+#include "results/cases_csv.h"
+#include "sample/sampler.h"
 
 using namespace esv;
 namespace fs = std::filesystem;

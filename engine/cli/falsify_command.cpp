@@ -24,16 +24,16 @@
 
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "control/sigint_guard.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
-#include "io/json_number.h"
+#include "judge/evaluate_case.h"
 #include "judge/map_case.h"
-#include "mc/counterexample.h"
-#include "control/sigint_guard.h"
-#include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
 #include "results/atomic_file.h"
+#include "results/counterexample.h"
 #include "results/folder_lock.h"
+#include "results/json_number.h"
 #include "results/results_folder.h"
 #include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
@@ -105,8 +105,8 @@ void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& ru
       for (const auto* m : {&oo.search, &oo.random})
         if (m->simulations > 0)
           out += fmt::format("{},{},{},{},{:.17g},{},{}\n", seeds[k], to_string(oo.objective),
-                             m == &oo.search ? "search" : "random", m->simulations,
-                             m->best_value, m->first_falsified, m->first_violation);
+                             m == &oo.search ? "search" : "random", m->simulations, m->best_value,
+                             m->first_falsified, m->first_violation);
   write_file_atomically(path, out, "--out");
 }
 

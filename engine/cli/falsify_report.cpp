@@ -16,11 +16,11 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
-#include "io/json_file.h"
-#include "io/json_number.h"
-#include "mc/counterexample.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "report/case_trajectory.h"
+#include "results/counterexample.h"
+#include "results/json_file.h"
+#include "results/json_number.h"
 
 namespace esv::cli {
 

@@ -21,7 +21,7 @@
 #include "dist/rank_share.h"
 #include "dist/result_parts.h"
 #include "dist/work_blocks.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "mc/runner.h"
 #include "results/folder_lock.h"
 

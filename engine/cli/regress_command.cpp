@@ -17,15 +17,15 @@
 
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "cli/run_setup.h"
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
-#include "io/json_file.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "mc/runner.h"
 #include "regress/baseline.h"
-#include "cli/run_setup.h"
 #include "results/folder_lock.h"
+#include "results/json_file.h"
 #include "results/junit_report.h"
 
 namespace esv::cli {

@@ -25,7 +25,7 @@
 #include "cli/map_report.h"
 #include "cli/path_option.h"
 #include "core/input_error.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "report/case_trajectory.h"
 #include "report/report_data.h"
 #include "report/report_inputs.h"

@@ -11,7 +11,7 @@
 #include "cli/commands.h"
 #include "cli/path_option.h"
 #include "cli/run_setup.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "mc/runner.h"
 #include "results/folder_lock.h"
 #ifdef ESV_WITH_MPI

@@ -12,9 +12,9 @@
 #include "core/safe_name.h"
 #include "dist/result_parts.h"
 #include "io/campaign_file.h"
-#include "mc/batch_evaluate.h"
-#include "mc/cases_csv.h"
+#include "judge/batch_evaluate.h"
 #include "mc/work_limits.h"
+#include "results/cases_csv.h"
 #include "results/junit_report.h"
 #include "results/results_folder.h"
 #include "sim/batched_kernel.h"
@@ -154,8 +154,8 @@ void check_junit_path(const std::string& path, const std::string& key) {
   namespace fs = std::filesystem;
   if (path.empty()) return;
   if (const auto why = unsafe_path_reason(path)) throw InputError(path, key, *why);
-  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".")
-                                                               : fs::path(path).parent_path();
+  const fs::path parent =
+      fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
     throw InputError(path, key, "its folder " + parent.string() + " does not exist");

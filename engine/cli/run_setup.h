@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/campaign_spec.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "mc/runner.h"
 #include "sim/batched_kernel.h"
 

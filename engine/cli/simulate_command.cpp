@@ -22,11 +22,11 @@
 #include "core/safe_name.h"
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "io/json_number.h"
-#include "mc/counterexample.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "mc/work_limits.h"
+#include "results/counterexample.h"
 #include "results/folder_lock.h"
+#include "results/json_number.h"
 #include "sim/batched_kernel.h"
 #include "sim/batched_simulate.h"
 #include "sim/simulate.h"
@@ -299,7 +299,7 @@ int run_simulate(const SimulateOptions& opts) {
       else
         fmt::print(
             "channel {}: asymptotic amplitude A: {} (no number: see "
-            "engine/mc/asymptotic_amplitude.h)\n",
+            "engine/judge/asymptotic_amplitude.h)\n",
             i + 1, to_string(st));
     }
   } else if (g.feasible) {
@@ -323,9 +323,8 @@ int run_simulate(const SimulateOptions& opts) {
     }
     if (judged && i < static_cast<int>(judged->amplitude_status.size())) {
       c["amplitude_status"] = to_string(judged->amplitude_status[i]);
-      c["amplitude"] = json_number(judged->amplitude_status[i] == AmplitudeStatus::Converged
-                                       ? judged->amplitude[i]
-                                       : NAN);
+      c["amplitude"] = json_number(
+          judged->amplitude_status[i] == AmplitudeStatus::Converged ? judged->amplitude[i] : NAN);
     }
     per.push_back(c);
   }

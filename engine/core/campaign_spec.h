@@ -76,7 +76,7 @@ struct GuaranteeSpec {
 
 // MultiSine and Pieces are the worst-case search's families (engine/search/): the Monte Carlo
 // sampler never draws them, the campaign file does not name them, and the batched kernel does
-// not take them (mc/batch_evaluate.cpp runs such cases on the scalar path).
+// not take them (judge/batch_evaluate.cpp runs such cases on the scalar path).
 enum class DelayProfileKind { None, Constant, Sine, Square, Switching, MultiSine, Pieces };
 enum class SwitchingLevels { Interval, Extremes };
 
@@ -106,7 +106,7 @@ struct SimulationSpec {
   std::optional<double> dt;  // step (s); default: fastest dither period / steps_per_period
   int steps_per_period = 64;
   // steps_per_period = "auto": prepare_campaign replaces steps_per_period by the coarsest step
-  // that its step-halving test on the nominal case accepts (mc/step_choice.h).
+  // that its step-halving test on the nominal case accepts (judge/step_choice.h).
   bool auto_steps = false;
   Eigen::VectorXd theta_star;        // true θ* of the nominal case
   double Q_star = 0.0;               // true Q*

@@ -14,7 +14,7 @@ namespace esv {
 
 // The slowest period of ΔD (s): 2π/ν for sine and square, twice the longest dwell for a
 // switching profile (a level held for max_dwell and back), 0 for none and constant (nothing
-// oscillates). Sets the length of the asymptotic amplitude's window (mc/asymptotic_amplitude.h).
+// oscillates). Sets the length of the asymptotic amplitude's window (judge/asymptotic_amplitude.h).
 double slowest_period(const DelayProfileSpec& spec);
 
 // The jumps of ΔD over [0, horizon] (an upper estimate): two per period of a square wave, one per

@@ -6,9 +6,9 @@
 #include <optional>
 
 #include "core/input_error.h"
-#include "mc/cases_csv.h"
 #include "mc/summary.h"
 #include "results/atomic_file.h"
+#include "results/cases_csv.h"
 
 namespace esv {
 

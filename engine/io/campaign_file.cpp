@@ -208,7 +208,7 @@ void read_simulation(TomlTableReader r, CampaignSpec& s, int n) {
   if (r.is_string("steps_per_period")) {
     if (*r.string("steps_per_period") != "auto")
       r.fail("steps_per_period", "must be an integer in [4, 1000000] or \"auto\"");
-    sim.auto_steps = true;  // chosen by prepare_campaign (mc/step_choice.h)
+    sim.auto_steps = true;  // chosen by prepare_campaign (judge/step_choice.h)
   } else if (auto k = r.integer("steps_per_period")) {
     if (*k < 4 || *k > 1000000) r.fail("steps_per_period", "must be in [4, 1000000]");
     sim.steps_per_period = static_cast<int>(*k);

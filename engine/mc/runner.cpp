@@ -21,10 +21,10 @@
 #include "control/sigint_guard.h"
 #include "control/test_hold.h"
 #include "core/input_error.h"
-#include "mc/cases_csv.h"
-#include "mc/counterexample.h"
-#include "mc/sampler.h"
 #include "results/atomic_file.h"
+#include "results/cases_csv.h"
+#include "results/counterexample.h"
+#include "sample/sampler.h"
 
 namespace esv {
 

@@ -18,7 +18,7 @@
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
-#include "mc/case_result.h"
+#include "judge/case_result.h"
 #include "mc/summary.h"
 
 namespace esv {

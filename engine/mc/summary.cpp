@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "core/input_error.h"
-#include "io/json_number.h"
-#include "mc/cases_csv.h"
-#include "mc/stats.h"
+#include "results/cases_csv.h"
+#include "results/json_number.h"
+#include "sample/stats.h"
 
 namespace esv {
 
@@ -229,7 +229,7 @@ nlohmann::json summarise_cases(const CampaignSpec& spec, std::vector<CaseResult>
     c["rate_fitted"] = rated;
     c["tail_max_largest"] =
         number(tail.empty() ? NAN : *std::max_element(tail.begin(), tail.end()));
-    // The asymptotic amplitude (mc/asymptotic_amplitude.h), over the cases where it converged;
+    // The asymptotic amplitude (judge/asymptotic_amplitude.h), over the cases where it converged;
     // streams after every coordinate's three above, so adding these changed none of them.
     const auto amp_stream = static_cast<std::uint32_t>(1 + 3 * n + 3 * i);
     json st;

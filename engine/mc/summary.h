@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/campaign_spec.h"
-#include "mc/case_result.h"
+#include "judge/case_result.h"
 
 namespace esv {
 

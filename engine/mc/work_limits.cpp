@@ -7,7 +7,7 @@
 
 #include "core/delay_profile.h"
 #include "core/input_error.h"
-#include "mc/cases_csv.h"
+#include "results/cases_csv.h"
 #include "sim/work_estimate.h"
 
 namespace esv {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <utility>
 
-#include "io/json_number.h"
+#include "results/json_number.h"
 
 namespace esv::regress {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "mc/checks.h"
+#include "judge/checks.h"
 #include "sim/simulate.h"
 
 namespace esv {

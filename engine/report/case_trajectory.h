@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 
 namespace esv {
 

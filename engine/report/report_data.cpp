@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "io/json_number.h"
+#include "results/json_number.h"
 #include "sim/loop_spec.h"
 
 namespace esv {

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "mc/case_result.h"
-#include "mc/evaluate_case.h"
+#include "judge/case_result.h"
+#include "judge/evaluate_case.h"
 #include "report/case_trajectory.h"
 #include "report/report_inputs.h"
 

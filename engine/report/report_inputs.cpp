@@ -8,9 +8,9 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "io/campaign_file.h"
-#include "io/json_file.h"
-#include "mc/cases_csv.h"
 #include "mc/runner.h"
+#include "results/cases_csv.h"
+#include "results/json_file.h"
 
 namespace esv {
 

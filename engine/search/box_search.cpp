@@ -4,15 +4,15 @@
 #include <limits>
 #include <span>
 
-#include "mc/rng.h"
+#include "sample/rng.h"
 #include "search/cmaes.h"
 
 namespace esv {
 
 namespace {
 
-// Counter-RNG streams (mc/rng.h): new quantities get new ids. The values are those the falsifier
-// has always used, so its searches did not change when this was split out of it.
+// Counter-RNG streams (sample/rng.h): new quantities get new ids. The values are those the
+// falsifier has always used, so its searches did not change when this was split out of it.
 constexpr std::uint32_t kRestartMeanStream = 0x46536d6eu;  // "FSmn": CMA-ES start means
 constexpr std::uint32_t kDesignStream = 0x46536473u;       // "FSds": each restart's design
 constexpr std::int64_t kDesignBatch = 64;                  // design points per batch

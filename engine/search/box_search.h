@@ -5,7 +5,7 @@
 // falsifier (search/falsify.h: the theorem's objectives on the assumed set) and the search
 // beyond the assumptions (search/outside.h: where the real loop breaks).
 //
-// Every random number is counter-based (mc/rng.h) from plan.key, and the batches are evaluated
+// Every random number is counter-based (sample/rng.h) from plan.key, and the batches are evaluated
 // by `score` as a whole, in order: the search is the same for any thread count as long as the
 // scores are.
 #pragma once

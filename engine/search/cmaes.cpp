@@ -7,12 +7,12 @@
 #include <stdexcept>
 
 #include "core/symmetric_eigen.h"
-#include "mc/rng.h"
+#include "sample/rng.h"
 
 namespace esv {
 
 namespace {
-// Stream of the optimiser's normals (mc/rng.h: a new quantity gets a new id).
+// Stream of the optimiser's normals (sample/rng.h: a new quantity gets a new id).
 constexpr std::uint32_t kCmaesStream = 0x434d4145u;  // "CMAE"
 }  // namespace
 

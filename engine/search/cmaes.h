@@ -6,7 +6,7 @@
 // inside the library, so the simulations could not run in parallel batches; CMA-ES asks for a
 // whole generation (λ points) at once, which the falsify driver evaluates on every thread, and
 // it is the falsification community's standard (Breach). Its random numbers come from the
-// counter RNG (mc/rng.h) keyed by (seed, generation, index), so a run is bitwise the same for
+// counter RNG (sample/rng.h) keyed by (seed, generation, index), so a run is bitwise the same for
 // any thread count: the optimiser itself is sequential, only the evaluations are parallel.
 //
 // Box: a candidate is mirrored into [0, 1] (x -> reflect) before evaluation, and the mirrored

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "core/input_error.h"
-#include "io/json_file.h"
-#include "io/json_number.h"
+#include "results/json_file.h"
+#include "results/json_number.h"
 
 namespace esv {
 

@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
-#include "io/json_number.h"
-#include "mc/stats.h"
+#include "results/json_number.h"
+#include "sample/stats.h"
 
 namespace esv {
 

@@ -6,7 +6,7 @@
 
 #include "control/test_hold.h"
 #include "core/input_error.h"
-#include "mc/rng.h"
+#include "sample/rng.h"
 #include "search/box_search.h"
 #include "search/evaluation_journal.h"
 #include "search/parallel_evaluate.h"

@@ -22,7 +22,7 @@
 #include <functional>
 #include <vector>
 
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "search/objectives.h"
 #include "search/parameter_space.h"
 

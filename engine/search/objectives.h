@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/evaluate_case.h"
+#include "judge/case_result.h"
+#include "judge/evaluate_case.h"
 
 namespace esv {
 

@@ -6,7 +6,7 @@
 
 #include "core/delay_profile.h"
 #include "core/symmetric_eigen.h"
-#include "mc/sampler.h"
+#include "sample/sampler.h"
 
 namespace esv {
 

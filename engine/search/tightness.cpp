@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "io/json_number.h"
-#include "mc/counterexample.h"
+#include "results/counterexample.h"
+#include "results/json_number.h"
 
 namespace esv {
 
@@ -13,7 +13,7 @@ namespace {
 using nlohmann::json;
 
 json case_block(const Case& c) {
-  json j = case_json(c);  // mc/counterexample.h
+  json j = case_json(c);  // results/counterexample.h
   j["id"] = c.id;
   return j;
 }

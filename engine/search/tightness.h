@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "search/falsify.h"
 
 namespace esv {

@@ -1,4 +1,4 @@
-#include "mc/sampler.h"
+#include "sample/sampler.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 
 #include "core/diagonalisation.h"
 #include "core/symmetric_eigen.h"
-#include "mc/permutation.h"
-#include "mc/rng.h"
+#include "sample/permutation.h"
+#include "sample/rng.h"
 
 namespace esv {
 

@@ -1,4 +1,4 @@
-#include "mc/case_result.h"
+#include "judge/case_result.h"
 
 #include <algorithm>
 #include <cmath>
@@ -79,9 +79,9 @@ CaseResult judge_case(const Case& c, const GuaranteeFigures& g, const EnvelopeRe
     r.delta[i] = g.delta[i];
     r.decay_rate[i] = decay.rate(i);
     if (!sim.diverged && i < static_cast<int>(decay.window_maxima_count())) {
-      const AmplitudeEstimate a = estimate_asymptotic_amplitude(
-          decay.window_maxima(i), decay.t_start(), decay.window(), tail.tail_start()[i],
-          r.tail_max[i], g.delta[i], slowest);
+      const AmplitudeEstimate a =
+          estimate_asymptotic_amplitude(decay.window_maxima(i), decay.t_start(), decay.window(),
+                                        tail.tail_start()[i], r.tail_max[i], g.delta[i], slowest);
       r.amplitude_status[i] = a.status;
       r.amplitude[i] = a.value;
       r.refined_over_amplitude[i] = r.refined_ub[i] / a.value;

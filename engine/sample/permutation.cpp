@@ -1,8 +1,8 @@
-#include "mc/permutation.h"
+#include "sample/permutation.h"
 
 #include <stdexcept>
 
-#include "mc/rng.h"
+#include "sample/rng.h"
 
 namespace esv {
 

@@ -1,4 +1,4 @@
-#include "mc/batched_case_checks.h"
+#include "judge/batched_case_checks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -94,7 +94,7 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
 #define ESV_STEP BatchedChecksStepAvx512
 #define ESV_STEP_W 8
 #define ESV_STEP_AVX512
-#include "mc/batched_case_checks_step.inc"
+#include "judge/batched_case_checks_step.inc"
 #undef ESV_STEP_AVX512
 #undef ESV_STEP_W
 #undef ESV_STEP
@@ -103,21 +103,21 @@ BatchedCaseChecks::BatchedCaseChecks(std::span<CaseChecks> checks, int lanes,
 #pragma GCC target("avx2,fma")
 #define ESV_STEP BatchedChecksStepAvx2
 #define ESV_STEP_W 4
-#include "mc/batched_case_checks_step.inc"
+#include "judge/batched_case_checks_step.inc"
 #undef ESV_STEP_W
 #undef ESV_STEP
 #pragma GCC pop_options
 #endif
 #define ESV_STEP BatchedChecksStepBaseline
 #define ESV_STEP_W 2
-#include "mc/batched_case_checks_step.inc"
+#include "judge/batched_case_checks_step.inc"
 #undef ESV_STEP_W
 #undef ESV_STEP
 // 8 lanes in baseline code, for the generic8 kernel where the CPU lacks AVX-512: the same bits
 // as the AVX-512 step (compares, selects and masks only).
 #define ESV_STEP BatchedChecksStepGeneric8
 #define ESV_STEP_W 8
-#include "mc/batched_case_checks_step.inc"
+#include "judge/batched_case_checks_step.inc"
 #undef ESV_STEP_W
 #undef ESV_STEP
 

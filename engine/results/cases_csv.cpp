@@ -1,4 +1,4 @@
-#include "mc/cases_csv.h"
+#include "results/cases_csv.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -38,15 +38,28 @@ const char* levels_name(SwitchingLevels l) {
 }
 
 // The per-coordinate blocks, in column order.
-constexpr const char* kVectorColumns[] = {
-    "tail_max",   "omega", "tail_bound", "refined_ub",          "conservatism",
-    "conservatism_refined", "decay_rate", "delta", "amplitude", "refined_ub_over_amplitude",
-    "omega_over_amplitude"};
-std::vector<double> CaseResult::*const kVectorMembers[] = {
-    &CaseResult::tail_max,   &CaseResult::omega,        &CaseResult::tail_bound,
-    &CaseResult::refined_ub, &CaseResult::conservatism, &CaseResult::conservatism_refined,
-    &CaseResult::decay_rate, &CaseResult::delta,        &CaseResult::amplitude,
-    &CaseResult::refined_over_amplitude, &CaseResult::omega_over_amplitude};
+constexpr const char* kVectorColumns[] = {"tail_max",
+                                          "omega",
+                                          "tail_bound",
+                                          "refined_ub",
+                                          "conservatism",
+                                          "conservatism_refined",
+                                          "decay_rate",
+                                          "delta",
+                                          "amplitude",
+                                          "refined_ub_over_amplitude",
+                                          "omega_over_amplitude"};
+std::vector<double> CaseResult::*const kVectorMembers[] = {&CaseResult::tail_max,
+                                                           &CaseResult::omega,
+                                                           &CaseResult::tail_bound,
+                                                           &CaseResult::refined_ub,
+                                                           &CaseResult::conservatism,
+                                                           &CaseResult::conservatism_refined,
+                                                           &CaseResult::decay_rate,
+                                                           &CaseResult::delta,
+                                                           &CaseResult::amplitude,
+                                                           &CaseResult::refined_over_amplitude,
+                                                           &CaseResult::omega_over_amplitude};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

@@ -1,9 +1,9 @@
-#include "mc/checks.h"
+#include "judge/checks.h"
 
 #include <stdexcept>
 #include <vector>
 
-#include "mc/stats.h"
+#include "sample/stats.h"
 
 namespace esv {
 

@@ -1,4 +1,4 @@
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 
 #include <fmt/core.h>
 
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "core/input_error.h"
-#include "mc/batch_case_checks.h"
-#include "mc/checks.h"
-#include "mc/sampler.h"
+#include "judge/batch_case_checks.h"
+#include "judge/checks.h"
+#include "sample/sampler.h"
 #include "sim/simulate.h"
 
 namespace esv {

@@ -1,4 +1,4 @@
-#include "mc/stats.h"
+#include "sample/stats.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "mc/rng.h"
+#include "sample/rng.h"
 
 namespace esv {
 

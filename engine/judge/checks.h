@@ -126,7 +126,7 @@ class EnvelopeCheck {
 
   // The exact path of one step at t >= t_start (envelope evaluated, record updated), without the
   // sample count or the floor test: for a caller that did both itself, lane-wide
-  // (mc/batched_case_checks.h), and adds its count with add_samples().
+  // (judge/batched_case_checks.h), and adds its count with add_samples().
   void update(double t, const double* theta_err, const double* vartheta_err) {
     for (int i = 0; i < n_; ++i) {
       const double b = scale_ * envelope_(i, t);

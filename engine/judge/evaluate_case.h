@@ -1,5 +1,5 @@
 // The CaseEvaluator of a real campaign: simulate one drawn case (sim/simulate.h) with the checks
-// of mc/checks.h against the bounds engine's Guarantee (bounds/guarantee.h), optionally rerun at
+// of judge/checks.h against the bounds engine's Guarantee (bounds/guarantee.h), optionally rerun at
 // half the step (the numerical audit), and judge it. prepare_campaign() does the per-campaign work
 // once; evaluate_case() is pure in (context, case) and safe to call from many threads.
 #pragma once
@@ -9,8 +9,8 @@
 #include "bounds/guarantee.h"
 #include "core/campaign_spec.h"
 #include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/step_choice.h"
+#include "judge/case_result.h"
+#include "judge/step_choice.h"
 #include "sim/loop_spec.h"
 
 namespace esv {
@@ -29,7 +29,7 @@ struct CampaignContext {
 
 // Throws InputError when the guarantee is infeasible at the campaign's ε, or when the horizon
 // ends before a tail start T_i (then no tail could be checked). With simulation.auto_steps, first
-// chooses the step (choose_steps, mc/step_choice.h).
+// chooses the step (choose_steps, judge/step_choice.h).
 CampaignContext prepare_campaign(const CampaignSpec& spec);
 // The same at spec.simulation.steps_per_period as given (auto_steps ignored).
 CampaignContext prepare_campaign_at_step(const CampaignSpec& spec);

@@ -9,11 +9,11 @@
 #include <optional>
 #include <vector>
 
-#include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/checks.h"
-#include "mc/evaluate_case.h"
 #include "control/interruption.h"
+#include "core/case.h"
+#include "judge/case_result.h"
+#include "judge/checks.h"
+#include "judge/evaluate_case.h"
 #include "sim/step_view.h"
 
 namespace esv {

@@ -10,7 +10,7 @@
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
-#include "mc/case_result.h"
+#include "judge/case_result.h"
 
 namespace esv {
 

@@ -1,4 +1,4 @@
-#include "mc/step_choice.h"
+#include "judge/step_choice.h"
 
 #include <fmt/core.h>
 
@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "core/input_error.h"
-#include "mc/batch_case_checks.h"
-#include "mc/batch_evaluate.h"
-#include "mc/evaluate_case.h"
-#include "mc/sampler.h"
+#include "judge/batch_case_checks.h"
+#include "judge/batch_evaluate.h"
+#include "judge/evaluate_case.h"
+#include "sample/sampler.h"
 #include "sim/loop_spec.h"
 
 namespace esv {

@@ -25,8 +25,8 @@
 #include <span>
 #include <vector>
 
-#include "mc/batch_case_checks.h"
-#include "mc/checks.h"
+#include "judge/batch_case_checks.h"
+#include "judge/checks.h"
 #include "sim/batched_step_view.h"
 
 namespace esv {

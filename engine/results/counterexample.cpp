@@ -1,4 +1,4 @@
-#include "mc/counterexample.h"
+#include "results/counterexample.h"
 
 #include <fmt/core.h>
 
@@ -11,8 +11,8 @@
 #include "core/delay_profile.h"
 #include "core/input_error.h"
 #include "core/input_file.h"
-#include "io/json_file.h"
 #include "results/atomic_file.h"
+#include "results/json_file.h"
 
 namespace esv {
 

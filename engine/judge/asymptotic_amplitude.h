@@ -2,7 +2,7 @@
 // with its own convergence test (docs/theory.md §7): a number only when
 // the horizon shows it, `unconverged` otherwise, never a guess.
 //
-// It reads the DecayFit observer's window maxima (mc/checks.h: max |ϑ̃_i| over windows of w s
+// It reads the DecayFit observer's window maxima (judge/checks.h: max |ϑ̃_i| over windows of w s
 // from D_M on), which the scalar and the batched kernels fill bitwise alike, so both paths give
 // the same A_i without a second lane-wide accumulator.
 //

@@ -1,4 +1,4 @@
-#include "mc/batch_evaluate.h"
+#include "judge/batch_evaluate.h"
 
 #include <algorithm>
 #include <array>
@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "core/delay_profile.h"
-#include "mc/batch_case_checks.h"
-#include "mc/batched_case_checks.h"
+#include "judge/batch_case_checks.h"
+#include "judge/batched_case_checks.h"
 #include "sim/batched_simulate.h"
 
 namespace esv {

@@ -9,7 +9,7 @@
 //   worst_ratio, worst_coordinate, worst_time, worst_theta_ratio, min_margin,
 //   tail_max_i, omega_i, tail_bound_i, refined_ub_i, conservatism_i, conservatism_refined_i,
 //   decay_rate_i, delta_i, amplitude_i, refined_ub_over_amplitude_i, omega_over_amplitude_i,
-//   amplitude_status_i, audit_error, note   (amplitude: mc/asymptotic_amplitude.h; nan unless
+//   amplitude_status_i, audit_error, note   (amplitude: judge/asymptotic_amplitude.h; nan unless
 //   its status is `converged`)
 // Text fields (tag, note) have commas, quotes and line breaks replaced by spaces.
 #pragma once
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "mc/case_result.h"
+#include "judge/case_result.h"
 #include "results/row_set_identity.h"
 
 namespace esv {

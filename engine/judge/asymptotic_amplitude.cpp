@@ -1,4 +1,4 @@
-#include "mc/asymptotic_amplitude.h"
+#include "judge/asymptotic_amplitude.h"
 
 #include <algorithm>
 

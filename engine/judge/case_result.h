@@ -9,8 +9,8 @@
 
 #include "core/campaign_spec.h"
 #include "core/case.h"
-#include "mc/asymptotic_amplitude.h"
-#include "mc/checks.h"
+#include "judge/asymptotic_amplitude.h"
+#include "judge/checks.h"
 
 namespace esv {
 
@@ -38,7 +38,7 @@ struct CaseResult {
   std::vector<double> conservatism_refined;  // refined_ub_i / tail_max_i
   std::vector<double> decay_rate;            // fitted empirical rate (1/s)
   std::vector<double> delta;                 // δ_i, the theorem's rate
-  // Asymptotic amplitude (mc/asymptotic_amplitude.h): A_i = lim sup |ϑ̃_i|, NaN unless converged.
+  // Asymptotic amplitude (judge/asymptotic_amplitude.h): A_i = lim sup |ϑ̃_i|, NaN unless converged.
   std::vector<double> amplitude;
   std::vector<double> refined_over_amplitude;  // refined_ub_i / A_i
   std::vector<double> omega_over_amplitude;    // Ω_i / A_i
@@ -77,7 +77,7 @@ struct SimulationOutcome {
 //                                   to the margin, so "pass" would not be earned)
 //   otherwise                    -> Pass.
 // The asymptotic amplitude is a figure, not part of the verdict: its window follows from
-// g.dither_period, the case's slowest ΔD period and δ_i (mc/asymptotic_amplitude.h).
+// g.dither_period, the case's slowest ΔD period and δ_i (judge/asymptotic_amplitude.h).
 CaseResult judge_case(const Case& c, const GuaranteeFigures& g, const EnvelopeRecord& envelope,
                       const TailMax& tail, const DecayFit& decay, const SimulationOutcome& sim,
                       const CheckSpec& checks);

@@ -1,6 +1,6 @@
 // evaluate_batch(): evaluate_case() for many cases of one campaign, the coarse runs done
 // kernel->lanes at a time in SIMD lanes (sim/batched_simulate.h) with the lane-wide checks of
-// mc/batched_case_checks.h (bitwise the records the per-case CaseChecks would hold); cases are
+// judge/batched_case_checks.h (bitwise the records the per-case CaseChecks would hold); cases are
 // batched only with cases that take the same kernel paths (batch_evaluate.cpp), so a batch of
 // ids may run as several partial SIMD batches. Outside-hypothesis cases are judged without
 // simulation. The audited cases of the call are rerun at dt/2 in lanes too, batched by the same
@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/evaluate_case.h"
+#include "judge/case_result.h"
+#include "judge/evaluate_case.h"
 #include "sim/batched_kernel.h"
 
 namespace esv {

@@ -1,4 +1,4 @@
-#include "mc/rng.h"
+#include "sample/rng.h"
 
 #include <Random123/philox.h>
 
