@@ -14,14 +14,11 @@
 
 namespace esv::map {
 
-namespace fs = std::filesystem;
-
 namespace {
 
 constexpr const char* kMagic = "# esv map v2 ";  // v2: the step-halving columns
 
-std::string num(double v) { return std::isnan(v) ? std::string() : fmt::format("{:.17g}", v); }
-std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string(); }
+std::string opt(const std::optional<double>& v) { return csv_number(v.value_or(NAN)); }
 std::string text(std::string s) {
   for (char& c : s)
     if (c == ',' || c == '"' || c == '\n' || c == '\r') c = c == ',' ? ';' : '\'';
@@ -96,34 +93,34 @@ std::string format_row(const MapRow& r, int n) {
   std::vector<std::string> f{std::to_string(r.point),
                              std::to_string(r.ix),
                              std::to_string(r.iy),
-                             num(r.x),
-                             num(r.y),
-                             num(a.epsilon),
-                             num(a.eps_cert),
+                             csv_number(r.x),
+                             csv_number(r.y),
+                             csv_number(a.epsilon),
+                             csv_number(a.eps_cert),
                              std::to_string(a.a5_ok),
                              std::to_string(a.assumptions_ok),
                              std::to_string(a.feasible),
                              std::to_string(a.certified),
                              opt(a.eps_star),
                              opt(a.eps_star_admissible),
-                             num(a.D_M),
-                             num(a.phi1_max),
-                             num(a.delay_product)};
+                             csv_number(a.D_M),
+                             csv_number(a.phi1_max),
+                             csv_number(a.delay_product)};
   for (const auto* v : {&a.delta, &a.omega, &a.refined, &a.finite_time})
-    for (int i = 0; i < n; ++i) f.push_back(num(at(*v, i)));
+    for (int i = 0; i < n; ++i) f.push_back(csv_number(at(*v, i)));
   for (const std::int64_t k : {r.cases, r.outside_assumptions, r.outside_sigma0, r.converged,
                                r.diverged, r.left_box, r.undecided, r.box_exits})
     f.push_back(std::to_string(k));
   f.push_back(std::to_string(r.convergent()));
   for (const double v : {r.tail_max, r.tail_ratio_max, r.peak_max, r.conservatism})
-    f.push_back(num(v));
+    f.push_back(csv_number(v));
   f.push_back(r.halving_case >= 0 ? std::to_string(r.halving_case) : "");
-  f.push_back(num(r.tail_dt2));
-  f.push_back(num(r.halving_error));
+  f.push_back(csv_number(r.tail_dt2));
+  f.push_back(csv_number(r.halving_error));
   f.push_back(r.halving_same >= 0 ? std::to_string(r.halving_same) : "");
   f.push_back(std::to_string(r.search_simulations));
-  f.push_back(num(r.search_tail));
-  f.push_back(num(r.search_asymptotic));
+  f.push_back(csv_number(r.search_tail));
+  f.push_back(csv_number(r.search_asymptotic));
   f.push_back(r.search_violation >= 0 ? std::to_string(r.search_violation) : "");
   f.push_back(text(r.search_note));
   f.push_back(text(a.reason));
@@ -179,34 +176,17 @@ MapCsvFile read_map_csv(const std::string& path, int n) {
 }
 
 MapCsvWriter MapCsvWriter::open_new(const std::string& path, const std::string& identity, int n) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw InputError(path, "--out", "cannot write");
   const auto columns = map_columns(n);
-  std::string header;
-  for (std::size_t k = 0; k < columns.size(); ++k) header += (k ? "," : "") + columns[k];
-  std::fprintf(f, "%s%s\n%s\n", kMagic, identity.c_str(), header.c_str());
-  std::fflush(f);
-  return MapCsvWriter(f, path);
+  std::string head = kMagic + identity + '\n';
+  for (std::size_t k = 0; k < columns.size(); ++k) head += (k ? "," : "") + columns[k];
+  return MapCsvWriter(RowFileWriter::open_new(path, head + '\n', "--out"));
 }
 
 MapCsvWriter MapCsvWriter::open_resume(const std::string& path, std::uintmax_t valid_bytes) {
-  std::error_code ec;
-  fs::resize_file(path, valid_bytes, ec);
-  if (ec) throw InputError(path, "--resume", "cannot cut the torn last row: " + ec.message());
-  std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f) throw InputError(path, "--resume", "cannot append");
-  return MapCsvWriter(f, path);
+  return MapCsvWriter(RowFileWriter::open_resume(path, valid_bytes, "--resume"));
 }
 
-MapCsvWriter::~MapCsvWriter() {
-  if (f_) std::fclose(f_);
-}
-
-void MapCsvWriter::write_line(const std::string& line) {
-  std::fputs(line.c_str(), f_);
-  std::fputc('\n', f_);
-  if (std::fflush(f_) != 0) throw InputError(path_, "--out", "cannot write");
-}
+void MapCsvWriter::write_line(const std::string& line) { file_.append(line + '\n'); }
 
 void finish_map_csv(const std::string& path, const MapCsvFile& file, int n) {
   std::vector<const CsvRow*> rows;

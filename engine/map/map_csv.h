@@ -1,18 +1,19 @@
 // map.csv: one row per grid point, every figure of map_point.h. Line 1 is "# esv map v2 <identity>"
 // (the campaign, the design and the case count: a resume must match it), line 2 the column names.
-// Numbers are written with 17 significant digits (they read back to the same double), a missing
-// figure is an empty field, and text fields hold no comma or quote. Rows are appended as points
+// Numbers are written by csv_number (results/row_file.h: 17 significant digits, so they read back
+// to the same double; a figure that is not there is `nan`), a whole number that is not there is an
+// empty field, and text fields hold no comma or quote. Rows are appended as points
 // finish (any order) and flushed; finish_map_csv() rewrites the file sorted by point, so the file
 // is the same for any thread count and after a resume.
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "judge/map_point.h"
+#include "results/row_file.h"
 
 namespace esv::map {
 
@@ -41,16 +42,11 @@ class MapCsvWriter {
  public:
   static MapCsvWriter open_new(const std::string& path, const std::string& identity, int n);
   static MapCsvWriter open_resume(const std::string& path, std::uintmax_t valid_bytes);
-  MapCsvWriter(MapCsvWriter&& o) noexcept : f_(o.f_), path_(std::move(o.path_)) { o.f_ = nullptr; }
-  MapCsvWriter(const MapCsvWriter&) = delete;
-  MapCsvWriter& operator=(const MapCsvWriter&) = delete;
-  ~MapCsvWriter();
   void write_line(const std::string& line);  // appends line + '\n' and flushes
 
  private:
-  MapCsvWriter(std::FILE* f, std::string path) : f_(f), path_(std::move(path)) {}
-  std::FILE* f_ = nullptr;
-  std::string path_;
+  explicit MapCsvWriter(RowFileWriter file) : file_(std::move(file)) {}
+  RowFileWriter file_;
 };
 
 // Rewrites path with its rows sorted by point (atomically: a temporary file, then rename).

@@ -13,18 +13,11 @@
 
 #include "core/input_error.h"
 #include "core/input_file.h"
+#include "results/row_file.h"
 
 namespace esv {
 
 namespace {
-
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::string text(const std::string& s) {
   std::string out = s;
@@ -188,7 +181,7 @@ std::string format_case_row(const CaseResult& r, int n) {
   if (c.theta_star.size() != n || c.H.rows() != n || c.H.cols() != n || c.theta_hat0.size() != n)
     throw std::invalid_argument("format_case_row: drawn case has the wrong dimension");
   std::string s = std::to_string(r.id) + ',' + text(c.tag) + ',' + to_string(r.status);
-  const auto add = [&s](double v) { s += ',' + num(v); };
+  const auto add = [&s](double v) { s += ',' + csv_number(v); };
   for (int i = 0; i < n; ++i) add(c.theta_star(i));
   add(c.Q_star);
   for (int i = 0; i < n; ++i)
@@ -302,42 +295,18 @@ void require_identity(const CasesFile& file, const RowSetIdentity& expected,
 
 CasesCsvWriter CasesCsvWriter::open_new(const std::string& path, int n,
                                         const std::optional<RowSetIdentity>& identity) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f)
-    throw InputError(path, "output.dir", std::string("cannot write: ") + std::strerror(errno));
-  const std::string h =
+  const std::string head =
       (identity ? identity_line(*identity) + '\n' : std::string()) + cases_csv_header(n) + '\n';
-  if (std::fputs(h.c_str(), f) < 0 || std::fflush(f) != 0) {
-    std::fclose(f);
-    throw InputError(path, "output.dir", "cannot write the header");
-  }
-  return CasesCsvWriter(f, n, path);
+  return CasesCsvWriter(RowFileWriter::open_new(path, head, "output.dir"), n);
 }
 
 CasesCsvWriter CasesCsvWriter::open_resume(const std::string& path, int n,
                                            std::uintmax_t valid_bytes,
                                            const std::optional<RowSetIdentity>& identity) {
   if (valid_bytes == 0) return open_new(path, n, identity);
-  std::filesystem::resize_file(path, valid_bytes);
-  std::FILE* f = std::fopen(path.c_str(), "ab");
-  if (!f)
-    throw InputError(path, "output.dir", std::string("cannot append: ") + std::strerror(errno));
-  return CasesCsvWriter(f, n, path);
+  return CasesCsvWriter(RowFileWriter::open_resume(path, valid_bytes, "output.dir"), n);
 }
 
-CasesCsvWriter::CasesCsvWriter(CasesCsvWriter&& o) noexcept
-    : f_(o.f_), n_(o.n_), path_(std::move(o.path_)) {
-  o.f_ = nullptr;
-}
-
-CasesCsvWriter::~CasesCsvWriter() {
-  if (f_) std::fclose(f_);
-}
-
-void CasesCsvWriter::write(const CaseResult& r) {
-  const std::string row = format_case_row(r, n_);
-  if (std::fwrite(row.data(), 1, row.size(), f_) != row.size() || std::fflush(f_) != 0)
-    throw std::runtime_error(path_ + ": cannot write a case row");
-}
+void CasesCsvWriter::write(const CaseResult& r) { file_.append(format_case_row(r, n_)); }
 
 }  // namespace esv

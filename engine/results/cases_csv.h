@@ -1,7 +1,8 @@
 // cases.csv: one row per case, written as the campaign runs (flushed after every row so that a
 // SIGKILL loses at most the row being written), and read back for --resume and for the summary.
-// Doubles are written with %.17g, so a value read back is bitwise the value written and a summary
-// recomputed from the file equals the one computed in memory.
+// Doubles are written by csv_number (results/row_file.h: 17 digits, `nan`, `inf`), so a value read
+// back is bitwise the value written and a summary recomputed from the file equals the one computed
+// in memory.
 //
 // Columns (n = dimension, i = 1..n, H row-major):
 //   id, tag, status, theta_star_i, Q_star, H_ij, theta_hat0_i, delay_kind, delay_amplitude,
@@ -15,12 +16,12 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "judge/case_result.h"
+#include "results/row_file.h"
 #include "results/row_set_identity.h"
 
 namespace esv {
@@ -54,16 +55,12 @@ class CasesCsvWriter {
                                  const std::optional<RowSetIdentity>& identity = {});
   static CasesCsvWriter open_resume(const std::string& path, int n, std::uintmax_t valid_bytes,
                                     const std::optional<RowSetIdentity>& identity = {});
-  CasesCsvWriter(CasesCsvWriter&& other) noexcept;
-  CasesCsvWriter& operator=(CasesCsvWriter&&) = delete;
-  ~CasesCsvWriter();
-  void write(const CaseResult& r);  // one row, then fflush; throws std::runtime_error on failure
+  void write(const CaseResult& r);  // one row, then fflush; throws InputError on failure
 
  private:
-  CasesCsvWriter(std::FILE* f, int n, std::string path) : f_(f), n_(n), path_(std::move(path)) {}
-  std::FILE* f_;
+  CasesCsvWriter(RowFileWriter file, int n) : file_(std::move(file)), n_(n) {}
+  RowFileWriter file_;
   int n_;
-  std::string path_;
 };
 
 }  // namespace esv

@@ -13,14 +13,12 @@
 #include "core/input_file.h"
 #include "results/atomic_file.h"
 #include "results/json_file.h"
+#include "results/json_number.h"
 
 namespace esv {
 
 namespace {
 using nlohmann::json;
-
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double read_number(const json& j) { return j.is_null() ? NAN : j.get<double>(); }
 
 json vec(const Eigen::VectorXd& v) {
   json a = json::array();
@@ -87,9 +85,9 @@ std::string write_counterexample(const std::string& dir, const CampaignSpec& spe
             {"case", case_json(r.drawn)},
             {"result",
              {{"status", to_string(r.status)},
-              {"worst_ratio", number(r.worst_ratio)},
+              {"worst_ratio", json_number(r.worst_ratio)},
               {"worst_coordinate", r.worst_coordinate + 1},
-              {"worst_time", number(r.worst_time)},
+              {"worst_time", json_number(r.worst_time)},
               {"note", r.note}}}};
   const std::string path = dir + "/case_" + std::to_string(r.id) + ".json";
   write_file_atomically(path, j.dump(2) + "\n", "output.dir");
@@ -159,7 +157,7 @@ Counterexample read_counterexample(const std::string& path) {
     const auto st = parse_case_status(r.at("status").get<std::string>());
     if (!st) throw InputError(path, "result.status", "unknown status");
     cx.status = *st;
-    cx.worst_ratio = read_number(r.at("worst_ratio"));
+    cx.worst_ratio = number_from_json(r.at("worst_ratio"));
     // 1-based; 0 only for a case never checked (worst_ratio null).
     const auto coordinates = static_cast<std::int64_t>(cx.drawn.theta_star.size());
     const std::int64_t coordinate =
@@ -170,7 +168,7 @@ Counterexample read_counterexample(const std::string& path) {
                                    "with worst_ratio null, got {}",
                                    coordinates, coordinate));
     cx.worst_coordinate = static_cast<int>(coordinate) - 1;
-    cx.worst_time = read_number(r.at("worst_time"));
+    cx.worst_time = number_from_json(r.at("worst_time"));
     cx.note = r.at("note").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "", std::string("malformed counterexample: ") + e.what());
