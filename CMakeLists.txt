@@ -25,7 +25,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Random123 REQUIRED)
 
 # Distributed campaigns (`mpirun -np N esv run FILE`): optional, on by default when MPI is found.
-# OFF builds exactly as without it. Only the esv executable links MPI (engine/cli/mpi_*.cpp).
+# OFF builds exactly as without it. Only the commands link MPI (engine/cli/mpi_*.cpp and the
+# distributed frame engine/dist/mpi_*.cpp, built into esv_cli).
 set(MPI_CXX_SKIP_MPICXX ON)  # C API only: no deprecated C++ bindings header
 find_package(MPI QUIET COMPONENTS CXX)
 option(ESV_WITH_MPI "Distributed campaigns on MPI (esv run under mpirun/srun)" ${MPI_CXX_FOUND})
@@ -90,6 +91,7 @@ endif()
 # The engine: everything under engine/ except the command-line front end.
 file(GLOB_RECURSE ESV_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 list(FILTER ESV_ENGINE_SOURCES EXCLUDE REGEX "/engine/cli/")
+list(FILTER ESV_ENGINE_SOURCES EXCLUDE REGEX "/engine/dist/mpi_[^/]*\\.cpp$")  # in esv_cli, with MPI
 add_library(esv_engine STATIC ${ESV_ENGINE_SOURCES})
 # The 8-lane check kernel (engine/sim/simd/kernel_generic8.cpp): its speed does not matter, its
 # build time does (-O1 after the release -O3).
@@ -107,7 +109,10 @@ target_include_directories(esv_engine PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 file(GLOB ESV_CLI_SOURCES CONFIGURE_DEPENDS engine/cli/*.cpp)
 list(FILTER ESV_CLI_SOURCES EXCLUDE REGEX "/engine/cli/main\\.cpp$")
-if(NOT ESV_WITH_MPI)
+if(ESV_WITH_MPI)
+  file(GLOB ESV_DIST_MPI_SOURCES CONFIGURE_DEPENDS engine/dist/mpi_*.cpp)
+  list(APPEND ESV_CLI_SOURCES ${ESV_DIST_MPI_SOURCES})
+else()
   list(FILTER ESV_CLI_SOURCES EXCLUDE REGEX "/engine/cli/mpi_[^/]*\\.cpp$")
 endif()
 # The commands (cli_app.h): linked by the esv executable and by the Python module.

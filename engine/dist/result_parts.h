@@ -2,7 +2,8 @@
 // cases.csv, summary.json and counterexamples/, written by run_campaign), and DIR/cases.csv +
 // DIR/summary.json + DIR/counterexamples/ hold the merge of all parts. The merged files have the
 // same layout as a single-process run's, so report/replay and a plain `esv run --resume` read them.
-// Nothing here uses MPI; engine/cli/mpi_run.cpp drives it.
+// Nothing here uses MPI; the distributed run (engine/cli/mpi_run.cpp, in dist/mpi_driver.h's
+// frame) drives it.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "cli/mpi_session.h"
+#include "dist/mpi_session.h"
 
 #include <omp.h>
 #include <sched.h>
@@ -9,9 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "cli/mpi_run.h"
-
-namespace esv::cli {
+namespace esv::dist {
 
 int default_threads() {
   if (std::getenv("OMP_NUM_THREADS")) return omp_get_max_threads();
@@ -29,13 +27,6 @@ int default_threads() {
     if (bound > 0 && bound < cores) return bound;
   }
   return std::max(1, cores / std::max(1, local));
-}
-
-bool started_by_mpi_launcher() {
-  if (const char* force = std::getenv("ESV_MPI"); force && std::string(force) == "0") return false;
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
 }
 
 int finish_on_every_rank(std::exception_ptr error, int status) {
@@ -61,4 +52,4 @@ int finish_on_every_rank(std::exception_ptr error, int status) {
   return status;
 }
 
-}  // namespace esv::cli
+}  // namespace esv::dist

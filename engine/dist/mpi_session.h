@@ -1,7 +1,7 @@
 // What every distributed command (esv run, esv map under mpirun/srun) shares: the MPI session,
 // the agreement points at which all ranks learn whether one failed, the threads per rank, and the
 // last collective that prints a rank's own error and hands every rank the root's exit status.
-// Compiled only with ESV_WITH_MPI (like every engine/cli/mpi_*.cpp).
+// Compiled only with ESV_WITH_MPI (like every engine/dist/mpi_*.cpp and engine/cli/mpi_*.cpp).
 #pragma once
 
 #include <fmt/core.h>
@@ -13,7 +13,7 @@
 
 #include "core/input_error.h"
 
-namespace esv::cli {
+namespace esv::dist {
 
 // MPI_Init on construction, MPI_Finalize on destruction (also while an exception unwinds, so
 // that mpirun sees a clean exit on every rank).
@@ -104,4 +104,4 @@ int default_threads();
 // would lose their unprinted message and buffered stdout.
 int finish_on_every_rank(std::exception_ptr error, int status);
 
-}  // namespace esv::cli
+}  // namespace esv::dist
