@@ -24,6 +24,7 @@
 #include "cli/falsify_report.h"
 #include "cli/map_report.h"
 #include "cli/path_option.h"
+#include "cli/report_script.h"
 #include "core/input_error.h"
 #include "judge/evaluate_case.h"
 #include "report/case_trajectory.h"
@@ -92,11 +93,7 @@ void report_folder(const ReportCommandOptions& o, int& exit_status) {
   const CampaignContext ctx = prepare_campaign(in.spec);
   const CaseResult& traced = case_to_trace(in, o.case_id);
   const std::string script = find_report_script();
-  std::string python = o.python;
-  if (python.empty()) {
-    const char* env = std::getenv("ESV_PYTHON");
-    python = env && *env ? env : "/usr/bin/python3";
-  }
+  const std::string python = python_interpreter(o.python);
   if (access(python.c_str(), X_OK) != 0)
     throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
 

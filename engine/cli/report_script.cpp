@@ -13,13 +13,16 @@ namespace esv::cli {
 
 namespace fs = std::filesystem;
 
+std::string python_interpreter(const std::string& given) {
+  if (!given.empty()) return given;
+  const char* env = std::getenv("ESV_PYTHON");
+  return env && *env ? env : "/usr/bin/python3";
+}
+
 int run_report_script(const std::string& script, const std::string& dir, const std::string& format,
                       std::string python) {
   if (!fs::exists(script)) throw InputError(script, "", "report script not found");
-  if (python.empty()) {
-    const char* env = std::getenv("ESV_PYTHON");
-    python = env && *env ? env : "/usr/bin/python3";
-  }
+  python = python_interpreter(python);
   if (access(python.c_str(), X_OK) != 0)
     throw InputError(python, "--python", "not an executable Python (set --python or ESV_PYTHON)");
   std::string why;

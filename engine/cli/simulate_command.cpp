@@ -17,6 +17,7 @@
 #include "cli/child_process.h"
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "cli/report_script.h"
 #include "cli/simulate_timing.h"
 #include "core/input_error.h"
 #include "core/safe_name.h"
@@ -24,13 +25,10 @@
 #include "io/campaign_file.h"
 #include "judge/evaluate_case.h"
 #include "mc/work_limits.h"
+#include "report/simulate_trajectory.h"
 #include "results/counterexample.h"
 #include "results/folder_lock.h"
-#include "results/json_number.h"
 #include "sim/batched_kernel.h"
-#include "sim/batched_simulate.h"
-#include "sim/simulate.h"
-#include "sim/trajectory_recorder.h"
 
 namespace esv::cli {
 
@@ -52,53 +50,6 @@ struct SimulateOptions {
   bool plot = false;
   bool allow_large = false;
 };
-
-// Largest |ϑ̃_i(t)| / B_i(t) over t >= D_M (B_i: the theorem's envelope), and the final |ϑ̃_i|.
-struct EnvelopeRatio {
-  const Guarantee* g = nullptr;
-  Eigen::VectorXd initial_abs;
-  double D_M = 0.0, worst = 0.0, worst_t = 0.0;
-  Eigen::VectorXd last;
-  void operator()(const StepView& v) {
-    last = Eigen::Map<const Eigen::VectorXd>(v.vartheta_err.data(),
-                                             static_cast<Eigen::Index>(v.vartheta_err.size()))
-               .cwiseAbs();
-    if (v.t < D_M) return;
-    for (int i = 0; i < g->n; ++i) {
-      const double r = std::abs(v.vartheta_err[i]) / g->envelope(i, v.t, initial_abs(i));
-      if (r > worst) {
-        worst = r;
-        worst_t = v.t;
-      }
-    }
-  }
-};
-
-// What one simulation feeds: the CSV recorder (from `from` on) and, with a guarantee, the envelope.
-struct TrajectorySink {
-  static constexpr bool needs_output = true;  // the CSV has y
-  TrajectoryRecorder* recorder = nullptr;
-  EnvelopeRatio* envelope = nullptr;
-  double from = -std::numeric_limits<double>::infinity();
-  void operator()(const StepView& v) {
-    if (v.t >= from) (*recorder)(v);
-    if (envelope) (*envelope)(v);
-  }
-};
-
-nlohmann::json to_json(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json to_json(const Eigen::VectorXd& v) {
-  return nlohmann::json(std::vector<double>(v.data(), v.data() + v.size()));
-}
 
 // With --replay and no FILE: <results>/campaign.toml beside <results>/counterexamples/.
 std::string campaign_path(const SimulateOptions& o) {
@@ -229,11 +180,6 @@ int run_simulate(const SimulateOptions& opts) {
         cx->worst_ratio, r.worst_time, r.worst_coordinate + 1);
     replay_failed = r.status == CaseStatus::Violation || r.status == CaseStatus::Diverged;
   }
-  EnvelopeRatio env;
-  env.g = &g;
-  env.D_M = estimator_start(loop);
-  env.initial_abs = (g.U * (nominal.theta_hat0 - nominal.theta_star)).cwiseAbs();
-
   namespace fs = std::filesystem;
   const fs::path dir = !o.out.empty()             ? fs::path(o.out)
                        : !spec.output.dir.empty() ? fs::path(spec.output.dir)
@@ -245,24 +191,12 @@ int run_simulate(const SimulateOptions& opts) {
   std::ofstream out(csv);
   if (!out) throw InputError("<command line>", "--out", "cannot write " + csv.string());
 
-  SimResult result;
-  std::int64_t rows = 0;
-  {
-    TrajectoryRecorder recorder(out, loop.n, spec.simulation.stride);
-    TrajectorySink sink{&recorder, g.feasible ? &env : nullptr,
-                        o.grid ? estimator_start(loop) : -std::numeric_limits<double>::infinity()};
-    if (kernel.batched) {
-      // The lanes kernel (one case in a batch of one), so that the trajectory compared with a
-      // reference is the one the timed kernel computes.
-      std::vector<TrajectorySink> sinks{sink};
-      result = simulate_batched(loop, std::span<const Case>(&nominal, 1),
-                                std::span<TrajectorySink>(sinks), kernel.batched)
-                   .front();
-    } else {
-      result = simulate(loop, nominal, sink);
-    }
-    rows = recorder.rows();
-  }
+  const TrajectoryRun run = simulate_trajectory(
+      loop, nominal, g, out, spec.simulation.stride,
+      o.grid ? estimator_start(loop) : -std::numeric_limits<double>::infinity(), kernel);
+  const SimResult& result = run.result;
+  const EnvelopeRatio& env = run.envelope;
+  const std::int64_t rows = run.rows;
   fmt::print("{}: {} loop, n = {}, epsilon = {:g}, dt = {:g}, D_M = {:g}\n", spec.name,
              loop.kind == LoopKind::SampledSquare ? "sampled-data" : "continuous", loop.n,
              loop.epsilon, loop.dt, estimator_start(loop));
@@ -306,52 +240,7 @@ int run_simulate(const SimulateOptions& opts) {
     fmt::print("asymptotic amplitude: not computed ({})\n", judged_why);
   }
 
-  // The figures printed above, for readers of trajectory.json (the Python module's simulate).
-  nlohmann::json figures;
-  figures["status"] = to_string(result.status);
-  if (g.feasible) {
-    figures["max_envelope_ratio"] = env.worst;
-    figures["max_envelope_ratio_at"] = env.worst_t;
-  }
-  nlohmann::json per = nlohmann::json::array();
-  for (int i = 0; i < loop.n; ++i) {
-    nlohmann::json c;
-    if (g.feasible) {
-      c["final_abs_vartheta_err"] = json_number(env.last.size() == g.n ? env.last(i) : NAN);
-      c["Omega"] = json_number(g.Omega(i));
-      if (g.refined_B) c["refined_B"] = json_number((*g.refined_B)(i));
-    }
-    if (judged && i < static_cast<int>(judged->amplitude_status.size())) {
-      c["amplitude_status"] = to_string(judged->amplitude_status[i]);
-      c["amplitude"] = json_number(
-          judged->amplitude_status[i] == AmplitudeStatus::Converged ? judged->amplitude[i] : NAN);
-    }
-    per.push_back(c);
-  }
-  figures["channels"] = per;
-
-  nlohmann::json j;
-  j["campaign"] = spec.name;
-  j["figures"] = figures;
-  j["theorem"] = to_string(spec.guarantee.theorem);
-  j["loop"] = loop.kind == LoopKind::SampledSquare ? "sampled" : "continuous";
-  j["n"] = loop.n;
-  j["epsilon"] = loop.epsilon;
-  j["dt"] = loop.dt;
-  j["rho"] = loop.rho;
-  j["D_M"] = estimator_start(loop);
-  j["horizon"] = loop.horizon;
-  j["theta_star"] = to_json(nominal.theta_star);
-  j["U"] = to_json(loop.U);
-  j["delay_profile"] = to_string(nominal.delay.kind);
-  j["status"] = to_string(result.status);
-  j["time"] = result.time;
-  j["steps"] = result.steps;
-  j["state_bytes"] = result.state_bytes;
-  j["kernel"] = kernel_name;
-  j["steps_per_period"] = spec.simulation.steps_per_period;
-  j["stride"] = spec.simulation.stride;
-  if (o.grid) j["grid"] = *o.grid;
+  nlohmann::json j = trajectory_json(spec, loop, nominal, g, run, judged, kernel_name, o.grid);
   if (o.time_kernel) {
     const nlohmann::json kt = time_kernels(
         loop, nominal, KernelTimingOptions{*o.time_kernel, o.time_repeats, kernel.batched});
@@ -366,44 +255,18 @@ int run_simulate(const SimulateOptions& opts) {
         s["ns_per_case_step_cpu"].get<double>());
     j["kernel_timing"] = kt;
   }
-  if (g.feasible) {
-    nlohmann::json channels = nlohmann::json::array();
-    for (int i = 0; i < g.n; ++i) {
-      nlohmann::json env_pts = nlohmann::json::array();
-      const int samples = 800;
-      for (int s2 = 0; s2 <= samples; ++s2) {
-        const double t = env.D_M + (loop.horizon - env.D_M) * s2 / samples;
-        env_pts.push_back({t, g.envelope(i, t, env.initial_abs(i))});
-      }
-      nlohmann::json ch;
-      ch["envelope"] = env_pts;
-      ch["ultimate"] = g.Omega(i);
-      if (g.refined_B) ch["refined"] = (*g.refined_B)(i);
-      channels.push_back(ch);
-    }
-    j["bounds"] = {{"channels", channels}, {"max_envelope_ratio", env.worst}};
-  }
-
   if (o.audit) {
     if (loop.kind == LoopKind::SampledSquare) {
       fmt::print("audit: the sampled-data loop is integrated exactly; no step to halve\n");
       j["audit_max_diff"] = 0.0;
     } else {
       // Compare at D_M + m·stride·dt: grid points of both runs (t = D_M + k·dt in each).
-      ErrorTrace coarse, fine;
-      coarse.origin = fine.origin = estimator_start(loop);
-      coarse.spacing = fine.spacing = loop.dt * spec.simulation.stride;
-      simulate(loop, nominal, coarse);
-      LoopSpec half = loop;
-      half.dt = 0.5 * loop.dt;
-      const SimResult r2 = simulate(half, nominal, fine);
-      const TraceDifference d = compare_traces(coarse, fine, loop.dt);
-      if (d.matched == 0) throw std::logic_error("audit: the two runs share no time");
-      const double diff = d.max_abs;
+      const StepHalving h = step_halving_error(loop, nominal, loop.dt * spec.simulation.stride);
+      const double diff = h.max_diff;
       fmt::print(
           "audit: max |theta_err(dt) - theta_err(dt/2)| = {:.3e} over {} times "
           "(dt/2 run: {})\n",
-          diff, d.matched, to_string(r2.status));
+          diff, h.matched, to_string(h.half_step_status));
       j["audit_max_diff"] = diff;
     }
   }
@@ -415,12 +278,13 @@ int run_simulate(const SimulateOptions& opts) {
   if (o.plot) {
     const fs::path png = dir / "trajectory.png";
     const fs::path script = fs::path(ESV_SOURCE_DIR) / "scripts" / "plot_trajectory.py";
+    const std::string python = python_interpreter("");
     std::string why;
     const int rc = run_child_process(
-        {"/usr/bin/python3", script.string(), csv.string(), meta.string(), png.string()}, why);
+        {python, script.string(), csv.string(), meta.string(), png.string()}, why);
     if (rc != 0) {
       fmt::print(stderr, "esv simulate: plotting failed ({})\n",
-                 rc < 0 ? "cannot start /usr/bin/python3: " + why : fmt::format("status {}", rc));
+                 rc < 0 ? "cannot start " + python + ": " + why : fmt::format("status {}", rc));
       return 3;
     }
     fmt::print("plot: {}\n", png.string());
@@ -463,7 +327,8 @@ void add_simulate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--time-repeats", o->time_repeats,
                   "timed calls per kernel with --time-kernel (median; default 5)");
   cmd->add_flag("--audit", o->audit, "rerun at half the step and print the largest change");
-  cmd->add_flag("--plot", o->plot, "draw trajectory.png (matplotlib)");
+  cmd->add_flag("--plot", o->plot,
+                "draw trajectory.png (matplotlib; Python: $ESV_PYTHON, else /usr/bin/python3)");
   cmd->add_flag("--allow-large", o->allow_large,
                 "simulate even when the estimated steps, memory or trajectory size is above the "
                 "documented limits (README: Limits)");
