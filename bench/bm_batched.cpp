@@ -36,8 +36,8 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "judge/batch_case_checks.h"
 #include "judge/batch_evaluate.h"
+#include "judge/case_checks.h"
 #include "judge/evaluate_case.h"
 #include "sample/sampler.h"
 #include "sim/batched_simulate.h"

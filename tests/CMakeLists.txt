@@ -39,7 +39,7 @@ foreach(kernel ${ESV_KERNELS})
   foreach(stem test_sim_batched test_mc_batch)
     set(spec "[#${stem}]")
     if(kernel STREQUAL "generic8" AND stem STREQUAL "test_mc_batch")
-      set(spec "[#${stem}]~run_campaign_batched*")
+      set(spec "[#${stem}]~run_campaign_chunked*")
     endif()
     add_test(NAME kernel.${kernel}.${stem}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kernel_forced.sh ${kernel} $<TARGET_FILE:esv>

@@ -126,11 +126,11 @@ TEST_CASE("evaluate_batch: a too-small bound is caught as in the scalar path", "
   CHECK(violations > 0);
 }
 
-TEST_CASE("run_campaign_batched: 1 and 2 threads, split and resumed ranges give the same rows",
+TEST_CASE("run_campaign_chunked: 1 and 2 threads, split and resumed ranges give the same rows",
           "[mc][batch]") {
   const auto spec = ex3_2_batch(1000);
   const auto ctx = prepare_campaign(spec);
-  const BatchEvaluator eval = [&ctx](std::span<const Case> c) { return evaluate_batch(ctx, c); };
+  const ChunkEvaluator eval = [&ctx](std::span<const Case> c) { return evaluate_batch(ctx, c); };
   auto options = [&](const fs::path& dir, int threads) {
     RunOptions o;
     o.out_dir = dir.string();
@@ -141,16 +141,16 @@ TEST_CASE("run_campaign_batched: 1 and 2 threads, split and resumed ranges give 
     return o;
   };
   const auto d1 = fresh_dir("t1"), d2 = fresh_dir("t2"), d3 = fresh_dir("split");
-  const auto r1 = run_campaign_batched(spec, {0, 20}, eval, options(d1, 1));
-  const auto r2 = run_campaign_batched(spec, {0, 20}, eval, options(d2, 2));
+  const auto r1 = run_campaign_chunked(spec, {0, 20}, eval, options(d1, 1));
+  const auto r2 = run_campaign_chunked(spec, {0, 20}, eval, options(d2, 2));
   CHECK(r1.evaluated == 20);
   CHECK(rows_of(d1) == rows_of(d2));
   CHECK(r1.summary["statistics"] == r2.summary["statistics"]);
   // [0, 3) then a resume of [0, 20): the chunks regroup (3..10, 11..18, 19) yet the rows match.
-  run_campaign_batched(spec, {0, 3}, eval, options(d3, 1));
+  run_campaign_chunked(spec, {0, 3}, eval, options(d3, 1));
   auto o = options(d3, 2);
   o.resume = true;
-  const auto r3 = run_campaign_batched(spec, {0, 20}, eval, o);
+  const auto r3 = run_campaign_chunked(spec, {0, 20}, eval, o);
   CHECK(r3.resumed == 3);
   CHECK(r3.evaluated == 17);
   CHECK(rows_of(d3) == rows_of(d1));
@@ -185,7 +185,7 @@ TEST_CASE(
         CHECK((audited == 0 || audited == width));  // never mixed
         if (audited) {
           CHECK_FALSE(plain_seen);  // audited chunks come first
-          CHECK(width <= kMinBatchChunk);
+          CHECK(width <= kMinChunk);
           ++audited_chunks;
         } else {
           plain_seen = true;

@@ -10,9 +10,9 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "judge/batch_case_checks.h"
 #include "judge/batch_evaluate.h"
 #include "judge/batched_case_checks.h"
+#include "judge/case_checks.h"
 #include "judge/evaluate_case.h"
 #include "results/cases_csv.h"
 #include "sample/sampler.h"

@@ -111,7 +111,7 @@ PreparedRun prepare_run(const RunCommandOptions& opt) {
 RunReport run_prepared(const PreparedRun& p, CaseRange range, const RunOptions& options) {
   const CampaignContext& ctx = p.ctx;
   if (const BatchedKernel* k = p.kernel.batched)
-    return run_campaign_batched(
+    return run_campaign_chunked(
         p.spec, range,
         [&ctx, k](std::span<const Case> cases) { return evaluate_batch(ctx, cases, k); }, options,
         kRunChunk,  // 16 ids, of one kernel class each: whole SIMD batches of any width

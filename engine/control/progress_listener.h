@@ -13,7 +13,7 @@ using ProgressListener = std::function<void(std::int64_t done, std::int64_t tota
 // Replaces the listener (an empty one removes it); not to be called while work runs.
 void set_progress_listener(ProgressListener listener);
 
-// Called by `run` and `map` under their writer's lock after each batch of rows.
+// Called by `run` and `map` under their writer's lock after each chunk of rows.
 void notify_progress(std::int64_t done, std::int64_t total);
 
 }  // namespace esv

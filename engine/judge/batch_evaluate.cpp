@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "core/delay_profile.h"
-#include "judge/batch_case_checks.h"
 #include "judge/batched_case_checks.h"
+#include "judge/case_checks.h"
 #include "sim/batched_simulate.h"
 
 namespace esv {

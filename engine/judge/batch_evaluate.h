@@ -21,7 +21,7 @@
 namespace esv {
 
 // The batch a case joins (its kernel class; -1 outside the hypothesis): a runner that gives
-// evaluate_batch cases of one group gets whole SIMD batches (run_campaign_batched's group).
+// evaluate_batch cases of one group gets whole SIMD batches (run_campaign_chunked's group).
 int batch_group(const CampaignContext& ctx, const Case& c);
 
 // results[k] belongs to cases[k]. Thread-safe (pure in ctx and cases). kernel: the batched

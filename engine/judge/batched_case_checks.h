@@ -25,7 +25,7 @@
 #include <span>
 #include <vector>
 
-#include "judge/batch_case_checks.h"
+#include "judge/case_checks.h"
 #include "judge/checks.h"
 #include "sim/batched_step_view.h"
 
@@ -130,7 +130,7 @@ class BatchedCaseChecks final : public BatchObserver {
 };
 
 // The audit's fine runs (simulate_batched_view at dt/2) compared with the coarse recordings, as
-// TrajectoryComparer (batch_case_checks.h) compares one case: at every fine step whose time is
+// TrajectoryComparer (case_checks.h) compares one case: at every fine step whose time is
 // within tol of a coarse step, max |ϑ̃_fine - ϑ̃_coarse|. All coarse recordings are on the same
 // grid (prefixes of one another, checked), so the matching coarse index is found once per step
 // for the whole batch; each lane's max_diff is what TrajectoryComparer gives it.

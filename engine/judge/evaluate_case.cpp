@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/input_error.h"
-#include "judge/batch_case_checks.h"
+#include "judge/case_checks.h"
 #include "judge/checks.h"
 #include "sample/sampler.h"
 #include "sim/simulate.h"

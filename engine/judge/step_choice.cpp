@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "core/input_error.h"
-#include "judge/batch_case_checks.h"
 #include "judge/batch_evaluate.h"
+#include "judge/case_checks.h"
 #include "judge/evaluate_case.h"
 #include "sample/sampler.h"
 #include "sim/loop_spec.h"

@@ -50,13 +50,13 @@ std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std:
     return starts;
   }
   // Halve the chunk while there are fewer than 4 per thread (a small run would leave a thread
-  // idle behind the last chunks), down to kMinBatchChunk: a chunk still fills a SIMD batch.
-  const std::int64_t floor_width = std::min<std::int64_t>(width, kMinBatchChunk);
+  // idle behind the last chunks), down to kMinChunk: a chunk still fills a SIMD batch.
+  const std::int64_t floor_width = std::min<std::int64_t>(width, kMinChunk);
   while (width > floor_width && count < 4 * std::max(1, threads) * width)
     width = std::max(floor_width, width / 2);
   // The audited ids first, in chunks of their own: their dt/2 reruns then share SIMD batches
   // (at 5% audited, a mixed chunk would hold one, rerun alone in a batch of eight lanes). At most
-  // kMinBatchChunk per chunk: each holds its coarse trajectory until the rerun. Heavy chunks
+  // kMinChunk per chunk: each holds its coarse trajectory until the rerun. Heavy chunks
   // first also balance the threads. Within each part, ids of one key are kept together.
   struct Item {
     bool audited;
@@ -70,7 +70,7 @@ std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std:
     if (a.audited != b.audited) return a.audited;
     return a.key < b.key;
   });
-  const std::int64_t audit_width = std::min<std::int64_t>(width, kMinBatchChunk);
+  const std::int64_t audit_width = std::min<std::int64_t>(width, kMinChunk);
   std::int64_t open = 0;  // start of the chunk being filled
   for (std::int64_t k = 0; k < count; ++k) {
     todo[static_cast<std::size_t>(k)] = items[static_cast<std::size_t>(k)].id;
@@ -113,17 +113,17 @@ std::string format_progress(std::int64_t done, std::int64_t total, double rate,
 
 RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEvaluator& evaluate,
                        const RunOptions& options) {
-  const BatchEvaluator one = [&evaluate](std::span<const Case> cases) {
+  const ChunkEvaluator one = [&evaluate](std::span<const Case> cases) {
     std::vector<CaseResult> r;
     r.reserve(cases.size());
     for (const Case& c : cases) r.push_back(evaluate(c));
     return r;
   };
-  return run_campaign_batched(spec, range, one, options, 1);
+  return run_campaign_chunked(spec, range, one, options, 1);
 }
 
-RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
-                               const BatchEvaluator& evaluate, const RunOptions& options, int chunk,
+RunReport run_campaign_chunked(const CampaignSpec& spec, CaseRange range,
+                               const ChunkEvaluator& evaluate, const RunOptions& options, int chunk,
                                const CaseGroup& group) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = campaign_dimension(spec);

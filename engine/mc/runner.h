@@ -33,7 +33,7 @@ struct CaseRange {
 using CaseEvaluator = std::function<CaseResult(const Case&)>;
 // The same for a chunk of cases at once (results[k] belongs to cases[k]); a case's result must
 // not depend on the other cases of its chunk (resume and splits regroup the ids).
-using BatchEvaluator = std::function<std::vector<CaseResult>(std::span<const Case>)>;
+using ChunkEvaluator = std::function<std::vector<CaseResult>(std::span<const Case>)>;
 
 enum class ProgressMode { Auto, Never, Always };  // Auto: only when stderr is a terminal
 
@@ -70,17 +70,17 @@ RunReport run_campaign(const CampaignSpec& spec, CaseRange range, const CaseEval
 // group (optional): a key per drawn case; chunks then hold cases of one key only (the batched
 // evaluator's kernel class: a chunk of one class fills whole SIMD batches).
 using CaseGroup = std::function<int(const Case&)>;
-RunReport run_campaign_batched(const CampaignSpec& spec, CaseRange range,
-                               const BatchEvaluator& evaluate, const RunOptions& options,
+RunReport run_campaign_chunked(const CampaignSpec& spec, CaseRange range,
+                               const ChunkEvaluator& evaluate, const RunOptions& options,
                                int chunk = 8, const CaseGroup& group = {});
 
-// How run_campaign_batched cuts the ids still to do into chunks: returns the chunk starts (and
+// How run_campaign_chunked cuts the ids still to do into chunks: returns the chunk starts (and
 // count at the end) into `todo`, which it may reorder. chunk == 1: one id per chunk, in order.
-// chunk > 1: the chunk shrinks (not below kMinBatchChunk) when a run has fewer than 4 chunks per
+// chunk > 1: the chunk shrinks (not below kMinChunk) when a run has fewer than 4 chunks per
 // thread, and the audited ids (checks.audit_fraction) come first in chunks of their own; with a
 // key (key(id), optional), ids are ordered by key (stably) and no chunk holds two keys. Which ids
 // share a chunk never changes a row: the evaluators are pure per case.
-inline constexpr int kMinBatchChunk = 8;  // batch::kMaxLanes: the widest kernel's batch
+inline constexpr int kMinChunk = 8;  // batch::kMaxLanes: the widest kernel's batch
 std::vector<std::int64_t> plan_chunks(const CampaignSpec& spec, std::vector<std::int64_t>& todo,
                                       int chunk, int threads,
                                       const std::function<int(std::int64_t)>& key = {});

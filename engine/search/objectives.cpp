@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "judge/batch_case_checks.h"
+#include "judge/case_checks.h"
 #include "sim/simulate.h"
 
 namespace esv {
