@@ -11,8 +11,8 @@
 
 #include "esv_source_dir.h"
 #include "io/campaign_file.h"
-#include "mc/evaluate_case.h"
-#include "mc/rng.h"
+#include "judge/evaluate_case.h"
+#include "sample/rng.h"
 #include "search/candidate_batches.h"
 #include "search/falsify.h"
 #include "search/parameter_space.h"

@@ -26,16 +26,16 @@
 
 #include "cli/commands.h"
 #include "cli/path_option.h"
+#include "control/sigint_guard.h"
 #include "core/input_error.h"
 #include "io/campaign_file.h"
-#include "io/json_number.h"
+#include "judge/evaluate_case.h"
 #include "judge/map_case.h"
-#include "mc/counterexample.h"
-#include "control/sigint_guard.h"
-#include "mc/evaluate_case.h"
 #include "mc/work_limits.h"
 #include "results/atomic_file.h"
+#include "results/counterexample.h"
 #include "results/folder_lock.h"
+#include "results/json_number.h"
 #include "results/results_folder.h"
 #include "search/candidate_batches.h"
 #include "search/evaluation_journal.h"
@@ -58,7 +58,7 @@ struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
   int outside_steps = 6, bisections = 3;
   std::string allocation = "split";
-  std::string inner = "both";  // the asymptotic objective's inner worst ΔD: both, families, kernel
+  std::string inner = "kernel";  // the asymptotic objective's inner worst ΔD: kernel, families, both
   bool budget_given = false;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;
@@ -114,8 +114,8 @@ void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& ru
       for (const auto* m : {&oo.search, &oo.random})
         if (m->simulations > 0)
           out += fmt::format("{},{},{},{},{:.17g},{},{}\n", seeds[k], to_string(oo.objective),
-                             m == &oo.search ? "search" : "random", m->simulations,
-                             m->best_value, m->first_falsified, m->first_violation);
+                             m == &oo.search ? "search" : "random", m->simulations, m->best_value,
+                             m->first_falsified, m->first_violation);
   write_file_atomically(path, out, "--out");
 }
 
@@ -369,7 +369,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
     return;
   }
   fo.budget = o.budget;
-  if (o.inner == "kernel") fo.unsearched = {Objective::Asymptotic};
+  // The sampled-data loop has no ΔD: its asymptotic objective keeps the plain search.
+  const bool continuous = ctx.loop.kind == LoopKind::ContinuousSine;
+  if (o.inner == "kernel" && continuous) fo.unsearched = {Objective::Asymptotic};
   fo.seed = o.seed;
   fo.restarts = o.restarts;
   fo.pooled = o.allocation == "pooled";
@@ -403,7 +405,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
       "campaign={} budget={} seed={} seeds={} objective={} family={} restarts={} allocation={} "
       "{}horizon={} kernel={}",
       spec.content_hash, o.budget, o.seed, o.seeds, o.objective, o.family, o.restarts, o.allocation,
-      o.inner == "kernel" ? "inner=kernel " : "",
+      o.inner == "kernel" && continuous ? "inner=kernel " : "",
       o.horizon ? fmt::format("{:.17g}", *o.horizon) : "file", fo.kernel.name());
   EvaluationJournal journal((dir / "evaluations.jsonl").string(), identity, o.resume);
   fo.journal = &journal;
@@ -504,9 +506,9 @@ void add_falsify_command(CLI::App& app, int& exit_status) {
                   "--outside: bisections between the last factor without a break and the first "
                   "with one (default 3)");
   cmd->add_option("--inner", o->inner,
-                  "the asymptotic objective's worst Delta D: both (the family search and the "
-                  "bilevel search with the worst Delta D computed from the loop's linear "
-                  "response), families, or kernel (the bilevel search only); default both")
+                  "the asymptotic objective's worst Delta D: kernel (the bilevel search: CMA-ES "
+                  "over the plant, the worst Delta D computed from the loop's linear response), "
+                  "families (CMA-ES within the Delta D families), or both; default kernel")
       ->check(CLI::IsMember({"both", "families", "kernel"}));
   cmd->add_option("--objective", o->objective,
                   "asymptotic, tail, envelope, decay or all (default all)");

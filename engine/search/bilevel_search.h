@@ -18,7 +18,7 @@
 #include <functional>
 #include <vector>
 
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "search/falsify.h"
 #include "search/worst_delay.h"
 #include "sim/batched_kernel.h"

@@ -5,7 +5,7 @@
 #include <map>
 #include <span>
 
-#include "mc/batch_evaluate.h"
+#include "judge/batch_evaluate.h"
 #include "search/parallel_evaluate.h"
 #include "sim/batched_simulate.h"
 

@@ -1,6 +1,6 @@
 // The search's batches of candidates on the kernel the command picked (`--kernel`, as `esv run`'s:
 // sim/batched_kernel.h choose_kernel): the scalar loop, evaluate_candidate() per case, or SIMD
-// lanes, evaluate_batch() (mc/batch_evaluate.h) on runs of cases of one kernel class
+// lanes, evaluate_batch() (judge/batch_evaluate.h) on runs of cases of one kernel class
 // (batch_group) cut into whole SIMD batches, with the envelope objective's check from D_M + ε on
 // the lanes beside the checks. Threads take cases (scalar) or SIMD batches (lanes); results are
 // placed by index, a SIMD batch's members follow from the order of the cases alone, and a case's
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "search/falsify.h"
 #include "search/objectives.h"
 #include "sim/batched_kernel.h"

@@ -6,7 +6,7 @@
 
 #include "control/test_hold.h"
 #include "core/input_error.h"
-#include "mc/rng.h"
+#include "sample/rng.h"
 #include "search/box_search.h"
 #include "search/candidate_batches.h"
 #include "search/evaluation_journal.h"
@@ -16,7 +16,7 @@ namespace esv {
 
 namespace {
 
-// Counter-RNG streams of the search (mc/rng.h: new quantities get new ids).
+// Counter-RNG streams of the search (sample/rng.h: new quantities get new ids).
 constexpr std::uint32_t kRandomPointStream = 0x46536d70u;  // "FSmp": the random sample
 constexpr std::int64_t kRandomBatch = 64;                  // random points per batch
 constexpr std::int64_t kIdsPerObjective = 1'000'000'000;   // case ids: random 0.., objective o..

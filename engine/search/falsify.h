@@ -7,7 +7,7 @@
 // four values) and one search per objective (budget simulations each), evaluated in batches
 // (a CMA-ES generation; 64 random points) on `threads` threads. Every evaluation is pure in its
 // case, results are placed by index, and the optimiser's and the sample's random numbers are
-// counter-based (mc/rng.h) from the seed: the whole result is bitwise the same for any thread
+// counter-based (sample/rng.h) from the seed: the whole result is bitwise the same for any thread
 // count. The kernel of FalsifyOptions evaluates (search/candidate_batches.h): the scalar loop, or
 // SIMD lanes in batches of one kernel class, which agree with it to rounding, not bitwise.
 //
@@ -22,7 +22,7 @@
 #include <functional>
 #include <vector>
 
-#include "mc/evaluate_case.h"
+#include "judge/evaluate_case.h"
 #include "search/objectives.h"
 #include "search/parameter_space.h"
 #include "sim/batched_kernel.h"

@@ -1,5 +1,5 @@
 // Objectives of the worst-case search (docs/falsify.md): the robustness of one case, a figure over
-// its bound, from the same checks `esv run` applies (mc/checks.h, mc/asymptotic_amplitude.h).
+// its bound, from the same checks `esv run` applies (judge/checks.h, judge/asymptotic_amplitude.h).
 // Every objective is stated so that LARGER is worse for the theorem ("value"); decay is
 // minimised, so its value is min rate/δ and the search maximises -value.
 //
@@ -10,7 +10,7 @@
 //   envelope    max_i max_(t >= D_M + ε) |ϑ̃_i(t)| / B_i(t): the transient envelope outside its
 //               first window [D_M, D_M + ε], where it is tight by construction (B_i(D_M) =
 //               |ϑ̃_i(D_M)| + 2 g_i).
-//   decay       min_i fitted rate_i / δ_i (mc/checks.h DecayFit), minimised.
+//   decay       min_i fitted rate_i / δ_i (judge/checks.h DecayFit), minimised.
 #pragma once
 
 #include <optional>
@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/evaluate_case.h"
+#include "judge/case_result.h"
+#include "judge/evaluate_case.h"
 
 namespace esv {
 

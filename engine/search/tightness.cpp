@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "io/json_number.h"
-#include "mc/counterexample.h"
+#include "results/counterexample.h"
+#include "results/json_number.h"
 
 namespace esv {
 
@@ -13,7 +13,7 @@ namespace {
 using nlohmann::json;
 
 json case_block(const Case& c) {
-  json j = case_json(c);  // mc/counterexample.h
+  json j = case_json(c);  // results/counterexample.h
   j["id"] = c.id;
   return j;
 }
@@ -103,7 +103,7 @@ json falsify_json(const CampaignContext& ctx, const FalsifyOutcome& r) {
   j["horizon"] = ctx.loop.horizon;
   j["rho"] = ctx.loop.rho;
   // The step every candidate ran at: with steps_per_period = "auto", the one the campaign's
-  // error control chose (mc/step_choice.h), as `esv run` takes it.
+  // error control chose (judge/step_choice.h), as `esv run` takes it.
   j["dt"] = ctx.loop.dt;
   j["steps_per_period"] = ctx.spec.simulation.steps_per_period;
   j["steps_per_period_auto"] = ctx.step_choice.has_value();
@@ -138,6 +138,13 @@ std::vector<std::string> falsify_summary_lines(const FalsifyOutcome& r) {
   std::vector<std::string> lines;
   for (const ObjectiveOutcome& oo : r.objectives) {
     const Objective o = oo.objective;
+    if (oo.search.simulations == 0) {  // --inner kernel: the bilevel search's lines follow
+      lines.push_back(fmt::format("{:<10} ({}): random {:.6g}  paper {:.6g} (from theta*: {:.6g})",
+                                  to_string(o), minimised(o) ? "min" : "max",
+                                  oo.random.best_value, r.paper.value(o),
+                                  r.paper_centred.value(o)));
+      continue;
+    }
     lines.push_back(fmt::format(
         "{:<10} ({}): search {:.6g} [{} sims, {}]  random {:.6g}  paper {:.6g} (from "
         "theta*: {:.6g})  search/random {:.3g}",

@@ -6,7 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "mc/batch_case_checks.h"
+#include "judge/case_checks.h"
 #include "search/cmaes.h"
 #include "search/parallel_evaluate.h"
 #include "sim/simulate.h"

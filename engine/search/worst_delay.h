@@ -10,7 +10,7 @@
 //            on the full loop (the second-order part); a periodic pieces profile with
 //            |ΔD*_i| <= ρ, i.e. a case of the assumed set;
 //   lower    A_i of ΔD*_i simulated in the full nonlinear loop: judged as `esv run` judges
-//            (mc/asymptotic_amplitude.h) when that converges, else its last period's max
+//            (judge/asymptotic_amplitude.h) when that converges, else its last period's max
 //            once settled (a centred start leaves only the switch-on transient, and the
 //            theorem's δ_i, which the estimator's convergence test uses, can be far slower than
 //            the loop): reality reaches it;
@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "core/case.h"
-#include "mc/case_result.h"
-#include "mc/evaluate_case.h"
+#include "judge/case_result.h"
+#include "judge/evaluate_case.h"
 #include "search/linear_response.h"
 
 namespace esv {

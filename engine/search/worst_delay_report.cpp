@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "io/json_number.h"
-#include "mc/counterexample.h"
+#include "results/json_number.h"
+#include "results/counterexample.h"
 
 namespace esv {
 
@@ -28,7 +28,7 @@ json kernel_json(const LinearResponse& r, const CoordinateBracket& c) {
   }
   return {{"bins", r.bins}, {"response_per_bin", g}, {"worst_levels", levels}};
 }
-// The delay block of a counterexample file (mc/counterexample.h) for profile d at plant `at`.
+// The delay block of a counterexample file (results/counterexample.h) for profile d at plant `at`.
 json delay_json(const Case& at, const DelayProfileSpec& d) {
   Case c = at;
   c.delay = d;
