@@ -128,11 +128,15 @@ TEST_CASE("linear response: a 1-D loop's worst averaged offset is 4 a ω ρ / (3
   // profile time), against the loop's gain k h cos(ω D̄) = k h. The worst |ΔD| <= ρ is
   // ρ sign p = ρ sign cos(ωs) (p = 2 sin² cos: two switches per period) and offsets θ̃ by
   // a ω ρ <|p|> = 4 a ω ρ / (3π).
-  const std::string file = fast_campaign(
-      "ex3_1_theorem1", "1d",
-      {{"gains", "[-0.03]"}, {"horizon", "300.0"}, {"steps_per_period", "32"},
-       {"input_delays", "[1.0]"}, {"output_delay", "1.0"}, {"epsilon", "0.25"},
-       {"mu", "0.005"}, {"amplitudes", "[0.3]"}});
+  const std::string file = fast_campaign("ex3_1_theorem1", "1d",
+                                         {{"gains", "[-0.03]"},
+                                          {"horizon", "300.0"},
+                                          {"steps_per_period", "32"},
+                                          {"input_delays", "[1.0]"},
+                                          {"output_delay", "1.0"},
+                                          {"epsilon", "0.25"},
+                                          {"mu", "0.005"},
+                                          {"amplitudes", "[0.3]"}});
   const CampaignSpec spec = load_campaign(file);
   std::filesystem::remove(file);
   const LoopSpec loop = make_loop_spec(spec, 0.25);
@@ -192,8 +196,9 @@ TEST_CASE("worst delay: ΔD* lies in the assumed set and the bracket holds the f
     simulate(ctx.loop, computed, rec);
     double top = 0.0;
     for (int m = 0; m < b.response.phases; ++m)
-      top = std::max(top, std::abs(rec.values[static_cast<std::size_t>(
-                               cb.coordinate * b.response.phases + m)]));
+      top = std::max(
+          top,
+          std::abs(rec.values[static_cast<std::size_t>(cb.coordinate * b.response.phases + m)]));
     CHECK(cb.simulated >= top);
   }
 }
@@ -211,5 +216,3 @@ TEST_CASE("worst delay: bad settings are refused with the key", "[search][worst_
   s.bins = 16;
   CHECK_THROWS_WITH(compute_linear_response(short_loop, c, s), Catch::Contains("8 periods"));
 }
-
-

@@ -77,11 +77,11 @@ BilevelOutcome bilevel_search(const CampaignContext& ctx, const BilevelOptions& 
     }
   if (d > 0) {
     Cmaes es(Eigen::VectorXd::Constant(d, 0.5), 0.3, o.seed ^ 0x42494c56u);
-    while (!es.stalled() && !stopped() &&
-           out.simulations + cost * es.lambda() <= o.budget) {
+    while (!es.stalled() && !stopped() && out.simulations + cost * es.lambda() <= o.budget) {
       const std::vector<Eigen::VectorXd>& xs = es.ask();
       std::vector<double> f;
-      for (const Eigen::VectorXd& x : xs) f.push_back(-consider(plant_case(x, out.outer_candidates)));
+      for (const Eigen::VectorXd& x : xs)
+        f.push_back(-consider(plant_case(x, out.outer_candidates)));
       es.tell(f);
     }
   }

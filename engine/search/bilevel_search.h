@@ -40,8 +40,8 @@ struct BilevelOutcome {
   double best_value = NAN;  // max_i lower_i / UB_i of the final bracket (converged lower ends)
   WorstDelayBracket bracket;
   std::int64_t outer_candidates = 0;
-  std::int64_t simulations = 0;    // all, the final bracket's included
-  std::vector<TracePoint> trace;   // the outer scores' best so far
+  std::int64_t simulations = 0;   // all, the final bracket's included
+  std::vector<TracePoint> trace;  // the outer scores' best so far
   bool interrupted = false;
 };
 

@@ -39,8 +39,8 @@ std::vector<double> run_tail(const LoopSpec& loop, const Case& c, std::int64_t f
   const SimResult r = simulate(loop, c, rec);
   if (r.status != SimStatus::Completed ||
       rec.values.size() != static_cast<std::size_t>(nodes * loop.n))
-    throw std::runtime_error(fmt::format(
-        "linear response: a run {} at t = {:.6g} s", to_string(r.status), r.time));
+    throw std::runtime_error(
+        fmt::format("linear response: a run {} at t = {:.6g} s", to_string(r.status), r.time));
   return rec.values;
 }
 
@@ -78,8 +78,15 @@ class ChunkObserver final : public BatchObserver {
  public:
   ChunkObserver(ChunkSums& sums, const std::vector<double>& base, int n, int P, double origin,
                 double inv_dt, std::int64_t first, std::int64_t late_from)
-      : sums_(sums), base_(base), n_(n), P_(P), origin_(origin), inv_dt_(inv_dt),
-        first_(first), late_from_(late_from), d_(static_cast<std::size_t>(n * sums.pulses)) {}
+      : sums_(sums),
+        base_(base),
+        n_(n),
+        P_(P),
+        origin_(origin),
+        inv_dt_(inv_dt),
+        first_(first),
+        late_from_(late_from),
+        d_(static_cast<std::size_t>(n * sums.pulses)) {}
   void observe(std::span<const BatchedStepView> steps) override {
     for (const BatchedStepView& b : steps) {
       const auto k = static_cast<std::int64_t>(std::llround((b.t - origin_) * inv_dt_)) - first_;
@@ -234,8 +241,8 @@ LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
   const StepGrid grid{origin, loop.dt, 1.0 / loop.dt, loop.horizon};
   const std::int64_t steps = grid.steps();
   const std::int64_t periods = steps / r.phases;
-  const auto warm = static_cast<std::int64_t>(
-      std::ceil(settings.warmup_fraction * static_cast<double>(periods)));
+  const auto warm =
+      static_cast<std::int64_t>(std::ceil(settings.warmup_fraction * static_cast<double>(periods)));
   if (periods - warm < 8)
     throw InputError(loop.file, "simulation.horizon",
                      fmt::format("the linear response needs at least 8 periods after its warm-up "
@@ -275,34 +282,33 @@ LinearResponse compute_linear_response(const LoopSpec& loop, const Case& c,
   }
   std::vector<int> chunks;
   for (int q = 0; q < M; q += chunk) chunks.push_back(q);
-  const std::vector<ChunkSums> parts =
-      evaluate_in_parallel(chunks, settings.threads, [&](int q0) {
-        const int pulses = std::min(chunk, M - q0);
-        ChunkSums sums(n, P, pulses);
-        std::vector<Case> cases(static_cast<std::size_t>(pulses), base);
+  const std::vector<ChunkSums> parts = evaluate_in_parallel(chunks, settings.threads, [&](int q0) {
+    const int pulses = std::min(chunk, M - q0);
+    ChunkSums sums(n, P, pulses);
+    std::vector<Case> cases(static_cast<std::size_t>(pulses), base);
+    for (int p = 0; p < pulses; ++p)
+      cases[static_cast<std::size_t>(p)].delay = pulse_profile(r, q0 + p, loop.horizon);
+    if (lanes) {
+      ChunkObserver obs(sums, b, n, P, origin, inv_dt, first, late_from);
+      simulate_batched_view(loop, cases, obs, kernel);
+      if (obs.failed() || obs.last() != nodes - 1)
+        throw std::runtime_error("linear response: a pulse run diverged");
+    } else {
+      std::vector<std::vector<double>> d;
+      for (const Case& pc : cases) d.push_back(run_tail(loop, pc, first, nodes));
+      std::vector<double> at(static_cast<std::size_t>(n * pulses));
+      for (std::int64_t k = 0; k < nodes; ++k) {
         for (int p = 0; p < pulses; ++p)
-          cases[static_cast<std::size_t>(p)].delay = pulse_profile(r, q0 + p, loop.horizon);
-        if (lanes) {
-          ChunkObserver obs(sums, b, n, P, origin, inv_dt, first, late_from);
-          simulate_batched_view(loop, cases, obs, kernel);
-          if (obs.failed() || obs.last() != nodes - 1)
-            throw std::runtime_error("linear response: a pulse run diverged");
-        } else {
-          std::vector<std::vector<double>> d;
-          for (const Case& pc : cases) d.push_back(run_tail(loop, pc, first, nodes));
-          std::vector<double> at(static_cast<std::size_t>(n * pulses));
-          for (std::int64_t k = 0; k < nodes; ++k) {
-            for (int p = 0; p < pulses; ++p)
-              for (int i = 0; i < n; ++i) {
-                const auto x = static_cast<std::size_t>(k * n + i);
-                at[static_cast<std::size_t>(p * n + i)] =
-                    (d[static_cast<std::size_t>(p)][x] - b[x]) / kPulseHeight;
-              }
-            sums.add(k, at.data(), n, P, late_from);
+          for (int i = 0; i < n; ++i) {
+            const auto x = static_cast<std::size_t>(k * n + i);
+            at[static_cast<std::size_t>(p * n + i)] =
+                (d[static_cast<std::size_t>(p)][x] - b[x]) / kPulseHeight;
           }
-        }
-        return sums;
-      });
+        sums.add(k, at.data(), n, P, late_from);
+      }
+    }
+    return sums;
+  });
   // Summed in chunk order: the same bits for any thread count.
   r.l1.assign(static_cast<std::size_t>(n * P), 0.0);
   r.l1_half = r.truncation = r.l1;

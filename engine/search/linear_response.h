@@ -54,11 +54,11 @@ struct LinearResponseSettings {
 struct LinearResponse {
   int n = 0;
   int bins = 0;
-  int phases = 0;            // P: steps per period T
-  double period = 0.0;       // T = ε (s)
-  double dt = 0.0;           // the step (s)
-  double rho = 0.0;          // ρ
-  double pulse_start = 0.0;  // s0: the pulses' period [s0, s0 + T), on the step grid
+  int phases = 0;                  // P: steps per period T
+  double period = 0.0;             // T = ε (s)
+  double dt = 0.0;                 // the step (s)
+  double rho = 0.0;                // ρ
+  double pulse_start = 0.0;        // s0: the pulses' period [s0, s0 + T), on the step grid
   std::int64_t periods_after = 0;  // whole periods from s0 to the horizon (the sums over r)
   // Indexed [i * phases + m]: ϑ̃⁰_i at phase m of the last whole period, and the figures above.
   std::vector<double> base, l1, l1_half, truncation;

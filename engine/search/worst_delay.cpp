@@ -9,6 +9,7 @@
 #include "judge/case_checks.h"
 #include "search/cmaes.h"
 #include "search/parallel_evaluate.h"
+#include "sim/batched_simulate.h"
 #include "sim/simulate.h"
 
 namespace esv {
@@ -21,7 +22,7 @@ enum class Run { Judged, Double, Half };
 struct RunOutcome {
   std::vector<double> last;  // LastPeriodRecorder values
   std::vector<double> period_max;
-  CaseResult judged;         // Run::Judged only
+  CaseResult judged;  // Run::Judged only
 };
 
 RunOutcome run_worst(const CampaignContext& ctx, const Case& c, Run kind, int phases) {
@@ -67,7 +68,8 @@ std::vector<double> bin_means(const DelayProfileSpec& p, int bins) {
     for (int j = 0; j < 2 * bins; ++j) {  // bins of [0, 2): the wrapped piece's part too
       const double a = static_cast<double>(j) / bins, b = static_cast<double>(j + 1) / bins;
       const double overlap = std::min(hi, b) - std::max(lo, a);
-      if (overlap > 0) mean[static_cast<std::size_t>(j % bins)] += p.piece_levels[q] * overlap * bins;
+      if (overlap > 0)
+        mean[static_cast<std::size_t>(j % bins)] += p.piece_levels[q] * overlap * bins;
     }
   }
   return mean;
@@ -96,15 +98,41 @@ std::optional<DelayProfileSpec> shifted(const DelayProfileSpec& p, const Eigen::
   return out;
 }
 
-// max |ϑ̃_i| over the last whole period of case c on ctx.loop.
-double last_period_max(const CampaignContext& ctx, const Case& c, int i, int phases) {
-  LastPeriodRecorder rec = last_period_recorder(ctx.loop, phases);
-  const SimResult sim = simulate(ctx.loop, c, rec);
-  if (sim.status != SimStatus::Completed) return std::numeric_limits<double>::infinity();
-  double top = 0.0;
-  for (int m = 0; m < phases; ++m)
-    top = std::max(top, std::abs(rec.values[static_cast<std::size_t>(i * phases + m)]));
-  return top;
+// max |ϑ̃_i| over the last whole period of each case on ctx.loop (+inf: diverged), on the lanes
+// as the response's pulses (one kernel class: pieces profiles), whole SIMD batches per thread.
+std::vector<double> last_period_maxima(const CampaignContext& ctx, const std::vector<Case>& cases,
+                                       int i, int phases, const LinearResponseSettings& s) {
+  const LoopSpec& loop = ctx.loop;
+  const auto top = [&](const LastPeriodRecorder& rec, const SimResult& sim) {
+    if (sim.status != SimStatus::Completed) return std::numeric_limits<double>::infinity();
+    double t = 0.0;
+    for (int m = 0; m < phases; ++m)
+      t = std::max(t, std::abs(rec.values[static_cast<std::size_t>(i * phases + m)]));
+    return t;
+  };
+  if (s.scalar || loop.n > kMaxBatchedDimension)
+    return evaluate_in_parallel(cases, s.threads, [&](const Case& c) {
+      LastPeriodRecorder rec = last_period_recorder(loop, phases);
+      const SimResult sim = simulate(loop, c, rec);
+      return top(rec, sim);
+    });
+  const BatchedKernel* kernel = s.kernel ? s.kernel : &default_batched_kernel();
+  std::vector<std::size_t> firsts;
+  for (std::size_t q = 0; q < cases.size(); q += static_cast<std::size_t>(kernel->lanes))
+    firsts.push_back(q);
+  const auto parts = evaluate_in_parallel(firsts, s.threads, [&](std::size_t q0) {
+    const std::size_t count = std::min(cases.size() - q0, static_cast<std::size_t>(kernel->lanes));
+    const std::span<const Case> chunk(cases.data() + q0, count);
+    std::vector<LastPeriodRecorder> recs(count, last_period_recorder(loop, phases));
+    const std::vector<SimResult> sims =
+        simulate_batched(loop, chunk, std::span<LastPeriodRecorder>(recs), kernel);
+    std::vector<double> out(count);
+    for (std::size_t k = 0; k < count; ++k) out[k] = top(recs[k], sims[k]);
+    return out;
+  });
+  std::vector<double> out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
 }
 
 }  // namespace
@@ -114,34 +142,46 @@ double last_period_max(const CampaignContext& ctx, const Case& c, int i, int pha
 // cannot see. Starts from (and keeps) ΔD*_i itself; `budget` runs, whole generations.
 DelayProfileSpec polish_worst(const CampaignContext& ctx, const Case& at, int i,
                               const DelayProfileSpec& start, int bins, int phases, int budget,
-                              int threads, std::uint64_t seed, std::int64_t& simulations) {
+                              const LinearResponseSettings& settings, std::uint64_t seed,
+                              std::int64_t& simulations) {
   const auto k = static_cast<int>(start.breaks.size());
   if (budget <= 0 || k < 2) return start;
-  Case c = at;
-  c.delay = start;
-  double best = last_period_max(ctx, c, i, phases);
-  ++simulations;
   DelayProfileSpec best_profile = start;
+  double best = -std::numeric_limits<double>::infinity();
   Cmaes es(Eigen::VectorXd::Constant(k, 0.5), 0.15, seed);
-  for (int used = 1; used + es.lambda() <= budget && !es.stalled();) {
+  // The first generation carries ΔD*_i itself beside CMA-ES's points (one batch of lanes).
+  bool first = true;
+  for (int used = 0; used + es.lambda() + 1 <= budget && !es.stalled();) {
     const std::vector<Eigen::VectorXd>& xs = es.ask();
     std::vector<std::optional<DelayProfileSpec>> profiles;
     for (const Eigen::VectorXd& x : xs) profiles.push_back(shifted(start, x, bins));
-    const std::vector<double> values =
-        evaluate_in_parallel(profiles, threads, [&](const std::optional<DelayProfileSpec>& p) {
-          if (!p) return -std::numeric_limits<double>::infinity();
-          Case ci = at;
-          ci.delay = *p;
-          return last_period_max(ctx, ci, i, phases);
-        });
-    std::vector<double> minimise(values.size());
-    for (std::size_t q = 0; q < values.size(); ++q) {
-      minimise[q] = -values[q];
-      if (profiles[q]) ++simulations;
-      if (values[q] > best) best = values[q], best_profile = *profiles[q];
+    std::vector<Case> cases;
+    if (first) {
+      cases.push_back(at);
+      cases.back().delay = start;
+    }
+    for (const auto& p : profiles)
+      if (p) {
+        cases.push_back(at);
+        cases.back().delay = *p;
+      }
+    const std::vector<double> values = last_period_maxima(ctx, cases, i, phases, settings);
+    simulations += static_cast<std::int64_t>(cases.size());
+    used += static_cast<int>(cases.size());
+    std::size_t v = 0;
+    if (first) {
+      best = values[v++];
+      first = false;
+    }
+    std::vector<double> minimise(profiles.size());
+    for (std::size_t q = 0; q < profiles.size(); ++q) {
+      minimise[q] = std::numeric_limits<double>::infinity();
+      if (!profiles[q]) continue;
+      const double value = values[v++];
+      minimise[q] = -value;
+      if (value > best) best = value, best_profile = *profiles[q];
     }
     es.tell(minimise);
-    used += es.lambda();
   }
   return best_profile;
 }
@@ -213,7 +253,6 @@ DelayProfileSpec worst_delay_profile(const LinearResponse& r, int i, int phase, 
   return periodic_profile(r, std::move(breaks), std::move(levels));
 }
 
-
 WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
                                       const LinearResponseSettings& settings, bool remainders,
                                       int polish) {
@@ -245,7 +284,7 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
     const double sigma = r.at(r.base, i, cb.phase) < 0 ? -1.0 : 1.0;
     cb.computed = worst_delay_profile(r, i, cb.phase, sigma);
     cb.worst = polish_worst(ctx, warm_start(out.at, r, ctx.loop.U, cb.computed, 1.0), i,
-                            cb.computed, M, P, remainders ? polish : 0, settings.threads,
+                            cb.computed, M, P, remainders ? polish : 0, settings,
                             0x57444c50u + static_cast<std::uint64_t>(i), out.polish_simulations);
     cb.switches = jumps_per_period(cb.worst);
     worst[static_cast<std::size_t>(i)] = warm_start(out.at, r, ctx.loop.U, cb.worst, 1.0);
@@ -292,8 +331,8 @@ WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
       if (at2) e2 = std::max(e2, std::abs(at2->last[cell] - b - 2.0 * l));
       sim1 = std::max(sim1, std::abs(at1.last[cell]));
       if (half) simh = std::max(simh, std::abs(half->last[cell]));
-      up = std::max(up, std::abs(b) + r.l1[cell] + (r.l1[cell] - r.l1_half[cell]) +
-                            r.truncation[cell]);
+      up = std::max(up,
+                    std::abs(b) + r.l1[cell] + (r.l1[cell] - r.l1_half[cell]) + r.truncation[cell]);
       cb.first_order = std::max(cb.first_order, std::abs(b) + r.l1[cell]);
     }
     cb.second_order = remainders ? std::max(e1, e2 / 4.0) : NAN;

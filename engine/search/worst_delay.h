@@ -35,42 +35,42 @@ namespace esv {
 
 struct CoordinateBracket {
   int coordinate = 0;
-  int phase = 0;               // m*
-  DelayProfileSpec computed;   // ρ σ sign(g_i(m*, ·)), switches interpolated between bins
-  DelayProfileSpec worst;      // ΔD*_i: `computed` with its switching times polished
-                               // (amplitude 1: |ΔD| <= ρ)
-  int switches = 0;            // jumps of ΔD*_i per period
-  double base = NAN;           // max_m |ϑ̃⁰_i(m)|: A_i at ΔD = 0
-  double predicted = NAN;      // first-order A_i of ΔD*_i: max_m |ϑ̃⁰_i(m) + L_i(m)|
-  double first_order = NAN;    // max_m (|ϑ̃⁰_i| + l1_i)
-  double binning = NAN;        // max_m (l1_i - l1_half_i)
-  double truncation = NAN;     // max_m truncation_i
-  double second_order = NAN;   // R2_i
-  double simulated = NAN;      // ΔD*_i's last-period max |ϑ̃_i| (full loop)
-  double step_error = NAN;     // |simulated at dt - simulated at dt/2|
+  int phase = 0;              // m*
+  DelayProfileSpec computed;  // ρ σ sign(g_i(m*, ·)), switches interpolated between bins
+  DelayProfileSpec worst;     // ΔD*_i: `computed` with its switching times polished
+                              // (amplitude 1: |ΔD| <= ρ)
+  int switches = 0;           // jumps of ΔD*_i per period
+  double base = NAN;          // max_m |ϑ̃⁰_i(m)|: A_i at ΔD = 0
+  double predicted = NAN;     // first-order A_i of ΔD*_i: max_m |ϑ̃⁰_i(m) + L_i(m)|
+  double first_order = NAN;   // max_m (|ϑ̃⁰_i| + l1_i)
+  double binning = NAN;       // max_m (l1_i - l1_half_i)
+  double truncation = NAN;    // max_m truncation_i
+  double second_order = NAN;  // R2_i
+  double simulated = NAN;     // ΔD*_i's last-period max |ϑ̃_i| (full loop)
+  double step_error = NAN;    // |simulated at dt - simulated at dt/2|
   // |last period's max - the max an eighth of the run earlier| / simulated: what is left of the
   // transient; settled when <= kSettled.
   double settle_change = NAN;
   bool settled = false;
   AmplitudeStatus judged_status = AmplitudeStatus::None;  // `esv run`'s estimator on ΔD*_i
-  double judged = NAN;         // its A_i (NaN unless converged)
+  double judged = NAN;                                    // its A_i (NaN unless converged)
   // The lower end: the judged A_i when converged, else the settled last-period max (NaN when
   // neither: then the bracket has no lower end).
   double lower = NAN;
   double upper = NAN;
-  double bound = NAN;          // refined UB_i (Ω_i without one)
+  double bound = NAN;                                   // refined UB_i (Ω_i without one)
   double width() const { return upper / lower - 1.0; }  // relative gap of the bracket
 };
 
 inline constexpr double kSettled = 1e-3;
 
 struct WorstDelayBracket {
-  Case at;                          // the plant (θ*, Q*, H; θ̂0 = θ*, ΔD = 0)
+  Case at;  // the plant (θ*, Q*, H; θ̂0 = θ*, ΔD = 0)
   LinearResponse response;
   std::vector<CoordinateBracket> coordinates;
-  std::vector<CaseResult> judged;   // ΔD*_i's judged rows, per coordinate
+  std::vector<CaseResult> judged;  // ΔD*_i's judged rows, per coordinate
   std::int64_t polish_simulations = 0;
-  std::int64_t simulations = 0;     // all of them, the response's and the polish's included
+  std::int64_t simulations = 0;  // all of them, the response's and the polish's included
 };
 
 // The periodic worst phase m* of coordinate i: argmax_m |ϑ̃⁰_i(m)| + Σ_j |g_ij(m)|.
@@ -83,8 +83,8 @@ DelayProfileSpec worst_delay_profile(const LinearResponse& r, int i, int phase, 
 // the response's prediction of their steady state (the lim sup does not depend on the start;
 // these starts leave the least transient). Throws as compute_linear_response.
 // polish: runs of the local search over ΔD*_i's switching times per coordinate (0: none).
-// remainders = false: no polish, no runs at 2ρ and dt/2 (second_order, step_error NaN; upper without R2):
-// the bilevel search's cheap inner step.
+// remainders = false: no polish, no runs at 2ρ and dt/2 (second_order, step_error NaN; upper
+// without R2): the bilevel search's cheap inner step.
 WorstDelayBracket worst_delay_bracket(const CampaignContext& ctx, const Case& c,
                                       const LinearResponseSettings& settings = {},
                                       bool remainders = true, int polish = 48);

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "results/json_number.h"
 #include "results/counterexample.h"
+#include "results/json_number.h"
 
 namespace esv {
 
@@ -42,35 +42,34 @@ json worst_delay_json(const BilevelOutcome& b, const std::vector<std::string>& c
   json coords = json::array();
   for (const CoordinateBracket& c : w.coordinates) {
     const auto i = static_cast<std::size_t>(c.coordinate);
-    json j = {
-        {"coordinate", c.coordinate + 1},
-        {"lower", json_number(c.lower)},
-        {"lower_source", c.judged_status == AmplitudeStatus::Converged ? "judged"
-                         : c.settled                                   ? "settled"
-                                                                       : "none"},
-        {"judged_status", to_string(c.judged_status)},
-        {"judged", json_number(c.judged)},
-        {"simulated", json_number(c.simulated)},
-        {"step_error", json_number(c.step_error)},
-        {"settle_change", json_number(c.settle_change)},
-        {"upper", json_number(c.upper)},
-        {"width", json_number(c.width())},
-        {"bound", json_number(c.bound)},
-        {"lower_over_bound", json_number(c.lower / c.bound)},
-        {"upper_over_bound", json_number(c.upper / c.bound)},
-        {"base", json_number(c.base)},
-        {"predicted", json_number(c.predicted)},
-        {"first_order", json_number(c.first_order)},
-        {"remainders",
-         {{"binning", json_number(c.binning)},
-          {"truncation", json_number(c.truncation)},
-          {"second_order", json_number(c.second_order)}}},
-        {"worst_phase_s", json_number(c.phase * r.dt)},
-        {"switches_per_period", c.switches},
-        {"worst_delay", delay_json(w.at, c.worst)},
-        {"computed_delay", delay_json(w.at, c.computed)},
-        {"periodicity_defect", json_number(r.periodicity_defect[i])},
-        {"kernel", kernel_json(r, c)}};
+    json j = {{"coordinate", c.coordinate + 1},
+              {"lower", json_number(c.lower)},
+              {"lower_source", c.judged_status == AmplitudeStatus::Converged ? "judged"
+                               : c.settled                                   ? "settled"
+                                                                             : "none"},
+              {"judged_status", to_string(c.judged_status)},
+              {"judged", json_number(c.judged)},
+              {"simulated", json_number(c.simulated)},
+              {"step_error", json_number(c.step_error)},
+              {"settle_change", json_number(c.settle_change)},
+              {"upper", json_number(c.upper)},
+              {"width", json_number(c.width())},
+              {"bound", json_number(c.bound)},
+              {"lower_over_bound", json_number(c.lower / c.bound)},
+              {"upper_over_bound", json_number(c.upper / c.bound)},
+              {"base", json_number(c.base)},
+              {"predicted", json_number(c.predicted)},
+              {"first_order", json_number(c.first_order)},
+              {"remainders",
+               {{"binning", json_number(c.binning)},
+                {"truncation", json_number(c.truncation)},
+                {"second_order", json_number(c.second_order)}}},
+              {"worst_phase_s", json_number(c.phase * r.dt)},
+              {"switches_per_period", c.switches},
+              {"worst_delay", delay_json(w.at, c.worst)},
+              {"computed_delay", delay_json(w.at, c.computed)},
+              {"periodicity_defect", json_number(r.periodicity_defect[i])},
+              {"kernel", kernel_json(r, c)}};
     if (i < counterexamples.size() && !counterexamples[i].empty())
       j["counterexample"] = counterexamples[i];
     coords.push_back(j);
