@@ -7,7 +7,9 @@ computed in C++ beforehand: DIR/report/falsify_data.json with, per traced case (
 worst case found by the search, and the paper's nominal case), its trajectory digest, zoom and
 Delta D(t) CSVs. Writes DIR/report/falsify_convergence.png (best so far against simulations, the
 search beside random sampling, the paper's case and the bound), DIR/report/falsify_delay.png (the
-worst Delta D(t) found against +-rho), DIR/report/falsify_trajectory_<label>.png (the worst
+worst Delta D(t) found against +-rho), DIR/report/falsify_kernel.png (one period of the linear
+response and the computed worst Delta D, when falsify.json has one),
+DIR/report/falsify_trajectory_<label>.png (the worst
 trajectories against their envelopes and bounds) and DIR/report.md or DIR/report.html.
 A folder of `esv falsify --outside` (DIR/outside.json) gets DIR/report/outside.png (the worst
 break score against each bound's inflation factor, the certified range shaded) and its tables.
@@ -187,6 +189,67 @@ def replay_line(tr):
             f"{fmt(again, 10)} ({same}); at dt/2 {fmt(half, 10)}{err_text}")
 
 
+def computed_of(falsify):
+    """The asymptotic objective's computed worst ΔD (falsify.json "computed"), or None."""
+    for o in falsify["objectives"]:
+        c = o.get("computed")
+        if o["objective"] == "asymptotic" and isinstance(c, dict) and c.get("coordinates"):
+            return c
+    return None
+
+
+def plot_kernel(plt, computed, period, path):
+    """One period of the linear response at the worst phase, g_i(m*, bin), and ΔD*_i."""
+    coords = computed["coordinates"]
+    fig, axes = plt.subplots(len(coords), 1, figsize=(7.5, 2.6 * len(coords)), squeeze=False)
+    for ax, c in zip(axes[:, 0], coords):
+        k = c["kernel"]
+        bins = k["bins"]
+        g = [num(v) for v in k["response_per_bin"]]
+        s = [(j + 0.5) * period / bins for j in range(bins)]
+        ax.bar(s, g, width=period / bins * 0.9, color="tab:blue",
+               label=f"response of ϑ̃_{c['coordinate']} at the worst phase to ρ on each bin")
+        ax.set_ylabel("per ρ on the bin")
+        ax.set_xlim(0, period)
+        ax2 = ax.twinx()
+        ax2.step([0] + [(j + 1) * period / bins for j in range(bins)],
+                 [k["worst_levels"][0]] + list(k["worst_levels"]), where="pre", color="tab:red",
+                 label=f"ΔD*_{c['coordinate']} / ρ")
+        ax2.set_ylim(-1.3, 1.3)
+        ax2.set_ylabel("ΔD* / ρ")
+        ax.set_title(f"coordinate {c['coordinate']}: {c['switches_per_period']} switches per period",
+                     fontsize=9)
+        h1, l1 = ax.get_legend_handles_labels()
+        h2, l2 = ax2.get_legend_handles_labels()
+        ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="lower left")
+    axes[-1, 0].set_xlabel("phase of the period (s)")
+    save(plt, fig, path)
+
+
+def computed_section(doc, computed):
+    doc.h(2, "The computed worst ΔD: a two-sided bracket")
+    doc.p(f"{computed['method']}: {computed['outer_candidates']} plants, "
+          f"{computed['simulations']} simulations ({computed['kernel_simulations']} for the final "
+          f"bracket, {computed['bins']} bins per period). Per coordinate the worst A_i over every "
+          "|ΔD| ≤ ρ at that plant lies in [lower, upper]: lower is A_i of ΔD*_i simulated in the "
+          "full loop (judged as `esv run` judges, or its settled last period); upper is the "
+          "first-order worst over every |ΔD| ≤ ρ plus the estimated binning, horizon and "
+          "second-order remainders (an estimate, not a proof).")
+    rows = []
+    for c in computed["coordinates"]:
+        r = c["remainders"]
+        rows.append([c["coordinate"], fmt(num(c["lower"]), 6), fmt(num(c["upper"]), 6),
+                     f"{100 * num(c['width']):.2f}%" if num(c["width"]) is not None else "-",
+                     c["lower_source"], fmt(num(c["bound"]), 6),
+                     f"[{fmt(num(c['lower_over_bound']), 4)}, {fmt(num(c['upper_over_bound']), 4)}]",
+                     fmt(num(c["step_error"]), 2), fmt(num(r["binning"]), 2),
+                     fmt(num(r["truncation"]), 2), fmt(num(r["second_order"]), 2),
+                     c["switches_per_period"], c.get("counterexample", "-")])
+    doc.table(["i", "lower", "upper", "width", "lower from", "refined UB_i", "ratio range",
+               "step error", "binning", "horizon", "second order", "switches / period",
+               "ΔD*_i case"], rows)
+
+
 def build_doc(falsify, data, figures):
     doc = Doc()
     doc.h(1, f"How tight is the theorem? {falsify['campaign']}")
@@ -228,6 +291,9 @@ def build_doc(falsify, data, figures):
                    "mean sims to first", "median sims to first"], frows)
         doc.p(f"Seeds {fr['seeds'][0]}–{fr['seeds'][-1]}; {fr['definition']}. The cases and "
               "curves below are the first seed's.")
+    computed = computed_of(falsify)
+    if computed:
+        computed_section(doc, computed)
     doc.h(2, "Tightness brackets: [worst found, guaranteed]")
     brows = []
     for o in falsify["objectives"]:
@@ -336,6 +402,12 @@ def main(argv):
     if any(tr["delay_kind"] != "none" for tr in data["traces"]):
         plot_delay(plt, data, out, os.path.join(out, "falsify_delay.png"))
         figures.append(("report/falsify_delay.png", "The worst ΔD(t) found, against ±ρ"))
+    computed = computed_of(falsify)
+    if computed:
+        plot_kernel(plt, computed, num(computed["period"]), os.path.join(out, "falsify_kernel.png"))
+        figures.append(("report/falsify_kernel.png",
+                        "One period of the linear response at the worst phase and the computed "
+                        "worst ΔD*_i"))
     for tr in data["traces"]:
         name = f"falsify_trajectory_{tr['label']}.png"
         plot_trajectory(plt, falsify, data, tr, out, os.path.join(out, name))
