@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Wall time of `esv falsify` per kernel (target: campaigns/paper/ex3_2_theorem1.toml, --budget
-# 2000 --objective asymptotic --threads 2, 4,002 simulations of 1,500 s: <= 15 s on the avx512
+# 2000 --objective asymptotic --threads 2: the random sample, the paper's cases and the bilevel
+# search with the computed worst ΔD (--inner kernel, the default): <= 15 s on the avx512
 # lanes and <= 30 s on the avx2 lanes of a 2-core AVX-512 machine), with the CPU seconds (user +
 # system: what a loaded machine does not inflate) and the best values found (search, random),
 # which differ between kernels by the lanes' rounding only.
@@ -37,6 +38,8 @@ print(f"  {k:<7} {float(wall):7.1f} s wall, {cpu:7.1f} CPU-s ({j['simulations']}
 for o in j["objectives"]:
     s, r = (float("nan") if v is None else v
             for v in (o["search"].get("best_value"), o["random"].get("best_value")))
-    print(f"          {o['objective']:<10} best: search {s:.10g}, random {r:.10g}")
+    c = (o.get("computed") or {}).get("best_value")
+    print(f"          {o['objective']:<10} best: search {s:.10g}, random {r:.10g}"
+          + (f", computed worst ΔD {c:.10g}" if c is not None else ""))
 PY
 done
