@@ -140,21 +140,34 @@ std::size_t batch_run_end(std::span<const BatchedStepView> steps, std::size_t at
   return end;
 }
 
+// Each run of consecutive steps of one batch: begin(first_case, n, lanes) when the batch is not
+// `current`, then run(run of steps).
+template <class Begin, class Run>
+void for_each_batch_run(std::span<const BatchedStepView> steps, const std::int64_t& current,
+                        Begin&& begin, Run&& run) {
+  std::size_t at = 0;
+  while (at < steps.size()) {
+    const std::int64_t first = steps[at].first_case;
+    if (first != current) [[unlikely]]
+      begin(first, steps[at].n, steps[at].lanes);
+    const std::size_t end = batch_run_end(steps, at);
+    run(steps.subspan(at, end - at));
+    at = end;
+  }
+}
+
 }  // namespace
 
 void BatchedCaseChecks::observe(std::span<const BatchedStepView> steps) {
   throw_if_cases_aborted();  // a second SIGINT (interruption.h): once per block
-  std::size_t at = 0;
-  while (at < steps.size()) {  // each run of steps of one batch
-    const std::int64_t first = steps[at].first_case;
-    if (first != batch_first_) [[unlikely]]
-      begin_batch(first, steps[at].n, steps[at].lanes);
-    const std::size_t end = batch_run_end(steps, at);
-    steps_ = steps.data() + at;
-    steps_count_ = static_cast<int>(end - at);
-    check_block();
-    at = end;
-  }
+  for_each_batch_run(
+      steps, batch_first_,
+      [this](std::int64_t first, int n, int lanes) { begin_batch(first, n, lanes); },
+      [this](std::span<const BatchedStepView> run) {
+        steps_ = run.data();
+        steps_count_ = static_cast<int>(run.size());
+        check_block();
+      });
   steps_ = nullptr;
   steps_count_ = 0;
 }
@@ -418,15 +431,10 @@ void BatchedTrajectoryComparer::begin_batch(std::int64_t first_case, int n, int 
 
 void BatchedTrajectoryComparer::observe(std::span<const BatchedStepView> steps) {
   throw_if_cases_aborted();
-  std::size_t at = 0;
-  while (at < steps.size()) {  // each run of steps of one batch
-    const std::int64_t first = steps[at].first_case;
-    if (first != batch_first_) [[unlikely]]
-      begin_batch(first, steps[at].n, steps[at].lanes);
-    const std::size_t end = batch_run_end(steps, at);
-    compare(steps.subspan(at, end - at));
-    at = end;
-  }
+  for_each_batch_run(
+      steps, batch_first_,
+      [this](std::int64_t first, int n, int lanes) { begin_batch(first, n, lanes); },
+      [this](std::span<const BatchedStepView> run) { compare(run); });
 }
 
 void BatchedTrajectoryComparer::compare(std::span<const BatchedStepView> steps) {
