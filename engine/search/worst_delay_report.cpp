@@ -100,8 +100,8 @@ std::vector<std::string> worst_delay_lines(const BilevelOutcome& b) {
     return lines;
   }
   lines.push_back(fmt::format(
-      "computed worst ΔD (bilevel, {} plants, {} simulations): max_i A_i / UB_i = {:.6g}",
-      b.outer_candidates, b.simulations, b.best_value));
+      "computed worst ΔD (bilevel, {} plant{}, {} simulations): max_i A_i / UB_i = {:.6g}",
+      b.outer_candidates, b.outer_candidates == 1 ? "" : "s", b.simulations, b.best_value));
   for (const CoordinateBracket& c : b.bracket.coordinates)
     lines.push_back(fmt::format(
         "  A_{} over every |ΔD| <= rho in [{:.6g}, {:.6g}] (width {:.2f}%, lower {}), refined UB "

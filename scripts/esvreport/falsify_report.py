@@ -228,7 +228,8 @@ def plot_kernel(plt, computed, period, path):
 
 def computed_section(doc, computed):
     doc.h(2, "The computed worst ΔD: a two-sided bracket")
-    doc.p(f"{computed['method']}: {computed['outer_candidates']} plants, "
+    plants = computed["outer_candidates"]
+    doc.p(f"{computed['method']}: {plants} plant{'' if plants == 1 else 's'}, "
           f"{computed['simulations']} simulations ({computed['kernel_simulations']} for the final "
           f"bracket, {computed['bins']} bins per period). Per coordinate the worst A_i over every "
           "|ΔD| ≤ ρ at that plant lies in [lower, upper]: lower is A_i of ΔD*_i simulated in the "

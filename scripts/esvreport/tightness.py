@@ -107,7 +107,8 @@ def section(name, what, j, wall):
         lines.append("")
         worst = max(computed["coordinates"], key=lambda c: c["upper_over_bound"] or 0)
         lines.append(
-            f"Bilevel search: {computed['outer_candidates']} plants, {computed['simulations']} "
+            f"Bilevel search: {computed['outer_candidates']} plant"
+            f"{'' if computed['outer_candidates'] == 1 else 's'}, {computed['simulations']} "
             f"simulations. Objective max_i A_i / UB_i: computed {fmt(computed['best_value'])}, "
             f"family search {fmt(o['search'].get('best_value'))} "
             f"({o['search'].get('family', '-')}), random sampling "
