@@ -257,7 +257,7 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   const std::string key = o.out.empty() ? "name" : "--out";
   const FolderLock lock = FolderLock::acquire(dir.string(), key);
   claim_folder(dir, key, ResultsKind::Outside, o);
-  // SIGINT: the batch in flight finishes and the best so far is written (batches are short: a
+  // SIGINT: the chunk in flight finishes and the best so far is written (chunks are short: a
   // second SIGINT needs no harder stop).
   std::optional<SigintGuard> sigint(std::in_place, SigintGuard::Second::Ignored);
   oo.stop = &SigintGuard::flag();
@@ -400,7 +400,7 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   const std::string key = o.out.empty() ? "name" : "--out";
   const FolderLock lock = FolderLock::acquire(dir.string(), key);
   claim_folder(dir, key, ResultsKind::Falsify, o);
-  // What makes the batches: a journal of other options or another campaign is not resumed.
+  // What makes the chunks: a journal of other options or another campaign is not resumed.
   const std::string identity = fmt::format(
       "campaign={} budget={} seed={} seeds={} objective={} family={} restarts={} allocation={} "
       "{}horizon={} kernel={}",

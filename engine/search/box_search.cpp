@@ -15,7 +15,7 @@ namespace {
 // falsifier has always used, so its searches did not change when this was split out of it.
 constexpr std::uint32_t kRestartMeanStream = 0x46536d6eu;  // "FSmn": CMA-ES start means
 constexpr std::uint32_t kDesignStream = 0x46536473u;       // "FSds": each restart's design
-constexpr std::int64_t kDesignBatch = 64;                  // design points per batch
+constexpr std::int64_t kDesignChunk = 64;                  // design points per chunk
 
 struct DesignBest {
   int restart = 0;
@@ -28,7 +28,7 @@ struct DesignBest {
 // evaluations or a stop; returns when the first instance stalls if `one` is set.
 void run_cmaes(const SearchSpace& space, DelayFamily f, const BoxSearchPlan& plan,
                std::uint64_t restart_key, const Eigen::VectorXd* m0_first, std::int64_t until,
-               bool one, const BatchScorer& score, const std::function<bool()>& stop,
+               bool one, const ChunkScorer& score, const std::function<bool()>& stop,
                const std::function<void(std::int64_t)>& tick, BoxSearchCounters& out) {
   std::int64_t& used = out.evaluations;
   const int d = space.dimension(f);
@@ -72,15 +72,15 @@ void run_cmaes(const SearchSpace& space, DelayFamily f, const BoxSearchPlan& pla
 // The restart's own initial design: `design` points uniform in the box of family f (its own
 // stream). Counts them into out.evaluations; returns the best.
 DesignBest run_design(const SearchSpace& space, DelayFamily f, const BoxSearchPlan& plan,
-                      std::uint64_t restart_key, std::int64_t design, const BatchScorer& score,
+                      std::uint64_t restart_key, std::int64_t design, const ChunkScorer& score,
                       const std::function<bool()>& stop,
                       const std::function<void(std::int64_t)>& tick, BoxSearchCounters& out) {
   std::int64_t& used = out.evaluations;
   DesignBest b;
   b.family = f;
   const int d = space.dimension(f);
-  for (std::int64_t first = used; first < used + design && !stop(); first += kDesignBatch) {
-    const std::int64_t count = std::min(kDesignBatch, used + design - first);
+  for (std::int64_t first = used; first < used + design && !stop(); first += kDesignChunk) {
+    const std::int64_t count = std::min(kDesignChunk, used + design - first);
     std::vector<Case> cases;
     std::vector<Eigen::VectorXd> points;
     for (std::int64_t k = first; k < first + count; ++k) {
@@ -106,7 +106,7 @@ DesignBest run_design(const SearchSpace& space, DelayFamily f, const BoxSearchPl
 }  // namespace
 
 BoxSearchCounters box_search(const SearchSpace& space, const std::vector<DelayFamily>& families,
-                             const BoxSearchPlan& plan, const BatchScorer& score,
+                             const BoxSearchPlan& plan, const ChunkScorer& score,
                              const std::function<bool()>& stop,
                              const std::function<void(std::int64_t)>& tick) {
   BoxSearchCounters out;

@@ -5,7 +5,7 @@
 // falsifier (search/falsify.h: the theorem's objectives on the assumed set) and the search
 // beyond the assumptions (search/outside.h: where the real loop breaks).
 //
-// Every random number is counter-based (sample/rng.h) from plan.key, and the batches are evaluated
+// Every random number is counter-based (sample/rng.h) from plan.key, and the chunks are evaluated
 // by `score` as a whole, in order: the search is the same for any thread count as long as the
 // scores are.
 #pragma once
@@ -32,18 +32,18 @@ struct BoxSearchPlan {
   bool pooled = false;
 };
 
-// The scores of a batch of candidates (larger: worse for the theorem; -inf: no value), all from
+// The scores of a chunk of candidates (larger: worse for the theorem; -inf: no value), all from
 // one family. The search maximises the score.
-using BatchScorer = std::function<std::vector<double>(const std::vector<Case>&, DelayFamily)>;
+using ChunkScorer = std::function<std::vector<double>(const std::vector<Case>&, DelayFamily)>;
 
 struct BoxSearchCounters {
   std::int64_t evaluations = 0, cmaes_starts = 0;
 };
 
-// `stop`: checked before every batch (SIGINT, or the caller has what it needed). `tick`: called
-// after every batch with its size.
+// `stop`: checked before every chunk (SIGINT, or the caller has what it needed). `tick`: called
+// after every chunk with its size.
 BoxSearchCounters box_search(const SearchSpace& space, const std::vector<DelayFamily>& families,
-                             const BoxSearchPlan& plan, const BatchScorer& score,
+                             const BoxSearchPlan& plan, const ChunkScorer& score,
                              const std::function<bool()>& stop,
                              const std::function<void(std::int64_t)>& tick);
 

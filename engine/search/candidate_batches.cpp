@@ -32,8 +32,8 @@ std::vector<Evaluation> evaluate_candidates(const CampaignContext& ctx,
   if (!kernel.batched || ctx.loop.n > kMaxBatchedDimension)
     return evaluate_in_parallel(cases, threads,
                                 [&](const Case& c) { return evaluate_candidate(ctx, c); });
-  // The runs of one class (in the batch's order), cut into whole SIMD batches: a case's batch
-  // mates are a function of the batch alone.
+  // The runs of one class (in the chunk's order), cut into whole SIMD batches: a case's SIMD
+  // batch mates are a function of the chunk alone.
   struct Chunk {
     std::vector<std::size_t> where;  // indices into cases
   };
@@ -48,9 +48,9 @@ std::vector<Evaluation> evaluate_candidates(const CampaignContext& ctx,
           members.begin() + static_cast<std::ptrdiff_t>(std::min(members.size(), b + width)))});
   const std::vector<std::vector<Evaluation>> done =
       evaluate_in_parallel(chunks, threads, [&](const Chunk& chunk) {
-        std::vector<Case> batch;
-        for (std::size_t k : chunk.where) batch.push_back(cases[k]);
-        return evaluate_candidate_batch(ctx, batch, *kernel.batched);
+        std::vector<Case> members;
+        for (std::size_t k : chunk.where) members.push_back(cases[k]);
+        return evaluate_candidate_batch(ctx, members, *kernel.batched);
       });
   std::vector<Evaluation> out(cases.size());
   for (std::size_t c = 0; c < chunks.size(); ++c)

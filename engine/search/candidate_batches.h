@@ -1,10 +1,10 @@
-// The search's batches of candidates on the kernel the command picked (`--kernel`, as `esv run`'s:
+// The search's chunks of candidates on the kernel the command picked (`--kernel`, as `esv run`'s:
 // sim/batched_kernel.h choose_kernel): the scalar loop, evaluate_candidate() per case, or SIMD
 // lanes, evaluate_batch() (judge/batch_evaluate.h) on runs of cases of one kernel class
 // (batch_group) cut into whole SIMD batches, with the envelope objective's check from D_M + ε on
 // the lanes beside the checks. Threads take cases (scalar) or SIMD batches (lanes); results are
 // placed by index, a SIMD batch's members follow from the order of the cases alone, and a case's
-// bits do not depend on its mates (one kernel class per batch): a candidate's Evaluation is
+// bits do not depend on its mates (one kernel class per SIMD batch): a candidate's Evaluation is
 // bitwise the same for any --threads. Lanes agree with the scalar loop to rounding, not bitwise:
 // θ̂ to 1e-12 relative; the objective values, built from ϑ̃ (far smaller than θ̂ in a tail), to
 // 1e-10 relative on the candidates of tests/test_search_lanes.cpp, more on a value orders of

@@ -131,7 +131,7 @@ EvaluationJournal::EvaluationJournal(const std::string& path, const std::string&
     while (std::getline(in, line) && !in.eof()) {
       json b = parse_line(line, path);
       if (!b.is_object() || !b.contains("evaluations")) break;
-      batches_.push_back(std::move(b));
+      chunks_.push_back(std::move(b));
       kept += line + '\n';
     }
   }
@@ -148,15 +148,15 @@ EvaluationJournal::~EvaluationJournal() {
   if (out_) std::fclose(out_);
 }
 
-std::vector<Evaluation> EvaluationJournal::batch(
+std::vector<Evaluation> EvaluationJournal::chunk(
     const std::vector<Case>& cases, const std::function<std::vector<Evaluation>()>& simulate) {
   const std::size_t b = next_++;
-  if (b < batches_.size()) {
-    const json& evals = batches_[b].at("evaluations");
+  if (b < chunks_.size()) {
+    const json& evals = chunks_[b].at("evaluations");
     std::vector<Evaluation> out;
     try {
       if (!evals.is_array() || evals.size() != cases.size())
-        throw std::invalid_argument("batch size");
+        throw std::invalid_argument("chunk size");
       for (std::size_t k = 0; k < cases.size(); ++k) {
         if (evals[k].at("id").get<std::int64_t>() != cases[k].id)
           throw std::invalid_argument("case id");
@@ -164,13 +164,13 @@ std::vector<Evaluation> EvaluationJournal::batch(
       }
     } catch (const std::exception& e) {
       throw InputError(path_, "--resume",
-                       "batch " + std::to_string(b) + " does not match the search (" + e.what() +
+                       "chunk " + std::to_string(b) + " does not match the search (" + e.what() +
                            "): an edited journal; pass --force to start again");
     }
     replayed_ += static_cast<std::int64_t>(out.size());
     return out;
   }
-  batches_.clear();  // past the journal's end: every later batch is new
+  chunks_.clear();  // past the journal's end: every later chunk is new
   next_ = 0;
   std::vector<Evaluation> evals = simulate();
   json line = {{"evaluations", json::array()}};

@@ -1,8 +1,8 @@
-// The journal of `esv falsify` (DIR/evaluations.jsonl, docs/falsify.md "Resuming"): every batch
-// of candidates evaluated so far, one line per batch, flushed before the search goes on, so a
-// SIGKILL loses at most the batch in flight. The search is deterministic (counter-based random
-// streams, CMA-ES generations ranked by index), so a resumed search asks for the same batches in
-// the same order: batch b of the journal is taken instead of simulating it, and the search ends
+// The journal of `esv falsify` (DIR/evaluations.jsonl, docs/falsify.md "Resuming"): every chunk
+// of candidates evaluated so far, one line per chunk, flushed before the search goes on, so a
+// SIGKILL loses at most the chunk in flight. The search is deterministic (counter-based random
+// streams, CMA-ES generations ranked by index), so a resumed search asks for the same chunks in
+// the same order: chunk b of the journal is taken instead of simulating it, and the search ends
 // with the falsify.json of an uninterrupted run.
 #pragma once
 
@@ -20,18 +20,18 @@ namespace esv {
 
 class EvaluationJournal {
  public:
-  // Opens `path` for a new search (replacing any journal) or, with `resume`, reads the batches it
+  // Opens `path` for a new search (replacing any journal) or, with `resume`, reads the chunks it
   // holds (a torn last line, cut by a kill, is dropped) and appends after them. `identity` names
-  // what must be the same for the batches to be the same (campaign, seed, budget, objectives, ...):
+  // what must be the same for the chunks to be the same (campaign, seed, budget, objectives, ...):
   // a journal of another identity is refused with InputError(path, "--resume").
   EvaluationJournal(const std::string& path, const std::string& identity, bool resume);
   ~EvaluationJournal();
   EvaluationJournal(const EvaluationJournal&) = delete;
   EvaluationJournal& operator=(const EvaluationJournal&) = delete;
 
-  // The next batch of the search: the journal's when it holds it (InputError if its case ids
+  // The next chunk of the search: the journal's when it holds it (InputError if its case ids
   // differ from `cases`'), else simulate() written to the journal first.
-  std::vector<Evaluation> batch(const std::vector<Case>& cases,
+  std::vector<Evaluation> chunk(const std::vector<Case>& cases,
                                 const std::function<std::vector<Evaluation>()>& simulate);
 
   std::int64_t replayed() const { return replayed_; }  // evaluations taken from the journal
@@ -39,7 +39,7 @@ class EvaluationJournal {
  private:
   std::string path_;
   std::FILE* out_ = nullptr;
-  std::vector<nlohmann::json> batches_;  // read back (resume)
+  std::vector<nlohmann::json> chunks_;  // read back (resume)
   std::size_t next_ = 0;
   std::int64_t replayed_ = 0;
 };

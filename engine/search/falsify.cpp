@@ -18,7 +18,7 @@ namespace {
 
 // Counter-RNG streams of the search (sample/rng.h: new quantities get new ids).
 constexpr std::uint32_t kRandomPointStream = 0x46536d70u;  // "FSmp": the random sample
-constexpr std::int64_t kRandomBatch = 64;                  // random points per batch
+constexpr std::int64_t kRandomChunk = 64;                  // random points per chunk
 constexpr std::int64_t kIdsPerObjective = 1'000'000'000;   // case ids: random 0.., objective o..
 
 bool better(Objective o, double a, double b) {  // a worse for the theorem than b
@@ -74,10 +74,10 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
       2 + o.budget * ((o.random_baseline ? 1 : 0) + static_cast<std::int64_t>(o.objectives.size()));
   FalsifyOutcome out;
   TestHold hold = TestHold::from_environment();
-  // Every batch of simulations, through the journal when there is one.
+  // Every chunk of simulations, through the journal when there is one.
   const auto evaluate = [&](const std::vector<Case>& cases) {
     if (!o.journal) return evaluate_all(ctx, cases, o);
-    return o.journal->batch(cases, [&] { return evaluate_all(ctx, cases, o); });
+    return o.journal->chunk(cases, [&] { return evaluate_all(ctx, cases, o); });
   };
   const auto tick = [&](std::int64_t sims) {
     out.simulations += sims;
@@ -95,8 +95,8 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
 
   // Random sampling: point k uniform in the box of family k mod F, shared by every objective.
   for (std::int64_t first = 0; o.random_baseline && first < o.budget && !stopped();
-       first += kRandomBatch) {
-    const std::int64_t count = std::min(kRandomBatch, o.budget - first);
+       first += kRandomChunk) {
+    const std::int64_t count = std::min(kRandomChunk, o.budget - first);
     std::vector<Case> cases;
     std::vector<DelayFamily> fam;
     for (std::int64_t k = first; k < first + count; ++k) {
@@ -128,7 +128,7 @@ FalsifyOutcome falsify(const CampaignContext& ctx, const FalsifyOptions& o) {
     plan.sigma0 = o.sigma0;
     plan.local_sigma0 = o.local_sigma0;
     plan.pooled = o.pooled;
-    const BatchScorer score = [&](const std::vector<Case>& cases, DelayFamily f) {
+    const ChunkScorer score = [&](const std::vector<Case>& cases, DelayFamily f) {
       const auto evals = evaluate(cases);
       std::vector<double> s(evals.size());
       for (std::size_t k = 0; k < evals.size(); ++k) {

@@ -4,7 +4,7 @@
 // case (the paper's ΔD = ρ sin t setting) for scale.
 //
 // Work: the random sample (budget points, shared by every objective: each simulation gives all
-// four values) and one search per objective (budget simulations each), evaluated in batches
+// four values) and one search per objective (budget simulations each), evaluated in chunks
 // (a CMA-ES generation; 64 random points) on `threads` threads. Every evaluation is pure in its
 // case, results are placed by index, and the optimiser's and the sample's random numbers are
 // counter-based (sample/rng.h) from the seed: the whole result is bitwise the same for any thread
@@ -51,10 +51,10 @@ struct FalsifyOptions {
   double sigma0 = 0.3;                      // CMA-ES step of a start from a random mean (box units)
   double local_sigma0 = 0.1;                // of the start at a restart's design's best point
   bool pooled = false;                      // search/box_search.h BoxSearchPlan::pooled
-  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the batch in flight, return
-  // Called after every batch with (simulations done, simulations planned): the progress line.
+  const std::atomic<bool>* stop = nullptr;  // set (SIGINT): finish the chunk in flight, return
+  // Called after every chunk with (simulations done, simulations planned): the progress line.
   std::function<void(std::int64_t, std::int64_t)> progress;
-  // Every batch goes through it (search/evaluation_journal.h): written, or taken on --resume.
+  // Every chunk goes through it (search/evaluation_journal.h): written, or taken on --resume.
   EvaluationJournal* journal = nullptr;
 };
 

@@ -151,7 +151,7 @@ OutsideStep search_at(const CampaignSpec& base, const Guarantee& g0, const Outsi
   const SearchSpace space(spec, g, loop.horizon, loop.rho);
   bool found = false;
   const auto stop = [&]() { return found || (o.stop && o.stop->load()); };
-  const BatchScorer score = [&](const std::vector<Case>& cases, DelayFamily) {
+  const ChunkScorer score = [&](const std::vector<Case>& cases, DelayFamily) {
     const auto results = evaluate_all(spec, loop, cases, o.threads);
     std::vector<double> v(results.size());
     for (std::size_t k = 0; k < results.size(); ++k) {
@@ -168,7 +168,7 @@ OutsideStep search_at(const CampaignSpec& base, const Guarantee& g0, const Outsi
       if (v[k] >= 1.0 && st.first_break < 0) {
         st.first_break = st.simulations;
         st.broke = true;
-        found = true;  // the batch is finished (placed by index), then the search stops
+        found = true;  // the chunk is finished (placed by index), then the search stops
       }
     }
     return v;

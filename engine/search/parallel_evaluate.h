@@ -1,5 +1,5 @@
-// Evaluates a batch of candidates on `threads` OpenMP threads, results placed by index, so the
-// batch is the same for any thread count. An exception may not leave an OpenMP region
+// Evaluates a chunk of candidates on `threads` OpenMP threads, results placed by index, so the
+// chunk is the same for any thread count. An exception may not leave an OpenMP region
 // (std::terminate): the first one is kept and rethrown after it, e.g. CaseAborted from a second
 // SIGINT (control/interruption.h). Shared by the falsifier and the search beyond the assumptions.
 #pragma once
