@@ -37,10 +37,10 @@
 #include "results/folder_lock.h"
 #include "results/json_number.h"
 #include "results/results_folder.h"
+#include "search/bilevel_search.h"
 #include "search/candidate_batches.h"
 #include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
-#include "search/bilevel_search.h"
 #include "search/falsify.h"
 #include "search/outside.h"
 #include "search/tightness.h"
@@ -58,7 +58,8 @@ struct FalsifyCommandOptions {
   std::string file, objective = "all", out, family, outside;
   int outside_steps = 6, bisections = 3;
   std::string allocation = "split";
-  std::string inner = "kernel";  // the asymptotic objective's inner worst ΔD: kernel, families, both
+  std::string inner =
+      "kernel";  // the asymptotic objective's inner worst ΔD: kernel, families, both
   bool budget_given = false;
   std::int64_t budget = 2000;
   std::uint64_t seed = 1;

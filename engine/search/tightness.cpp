@@ -140,9 +140,8 @@ std::vector<std::string> falsify_summary_lines(const FalsifyOutcome& r) {
     const Objective o = oo.objective;
     if (oo.search.simulations == 0) {  // --inner kernel: the bilevel search's lines follow
       lines.push_back(fmt::format("{:<10} ({}): random {:.6g}  paper {:.6g} (from theta*: {:.6g})",
-                                  to_string(o), minimised(o) ? "min" : "max",
-                                  oo.random.best_value, r.paper.value(o),
-                                  r.paper_centred.value(o)));
+                                  to_string(o), minimised(o) ? "min" : "max", oo.random.best_value,
+                                  r.paper.value(o), r.paper_centred.value(o)));
       continue;
     }
     lines.push_back(fmt::format(
