@@ -42,6 +42,7 @@
 #include "search/evaluation_journal.h"
 #include "search/falsification_rate.h"
 #include "search/falsify.h"
+#include "search/falsify_outputs.h"
 #include "search/outside.h"
 #include "search/tightness.h"
 #include "search/worst_delay_report.h"
@@ -97,134 +98,6 @@ void claim_folder(const fs::path& dir, const std::string& key, ResultsKind kind,
   }
 }
 
-std::string save_case(const fs::path& dir, const std::string& name, const CampaignSpec& spec,
-                      double epsilon, const Evaluation& e) {
-  const std::string written = write_counterexample(dir.string(), spec, epsilon, e.result);
-  const fs::path to = dir / (name + ".json");
-  fs::rename(written, to);
-  return to.filename().string();
-}
-
-// Per seed, objective and method: the best value and the simulations to the first falsification
-// and to the first violating or diverging case (-1: none).
-void write_seeds_csv(const fs::path& path, const std::vector<FalsifyOutcome>& runs,
-                     const std::vector<std::uint64_t>& seeds) {
-  std::string out = "seed,objective,method,simulations,best,first_falsified,first_violation\n";
-  for (std::size_t k = 0; k < runs.size(); ++k)
-    for (const ObjectiveOutcome& oo : runs[k].objectives)
-      for (const auto* m : {&oo.search, &oo.random})
-        if (m->simulations > 0)
-          out += fmt::format("{},{},{},{},{:.17g},{},{}\n", seeds[k], to_string(oo.objective),
-                             m == &oo.search ? "search" : "random", m->simulations, m->best_value,
-                             m->first_falsified, m->first_violation);
-  write_file_atomically(path, out, "--out");
-}
-
-void write_outputs(const fs::path& dir, const CampaignContext& ctx, const FalsifyCommandOptions& o,
-                   const std::string& kernel, int threads, const std::vector<FalsifyOutcome>& runs,
-                   const std::vector<std::uint64_t>& seeds,
-                   const std::optional<BilevelOutcome>& computed) {
-  const double eps = ctx.guarantee.epsilon;
-  const FalsifyOutcome& r = runs.front();  // the cases and traces are the first seed's
-  json j = falsify_json(ctx, r);
-  // Cases found on the lanes are saved as the scalar loop judges them (replayed bitwise).
-  const FalsifyOutcome cases = kernel == "scalar" ? r : saved_cases_on_scalar(ctx, r, threads);
-  j["falsification"] = falsification_rates_json(falsification_rates(runs), seeds);
-  j["budget"] = o.budget;
-  j["kernel"] = kernel;
-  j["seed"] = o.seed;
-  j["restarts"] = o.restarts;
-  j["seeds"] = o.seeds;
-  j["interrupted"] = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds;
-  j["campaign_file"] = o.file;
-  j["paper"]["counterexample"] = save_case(dir, "paper", ctx.spec, eps, cases.paper);
-  j["paper_centred"]["counterexample"] =
-      save_case(dir, "paper_centred", ctx.spec, eps, cases.paper_centred);
-  for (std::size_t k = 0; k < r.objectives.size(); ++k) {
-    const ObjectiveOutcome& oo = r.objectives[k];
-    const std::string name = to_string(oo.objective);
-    json& jo = j["objectives"][k];
-    if (oo.search.found)
-      jo["search"]["counterexample"] = save_case(dir, "best_" + name + "_search", ctx.spec, eps,
-                                                 cases.objectives[k].search.best);
-    if (oo.random.found)
-      jo["random"]["counterexample"] = save_case(dir, "best_" + name + "_random", ctx.spec, eps,
-                                                 cases.objectives[k].random.best);
-    if (oo.objective == Objective::Asymptotic && computed) {
-      // ΔD*_i's judged case per coordinate (the scalar loop's), replayable as any counterexample.
-      std::vector<std::string> files;
-      for (std::size_t i = 0; i < computed->bracket.judged.size(); ++i) {
-        Evaluation e;
-        e.result = computed->bracket.judged[i];
-        files.push_back(save_case(dir, fmt::format("worst_delay_{}", i + 1), ctx.spec, eps, e));
-      }
-      jo["computed"] = worst_delay_json(*computed, files);
-    }
-  }
-  write_file_atomically(dir / "falsify.json", j.dump(2) + "\n", "--out");
-  std::string trace = "objective,method,simulations,best\n";
-  for (const ObjectiveOutcome& oo : r.objectives)
-    for (const auto* m : {&oo.search, &oo.random})
-      for (const TracePoint& p : m->trace)
-        trace += fmt::format("{},{},{},{:.17g}\n", to_string(oo.objective),
-                             m == &oo.search ? "search" : "random", p.simulations, p.best);
-  write_file_atomically(dir / "trace.csv", trace, "--out");
-  write_seeds_csv(dir / "seeds.csv", runs, seeds);
-}
-
-json outside_json(const CampaignSpec& spec, const FalsifyCommandOptions& o, std::int64_t budget,
-                  const std::vector<OutsideSweep>& sweeps) {
-  json js = json::array();
-  for (const OutsideSweep& sw : sweeps) {
-    json steps = json::array();
-    for (const OutsideStep& st : sw.steps) {
-      json outcomes;
-      for (auto c : {map::CaseOutcome::Converged, map::CaseOutcome::Diverged,
-                     map::CaseOutcome::LeftBox, map::CaseOutcome::Undecided})
-        outcomes[map::to_string(c)] = st.outcomes[static_cast<int>(c)];
-      json j = {{"factor", st.scale},
-                {"certified", st.certified},
-                {"reason", st.reason},
-                {"simulated", st.simulated},
-                {"sim_reason", st.sim_reason},
-                {"simulations", st.simulations},
-                {"worst_break_score", json_number(st.worst_score)},
-                {"broke", st.broke},
-                {"first_break_at", st.first_break},
-                {"outcomes", outcomes}};
-      if (st.simulations > 0) {
-        j["worst_outcome"] = map::to_string(st.worst_outcome);
-        j["worst_break"] = st.worst_break;
-        j["worst_case"] = case_json(st.worst_case);
-        j["worst_case"]["id"] = st.worst_case.id;
-      }
-      steps.push_back(j);
-    }
-    js.push_back({{"bound", sw.bound.name},
-                  {"max_factor", sw.bound.factor},
-                  {"certified_up_to", json_number(sw.certified_up_to)},
-                  {"stops_certifying_at", json_number(sw.stops_certifying)},
-                  {"stop_reason", sw.stop_reason},
-                  {"breaks_at", json_number(sw.breaks_at)},
-                  {"holds_to", json_number(sw.holds_to)},
-                  {"interrupted", sw.interrupted},
-                  {"steps", steps}});
-  }
-  return {{"format", "esv-outside-1"},
-          {"campaign", spec.name},
-          {"campaign_file", o.file},
-          {"theorem", to_string(spec.guarantee.theorem)},
-          {"budget", budget},
-          {"steps", o.outside_steps},
-          {"bisections", o.bisections},
-          {"seed", o.seed},
-          {"break_score",
-           "< 1 while the loop holds (max of the last window's peak over the a priori box and "
-           "its growth 1 - m1/m2), 1..2 left the a priori box, 2 grew past the initial box, 3 "
-           "blew up (engine/search/outside.h)"},
-          {"sweeps", js}};
-}
-
 std::string factor_text(double s) { return std::isnan(s) ? "-" : fmt::format("x{:.4g}", s); }
 
 // `esv falsify FILE --outside rho=2,...`: the search beyond the assumptions (search/outside.h).
@@ -269,24 +142,14 @@ void run_outside(const FalsifyCommandOptions& o, const CampaignSpec& spec, const
   sigint.reset();
   if (oo.progress) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const json j = outside_json(spec, o, oo.budget, sweeps);
-  write_file_atomically(dir / "outside.json", j.dump(2) + "\n", "--out");
-  std::ofstream csv(dir / "outside.csv", std::ios::trunc);
-  csv << "bound,factor,certified,simulated,simulations,worst_break_score,worst_outcome,broke,"
-         "first_break_at,broken_by\n";
+  write_outside_outputs(dir, spec, {o.file, oo.budget, o.outside_steps, o.bisections, o.seed},
+                        sweeps);
   bool interrupted = false;
   std::int64_t total = 0;
   for (const OutsideSweep& sw : sweeps) {
     interrupted = interrupted || sw.interrupted;
-    for (const OutsideStep& st : sw.steps) {
-      total += st.simulations;
-      csv << sw.bound.name << ',' << fmt::format("{:.17g}", st.scale) << ',' << st.certified << ','
-          << st.simulated << ',' << st.simulations << ',' << fmt::format("{:.17g}", st.worst_score)
-          << ',' << (st.simulations > 0 ? map::to_string(st.worst_outcome) : "") << ',' << st.broke
-          << ',' << st.first_break << ',' << st.worst_break << '\n';
-    }
+    for (const OutsideStep& st : sw.steps) total += st.simulations;
   }
-  if (!csv) throw InputError((dir / "outside.csv").string(), "--out", "cannot write");
   std::error_code ec;
   fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
   fmt::print(
@@ -461,7 +324,9 @@ void run_falsify(const FalsifyCommandOptions& o, int& exit_status) {
   const FalsifyOutcome& r = runs.front();
   const bool interrupted = runs.back().interrupted || static_cast<int>(runs.size()) < o.seeds ||
                            (computed && computed->interrupted);
-  write_outputs(dir, ctx, o, fo.kernel.name(), fo.threads, runs, seeds, computed);
+  write_falsify_outputs(
+      dir, ctx, {o.file, o.budget, o.seed, o.restarts, o.seeds, fo.threads, fo.kernel.name()}, runs,
+      seeds, computed);
   // The exact campaign beside the results, for `esv report DIR` and replays.
   std::error_code ec;
   fs::copy_file(o.file, dir / "campaign.toml", fs::copy_options::overwrite_existing, ec);
