@@ -216,3 +216,37 @@ TEST_CASE("worst delay: bad settings are refused with the key", "[search][worst_
   s.bins = 16;
   CHECK_THROWS_WITH(compute_linear_response(short_loop, c, s), Catch::Contains("8 periods"));
 }
+
+TEST_CASE("linear response: a pulse of height ρ is not linear on every bin (why ρ/1024)",
+          "[search][worst_delay]") {
+  // The measured reason for kPulseHeight (linear_response.h): on some bin of the fast loop the
+  // response per unit height of a +ρ pulse is more than twice that of a -ρ one.
+  const LoopSpec loop = fast_loop_2d();
+  const Case c = centred_nominal(loop, "ex3_2_theorem1");
+  LinearResponseSettings s;
+  s.bins = 16;
+  s.threads = 2;
+  const LinearResponse r = compute_linear_response(loop, c, s);
+  const auto total = [&](const DelayProfileSpec& d) {  // Σ over the tail of ϑ̃_1
+    Case cc = c;
+    cc.delay = d;
+    double sum = 0.0;
+    const auto add = [&](const StepView& v) {
+      if (v.t >= r.pulse_start) sum += v.vartheta_err[0];
+    };
+    REQUIRE(simulate(loop, cc, add).status == SimStatus::Completed);
+    return sum;
+  };
+  DelayProfileSpec zero = pulse_profile(r, 0, loop.horizon);
+  zero.amplitude = 0.0;
+  const double base = total(zero);
+  double widest = 1.0;
+  for (int j = 0; j < r.bins; ++j) {
+    DelayProfileSpec up = pulse_profile(r, j, loop.horizon), down = up;
+    up.amplitude = 1.0;
+    down.amplitude = -1.0;
+    const double ratio = (total(up) - base) / (base - total(down));
+    widest = std::max({widest, ratio, 1.0 / ratio});
+  }
+  CHECK(widest > 2.0);
+}

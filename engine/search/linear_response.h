@@ -16,8 +16,8 @@
 // regime on every bin (Example 3.2 with ten times its gains: on a bin where G is small the
 // response per unit height of a ±ρ pulse differs by a factor 2.4 between the signs); at
 // η = ρ / 1024 that part is ~1e-3 of it, while the difference of two runs that agree bit for bit
-// before the pulse stays ~1e-12 of itself. tests/test_search_worst_delay.cpp checks the
-// superposition of pulses against the full loop.
+// before the pulse stays ~1e-12 of itself. tests/test_search_worst_delay.cpp checks both: the
+// factor above 2 at ρ, and the superposition of pulses against the full loop.
 //
 // With t = s0 + m·dt + r·T (phase m of the period, r whole periods after the pulses' period):
 //   first-order worst over every |ΔD| <= ρ:  l1_i(m)  = Σ_j Σ_r |δ_ij(s0 + m dt + r T)|
