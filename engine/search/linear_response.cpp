@@ -176,13 +176,12 @@ LastPeriodRecorder last_period_recorder(const LoopSpec& loop, int phases) {
 DelayProfileSpec pulse_profile(const LinearResponse& r, int j, double horizon) {
   DelayProfileSpec p;
   p.kind = DelayProfileKind::Pieces;
-  p.amplitude = 1.0;
+  p.amplitude = kPulseHeight;
   p.phi = 0.0;
   p.period = 4.0 * std::max(horizon, r.pulse_start + r.period);
   const double width = r.period / r.bins;
   p.breaks = {(r.pulse_start + j * width) / p.period, (r.pulse_start + (j + 1) * width) / p.period};
   p.piece_levels = {1.0, 0.0};
-  p.amplitude = kPulseHeight;
   return p;
 }
 

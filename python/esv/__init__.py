@@ -178,6 +178,23 @@ def _read_rows(path: str, key: str) -> pd.DataFrame:
     return rows.sort_values(key, kind="stable").reset_index(drop=True)
 
 
+def _rows_command(ws: _Workspace, args: list, progress, resume: bool, force: bool, out, result_type,
+                  rows: str, key: str, summary: str, what: str):
+    """Runs a command that leaves a row file and a summary (run, map) with --resume / --force,
+    and returns result_type(rows sorted by key, summary, out, status); SIGINT raises with it."""
+    if resume:
+        args.append("--resume")
+    if force:
+        args.append("--force")
+    status = _run_command(ws, args, progress)
+    result = result_type(_read_rows(os.path.join(ws.folder, rows), key),
+                         _read_json(os.path.join(ws.folder, summary)),
+                         os.fspath(out) if out is not None else None, status)
+    if status == 130:
+        raise _interrupted(what, result)
+    return result
+
+
 def run(spec: Any, cases: Optional[tuple] = None, threads: int = 0, kernel: str = "auto",
         out: Optional[str] = None, resume: bool = False, force: bool = False,
         progress: Optional[Callable[[int, int], None]] = None) -> RunResult:
@@ -189,17 +206,8 @@ def run(spec: Any, cases: Optional[tuple] = None, threads: int = 0, kernel: str 
                 "--progress", "never"]
         if cases is not None:
             args += ["--cases", f"{int(cases[0])}:{int(cases[1])}"]
-        if resume:
-            args.append("--resume")
-        if force:
-            args.append("--force")
-        status = _run_command(ws, args, progress)
-        result = RunResult(_read_rows(os.path.join(ws.folder, "cases.csv"), "id"),
-                           _read_json(os.path.join(ws.folder, "summary.json")),
-                           os.fspath(out) if out is not None else None, status)
-        if status == 130:
-            raise _interrupted("run", result)
-        return result
+        return _rows_command(ws, args, progress, resume, force, out, RunResult, "cases.csv", "id",
+                             "summary.json", "run")
 
 
 def falsify(spec: Any, budget: int = 2000, objective: str = "all", seed: int = 1,
@@ -241,17 +249,8 @@ def map(spec: Any, x: str, y: Optional[str] = None, cases: int = 20, threads: in
             args += ["--search", int(search)]
         if horizon is not None:
             args += ["--horizon", repr(float(horizon))]
-        if resume:
-            args.append("--resume")
-        if force:
-            args.append("--force")
-        status = _run_command(ws, args, progress)
-        result = MapResult(_read_rows(os.path.join(ws.folder, "map.csv"), "point"),
-                           _read_json(os.path.join(ws.folder, "map.json")),
-                           os.fspath(out) if out is not None else None, status)
-        if status == 130:
-            raise _interrupted("map", result)
-        return result
+        return _rows_command(ws, args, progress, resume, force, out, MapResult, "map.csv", "point",
+                             "map.json", "map")
 
 
 def _read_json(path: str) -> dict:
